@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(DualArmLab VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(DAL_BUILD_GUI "Build the Qt GUI (widgets + app GUI mode)" ON)
+option(DAL_BUILD_TESTS "Build the Qt Test suites" ON)
+option(DAL_BUILD_BENCH "Build the Google Benchmark executable (tests/bench)" OFF)
+option(DAL_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(DAL_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+# Never -march=native: Debian's prebuilt KDL is built without it and mixing
+# Eigen alignment assumptions crashes (see design notes).
+add_compile_options(-Wall -Wextra)
+if(DAL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(box2d REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+set(DAL_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(DAL_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
+set(DAL_ROBOTS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/resources/robots)
+
+add_subdirectory(core)
+
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Svg Test)
+if(DAL_BUILD_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Charts)
+  add_subdirectory(widgets)
+endif()
+add_subdirectory(app)
+
+if(DAL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(DAL_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -1,0 +1,8 @@
+# Qt-free core: Eigen kinematics and control, Box2D world, simulation, file formats.
+file(GLOB_RECURSE DAL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(dal_core STATIC ${DAL_CORE_SOURCES})
+target_include_directories(dal_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(dal_core PUBLIC Eigen3::Eigen box2d::box2d nlohmann_json::nlohmann_json yaml-cpp)
+target_compile_definitions(dal_core PUBLIC
+  DAL_SCENES_DIR="${DAL_SCENES_DIR}" DAL_ROBOTS_DIR="${DAL_ROBOTS_DIR}")
+set_target_properties(dal_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

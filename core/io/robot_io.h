@@ -1,0 +1,25 @@
+#pragma once
+// Robot model files (resources/robots/*.json): DH tables, limits, joint names, sources.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/model/robot_model.h"
+
+namespace dal {
+
+/// Parses a robot model from JSON; errors name `where` and the JSON path.
+RobotModel parseRobotModel(const nlohmann::json& j, const std::string& where);
+nlohmann::json robotModelToJson(const RobotModel& m);
+
+/// Loads by id ("lwr4plus" -> <robots dir>/lwr4plus.json) or by path (contains '/' or
+/// ends in .json). Throws dal::Error for an unknown id, listing the known ones.
+RobotModel loadRobotModel(const std::string& idOrPath);
+
+/// Ids of the model files in the robots directory.
+std::vector<std::string> knownRobots();
+
+/// Robots directory: $DAL_ROBOTS_DIR if set, else the source tree's resources/robots.
+std::string robotsDir();
+
+}  // namespace dal

@@ -1,0 +1,48 @@
+#include "core/model/robot_model.h"
+
+#include <cmath>
+
+namespace dal {
+
+RobotModel RobotModel::planarChain(const std::vector<double>& lengths) {
+  RobotModel m;
+  m.id = "planar";
+  m.name = "planar " + std::to_string(lengths.size()) + "R";
+  m.planar = true;
+  for (size_t i = 0; i < lengths.size(); ++i) {
+    m.dh.push_back(DHRow{lengths[i], 0, 0, 0, 1});
+    JointSpec j;
+    j.name = "q" + std::to_string(i + 1);
+    m.joints.push_back(j);
+    m.link_width.push_back(0.04);
+  }
+  return m;
+}
+
+void validate(const RobotModel& m, const std::string& where) {
+  if (m.dh.empty()) throw Error(where + ": the chain has no joints");
+  if (m.dof() > kMaxArmDof)
+    throw Error(where + ": " + std::to_string(m.dof()) + " joints, at most " +
+                std::to_string(kMaxArmDof) + " are supported");
+  if (m.joints.size() != m.dh.size())
+    throw Error(where + ": " + std::to_string(m.joints.size()) + " joint specs for " +
+                std::to_string(m.dh.size()) + " DH rows");
+  for (int i = 0; i < m.dof(); ++i) {
+    const DHRow& r = m.dh[i];
+    const std::string w = where + ".joints[" + std::to_string(i) + "]";
+    for (double v : {r.a, r.alpha, r.d, r.theta_offset, r.sign})
+      if (!std::isfinite(v)) throw Error(w + ": DH parameter is not finite");
+    if (r.sign != 1.0 && r.sign != -1.0) throw Error(w + ": sign must be +1 or -1");
+    if (m.planar && !(r.a > 0)) throw Error(w + ".length must be > 0");
+    const JointSpec& j = m.joints[i];
+    if (std::isnan(j.lower) || std::isnan(j.upper)) throw Error(w + ": limit is NaN");
+    if (!j.continuous && j.lower > j.upper)
+      throw Error(w + ": lower limit " + std::to_string(j.lower) + " > upper limit " +
+                  std::to_string(j.upper));
+    if (!(j.velocity > 0)) throw Error(w + ".velocity must be > 0");
+  }
+  if (!m.mount.matrix().allFinite() || !m.tool.matrix().allFinite())
+    throw Error(where + ": mount or tool transform is not finite");
+}
+
+}  // namespace dal

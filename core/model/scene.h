@@ -1,0 +1,183 @@
+#pragma once
+// A scene: the whole description of one experiment, as plain values. It carries no file
+// format (core/io reads and writes it) and no simulation state (core/sim runs it).
+// Units: metres, radians, seconds, unless a field says otherwise.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/model/robot_model.h"
+
+namespace dal {
+
+struct ArmSpec {
+  std::string name = "A";
+  std::string robot = "planar";  ///< model id in resources/robots or "planar" (inline links)
+  RobotModel model;              ///< resolved model (inline links or loaded file + overrides)
+  Pose base = Pose::Identity();  ///< world -> arm base
+  std::vector<double> q0;        ///< initial joint positions, rad
+  bool orientation_specified = false;  ///< functional redundancy (section 2.3)
+  bool operator==(const ArmSpec& o) const {
+    return name == o.name && robot == o.robot && base.matrix() == o.base.matrix() &&
+           q0 == o.q0 && orientation_specified == o.orientation_specified && model == o.model;
+  }
+};
+
+enum class Shape { Circle, Box };
+
+/// The held object, rigidly grasped by both end-effectors (drawn and simulated in Box2D).
+struct HeldObject {
+  Shape shape = Shape::Circle;
+  double radius = 0.1;           ///< circle radius, m
+  double width = 0.2, height = 0.05;  ///< box size, m
+  bool operator==(const HeldObject&) const = default;
+};
+
+struct Obstacle {
+  std::string name;
+  Shape shape = Shape::Circle;
+  Vec3 center = Vec3::Zero();    ///< m (planar: z = 0)
+  double radius = 0.05;          ///< circle, m
+  double width = 0.1, height = 0.1, angle = 0;  ///< box size m, rotation rad
+  bool movable = false;          ///< movable obstacles are pushed by the arms (Box2D dynamic)
+  double density = 1.0;          ///< kg/m^2, movable only
+  bool operator==(const Obstacle& o) const {
+    return name == o.name && shape == o.shape && center == o.center && radius == o.radius &&
+           width == o.width && height == o.height && angle == o.angle &&
+           movable == o.movable && density == o.density;
+  }
+};
+
+/// Desired motion of the master end-effector (absolute task).
+struct Path {
+  enum class Kind { Hold, Line, Circle, Waypoints };
+  Kind kind = Kind::Hold;
+  Vec3 from = Vec3::Zero(), to = Vec3::Zero();  ///< line end points (from = start), m
+  double speed = 0;          ///< line speed, m/s (0: use duration)
+  double start_time = 0;     ///< motion starts at this time, s
+  Vec3 center = Vec3::Zero();  ///< circle centre, m
+  Vec3 normal = Vec3::UnitZ(); ///< circle plane normal
+  double radius = 0;         ///< circle radius, m
+  double period = 0;         ///< time for one turn, s
+  double phase = 0;          ///< start angle of the circle, rad
+  std::vector<Vec3> points;  ///< waypoints, m
+  std::vector<double> times; ///< waypoint times, s (strictly increasing)
+  bool operator==(const Path&) const = default;
+};
+
+enum class TaskType {
+  Relative,        ///< keep the grasp: relative pose of B in A_e (4.9)
+  Absolute,        ///< master end-effector along the path (5.2); slave's specified rows too
+  Obstacle,        ///< gradient of the obstacle distance (5.4-5.6)
+  JointLimits,     ///< repulsive velocities with smooth activation (5.9-5.11)
+  Manipulability,  ///< gradient of sqrt(det(J J^T)) (3.18)
+  MidRange,        ///< gradient of the mid-range objective (3.19)
+  FaultTolerance   ///< gradient of H, toward the fault-tolerant configuration (6.12-6.14)
+};
+
+/// One critical joint of the joint-limit task (one row of Tables 5.1, 5.4, 5.6).
+struct CriticalJoint {
+  int arm = 0, joint = 0;    ///< which joint
+  double limit_lower = 0, limit_upper = 0;          ///< q_L, rad
+  double threshold_lower = 0, threshold_upper = 0;  ///< q_T, rad
+  double h = 1;              ///< repulsive gain h_i (5.9)
+  double k = 0;              ///< k_i as listed by the thesis (tables only; K is the path gain)
+  bool operator==(const CriticalJoint&) const = default;
+};
+
+/// How the joint-limit velocities of an arm are combined with the absolute level (5.14).
+enum class LimitRule {
+  Auto,       ///< P_X for redundant arms, identity block for non-redundant ones (5.14)
+  Projected,  ///< always P_ab (5.12)
+  Identity    ///< same priority as the absolute task for every arm (I_AB)
+};
+
+struct TaskSpec {
+  TaskType type = TaskType::Relative;
+  int priority = 1;          ///< 1 = highest; equal numbers share a level
+  bool enabled = true;
+  double gain = 1.0;         ///< K_R, K (1/s), k_a*, k_q or the objective's k_a
+  // Relative task
+  bool relative_from_initial = true;  ///< hold the initial grasp
+  std::vector<double> relative_target;///< else [x y theta] (planar) / [x y z rx ry rz]
+  // Absolute task
+  Path path;
+  // Obstacle task
+  double threshold = 0.2;    ///< d_T, m (surface-to-surface distance)
+  // Joint-limit task
+  std::vector<CriticalJoint> joints;
+  LimitRule rule = LimitRule::Auto;
+  // Objectives restricted to arms (empty = all); FaultTolerance: q0 per arm (empty: initial)
+  std::vector<int> arms;
+  std::vector<std::vector<double>> q_opt;
+  bool operator==(const TaskSpec&) const = default;
+};
+
+enum class Solver { Pinv, DLS, SNS };
+enum class Hierarchy { Successive, Recursive };
+enum class Wrench { Exact, Identity };
+enum class Redundancy { PerArm, Coupled };
+
+struct ControllerSpec {
+  Solver solver = Solver::Pinv;
+  double damping = 0.01;         ///< DLS damping k (3.11)
+  double rank_tolerance = 1e-6;  ///< singular values below this are treated as zero
+  Hierarchy hierarchy = Hierarchy::Successive;
+  Wrench wrench = Wrench::Exact;
+  bool supervisor = false;       ///< (5.16-5.17)
+  bool hand_back = false;        ///< extension: a joint no longer critical hands back priority
+  Redundancy redundancy = Redundancy::PerArm;  ///< how the supervisor counts dr
+  bool fault_gain_off = true;    ///< k_q -> 0 once a fault is active (section 6.4)
+  bool fault_column_always = false;  ///< zero a faulty joint's column at once (else when hit)
+  bool operator==(const ControllerSpec&) const = default;
+};
+
+struct FaultSpec {
+  enum class Kind { PLJTF, Locked };
+  double time = 0;      ///< s
+  int arm = 0, joint = 0;
+  Kind kind = Kind::PLJTF;
+  double reduction = 0.5;  ///< PLJTF: fraction of the velocity bound lost (0.5 = 50 %)
+  bool operator==(const FaultSpec&) const = default;
+};
+
+/// Bound on one summary metric, e.g. max_relative_position_error <= 1e-4.
+struct Expectation {
+  std::string metric;
+  std::optional<double> min, max;
+  bool operator==(const Expectation&) const = default;
+};
+
+struct Scene {
+  std::string name, title, description;
+  std::vector<std::string> notes;  ///< choices made where the thesis is silent, and why
+  std::string lesson;              ///< lesson id in resources/lessons (default: name)
+  std::vector<ArmSpec> arms;       ///< one or two arms
+  int master = 0;
+  std::optional<HeldObject> object;
+  std::vector<Obstacle> obstacles;
+  std::vector<TaskSpec> tasks;
+  ControllerSpec controller;
+  std::vector<FaultSpec> faults;
+  double dt = 0.001, duration = 1.0;  ///< s
+  std::vector<Expectation> expectations;
+
+  Space space() const { return arms.empty() ? Space::Planar : arms[0].model.space(); }
+  int dof() const {
+    int n = 0;
+    for (const auto& a : arms) n += a.model.dof();
+    return n;
+  }
+  bool dualArm() const { return arms.size() == 2; }
+  const TaskSpec* findTask(TaskType t) const {
+    for (const auto& k : tasks)
+      if (k.type == t) return &k;
+    return nullptr;
+  }
+};
+
+/// Semantic checks that do not depend on the file format; throws dal::Error with a path.
+void validate(const Scene& s);
+
+}  // namespace dal

@@ -1,0 +1,6 @@
+set(CMAKE_AUTOMOC ON)
+set(CMAKE_AUTORCC ON)
+file(GLOB DAL_WIDGET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+add_library(dal_widgets STATIC ${DAL_WIDGET_SOURCES})
+target_include_directories(dal_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(dal_widgets PUBLIC dal_core Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts Qt6::Svg)

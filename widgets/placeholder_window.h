@@ -1,0 +1,3 @@
+#pragma once
+#include <QMainWindow>
+namespace dal { QMainWindow* createMainWindow(const QString& scenePath); }
