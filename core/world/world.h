@@ -24,6 +24,10 @@ struct ObstacleDistance {
   Vec3 point_arm = Vec3::Zero();           ///< closest point on the link's surface, world
   Vec3 point_obstacle = Vec3::Zero();      ///< closest point on the obstacle's surface
   Vec3 point_axis = Vec3::Zero();          ///< closest point on the link's centre segment
+  /// Unit direction (obstacle -> link) along which moving point_axis increases `distance`
+  /// (the gradient of (5.4) w.r.t. point_axis); stays meaningful when penetrating, where
+  /// point_axis - point_obstacle flips sign. point_arm = point_obstacle + distance * normal.
+  Vec3 normal = Vec3::UnitX();
 };
 
 /// A touching pair, reported while it lasts.
@@ -52,10 +56,12 @@ class World {
 
   /// Closest link-obstacle pair over all arms and obstacles, and per arm (index = arm).
   const ObstacleDistance& closest() const { return closest_; }
-  const ObstacleDistance& closestForArm(int arm) const { return closest_arm_[arm]; }
+  /// Throws dal::Error for an arm index outside 0..1.
+  const ObstacleDistance& closestForArm(int arm) const;
 
   int contactCount() const { return contact_count_; }
-  const Contact& contact(int i) const { return contacts_[i]; }
+  /// Throws dal::Error for i outside 0..contactCount()-1.
+  const Contact& contact(int i) const;
   /// Distinct contact events (a pair that begins touching) since construction.
   int contactEvents() const { return contact_events_; }
 

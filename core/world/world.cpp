@@ -1,0 +1,719 @@
+#include "core/world/world.h"
+
+#include <box2d/b2_distance.h>
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+// Design choices (see design.md, "Known platform facts"):
+//
+// * Static obstacles. Box2D 2.4 makes no contacts between kinematic and static bodies, so a
+//   link swept through a static obstacle would go unnoticed. Static obstacles stay Box2D
+//   static bodies (they still stop movable obstacles), and their contacts with the links and
+//   the held object are detected here, from the same surface-to-surface distances the
+//   obstacle task uses. A heavy or jointed dynamic body was rejected: it would creep under
+//   the solver's position correction, so a "fixed" obstacle would not stay exactly put.
+//
+// * Link motion. syncArms only records each link's target pose (and teleports on the very
+//   first call). step(dt) gives every kinematic body the velocity that carries it from its
+//   current pose to the target in dt, steps, and then snaps it onto the target. The solver
+//   therefore sees the real link velocity and pushes movable obstacles with a sensible
+//   impulse; the snap removes float integration drift. Box2D refreshes its contact list at
+//   the start of Step, so contacts with movable obstacles lag the link pose by one step.
+//
+// * Distances. b2Distance (GJK, float) searches for the closest features; the metric is then
+//   recomputed on those features in double, so distances and witness points are exact to
+//   double rounding (float GJK alone was measured at 5e-7 m error near 1 m from the origin).
+//   When the link's centre segment enters the obstacle's core the GJK distance is zero and a
+//   separating-axis test gives the penetration depth instead: `distance` is then negative,
+//   about -(depth + half width), and continuous with the separated case.
+
+namespace dal {
+
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+
+constexpr int kMaxLinks = 2 * kMaxArmDof;
+constexpr int kPairs = (kMaxLinks + 1) * kMaxObstacles;  // link-obstacle pairs + object-obstacle
+constexpr uint16 kCatObstacle = 0x0001, kCatLink = 0x0002, kCatObject = 0x0004;
+constexpr double kFriction = 0.3;
+// A pushed obstacle slides on the table (top view, no gravity): damping stands in for floor
+// friction, so an obstacle left alone comes to rest within about a second.
+constexpr double kLinearDamping = 5.0, kAngularDamping = 5.0;
+
+// Fixture user data: kind in the high byte, arm and index below.
+enum Kind : uintptr_t { kKindObstacle = 1, kKindLink = 2, kKindObject = 3 };
+uintptr_t tag(Kind k, int arm, int index) {
+  return (uintptr_t(k) << 16) | (uintptr_t(arm & 0xff) << 8) | uintptr_t(index & 0xff);
+}
+Kind tagKind(uintptr_t t) { return Kind(t >> 16); }
+int tagArm(uintptr_t t) { return int((t >> 8) & 0xff); }
+int tagIndex(uintptr_t t) { return int(t & 0xff); }
+
+double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
+bool finite2(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
+
+/// A convex piece in double: a point (n = 1), a segment (n = 2) or a CCW polygon (n = 4),
+/// swept by a disc of radius r.
+struct Convex {
+  std::array<Vec2, 4> v;
+  int n = 0;
+  double r = 0;
+};
+
+/// Signed distance between the surfaces of A (point or segment) and B.
+struct PairDistance {
+  double distance = 0;   ///< surface to surface; negative when penetrating
+  Vec2 pa, pb;           ///< closest points on the cores (A's centre segment, B's core)
+  Vec2 normal;           ///< unit, B -> A: direction in which moving A increases distance
+};
+
+Vec2 closestOnSegment(const Vec2& a, const Vec2& b, const Vec2& p) {
+  const Vec2 e = b - a;
+  const double ee = e.squaredNorm();
+  if (ee <= 0) return a;
+  const double t = std::clamp((p - a).dot(e) / ee, 0.0, 1.0);
+  return a + t * e;
+}
+
+double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// Closest points between two features (1 or 2 vertices each), in double. Returns false if
+/// two segments cross (distance zero, no unique pair).
+bool featureDistance(const Vec2* fa, int na, const Vec2* fb, int nb, Vec2& pa, Vec2& pb) {
+  if (na == 1 && nb == 1) {
+    pa = fa[0];
+    pb = fb[0];
+  } else if (na == 1) {
+    pa = fa[0];
+    pb = closestOnSegment(fb[0], fb[1], pa);
+  } else if (nb == 1) {
+    pb = fb[0];
+    pa = closestOnSegment(fa[0], fa[1], pb);
+  } else {
+    const double o1 = cross2(fa[1] - fa[0], fb[0] - fa[0]), o2 = cross2(fa[1] - fa[0], fb[1] - fa[0]);
+    const double o3 = cross2(fb[1] - fb[0], fa[0] - fb[0]), o4 = cross2(fb[1] - fb[0], fa[1] - fb[0]);
+    if (o1 * o2 < 0 && o3 * o4 < 0) return false;
+    // Parallel edges (or nearly): the minimum is at one of the four endpoints.
+    double best = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 2; ++k) {
+      const Vec2 qb = closestOnSegment(fb[0], fb[1], fa[k]);
+      if ((fa[k] - qb).squaredNorm() < best) best = (fa[k] - qb).squaredNorm(), pa = fa[k], pb = qb;
+      const Vec2 qa = closestOnSegment(fa[0], fa[1], fb[k]);
+      if ((qa - fb[k]).squaredNorm() < best) best = (qa - fb[k]).squaredNorm(), pa = qa, pb = fb[k];
+    }
+  }
+  return true;
+}
+
+/// Separating-axis test on the cores of A (point/segment) and B, for overlapping cores:
+/// the axis of least penetration gives depth, normal and witness points.
+PairDistance penetration(const Convex& A, const Convex& B) {
+  PairDistance out;
+  double best = -std::numeric_limits<double>::infinity();
+  out.pa = A.v[0];
+  out.pb = B.v[0];
+  out.normal = Vec2(1, 0);
+  // Faces of A: a segment has the two faces +m and -m (m its left normal).
+  if (A.n == 2) {
+    Vec2 m(-(A.v[1] - A.v[0]).y(), (A.v[1] - A.v[0]).x());
+    if (m.norm() > 0) {
+      m.normalize();
+      for (const Vec2 nA : {m, Vec2(-m)}) {
+        int j = 0;
+        double s = nA.dot(B.v[0] - A.v[0]);
+        for (int k = 1; k < B.n; ++k)
+          if (nA.dot(B.v[k] - A.v[0]) < s) s = nA.dot(B.v[k] - A.v[0]), j = k;
+        if (s > best) {
+          best = s;
+          out.pb = B.v[j];
+          out.pa = closestOnSegment(A.v[0], A.v[1], B.v[j] - s * nA);
+          out.normal = -nA;
+        }
+      }
+    }
+  }
+  // Faces of B (polygon, CCW: outward normal of edge k -> k+1 is the edge turned clockwise).
+  if (B.n >= 3) {
+    for (int k = 0; k < B.n; ++k) {
+      const Vec2 e = B.v[(k + 1) % B.n] - B.v[k];
+      if (e.norm() <= 0) continue;
+      const Vec2 nB = Vec2(e.y(), -e.x()).normalized();
+      int j = 0;
+      double s = nB.dot(A.v[0] - B.v[k]);
+      for (int i = 1; i < A.n; ++i)
+        if (nB.dot(A.v[i] - B.v[k]) < s) s = nB.dot(A.v[i] - B.v[k]), j = i;
+      if (s > best) {
+        best = s;
+        out.pa = A.v[j];
+        out.pb = A.v[j] - s * nB;
+        out.normal = nB;
+      }
+    }
+  }
+  if (!std::isfinite(best)) best = 0;  // two coincident points: no axis, depth zero
+  out.distance = best - A.r - B.r;
+  return out;
+}
+
+/// Surface distance between a link capsule A and an obstacle B: b2Distance finds the closest
+/// features, which are then measured in double. `origin` keeps the float coordinates small.
+PairDistance capsuleDistance(const Convex& A, const Convex& B, const Vec2& origin) {
+  b2Vec2 va[4], vb[4];
+  for (int k = 0; k < A.n; ++k) va[k].Set(float(A.v[k].x() - origin.x()), float(A.v[k].y() - origin.y()));
+  for (int k = 0; k < B.n; ++k) vb[k].Set(float(B.v[k].x() - origin.x()), float(B.v[k].y() - origin.y()));
+  b2DistanceInput in;
+  in.proxyA.Set(va, A.n, float(A.r));
+  in.proxyB.Set(vb, B.n, float(B.r));
+  in.transformA.SetIdentity();
+  in.transformB.SetIdentity();
+  in.useRadii = false;  // core distance; the radii are subtracted in double below
+  b2SimplexCache cache;
+  cache.count = 0;
+  b2DistanceOutput gjk;
+  b2Distance(&gjk, &cache, &in);
+  if (cache.count < 3) {
+    Vec2 fa[2], fb[2];
+    int na = 0, nb = 0;
+    for (int k = 0; k < cache.count; ++k) {
+      const Vec2& a = A.v[cache.indexA[k]];
+      const Vec2& b = B.v[cache.indexB[k]];
+      if (na == 0 || (na == 1 && cache.indexA[k] != cache.indexA[0])) fa[na++] = a;
+      if (nb == 0 || (nb == 1 && cache.indexB[k] != cache.indexB[0])) fb[nb++] = b;
+    }
+    PairDistance out;
+    if (na > 0 && nb > 0 && featureDistance(fa, na, fb, nb, out.pa, out.pb)) {
+      const Vec2 d = out.pa - out.pb;
+      const double dc = d.norm();
+      if (dc > 1e-12) {
+        out.normal = d / dc;
+        out.distance = dc - A.r - B.r;
+        return out;
+      }
+    }
+  }
+  return penetration(A, B);  // the cores touch or overlap
+}
+
+/// Float touching test for the held object against a static obstacle (contacts only).
+bool shapesTouch(const Convex& A, const Convex& B, const Vec2& origin, Vec2& point) {
+  b2Vec2 va[4], vb[4];
+  for (int k = 0; k < A.n; ++k) va[k].Set(float(A.v[k].x() - origin.x()), float(A.v[k].y() - origin.y()));
+  for (int k = 0; k < B.n; ++k) vb[k].Set(float(B.v[k].x() - origin.x()), float(B.v[k].y() - origin.y()));
+  b2DistanceInput in;
+  in.proxyA.Set(va, A.n, float(A.r));
+  in.proxyB.Set(vb, B.n, float(B.r));
+  in.transformA.SetIdentity();
+  in.transformB.SetIdentity();
+  in.useRadii = false;
+  b2SimplexCache cache;
+  cache.count = 0;
+  b2DistanceOutput out;
+  b2Distance(&out, &cache, &in);
+  const b2Vec2 mid = 0.5f * (out.pointA + out.pointB);
+  point = origin + Vec2(mid.x, mid.y);
+  return out.distance <= A.r + B.r;
+}
+
+/// A rectangle of half extents (hx, hy) in the frame (c, angle), CCW.
+void boxCorners(const Vec2& c, double angle, double hx, double hy, Convex& out) {
+  const double ca = std::cos(angle), sa = std::sin(angle);
+  const Vec2 ex(ca * hx, sa * hx), ey(-sa * hy, ca * hy);
+  out.n = 4;
+  out.r = 0;
+  out.v[0] = c - ex - ey;
+  out.v[1] = c + ex - ey;
+  out.v[2] = c + ex + ey;
+  out.v[3] = c - ex + ey;
+}
+
+/// Box2D polygon for a box: the core is shrunk by the polygon skin so that the rounded
+/// collision shape has the box's true side lengths (corners rounded by at most 1 cm).
+b2PolygonShape boxShape(double hx, double hy) {
+  const double r = std::min<double>(b2_polygonRadius, 0.25 * std::min(hx, hy));
+  b2PolygonShape p;
+  p.SetAsBox(float(hx - r), float(hy - r));
+  p.m_radius = float(r);
+  return p;
+}
+
+void requirePositive(double v, double min, const std::string& what) {
+  if (!std::isfinite(v) || v < min)
+    throw Error(what + " must be a finite number >= " + std::to_string(min) + " (got " +
+                std::to_string(v) + ")");
+}
+
+}  // namespace
+
+struct World::Impl {
+  bool planar = false;
+  std::unique_ptr<b2World> world;
+
+  struct ObstacleRec {
+    Shape shape = Shape::Circle;
+    bool movable = false;
+    double radius = 0, hx = 0, hy = 0;
+    Vec2 center = Vec2::Zero();  // static ones: exact; movable ones: read from the body
+    double angle = 0;
+    b2Body* body = nullptr;
+  };
+  std::array<ObstacleRec, kMaxObstacles> obstacles;
+  int obstacle_count = 0;
+
+  int arms = 0;
+  std::array<int, 2> dof{};
+  std::array<int, 2> link_offset{};  // global link index = offset + link
+  struct LinkRec {
+    b2Body* body = nullptr;
+    double half_width = 0;
+    Vec2 a = Vec2::Zero(), b = Vec2::Zero();  // current centre segment (target)
+    Vec2 target_p = Vec2::Zero();             // body origin = a
+    double target_angle = 0;
+  };
+  std::array<LinkRec, kMaxLinks> links;
+
+  bool has_object = false;
+  HeldObject object;
+  int master = 0;
+  b2Body* object_body = nullptr;
+  Vec2 object_p = Vec2::Zero();
+  double object_angle = 0;
+
+  bool synced = false;
+
+  int linkCount() const { return arms ? link_offset[arms - 1] + dof[arms - 1] : 0; }
+
+  // Touching state per pair (pair = global link * kMaxObstacles + obstacle; the object's
+  // pairs follow the links'), this step and the previous one, and the contact point.
+  std::array<uint8_t, kPairs> touching{}, was_touching{};
+  std::array<Vec2, kPairs> contact_point;
+  // Surface distance per link-obstacle pair, from the last refreshDistances.
+  std::array<double, kMaxLinks * kMaxObstacles> pair_distance{};
+  std::array<Vec2, kMaxLinks * kMaxObstacles> pair_point;
+
+  Vec2 obstacleCenter(int i) const {
+    const ObstacleRec& o = obstacles[i];
+    if (!o.movable) return o.center;
+    const b2Vec2 p = o.body->GetPosition();
+    return Vec2(p.x, p.y);
+  }
+  double obstacleAngle(int i) const {
+    const ObstacleRec& o = obstacles[i];
+    return o.movable ? double(o.body->GetAngle()) : o.angle;
+  }
+  Convex obstacleConvex(int i) const {
+    const ObstacleRec& o = obstacles[i];
+    Convex c;
+    if (o.shape == Shape::Circle) {
+      c.n = 1;
+      c.v[0] = obstacleCenter(i);
+      c.r = o.radius;
+    } else {
+      boxCorners(obstacleCenter(i), obstacleAngle(i), o.hx, o.hy, c);
+    }
+    return c;
+  }
+  Convex objectConvex() const {
+    Convex c;
+    if (object.shape == Shape::Circle) {
+      c.n = 1;
+      c.v[0] = object_p;
+      c.r = object.radius;
+    } else {
+      boxCorners(object_p, object_angle, 0.5 * object.width, 0.5 * object.height, c);
+    }
+    return c;
+  }
+};
+
+World::World(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+  Impl& w = *impl_;
+  w.planar = scene.space() == Space::Planar;
+  // A spatial scene has no planar contact world: every query reports nothing.
+  if (!w.planar) return;
+
+  if (scene.arms.size() > 2) throw Error("world: at most two arms are supported");
+  if (scene.obstacles.size() > size_t(kMaxObstacles))
+    throw Error("world: " + std::to_string(scene.obstacles.size()) + " obstacles, at most " +
+                std::to_string(kMaxObstacles) + " are supported");
+  if (!scene.arms.empty() && (scene.master < 0 || scene.master >= int(scene.arms.size())))
+    throw Error("world: master arm index " + std::to_string(scene.master) + " out of range");
+
+  w.world = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));  // top view: no gravity
+  w.world->SetAllowSleeping(false);  // pushed bodies must always answer a teleport or a push
+
+  for (size_t i = 0; i < scene.obstacles.size(); ++i) {
+    const Obstacle& o = scene.obstacles[i];
+    const std::string where = "world: obstacle " + std::to_string(i) +
+                              (o.name.empty() ? "" : " '" + o.name + "'");
+    if (!std::isfinite(o.center.x()) || !std::isfinite(o.center.y()) || !std::isfinite(o.angle))
+      throw Error(where + ": centre and angle must be finite");
+    Impl::ObstacleRec& r = w.obstacles[i];
+    r.shape = o.shape;
+    r.movable = o.movable;
+    r.center = o.center.head<2>();
+    r.angle = o.angle;
+    if (o.shape == Shape::Circle) {
+      requirePositive(o.radius, 0.005, where + ": radius");
+      r.radius = o.radius;
+    } else {
+      requirePositive(o.width, 0.01, where + ": width");
+      requirePositive(o.height, 0.01, where + ": height");
+      r.hx = 0.5 * o.width;
+      r.hy = 0.5 * o.height;
+    }
+    b2BodyDef bd;
+    bd.type = o.movable ? b2_dynamicBody : b2_staticBody;
+    bd.position.Set(float(o.center.x()), float(o.center.y()));
+    bd.angle = float(o.angle);
+    if (o.movable) {
+      bd.linearDamping = kLinearDamping;
+      bd.angularDamping = kAngularDamping;
+    }
+    r.body = w.world->CreateBody(&bd);
+    b2FixtureDef fd;
+    b2CircleShape circle;
+    b2PolygonShape box;
+    if (o.shape == Shape::Circle) {
+      circle.m_radius = float(o.radius);
+      fd.shape = &circle;
+    } else {
+      box = boxShape(r.hx, r.hy);
+      fd.shape = &box;
+    }
+    if (o.movable) requirePositive(o.density, 1e-9, where + ": density");
+    fd.density = o.movable ? float(o.density) : 0.0f;
+    fd.friction = kFriction;
+    fd.filter.categoryBits = kCatObstacle;
+    fd.filter.maskBits = kCatObstacle | kCatLink | kCatObject;
+    fd.userData.pointer = tag(kKindObstacle, 0, int(i));
+    r.body->CreateFixture(&fd);
+  }
+  w.obstacle_count = int(scene.obstacles.size());
+
+  w.arms = int(scene.arms.size());
+  int offset = 0;
+  for (int a = 0; a < w.arms; ++a) {
+    const RobotModel& m = scene.arms[a].model;
+    const std::string where = "world: arm " + std::to_string(a) + " '" + scene.arms[a].name + "'";
+    if (m.dof() < 1 || m.dof() > kMaxArmDof)
+      throw Error(where + ": " + std::to_string(m.dof()) + " links, 1.." +
+                  std::to_string(kMaxArmDof) + " supported");
+    if (int(m.link_width.size()) != m.dof())
+      throw Error(where + ": " + std::to_string(m.link_width.size()) + " link widths for " +
+                  std::to_string(m.dof()) + " links");
+    w.dof[a] = m.dof();
+    w.link_offset[a] = offset;
+    for (int i = 0; i < m.dof(); ++i) {
+      requirePositive(m.link_width[i], 0.005, where + ": link " + std::to_string(i) + " width");
+      // Planar links: the xy distance between frame origins i and i+1 is |a_i|.
+      const double L = std::abs(m.dh[i].a);
+      if (!std::isfinite(L)) throw Error(where + ": link " + std::to_string(i) + " length is not finite");
+      Impl::LinkRec& l = w.links[offset + i];
+      l.half_width = 0.5 * m.link_width[i];
+      b2BodyDef bd;
+      bd.type = b2_kinematicBody;
+      bd.enabled = false;  // until the first syncArms puts it somewhere meaningful
+      l.body = w.world->CreateBody(&bd);
+      // Rounded rectangle around the centre segment [0, L] on the body's x axis: a thin core
+      // (half width s) swept by hw - s. Box2D needs a core with area; extending the core by s
+      // past both joints keeps the shape within 2 mm of the true capsule everywhere.
+      const double hw = l.half_width;
+      const double s = std::min<double>(b2_linearSlop, 0.5 * hw);
+      b2PolygonShape shape;
+      shape.SetAsBox(float(0.5 * L + s), float(s), b2Vec2(float(0.5 * L), 0.0f), 0.0f);
+      shape.m_radius = float(hw - s);
+      b2FixtureDef fd;
+      fd.shape = &shape;
+      fd.density = 0.0f;
+      fd.friction = kFriction;
+      fd.filter.categoryBits = kCatLink;
+      fd.filter.maskBits = kCatObstacle;  // not each other, not the object they hold
+      fd.userData.pointer = tag(kKindLink, a, i);
+      l.body->CreateFixture(&fd);
+    }
+    offset += m.dof();
+  }
+
+  if (scene.object && w.arms > 0) {
+    w.has_object = true;
+    w.object = *scene.object;
+    w.master = scene.master;
+    b2BodyDef bd;
+    bd.type = b2_kinematicBody;
+    bd.enabled = false;
+    w.object_body = w.world->CreateBody(&bd);
+    b2FixtureDef fd;
+    b2CircleShape circle;
+    b2PolygonShape box;
+    if (w.object.shape == Shape::Circle) {
+      requirePositive(w.object.radius, 0.005, "world: held object radius");
+      circle.m_radius = float(w.object.radius);
+      fd.shape = &circle;
+    } else {
+      requirePositive(w.object.width, 0.01, "world: held object width");
+      requirePositive(w.object.height, 0.01, "world: held object height");
+      box = boxShape(0.5 * w.object.width, 0.5 * w.object.height);
+      fd.shape = &box;
+    }
+    fd.density = 0.0f;
+    fd.friction = kFriction;
+    fd.filter.categoryBits = kCatObject;
+    fd.filter.maskBits = kCatObstacle;
+    fd.userData.pointer = tag(kKindObject, 0, 0);
+    w.object_body->CreateFixture(&fd);
+  }
+  refreshDistances();
+}
+
+World::~World() = default;
+
+void World::syncArms(const ChainData* chains, int arms) {
+  Impl& w = *impl_;
+  if (!w.planar) return;
+  if (arms != w.arms)
+    throw Error("world: syncArms got " + std::to_string(arms) + " chains for " +
+                std::to_string(w.arms) + " arms");
+  if (arms > 0 && !chains) throw Error("world: syncArms got no chain data");
+  // Check everything before moving anything: a NaN pose must not reach Box2D's tree.
+  for (int a = 0; a < arms; ++a) {
+    if (chains[a].n != w.dof[a])
+      throw Error("world: chain " + std::to_string(a) + " has " + std::to_string(chains[a].n) +
+                  " joints, the arm has " + std::to_string(w.dof[a]));
+    for (int i = 0; i <= chains[a].n; ++i)
+      if (!chains[a].frames[i].matrix().allFinite())
+        throw Error("world: arm " + std::to_string(a) + " frame " + std::to_string(i) +
+                    " is not finite");
+    if (!chains[a].ee.matrix().allFinite())
+      throw Error("world: arm " + std::to_string(a) + " end-effector pose is not finite");
+  }
+  for (int a = 0; a < arms; ++a) {
+    for (int i = 0; i < w.dof[a]; ++i) {
+      Impl::LinkRec& l = w.links[w.link_offset[a] + i];
+      l.a = chains[a].frames[i].translation().head<2>();
+      l.b = chains[a].frames[i + 1].translation().head<2>();
+      const Vec2 d = l.b - l.a;
+      l.target_p = l.a;
+      l.target_angle = d.norm() > 1e-12 ? std::atan2(d.y(), d.x())
+                                        : planarAngle(chains[a].frames[i + 1]);
+    }
+  }
+  if (w.has_object) {
+    // Rigid grasp: centre at the end-effectors' midpoint, box along master -> slave.
+    const Pose& Am = chains[w.master].ee;
+    if (arms == 2) {
+      const Pose& Bs = chains[1 - w.master].ee;
+      const Vec2 pa = Am.translation().head<2>(), pb = Bs.translation().head<2>();
+      w.object_p = 0.5 * (pa + pb);
+      const Vec2 d = pb - pa;
+      w.object_angle = d.norm() > 1e-12 ? std::atan2(d.y(), d.x()) : planarAngle(Am);
+    } else {
+      w.object_p = Am.translation().head<2>();
+      w.object_angle = planarAngle(Am);
+    }
+  }
+  if (!w.synced) {
+    // First pose: teleport, there is no motion to give the bodies.
+    for (int g = 0; g < w.linkCount(); ++g) {
+      Impl::LinkRec& l = w.links[g];
+      l.body->SetEnabled(true);
+      l.body->SetTransform(b2Vec2(float(l.target_p.x()), float(l.target_p.y())), float(l.target_angle));
+    }
+    if (w.has_object) {
+      w.object_body->SetEnabled(true);
+      w.object_body->SetTransform(b2Vec2(float(w.object_p.x()), float(w.object_p.y())),
+                                  float(w.object_angle));
+    }
+    w.synced = arms > 0;
+  }
+  refreshDistances();
+}
+
+namespace {
+/// Velocity that carries a kinematic body from its pose to (p, angle) in dt.
+void driveKinematic(b2Body* body, const Vec2& p, double angle, double dt) {
+  const b2Vec2 c = body->GetPosition();
+  body->SetLinearVelocity(b2Vec2(float((p.x() - c.x) / dt), float((p.y() - c.y) / dt)));
+  body->SetAngularVelocity(float(wrapAngle(angle - body->GetAngle()) / dt));
+}
+void snapKinematic(b2Body* body, const Vec2& p, double angle) {
+  body->SetTransform(b2Vec2(float(p.x()), float(p.y())), float(angle));
+}
+}  // namespace
+
+void World::step(double dt) {
+  Impl& w = *impl_;
+  if (!std::isfinite(dt) || dt <= 0)
+    throw Error("world: step needs a finite dt > 0 (got " + std::to_string(dt) + ")");
+  if (!w.planar) return;
+  const int nlinks = w.linkCount();
+  if (w.synced) {
+    for (int g = 0; g < nlinks; ++g) driveKinematic(w.links[g].body, w.links[g].target_p, w.links[g].target_angle, dt);
+    if (w.has_object) driveKinematic(w.object_body, w.object_p, w.object_angle, dt);
+  }
+  w.world->Step(float(dt), 8, 3);
+  if (w.synced) {
+    for (int g = 0; g < nlinks; ++g) snapKinematic(w.links[g].body, w.links[g].target_p, w.links[g].target_angle);
+    if (w.has_object) snapKinematic(w.object_body, w.object_p, w.object_angle);
+  }
+  refreshDistances();
+
+  // Touching pairs: Box2D's own contacts (movable obstacles) ...
+  w.was_touching = w.touching;
+  w.touching.fill(0);
+  for (b2Contact* c = w.world->GetContactList(); c; c = c->GetNext()) {
+    if (!c->IsTouching()) continue;
+    uintptr_t ta = c->GetFixtureA()->GetUserData().pointer;
+    uintptr_t tb = c->GetFixtureB()->GetUserData().pointer;
+    if (tagKind(ta) == kKindObstacle) std::swap(ta, tb);
+    if (tagKind(tb) != kKindObstacle || tagKind(ta) == kKindObstacle) continue;  // obstacle-obstacle
+    const int obstacle = tagIndex(tb);
+    const int pair = tagKind(ta) == kKindLink
+                         ? (w.link_offset[tagArm(ta)] + tagIndex(ta)) * kMaxObstacles + obstacle
+                         : kMaxLinks * kMaxObstacles + obstacle;
+    b2WorldManifold wm;
+    c->GetWorldManifold(&wm);
+    const int np = c->GetManifold()->pointCount;
+    Vec2 p = Vec2::Zero();
+    for (int k = 0; k < np; ++k) p += Vec2(wm.points[k].x, wm.points[k].y);
+    w.touching[pair] = 1;
+    w.contact_point[pair] = np > 0 ? Vec2(p / np) : w.obstacleCenter(obstacle);
+  }
+  // ... and explicit tests for the static ones, which Box2D never pairs with kinematic bodies.
+  if (w.synced) {
+    for (int j = 0; j < w.obstacle_count; ++j) {
+      if (w.obstacles[j].movable) continue;
+      for (int g = 0; g < nlinks; ++g) {
+        const int pair = g * kMaxObstacles + j;
+        if (w.pair_distance[pair] <= 0) {
+          w.touching[pair] = 1;
+          w.contact_point[pair] = w.pair_point[pair];
+        }
+      }
+      if (w.has_object) {
+        const Convex ob = w.obstacleConvex(j), obj = w.objectConvex();
+        Vec2 p;
+        if (shapesTouch(obj, ob, ob.v[0], p)) {
+          const int pair = kMaxLinks * kMaxObstacles + j;
+          w.touching[pair] = 1;
+          w.contact_point[pair] = p;
+        }
+      }
+    }
+  }
+  // Report in pair order (arm, link, obstacle; then the object), whatever Box2D's list order.
+  contact_count_ = 0;
+  auto report = [&](int pair, Contact::Body a, int arm, int link, int obstacle) {
+    if (!w.touching[pair]) return;
+    const bool began = !w.was_touching[pair];
+    if (began) ++contact_events_;
+    if (contact_count_ >= kMaxContacts) return;  // events still counted
+    Contact& c = contacts_[contact_count_++];
+    c.a = a;
+    c.b = Contact::Body::Obstacle;
+    c.a_arm = arm;
+    c.a_index = link;
+    c.b_index = obstacle;
+    c.point = Vec3(w.contact_point[pair].x(), w.contact_point[pair].y(), 0.0);
+    c.began = began;
+  };
+  for (int a = 0; a < w.arms; ++a)
+    for (int i = 0; i < w.dof[a]; ++i)
+      for (int j = 0; j < w.obstacle_count; ++j)
+        report((w.link_offset[a] + i) * kMaxObstacles + j, Contact::Body::Link, a, i, j);
+  if (w.has_object)
+    for (int j = 0; j < w.obstacle_count; ++j)
+      report(kMaxLinks * kMaxObstacles + j, Contact::Body::Object, -1, -1, j);
+}
+
+void World::refreshDistances() {
+  Impl& w = *impl_;
+  closest_ = ObstacleDistance{};
+  closest_arm_.fill(ObstacleDistance{});
+  if (!w.planar || !w.synced) return;
+  for (int j = 0; j < w.obstacle_count; ++j) {
+    const Convex B = w.obstacleConvex(j);
+    const Vec2 origin = w.obstacleCenter(j);
+    for (int a = 0; a < w.arms; ++a) {
+      for (int i = 0; i < w.dof[a]; ++i) {
+        const Impl::LinkRec& l = w.links[w.link_offset[a] + i];
+        Convex A;
+        A.v[0] = l.a;
+        A.v[1] = l.b;
+        A.n = (l.b - l.a).norm() > 1e-12 ? 2 : 1;
+        A.r = l.half_width;
+        const PairDistance d = capsuleDistance(A, B, origin);
+        const int pair = (w.link_offset[a] + i) * kMaxObstacles + j;
+        w.pair_distance[pair] = d.distance;
+        w.pair_point[pair] = 0.5 * ((d.pa - A.r * d.normal) + (d.pb + B.r * d.normal));
+        ObstacleDistance& best = closest_arm_[a];
+        if (best.valid && !(d.distance < best.distance)) continue;
+        best.valid = true;
+        best.obstacle = j;
+        best.arm = a;
+        best.link = i;
+        best.distance = d.distance;
+        best.point_axis = Vec3(d.pa.x(), d.pa.y(), 0.0);
+        best.point_arm = Vec3(d.pa.x() - A.r * d.normal.x(), d.pa.y() - A.r * d.normal.y(), 0.0);
+        best.point_obstacle = Vec3(d.pb.x() + B.r * d.normal.x(), d.pb.y() + B.r * d.normal.y(), 0.0);
+        best.normal = Vec3(d.normal.x(), d.normal.y(), 0.0);
+      }
+    }
+  }
+  for (int a = 0; a < w.arms; ++a)
+    if (closest_arm_[a].valid && (!closest_.valid || closest_arm_[a].distance < closest_.distance))
+      closest_ = closest_arm_[a];
+}
+
+const ObstacleDistance& World::closestForArm(int arm) const {
+  if (arm < 0 || arm >= int(closest_arm_.size()))
+    throw Error("world: closestForArm(" + std::to_string(arm) + "): arm index out of range");
+  return closest_arm_[arm];
+}
+
+const Contact& World::contact(int i) const {
+  if (i < 0 || i >= contact_count_)
+    throw Error("world: contact(" + std::to_string(i) + "): " + std::to_string(contact_count_) +
+                " contacts this step");
+  return contacts_[i];
+}
+
+int World::obstacleCount() const { return impl_->planar ? impl_->obstacle_count : 0; }
+
+namespace {
+void checkObstacle(int i, int n) {
+  if (i < 0 || i >= n)
+    throw Error("world: obstacle index " + std::to_string(i) + " out of range (" +
+                std::to_string(n) + " obstacles)");
+}
+}  // namespace
+
+Vec3 World::obstacleCenter(int i) const {
+  checkObstacle(i, obstacleCount());
+  const Vec2 c = impl_->obstacleCenter(i);
+  return Vec3(c.x(), c.y(), 0.0);
+}
+
+double World::obstacleAngle(int i) const {
+  checkObstacle(i, obstacleCount());
+  return impl_->obstacleAngle(i);
+}
+
+void World::setObstacleCenter(int i, const Vec3& c) {
+  checkObstacle(i, obstacleCount());
+  if (!std::isfinite(c.x()) || !std::isfinite(c.y()))
+    throw Error("world: setObstacleCenter needs a finite centre");
+  Impl::ObstacleRec& o = impl_->obstacles[i];
+  o.center = c.head<2>();
+  o.angle = impl_->obstacleAngle(i);
+  o.body->SetTransform(b2Vec2(float(c.x()), float(c.y())), float(o.angle));
+  o.body->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+  o.body->SetAngularVelocity(0.0f);
+  refreshDistances();
+}
+
+}  // namespace dal
