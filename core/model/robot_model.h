@@ -34,7 +34,14 @@ struct HardwareMap {
   std::vector<double> sign, offset;
   std::vector<double> fixed;      ///< full-robot joint values (size = full dof)
   std::string note;               ///< exactness of the planar sub-chain
-  bool operator==(const HardwareMap&) const = default;
+  /// Full robot's base -> planar frame 0 (the plane of motion; planar z = its normal), so
+  /// full FK position = plane * planar FK position.
+  Pose plane = Pose::Identity();
+  bool operator==(const HardwareMap& o) const {
+    return robot == o.robot && arm_prefix == o.arm_prefix && joint_map == o.joint_map &&
+           sign == o.sign && offset == o.offset && fixed == o.fixed && note == o.note &&
+           plane.matrix() == o.plane.matrix();
+  }
 };
 
 struct RobotModel {
