@@ -11,18 +11,39 @@
 
 namespace dal {
 
+/// A scene's change to one joint of a robot file's model; unset fields keep the file's value.
+struct JointOverride {
+  std::optional<double> lower, upper;  ///< rad; setting either makes the joint non-continuous
+  std::optional<double> velocity;      ///< rad/s
+  bool empty() const { return !lower && !upper && !velocity; }
+  bool operator==(const JointOverride&) const = default;
+};
+
 struct ArmSpec {
   std::string name = "A";
   std::string robot = "planar";  ///< model id in resources/robots or "planar" (inline links)
   RobotModel model;              ///< resolved model (inline links or loaded file + overrides)
+  /// Robot-file arms only: the overrides as the scene wrote them (entry i = joint i), so a
+  /// saved scene names the robot instead of inlining it; `model` has them applied. Planar
+  /// arms keep their links and limits in `model` and leave this empty.
+  std::vector<JointOverride> joint_overrides;
   Pose base = Pose::Identity();  ///< world -> arm base
+  /// Roll, pitch, yaw the base rotation was built from (R = Rz(yaw) Ry(pitch) Rx(roll);
+  /// planar: yaw = theta). Lets a saved file repeat the angles exactly; ignored by the
+  /// writer when it no longer matches base.linear().
+  Vec3 base_rpy = Vec3::Zero();
   std::vector<double> q0;        ///< initial joint positions, rad
   bool orientation_specified = false;  ///< functional redundancy (section 2.3)
   bool operator==(const ArmSpec& o) const {
     return name == o.name && robot == o.robot && base.matrix() == o.base.matrix() &&
-           q0 == o.q0 && orientation_specified == o.orientation_specified && model == o.model;
+           q0 == o.q0 && orientation_specified == o.orientation_specified && model == o.model &&
+           joint_overrides == o.joint_overrides;
   }
 };
+
+/// Applies per-joint overrides to a model (entries past the model's dof are ignored;
+/// validate(Scene) reports them).
+void applyJointOverrides(RobotModel& m, const std::vector<JointOverride>& overrides);
 
 enum class Shape { Circle, Box };
 
@@ -175,6 +196,7 @@ struct Scene {
       if (k.type == t) return &k;
     return nullptr;
   }
+  bool operator==(const Scene&) const = default;
 };
 
 /// Semantic checks that do not depend on the file format; throws dal::Error with a path.

@@ -1,0 +1,52 @@
+#pragma once
+// Scene files (scenes/*.json, schema "dualarm-lab/scene/1", documented with units in
+// resources/docs/scene_schema.md): parse, validate, write, and the headless --set overrides.
+//
+// Every error is a dal::Error "<source>: <json path>: <problem>" or
+// "<source>: <json path> must be ...", with paths like `arms[1].links[2].length`; the same
+// path syntax addresses a value in applyOverride.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/model/scene.h"
+
+namespace dal {
+
+inline constexpr const char* kSceneSchema = "dualarm-lab/scene/1";
+/// Largest scene file loadScene reads; real scenes are a few kB.
+inline constexpr size_t kMaxSceneBytes = 4u << 20;
+
+struct LoadResult {
+  Scene scene;
+  /// Non-fatal findings, each "<source>: <json path>: <problem>", e.g. unknown keys.
+  std::vector<std::string> warnings;
+};
+
+/// Parses scene text; `source_name` (normally the file path) prefixes every message and its
+/// directory anchors relative robot file paths. Throws dal::Error on any invalid input.
+LoadResult parseScene(const std::string& text, const std::string& source_name);
+
+/// Same, from already-parsed JSON (e.g. after applyOverride).
+LoadResult parseSceneJson(const nlohmann::json& j, const std::string& source_name);
+
+/// Reads (at most kMaxSceneBytes) and parses a scene file.
+LoadResult loadScene(const std::string& path);
+
+/// Pretty JSON in schema key order. Arms that use a robot file are written as its id plus
+/// the scene's overrides, never as an inlined model. parseScene(sceneToJson(s)) == s for
+/// every scene that came from parseScene.
+std::string sceneToJson(const Scene& s);
+
+/// Validates, then writes sceneToJson(s) with writeFileAtomic.
+void saveScene(const Scene& s, const std::string& path);
+
+/// Headless `--set PATH=VALUE`: sets the value at PATH (e.g. `controller.damping`,
+/// `tasks[2].gain`, `arms[1].links[2].length`, `faults[0].time`). VALUE is read as JSON if
+/// it parses (3, true, [1,2], "x"), else as a plain string. Missing objects on the way
+/// are created; array indices must exist. Throws dal::Error naming the path when it is
+/// malformed, runs through a non-object or past an array's end, or names a key the
+/// scene format does not know (or does not use at that place).
+void applyOverride(nlohmann::json& sceneJson, const std::string& path, const std::string& value);
+
+}  // namespace dal
