@@ -1,0 +1,101 @@
+#pragma once
+// Trajectory files the real robots' replay tools read, their importers, resampling, and
+// the limit check that guards every export.
+//
+// Formats (names as exportTrajectory and loadTrajectory take them):
+//   baxter-csv  Baxter SDK joint_trajectory_file_playback CSV: header `time,left_s0,...,
+//               left_gripper,right_s0,...,right_gripper`, time in s from 0, rad, grippers in
+//               percent (0 closed, 100 open; written as a constant, read and range-checked
+//               but not kept, since a Trajectory has no gripper channel).
+//   ros-yaml    trajectory_msgs/JointTrajectory; one YAML document (`---`) per arm, each with
+//               header, joint_names, points {positions, velocities, time_from_start {secs,
+//               nsecs}}. Velocities are written when every point has them.
+//   krl         KUKA KRL `DEF replay( )` with one `PTP {E6AXIS: A1.., A6.., E1..}` per point,
+//               degrees, for the LWR4+: its third joint (lwr_e1_joint) is E1, A3..A6 are the
+//               physical joints 4..7. Each line ends in a `; t <s>` comment, read back on import.
+//   csv         plain CSV `time,<joint>...[,<joint>.dq...]` plus a metadata file <path>.json.
+#include <string>
+#include <vector>
+
+#include "core/model/robot_model.h"
+#include "core/model/trajectory.h"
+
+namespace dal {
+
+/// The format names accepted by exportTrajectory / loadTrajectory (besides "auto").
+const std::vector<std::string>& trajectoryFormats();
+
+/// Baxter's 14 arm joints in the CSV's order: left_s0..left_w2, right_s0..right_w2.
+const std::vector<std::string>& baxterJointNames();
+/// LWR4+ joints in physical order A1, A2, E1, A3, A4, A5, A6.
+const std::vector<std::string>& lwrJointNames();
+
+// ---- exporters: throw dal::Error if the trajectory does not fit the format ----
+
+/// `gripper_percent` is written in both gripper columns (default 100: open, so the replay
+/// never closes a gripper the planar run knows nothing about).
+std::string toBaxterCsv(const Trajectory& left_and_right, double gripper_percent = 100);
+/// `arms` splits the joints into one document per arm, in order, and checks the names;
+/// empty: one document with all joints.
+std::string toRosYaml(const Trajectory& traj, const std::vector<RobotModel>& arms = {});
+/// Angles printed with 6 decimals of a degree.
+std::string toKrl(const Trajectory& traj);
+std::string toPlainCsv(const Trajectory& traj);
+
+struct LimitViolation {
+  int point = 0;        ///< index into Trajectory::points
+  double t = 0;         ///< s
+  std::string joint;
+  std::string kind;     ///< "position" or "velocity"
+  double value = 0;     ///< rad or rad/s
+  double limit = 0;     ///< the bound that was crossed
+  double excess = 0;    ///< how far past it (> 0)
+};
+
+/// Metadata of a plain CSV export: robot, joint names, units, rate, scene, point count,
+/// duration, the limits used and the validation result.
+std::string toMetadataJson(const Trajectory& traj, const std::vector<RobotModel>& arms,
+                           const std::vector<LimitViolation>& violations, bool forced);
+
+// ---- importers: errors name `source`, the line (or document and point) and the problem ----
+
+Trajectory parseBaxterCsv(const std::string& text, const std::string& source);
+Trajectory parseRosYaml(const std::string& text, const std::string& source);
+Trajectory parseKrl(const std::string& text, const std::string& source);
+/// `metadata_json` (may be empty) sets robot, scene and rate; its joint names must match.
+Trajectory parsePlainCsv(const std::string& text, const std::string& source,
+                         const std::string& metadata_json = "");
+
+/// Loads a file; format "auto" picks by extension (.csv: Baxter if the header is Baxter's,
+/// else plain with <path>.json metadata if present; .yaml/.yml; .src/.krl).
+Trajectory loadTrajectory(const std::string& path, const std::string& format = "auto");
+
+/// Structural check every exporter and importer applies: at least one point, times finite
+/// and strictly increasing, q (and dq when present) of size joint_names and finite.
+void checkTrajectory(const Trajectory& traj, const std::string& where);
+
+/// Samples at rate_hz from t = 0 (the first point) to the last point, which is always
+/// included. q is interpolated linearly; dq linearly when every point has it, otherwise by
+/// central finite differences of the resampled q (one-sided at the ends).
+Trajectory resample(const Trajectory& traj, double rate_hz);
+
+/// Position (not for continuous joints) and velocity violations against the arms' limits;
+/// the trajectory's joints must be the arms' joints in order. Velocity is dq when present,
+/// else the backward difference of q. vel_tolerance is a fraction of each bound that is
+/// tolerated (0.01 = 1 %), since finite differences of a bounded motion overshoot slightly.
+std::vector<LimitViolation> checkLimits(const Trajectory& traj,
+                                        const std::vector<RobotModel>& arms_in_order,
+                                        double vel_tolerance);
+
+/// Human-readable summary: count, then the first `max_listed` violations.
+std::string describeViolations(const std::vector<LimitViolation>& v, size_t max_listed = 5);
+
+/// Checks and writes `traj` in `format` to `path` atomically (csv: plus path + ".json").
+/// With limit violations it throws dal::Error with the description and writes nothing,
+/// unless `force`; then it writes, and `report` says the export was forced and why.
+/// `report` also receives a one-line summary on success.
+void exportTrajectory(const Trajectory& traj, const std::string& format, const std::string& path,
+                      const std::vector<RobotModel>& arms, bool force, std::string& report,
+                      double vel_tolerance = 0.01);
+
+}  // namespace dal
