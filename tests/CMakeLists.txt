@@ -1,4 +1,5 @@
 # Every tests/<suite>/test_*.cpp is one Qt Test executable and one CTest test.
+set(CMAKE_AUTOMOC ON)
 function(dal_add_qtest suite file)
   get_filename_component(name ${file} NAME_WE)
   set(target ${suite}_${name})

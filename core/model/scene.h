@@ -94,7 +94,8 @@ enum class TaskType {
   JointLimits,     ///< repulsive velocities with smooth activation (5.9-5.11)
   Manipulability,  ///< gradient of sqrt(det(J J^T)) (3.18)
   MidRange,        ///< gradient of the mid-range objective (3.19)
-  FaultTolerance   ///< gradient of H, toward the fault-tolerant configuration (6.12-6.14)
+  FaultTolerance,  ///< gradient of H, toward the fault-tolerant configuration (6.12-6.14)
+  Orientation      ///< master end-effector orientation alone (e.g. "third link horizontal", 3.2.5)
 };
 
 /// One critical joint of the joint-limit task (one row of Tables 5.1, 5.4, 5.6).
@@ -132,6 +133,9 @@ struct TaskSpec {
   // Objectives restricted to arms (empty = all); FaultTolerance: q0 per arm (empty: initial)
   std::vector<int> arms;
   std::vector<std::vector<double>> q_opt;
+  // Orientation task: target orientation (planar [theta]; spatial [rx ry rz] rotation
+  // vector); empty = the initial orientation
+  std::vector<double> orientation_target;
   bool operator==(const TaskSpec&) const = default;
 };
 

@@ -1,0 +1,314 @@
+#include "core/sim/simulation.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "core/control/path.h"
+
+namespace dal {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+void maxInto(Metrics& m, const std::string& k, double v) {
+  auto it = m.find(k);
+  if (it == m.end()) m[k] = v;
+  else if (v > it->second) it->second = v;
+}
+void minInto(Metrics& m, const std::string& k, double v) {
+  auto it = m.find(k);
+  if (it == m.end()) m[k] = v;
+  else if (v < it->second) it->second = v;
+}
+std::string jointLabel(const Scene& s, int a, int j) {
+  return s.arms[a].name + std::to_string(j + 1);
+}
+}  // namespace
+
+Simulation::Simulation(const Scene& scene) : scene_(scene) {
+  validate(scene_);
+  reset();
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::reset() {
+  const int n = scene_.dof();
+  q0_.resize(n);
+  for (int a = 0, i = 0; a < static_cast<int>(scene_.arms.size()); ++a)
+    for (double v : scene_.arms[a].q0) q0_(i++) = v;
+  q_ = q0_;
+  t_ = 0;
+  steps_ = 0;
+  faults_ = scene_.faults;
+  controller_ = std::make_unique<Controller>(scene_, q_.data());
+  world_ = std::make_unique<World>(scene_);
+  std::array<ChainData, 2> ch;
+  for (size_t a = 0; a < scene_.arms.size(); ++a) ch[a] = controller_->chain(static_cast<int>(a));
+  world_->syncArms(ch.data(), static_cast<int>(scene_.arms.size()));
+  contact_events_start_ = world_->contactEvents();
+  samples_.clear();
+  if (record_limit_ == 0) {
+    const double steps = scene_.duration / scene_.dt;
+    if (steps < 2e6) samples_.reserve(static_cast<size_t>(steps) + 2);
+  }
+  acc_.clear();
+  wall_s_ = 0;
+  report_ = StepReport{};
+}
+
+void Simulation::setScene(const Scene& scene) {
+  validate(scene);
+  if (scene.arms.size() != scene_.arms.size() || scene.dof() != scene_.dof())
+    throw Error("a live edit cannot change the arms; reload the scene instead");
+  const Scene old = scene_;
+  scene_ = scene;
+  controller_->setScene(scene_);
+  // Obstacles edited in place move in the world; added/removed ones rebuild it.
+  if (scene.obstacles.size() != old.obstacles.size() || scene.object != old.object) {
+    world_ = std::make_unique<World>(scene_);
+    std::array<ChainData, 2> ch;
+    for (size_t a = 0; a < scene_.arms.size(); ++a) ch[a] = controller_->chain(static_cast<int>(a));
+    world_->syncArms(ch.data(), static_cast<int>(scene_.arms.size()));
+  } else {
+    for (size_t i = 0; i < scene.obstacles.size(); ++i)
+      if (!(scene.obstacles[i].center == old.obstacles[i].center))
+        world_->setObstacleCenter(static_cast<int>(i), scene.obstacles[i].center);
+  }
+  faults_ = scene_.faults;
+}
+
+void Simulation::setTarget(const Vec3& p) {
+  for (TaskSpec& t : scene_.tasks)
+    if (t.type == TaskType::Absolute) {
+      t.path.kind = Path::Kind::Hold;
+      t.path.to = p;
+    }
+  controller_->setScene(scene_);
+}
+
+void Simulation::addFault(const FaultSpec& f) {
+  FaultSpec g = f;
+  if (g.time < t_) g.time = t_;
+  faults_.push_back(g);
+  scene_.faults = faults_;
+}
+
+void Simulation::clearFaults() {
+  faults_.clear();
+  scene_.faults.clear();
+}
+
+void Simulation::faultBounds(double t, VecN& lower, VecN& upper,
+                             std::array<bool, kMaxDof>& faulty) const {
+  const int n = scene_.dof();
+  lower.resize(n);
+  upper.resize(n);
+  faulty.fill(false);
+  std::array<int, 2> off{0, scene_.arms[0].model.dof()};
+  for (int a = 0, i = 0; a < static_cast<int>(scene_.arms.size()); ++a)
+    for (const JointSpec& j : scene_.arms[a].model.joints) {
+      lower(i) = -j.velocity;
+      upper(i) = j.velocity;
+      ++i;
+    }
+  // PLJTF: the bound shrinks by the lost fraction; a locked joint cannot move (6.4).
+  for (const FaultSpec& f : faults_) {
+    if (f.time > t + 1e-12) continue;
+    const int i = off[f.arm] + f.joint;
+    const double factor = f.kind == FaultSpec::Kind::Locked ? 0.0 : (1.0 - f.reduction);
+    upper(i) = std::min(upper(i), scene_.arms[f.arm].model.joints[f.joint].velocity * factor);
+    lower(i) = -upper(i);
+    faulty[i] = true;
+  }
+}
+
+void Simulation::step() {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int n = scene_.dof();
+  VecN lower, upper;
+  std::array<bool, kMaxDof> faulty;
+  faultBounds(t_, lower, upper, faulty);
+  ControlInput in;
+  in.t = t_;
+  in.q = q_.data();
+  in.lower = &lower;
+  in.upper = &upper;
+  in.faulty = &faulty;
+  in.world = world_.get();
+  if (const TaskSpec* abs = scene_.findTask(TaskType::Absolute)) {
+    evaluatePath(abs->path, t_, in.p_Ad, in.v_Ad);
+  } else {
+    in.p_Ad = controller_->chain(scene_.master).ee.translation();
+  }
+  controller_->step(in, report_);
+  // A faulty joint physically cannot exceed its reduced bound, whatever is commanded.
+  VecN dq_exec = report_.dq;
+  for (int i = 0; i < n; ++i)
+    if (faulty[i]) dq_exec(i) = std::min(upper(i), std::max(lower(i), dq_exec(i)));
+  record();
+  q_ += dq_exec * scene_.dt;  // Euler (2.27)
+  t_ = (steps_ + 1) * scene_.dt;  // no accumulated round-off in time
+  ++steps_;
+  std::array<ChainData, 2> ch;
+  for (size_t a = 0; a < scene_.arms.size(); ++a)
+    forwardKinematics(scene_.arms[a].model, scene_.arms[a].base,
+                      q_.data() + (a ? scene_.arms[0].model.dof() : 0), ch[a]);
+  world_->syncArms(ch.data(), static_cast<int>(scene_.arms.size()));
+  world_->step(scene_.dt);
+  wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void Simulation::record() {
+  const StepReport& r = report_;
+  const int n = scene_.dof();
+  Sample s;
+  s.t = t_;
+  s.q = q_;
+  s.dq = r.dq;
+  s.s = r.s;
+  s.rel_pos_error = r.rel_pos_error;
+  s.rel_ori_error = r.rel_ori_error;
+  s.path_error = r.path_error;
+  s.min_distance = r.closest.valid ? r.closest.distance
+                                   : (world_->closest().valid ? world_->closest().distance : kInf);
+  s.contacts = world_->contactCount();
+  s.w = r.w;
+  s.r.resize(n);
+  for (int a = 0, i = 0; a < r.arms; ++a)
+    for (int j = 0; j < r.arm[a].n; ++j) s.r(i++) = r.arm[a].r.size() > j ? r.arm[a].r(j) : 0.0;
+  s.manipulability_A = r.arm[0].manipulability;
+  s.manipulability_B = r.arms > 1 ? r.arm[1].manipulability : 0;
+  s.saturated = r.saturated;
+  s.raised = r.raised;
+  s.degraded = r.degraded;
+  s.lower = r.lower;
+  s.upper = r.upper;
+
+  // Running metrics.
+  maxInto(acc_, "max_relative_position_error", s.rel_pos_error);
+  maxInto(acc_, "max_relative_orientation_error", s.rel_ori_error);
+  maxInto(acc_, "max_path_error", s.path_error);
+  acc_["final_path_error"] = s.path_error;
+  acc_["sum_path_error"] += s.path_error;
+  minInto(acc_, "min_obstacle_distance", s.min_distance);
+  minInto(acc_, "min_task_scaling", s.s);
+  acc_["velocity_bound_violations"] += 0;
+  acc_["joint_limit_violations"] += 0;
+  maxInto(acc_, "max_joint_limit_violation", 0);
+  maxInto(acc_, "max_velocity_bound_excess", 0);
+  acc_["raised_steps"] += 0;
+  acc_["degraded_steps"] += s.degraded != 0 ? 1 : 0;
+  bool raised = false;
+  const TaskSpec* jl = scene_.findTask(TaskType::JointLimits);
+  for (int a = 0, i = 0; a < static_cast<int>(scene_.arms.size()); ++a) {
+    const RobotModel& m = scene_.arms[a].model;
+    for (int j = 0; j < m.dof(); ++j, ++i) {
+      const std::string lab = jointLabel(scene_, a, j);
+      maxInto(acc_, "max_q_" + lab, s.q(i));
+      minInto(acc_, "min_q_" + lab, s.q(i));
+      maxInto(acc_, "max_abs_dq_" + lab, std::abs(s.dq(i)));
+      acc_["final_r_" + lab] = s.r(i);
+      acc_["final_q_" + lab] = s.q(i);
+      // Limits: the model's, tightened by the joint-limit task's q_L (Tables 5.1, 5.4, 5.6).
+      double lo = m.joints[j].continuous ? -kInf : m.joints[j].lower;
+      double hi = m.joints[j].continuous ? kInf : m.joints[j].upper;
+      if (jl)
+        for (const CriticalJoint& c : jl->joints)
+          if (c.arm == a && c.joint == j) {
+            lo = std::max(lo, c.limit_lower);
+            hi = std::min(hi, c.limit_upper);
+          }
+      const double ex = std::max(lo - s.q(i), s.q(i) - hi);
+      if (ex > 1e-9) {
+        acc_["joint_limit_violations"] += 1;
+        maxInto(acc_, "max_joint_limit_violation", ex);
+        maxInto(acc_, "max_joint_limit_violation_" + lab, ex);
+      }
+      const double vex = std::max(s.lower(i) - s.dq(i), s.dq(i) - s.upper(i));
+      if (vex > 1e-9) {
+        acc_["velocity_bound_violations"] += 1;
+        maxInto(acc_, "max_velocity_bound_excess", vex);
+      }
+      raised |= s.raised[i];
+    }
+  }
+  if (raised) acc_["raised_steps"] += 1;
+  if (record_limit_ > 0 && samples_.size() >= record_limit_)
+    samples_.erase(samples_.begin(), samples_.begin() + static_cast<long>(samples_.size() / 4));
+  samples_.push_back(std::move(s));
+}
+
+void Simulation::run(double duration, const std::function<void(double)>& progress) {
+  const double T = duration > 0 ? duration : scene_.duration;
+  const long total = std::lround(T / scene_.dt);
+  const long every = std::max(1L, total / 100);
+  for (long k = 0; k < total; ++k) {
+    step();
+    if (progress && (k % every == 0 || k + 1 == total)) progress(t_);
+  }
+}
+
+Metrics Simulation::metrics() const {
+  Metrics m = acc_;
+  m["steps"] = steps_;
+  m["dt"] = scene_.dt;
+  m["contacts"] = world_->contactEvents() - contact_events_start_;
+  m["mean_path_error"] = steps_ ? acc_.count("sum_path_error") ? acc_.at("sum_path_error") / steps_ : 0 : 0;
+  m.erase("sum_path_error");
+  m["wall_time_s"] = wall_s_;
+  return m;
+}
+
+std::vector<ExpectationResult> checkExpectations(const Scene& s, const Metrics& m) {
+  std::vector<ExpectationResult> out;
+  for (const Expectation& e : s.expectations) {
+    ExpectationResult r;
+    r.e = e;
+    auto it = m.find(e.metric);
+    if (it != m.end()) {
+      r.known = true;
+      r.value = it->second;
+      r.passed = (!e.min || r.value >= *e.min) && (!e.max || r.value <= *e.max);
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::string trajectoryCsv(const Scene& s, const std::vector<Sample>& samples) {
+  std::string out;
+  out.reserve(samples.size() * 256 + 256);
+  out += "t";
+  for (const char* pre : {"q_", "dq_"})
+    for (size_t a = 0; a < s.arms.size(); ++a)
+      for (int j = 0; j < s.arms[a].model.dof(); ++j)
+        out += std::string(",") + pre + jointLabel(s, static_cast<int>(a), j);
+  out += ",s,rel_pos_error,rel_ori_error,path_error,min_distance,contacts\n";
+  char buf[40];
+  auto num = [&](double v) {
+    if (std::isinf(v)) {
+      out += ",";
+      return;
+    }
+    std::snprintf(buf, sizeof buf, ",%.17g", v);
+    out += buf;
+  };
+  for (const Sample& x : samples) {
+    std::snprintf(buf, sizeof buf, "%.17g", x.t);
+    out += buf;
+    for (int i = 0; i < x.q.size(); ++i) num(x.q(i));
+    for (int i = 0; i < x.dq.size(); ++i) num(x.dq(i));
+    num(x.s);
+    num(x.rel_pos_error);
+    num(x.rel_ori_error);
+    num(x.path_error);
+    num(x.min_distance);
+    out += "," + std::to_string(x.contacts) + "\n";
+  }
+  return out;
+}
+
+}  // namespace dal

@@ -1,0 +1,98 @@
+#pragma once
+// Fixed-step simulation of a scene: path -> controller -> Euler integration (2.27) ->
+// Box2D world -> recorder. Deterministic: the same scene gives the same trajectory bit
+// for bit (no wall clock, no threads, no unordered containers in the loop).
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/control/controller.h"
+#include "core/world/world.h"
+
+namespace dal {
+
+/// One recorded step: q(t) and the dq commanded at t (the first row is the first step).
+struct Sample {
+  double t = 0;
+  VecN q, dq;
+  double s = 1;
+  double rel_pos_error = 0, rel_ori_error = 0, path_error = 0;
+  double min_distance = 0;      ///< NaN-free: +inf written as empty in CSV when no obstacle
+  int contacts = 0;             ///< touching pairs at this step
+  VecN w, r;                    ///< activations; relative manipulability (arm A then B)
+  double manipulability_A = 0, manipulability_B = 0;
+  std::array<bool, kMaxDof> saturated{}, raised{};
+  unsigned degraded = 0;
+  VecN lower, upper;            ///< velocity bounds in force (faults applied)
+};
+
+/// Summary metrics of a run, by name (the names expectations refer to).
+using Metrics = std::map<std::string, double>;
+
+class Simulation {
+ public:
+  /// Throws dal::Error if the scene is not valid.
+  explicit Simulation(const Scene& scene);
+  ~Simulation();
+
+  void reset();
+  /// One fixed step of dt.
+  void step();
+  /// Runs until t >= duration (scene's duration unless given); progress(t) every ~1 %.
+  void run(double duration = -1, const std::function<void(double)>& progress = {});
+
+  /// Live edits (GUI): tasks, gains, switches, obstacles, faults. Arms must not change.
+  void setScene(const Scene& scene);
+  const Scene& scene() const { return scene_; }
+  /// Moves the absolute task's target (path becomes Hold at p).
+  void setTarget(const Vec3& p);
+  /// Injects a fault now (time is ignored) or schedules it (time in the future).
+  void addFault(const FaultSpec& f);
+  void clearFaults();
+
+  double t() const { return t_; }
+  int steps() const { return steps_; }
+  const VecN& q() const { return q_; }
+  const StepReport& report() const { return report_; }
+  const Controller& controller() const { return *controller_; }
+  const World& world() const { return *world_; }
+  const std::vector<Sample>& samples() const { return samples_; }
+  /// Keep at most this many samples (GUI ring); 0 = all (headless).
+  void setRecordLimit(size_t n) { record_limit_ = n; }
+  Metrics metrics() const;
+  double wallTime() const { return wall_s_; }
+  /// Velocity bound multiplier per joint from the faults active at time t (1 = healthy).
+  void faultBounds(double t, VecN& lower, VecN& upper, std::array<bool, kMaxDof>& faulty) const;
+
+ private:
+  void record();
+  Scene scene_;
+  std::unique_ptr<Controller> controller_;
+  std::unique_ptr<World> world_;
+  std::vector<FaultSpec> faults_;
+  VecN q_, q0_;
+  double t_ = 0;
+  int steps_ = 0;
+  StepReport report_;
+  std::vector<Sample> samples_;
+  size_t record_limit_ = 0;
+  double wall_s_ = 0;
+  // Running metrics (over all steps, also when samples are trimmed)
+  Metrics acc_;
+  int contact_events_start_ = 0;
+};
+
+/// Checks each expectation against the metrics: value, bound, pass.
+struct ExpectationResult {
+  Expectation e;
+  double value = 0;
+  bool known = false, passed = false;
+};
+std::vector<ExpectationResult> checkExpectations(const Scene& s, const Metrics& m);
+
+/// CSV of the samples (header + one row per step), columns documented in the README.
+std::string trajectoryCsv(const Scene& s, const std::vector<Sample>& samples);
+
+}  // namespace dal

@@ -1,3 +1,0 @@
-#pragma once
-#include <QMainWindow>
-namespace dal { QMainWindow* createMainWindow(const QString& scenePath); }
