@@ -55,7 +55,6 @@ int tagArm(uintptr_t t) { return int((t >> 8) & 0xff); }
 int tagIndex(uintptr_t t) { return int(t & 0xff); }
 
 double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
-bool finite2(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
 /// A convex piece in double: a point (n = 1), a segment (n = 2) or a CCW polygon (n = 4),
 /// swept by a disc of radius r.
@@ -123,7 +122,7 @@ PairDistance penetration(const Convex& A, const Convex& B) {
     Vec2 m(-(A.v[1] - A.v[0]).y(), (A.v[1] - A.v[0]).x());
     if (m.norm() > 0) {
       m.normalize();
-      for (const Vec2 nA : {m, Vec2(-m)}) {
+      for (const Vec2& nA : {Vec2(m), Vec2(-m)}) {
         int j = 0;
         double s = nA.dot(B.v[0] - A.v[0]);
         for (int k = 1; k < B.n; ++k)
