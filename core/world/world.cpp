@@ -213,8 +213,12 @@ bool shapesTouch(const Convex& A, const Convex& B, const Vec2& origin, Vec2& poi
   cache.count = 0;
   b2DistanceOutput out;
   b2Distance(&out, &cache, &in);
-  const b2Vec2 mid = 0.5f * (out.pointA + out.pointB);
-  point = origin + Vec2(mid.x, mid.y);
+  // Midway between the two surfaces along the core witness line (the cores' midpoint if
+  // the cores themselves overlap).
+  const Vec2 pa(out.pointA.x, out.pointA.y), pb(out.pointB.x, out.pointB.y);
+  const Vec2 d = pb - pa;
+  const Vec2 n = d.norm() > 1e-9 ? Vec2(d.normalized()) : Vec2::Zero();
+  point = origin + 0.5 * ((pa + A.r * n) + (pb - B.r * n));
   return out.distance <= A.r + B.r;
 }
 

@@ -121,6 +121,7 @@ class TestWorld : public QObject {
   void spatialSceneIsEmpty();
   void determinism();
   void obstacleInsideLink();
+  void heldObjectContacts();
   void badInput();
   void stepDoesNotAllocate();
 };
@@ -352,7 +353,7 @@ struct Trace {
 // 2000 steps, both arms moving, one movable circle, one movable box, one static box.
 Trace runSweep() {
   Scene s = twoArmScene();
-  s.obstacles.push_back(circle(0.3, 0.25, 0.04, true));
+  s.obstacles.push_back(circle(0.29, 0.06, 0.04, true));  // in arm A's sweep
   s.obstacles.push_back(box(1.1, 0.25, 0.08, 0.06, 0.3, true));
   s.obstacles.push_back(box(0.75, -0.45, 0.2, 0.1, -0.2, false));
   World world(s);
@@ -377,7 +378,7 @@ Trace runSweep() {
   }
   t.events = world.contactEvents();
   // Also record how far the movable ones went, to make sure the run is not trivial.
-  t.values.push_back((world.obstacleCenter(0) - Vec3(0.3, 0.25, 0)).norm());
+  t.values.push_back((world.obstacleCenter(0) - Vec3(0.29, 0.06, 0)).norm());
   t.values.push_back((world.obstacleCenter(1) - Vec3(1.1, 0.25, 0)).norm());
   return t;
 }
@@ -391,7 +392,7 @@ void TestWorld::determinism() {
   QCOMPARE(a.events, b.events);
   const double moved0 = a.values[a.values.size() - 2], moved1 = a.values.back();
   QVERIFY(a.events > 0);
-  QVERIFY(moved0 > 0.01 || moved1 > 0.01);
+  QVERIFY(moved0 > 0.01 && moved1 > 0.01);
   qInfo("determinism: %zu values identical; %d contact events; movable circle moved %.4f m, box %.4f m",
         a.values.size(), a.events, moved0, moved1);
 }
@@ -415,11 +416,12 @@ void TestWorld::obstacleInsideLink() {
   QVERIFY(d.distance <= 0);
   QVERIFY(std::abs(d.normal.norm() - 1) < 1e-12);
   QCOMPARE(d.link, 0);
-  // The box: its core contains a piece of the axis; the SAT depth is at least the box's
-  // half extent across the axis minus nothing, so distance <= -(0.025 cos + w/2)-ish; the
-  // bound that must hold is below -w/2, and the closest pair over all three is the box.
+  // The box's core holds a piece of link 0's axis: the separating-axis depth along the
+  // link's normal is 0.025 (cos 0.3 + sin 0.3) = 0.0313, so distance = -0.0313 - w/2, the
+  // deepest of the three.
   QCOMPARE(d.obstacle, 1);
-  QVERIFY(d.distance < -kHalfWidth - 0.02);
+  QVERIFY(std::abs(d.distance - (-0.025 * (std::cos(0.3) + std::sin(0.3)) - kHalfWidth)) < 1e-12);
+  QVERIFY(std::abs(std::abs(d.normal.y()) - 1) < 1e-12);  // pushed out across the link
   // One obstacle at a time to read each value.
   for (int j : {0, 2}) {
     Scene one = twoArmScene();
@@ -431,11 +433,79 @@ void TestWorld::obstacleInsideLink() {
              qPrintable(QString::number(w1.closestForArm(0).distance)));
     QVERIFY(w1.closestForArm(0).normal.allFinite());
   }
+  // A box off-centre on the axis: the shorter way out is down, by 0.015 + w/2.
+  {
+    Scene one = twoArmScene();
+    one.obstacles.push_back(box(0.2, 0.01, 0.05, 0.05, 0.0));
+    World w1(one);
+    w1.syncArms(arms.chain.data(), 2);
+    const ObstacleDistance& o = w1.closestForArm(0);
+    QVERIFY(std::abs(o.distance - (-0.015 - kHalfWidth)) < 1e-12);
+    QVERIFY((o.normal - Vec3(0, -1, 0)).norm() < 1e-12);
+    QVERIFY((o.point_arm - o.point_obstacle - o.distance * o.normal).norm() < 1e-12);
+  }
+  // Sliding a box and a circle across the link: the signed distance is continuous through
+  // touching, core contact and full overlap (1-Lipschitz in the obstacle's translation).
+  for (const Obstacle& ob : {box(0.2, -0.12, 0.05, 0.03, 0.4), circle(0.2, -0.12, 0.03)}) {
+    Scene one = twoArmScene();
+    one.obstacles.push_back(ob);
+    World w1(one);
+    w1.syncArms(arms.chain.data(), 2);
+    double prev = w1.closestForArm(0).distance, worst_jump = 0, min_d = prev;
+    const double dy = 1e-4;
+    for (int k = 1; k <= 2400; ++k) {
+      w1.setObstacleCenter(0, Vec3(0.2, -0.12 + k * dy, 0));
+      const double d = w1.closestForArm(0).distance;
+      QVERIFY(std::isfinite(d));
+      worst_jump = std::max(worst_jump, std::abs(d - prev));
+      min_d = std::min(min_d, d);
+      prev = d;
+    }
+    QVERIFY2(worst_jump <= dy + 1e-12, qPrintable(QString::number(worst_jump)));
+    QVERIFY(min_d < -kHalfWidth);
+  }
   // Every link-obstacle pair that overlaps is reported as a contact with finite points.
   QVERIFY(world.contactCount() >= 3);
   for (int i = 0; i < world.contactCount(); ++i) QVERIFY(world.contact(i).point.allFinite());
   qInfo("inside: box distance %.4f m, normal (%.3f, %.3f); %d contacts", d.distance, d.normal.x(),
         d.normal.y(), world.contactCount());
+}
+
+// The held object (circle between the end-effectors) touches a static obstacle at rest, is
+// reported as the Object body, ignores the links that hold it, and pushes a movable one.
+void TestWorld::heldObjectContacts() {
+  Scene s = twoArmScene();
+  s.object = HeldObject{};                            // circle, r = 0.1, at the midpoint
+  s.obstacles.push_back(circle(0.75, -0.14, 0.05));   // static, overlaps the object by 1 cm
+  s.obstacles.push_back(circle(0.75, 0.2, 0.04, true));  // movable, 6 cm above the object
+  World world(s);
+  Arms arms;
+  arms.set(s, {{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}});  // end-effectors at x = 0.9 and 0.6
+  world.syncArms(arms.chain.data(), 2);
+  world.step(1e-3);
+  QCOMPARE(world.contactCount(), 1);
+  const Contact& c = world.contact(0);
+  QVERIFY(c.a == Contact::Body::Object && c.a_arm == -1 && c.a_index == -1);
+  QVERIFY(c.b == Contact::Body::Obstacle && c.b_index == 0 && c.began);
+  QVERIFY(std::abs(c.point.x() - 0.75) < 1e-3 && c.point.y() < -0.09 && c.point.y() > -0.1);
+  // Raise the grasp: joint 0 of A up by delta, of B down by delta moves both end-effectors
+  // up by 0.9 sin(delta); the object lifts off the static circle and pushes the movable one.
+  const Vec3 m0 = world.obstacleCenter(1);
+  int object_hits = 0;
+  for (int k = 1; k <= 1000; ++k) {
+    const double delta = 0.15 * k / 1000;
+    arms.set(s, {{{delta, 0.0, 0.0}, {-delta, 0.0, 0.0}}});
+    world.syncArms(arms.chain.data(), 2);
+    world.step(1e-3);
+    for (int i = 0; i < world.contactCount(); ++i)
+      if (world.contact(i).a == Contact::Body::Object && world.contact(i).b_index == 1) ++object_hits;
+  }
+  const Vec3 m1 = world.obstacleCenter(1);
+  QVERIFY(object_hits > 0);
+  QVERIFY2(m1.y() - m0.y() > 0.01, qPrintable(QString::number(m1.y() - m0.y())));
+  QCOMPARE(world.obstacleCenter(0), Vec3(0.75, -0.14, 0.0));
+  qInfo("object: lifted the movable circle by %.4f m (%d touching steps), %d events", m1.y() - m0.y(),
+        object_hits, world.contactEvents());
 }
 
 void TestWorld::badInput() {
