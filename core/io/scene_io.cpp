@@ -291,9 +291,7 @@ ArmSpec readArm(Ctx& c, const json& j, size_t i) {
     // An inline chain has no limits of its own: the entries are its limits.
     applyJointOverrides(a.model, overrides);
   } else {
-    if (o.opt("links"))
-      c.fail(o.at("links"), ": only an inline planar arm (robot \"planar\") has links; \"" +
-                                a.robot + "\" takes its links from the robot file");
+    // Relative robot file paths are relative to the scene file, not the working directory.
     std::string where = a.robot;
     if (looksLikePath(where) && where[0] != '/' && !c.dir.empty()) where = c.dir + "/" + where;
     try {
@@ -301,6 +299,9 @@ ArmSpec readArm(Ctx& c, const json& j, size_t i) {
     } catch (const Error& e) {
       c.fail(o.at("robot"), ": " + std::string(e.what()));
     }
+    if (o.opt("links"))
+      c.fail(o.at("links"), ": only an inline planar arm (robot \"planar\") has links; \"" +
+                                a.robot + "\" takes its links from the robot file");
     a.joint_overrides = overrides;
     applyJointOverrides(a.model, overrides);
   }
