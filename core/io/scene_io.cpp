@@ -381,15 +381,16 @@ Path readPath(Ctx& c, const json& j, const std::string& path) {
   Path p;
   p.kind = readEnum(c, o.req("kind"), o.at("kind"), kPathKinds);
   switch (p.kind) {
-    case Path::Kind::Hold:
-      o.finish({"from", "to", "speed", "start_time", "center", "radius", "period", "phase",
-                "normal", "points", "times"},
+    case Path::Kind::Hold:  // the held target is `to`, as when the user drags it
+      p.to = readPoint(c, o.req("to"), o.at("to"));
+      o.finish({"from", "speed", "start_time", "center", "radius", "period", "phase", "normal",
+                "points", "times"},
                "a hold path");
       break;
     case Path::Kind::Line:
       p.from = readPoint(c, o.req("from"), o.at("from"));
       p.to = readPoint(c, o.req("to"), o.at("to"));
-      readDouble(c, o, "speed", p.speed);
+      p.speed = readDouble(c, o.req("speed"), o.at("speed"));
       readDouble(c, o, "start_time", p.start_time);
       o.finish({"center", "radius", "period", "phase", "normal", "points", "times"}, "a line path");
       break;
@@ -453,7 +454,7 @@ TaskSpec readTask(Ctx& c, const json& j, size_t i) {
       }
       break;
     case TaskType::Absolute:
-      if (const json* v = o.opt("path")) t.path = readPath(c, *v, o.at("path"));
+      t.path = readPath(c, o.req("path"), o.at("path"));
       break;
     case TaskType::Obstacle:
       readDouble(c, o, "threshold", t.threshold);
@@ -720,6 +721,7 @@ ojson writePath(const Path& p, Space space) {
   j["kind"] = wordOf(kPathKinds, p.kind);
   switch (p.kind) {
     case Path::Kind::Hold:
+      j["to"] = point(p.to, space);
       break;
     case Path::Kind::Line:
       j["from"] = point(p.from, space);

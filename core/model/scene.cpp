@@ -131,11 +131,12 @@ void validatePath(const Path& p, Space space, const std::string& w) {
   requireNonNegative(p.start_time, w + ".start_time");
   switch (p.kind) {
     case Path::Kind::Hold:
+      requirePlanarPoint(p.to, space, w + ".to");
       break;
     case Path::Kind::Line:
       requirePlanarPoint(p.from, space, w + ".from");
       requirePlanarPoint(p.to, space, w + ".to");
-      requireNonNegative(p.speed, w + ".speed");
+      requirePositive(p.speed, w + ".speed");  // at speed 0 the target never leaves `from`
       break;
     case Path::Kind::Circle:
       requirePlanarPoint(p.center, space, w + ".center");

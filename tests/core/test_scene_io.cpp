@@ -125,6 +125,9 @@ const std::vector<BadCase>& badCases() {
       {"relative_target_size", "tasks[0].target has 2 values, a planar relative pose has 3"},
       {"relative_one_arm", "tasks[0].type: a relative task needs two arms"},
       {"line_missing_to", "tasks[1].path.to: required field is missing"},
+      {"line_speed_zero", "tasks[1].path.speed must be > 0, got 0"},
+      {"absolute_without_path", "tasks[1].path: required field is missing"},
+      {"hold_without_target", "tasks[1].path.to: required field is missing"},
       {"circle_period", "tasks[1].path.period must be > 0, got 0"},
       {"waypoint_times", "tasks[1].path.times[2] = 1: times must be strictly increasing"},
       {"waypoint_count", "tasks[1].path.times has 3 values for 2 points"},
@@ -404,6 +407,51 @@ class TestSceneIo : public QObject {
     const Scene back = parseScene(sceneToJson(s), "written").scene;
     QVERIFY(back.arms[1].base.isApprox(s.arms[1].base, 1e-14));
     QVERIFY(std::abs(json::parse(sceneToJson(s))["arms"][1]["base"]["theta"].get<double>() + 2.0) < 1e-14);
+  }
+
+  void pathKinds_data() {
+    QTest::addColumn<QString>("path");
+    QTest::addColumn<int>("kind");
+    QTest::newRow("hold") << R"({"kind": "hold", "to": [1.2, 1.4]})" << int(Path::Kind::Hold);
+    QTest::newRow("circle")
+        << R"({"kind": "circle", "center": [1.5, 1.5], "radius": 0.2, "period": 8,
+               "phase": 1.5707963267948966, "normal": [0, 0, -1], "start_time": 1})"
+        << int(Path::Kind::Circle);
+    QTest::newRow("waypoints")
+        << R"({"kind": "waypoints", "points": [[1, 1.5], [1.5, 1.5], [1.5, 2]], "times": [0, 2, 4.5]})"
+        << int(Path::Kind::Waypoints);
+  }
+  void pathKinds() {
+    QFETCH(QString, path);
+    QFETCH(int, kind);
+    json j = goodJson();
+    applyOverride(j, "tasks[1].path", path.toStdString());
+    const LoadResult r = parseSceneJson(j, "mem.json");
+    QVERIFY(r.warnings.empty());
+    const Path& p = r.scene.tasks[1].path;
+    QCOMPARE(int(p.kind), kind);
+    switch (p.kind) {
+      case Path::Kind::Hold:
+        QCOMPARE(p.to, Vec3(1.2, 1.4, 0));
+        break;
+      case Path::Kind::Circle:
+        QCOMPARE(p.center, Vec3(1.5, 1.5, 0));
+        QCOMPARE(p.radius, 0.2);
+        QCOMPARE(p.period, 8.0);
+        QCOMPARE(p.phase, M_PI / 2);
+        QCOMPARE(p.normal, Vec3(0, 0, -1));
+        QCOMPARE(p.start_time, 1.0);
+        break;
+      case Path::Kind::Waypoints:
+        QCOMPARE(p.points.size(), size_t(3));
+        QCOMPARE(p.points[2], Vec3(1.5, 2, 0));
+        QCOMPARE(p.times, (std::vector<double>{0, 2, 4.5}));
+        break;
+      case Path::Kind::Line:
+        QFAIL("not a row");
+    }
+    const Scene back = parseScene(sceneToJson(r.scene), "written").scene;
+    QVERIFY2(back == r.scene, firstDifference(back, r.scene).c_str());
   }
 
   void robotFileArm() {
