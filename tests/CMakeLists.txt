@@ -28,3 +28,13 @@ find_package(orocos_kdl QUIET)
 if(orocos_kdl_FOUND)
   add_subdirectory(core/kdl)
 endif()
+
+# Every preset in scenes/ is a CTest test through the headless mode: it passes when the
+# run meets the expectations written in the scene file (exit code 0).
+file(GLOB DAL_PRESETS CONFIGURE_DEPENDS ${DAL_SCENES_DIR}/*.json)
+foreach(scene ${DAL_PRESETS})
+  get_filename_component(sname ${scene} NAME_WE)
+  add_test(NAME scene_${sname}
+           COMMAND dualarm-lab --headless ${scene} --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/scene_runs/${sname})
+  set_tests_properties(scene_${sname} PROPERTIES LABELS scenes ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endforeach()

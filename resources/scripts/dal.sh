@@ -1,0 +1,58 @@
+#!/bin/sh
+# DualArmLab set-up: installs what is missing (apt-get), builds, then opens the GUI or
+# runs every test.   Usage:  sh resources/scripts/dal.sh gui [SCENE]   |   sh resources/scripts/dal.sh test
+# Environment: DAL_SKIP_ASAN=1 / DAL_SKIP_FUZZ=1 skip those stages of `test`;
+# DAL_FUZZ_SECONDS (default 60) per fuzz target.
+set -eu
+cd "$(dirname "$0")/../.."
+
+PACKAGES="build-essential cmake ninja-build pkg-config \
+  qt6-base-dev qt6-base-dev-tools qt6-qpa-plugins libqt6opengl6-dev libqt6openglwidgets6 \
+  qt6-charts-dev qt6-svg-dev libgl-dev libgl1-mesa-dri libglx-mesa0 fonts-dejavu-core \
+  libeigen3-dev libbox2d-dev nlohmann-json3-dev libyaml-cpp-dev liborocos-kdl-dev \
+  libbenchmark-dev xvfb xauth clang-14 libfuzzer-14-dev libclang-rt-14-dev"
+
+install_missing() {
+  missing=""
+  for p in $PACKAGES; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+  done
+  [ -z "$missing" ] && return 0
+  echo "Installing:$missing"
+  if [ "$(id -u)" -eq 0 ]; then SUDO=""; else SUDO="sudo"; fi
+  $SUDO apt-get update
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends $missing
+}
+
+build_release() {
+  cmake --preset release
+  cmake --build --preset release -j "$(nproc)"
+}
+
+case "${1:-}" in
+  gui)
+    install_missing
+    build_release
+    shift
+    exec ./build/release/app/dualarm-lab "$@"
+    ;;
+  test)
+    install_missing
+    build_release
+    ctest --preset release
+    if [ "${DAL_SKIP_ASAN:-0}" != 1 ]; then
+      # AddressSanitizer + UndefinedBehaviorSanitizer build of the unit and scene tests.
+      cmake --preset asan
+      cmake --build --preset asan -j "$(nproc)"
+      ctest --preset asan
+    fi
+    if [ "${DAL_SKIP_FUZZ:-0}" != 1 ] && [ -x tests/fuzz/run_fuzz.sh ]; then
+      tests/fuzz/run_fuzz.sh "${DAL_FUZZ_SECONDS:-60}"
+    fi
+    echo "All tests passed."
+    ;;
+  *)
+    echo "usage: sh resources/scripts/dal.sh gui [SCENE] | test" >&2
+    exit 2
+    ;;
+esac
