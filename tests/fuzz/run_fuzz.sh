@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang-14 (-fsanitize=fuzzer,address,undefined; dal_core
+# instrumented with fuzzer-no-link) and runs each for N seconds (default 60), seeded from
+# scenes/, resources/robots/, tests/data/ (scene fixtures) and tests/data/trajectories/ (if
+# present) plus exporter output written by make_trajectory_seeds. Seeds are copied into a
+# temporary corpus directory; nothing is written into the source tree.
+#
+#   tests/fuzz/run_fuzz.sh [seconds] [build dir]     (build dir default: build/rel-fuzz)
+#
+# Prints per target: executions, corpus size, crashes (and where the crash inputs are).
+# Exit status 1 if any target crashed.
+set -euo pipefail
+SECONDS_PER_TARGET=${1:-60}
+SRC=$(cd "$(dirname "$0")/../.." && pwd)
+BUILD=${2:-$SRC/build/rel-fuzz}
+JOBS=${JOBS:-2}
+# Only the fuzz targets are built, so the GUI setting costs nothing but the configure; it is
+# ON by default because the tree's widgets/CMakeLists.txt may not configure with it OFF.
+GUI=${DAL_FUZZ_GUI:-ON}
+
+cmake -S "$SRC" -B "$BUILD" -G Ninja \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
+  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link" \
+  -DDAL_BUILD_FUZZ=ON -DDAL_SANITIZE=ON -DDAL_BUILD_GUI="$GUI" -DDAL_BUILD_TESTS=OFF >/dev/null
+cmake --build "$BUILD" -j"$JOBS" --target fuzz_scene fuzz_robot fuzz_trajectory make_trajectory_seeds
+
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/dal-fuzz.XXXXXX")
+echo "corpora and logs in $WORK"
+mkdir -p "$WORK"/{scene,robot,trajectory}/{corpus,crashes}
+cp "$SRC"/scenes/*.json "$WORK/scene/corpus/"
+cp "$SRC"/tests/data/scene_good.json "$WORK/scene/corpus/" 2>/dev/null || true
+for f in "$SRC"/tests/data/scenes_bad/*.json; do cp "$f" "$WORK/scene/corpus/bad_$(basename "$f")"; done 2>/dev/null || true
+cp "$SRC"/resources/robots/*.json "$WORK/robot/corpus/"
+"$BUILD"/tests/fuzz/make_trajectory_seeds "$WORK/trajectory/corpus"
+if [ -d "$SRC/tests/data/trajectories" ]; then
+  # Prefix each file with the format byte fuzz_trajectory expects.
+  for f in "$SRC"/tests/data/trajectories/*; do
+    [ -f "$f" ] || continue
+    case "$f" in
+      *.yaml|*.yml) b='\x01' ;;
+      *.src|*.krl) b='\x02' ;;
+      *.csv) if head -c 8 "$f" | grep -q '^time,lef'; then b='\x00'; else b='\x03'; fi ;;
+      *) continue ;;
+    esac
+    { printf "$b"; cat "$f"; } > "$WORK/trajectory/corpus/seed_$(basename "$f")"
+  done
+fi
+
+status=0
+printf '\n%-16s %12s %8s %8s %s\n' target executions corpus crashes notes
+for t in scene robot trajectory; do
+  dir="$WORK/$t"
+  seeds=$(ls "$dir/corpus" | wc -l)
+  set +e
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    "$BUILD/tests/fuzz/fuzz_$t" -max_total_time="$SECONDS_PER_TARGET" -rss_limit_mb=4096 \
+      -timeout=20 -max_len=65536 -print_final_stats=1 -artifact_prefix="$dir/crashes/" \
+      "$dir/corpus" >"$dir/log.txt" 2>&1
+  rc=$?
+  set -e
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$dir/log.txt" | grep -o '[0-9]*$' || echo "?")
+  crashes=$(ls "$dir/crashes" | wc -l)
+  corpus=$(ls "$dir/corpus" | wc -l)
+  note="seeds $seeds, rc $rc"
+  if [ "$crashes" -gt 0 ] || [ "$rc" -ne 0 ]; then
+    status=1
+    note="$note; see $dir/log.txt: $(grep -m1 -E 'ERROR|runtime error|abort|SUMMARY' "$dir/log.txt" || true)"
+  fi
+  printf '%-16s %12s %8s %8s %s\n' "fuzz_$t" "$execs" "$corpus" "$crashes" "$note"
+done
+exit $status
