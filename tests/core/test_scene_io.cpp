@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 
@@ -705,6 +706,50 @@ class TestSceneIo : public QObject {
     const std::string msg = errorOf([&] { loadScene(path); });
     ::chmod(path.c_str(), 0644);
     QVERIFY2(msg.find(path + ": cannot read") == 0, msg.c_str());
+  }
+
+  // Every value of the good scene replaced by values of every JSON type and by extreme
+  // numbers: the parser either accepts (and the result is valid and round-trips) or
+  // throws dal::Error with the source prefix; nothing else escapes.
+  void everyValueMutated() {
+    const json good = goodJson();
+    std::vector<json::json_pointer> nodes;
+    const std::function<void(const json&, const json::json_pointer&)> walk =
+        [&](const json& v, const json::json_pointer& p) {
+          if (!p.empty()) nodes.push_back(p);
+          if (v.is_object())
+            for (auto it = v.begin(); it != v.end(); ++it) walk(*it, p / it.key());
+          if (v.is_array())
+            for (size_t i = 0; i < v.size(); ++i) walk(v[i], p / i);
+        };
+    walk(good, json::json_pointer());
+    const std::vector<json> replacements = {
+        nullptr, "x", true, -1, 0, 1, 2147483648LL, 1e300, -1e300, 1e-300,
+        json::array(), json::object(), json::array({1, 2}), json::parse(R"({"x": 1})")};
+    int accepted = 0, refused = 0;
+    for (const auto& p : nodes) {
+      for (const json& r : replacements) {
+        json j = good;
+        j[p] = r;
+        const std::string what = p.to_string() + " = " + r.dump();
+        try {
+          const Scene s = parseSceneJson(j, "mem.json").scene;
+          validate(s);
+          const Scene back = parseScene(sceneToJson(s), "written").scene;
+          QVERIFY2(back == s, (what + ": round trip differs in " + firstDifference(back, s)).c_str());
+          ++accepted;
+        } catch (const Error& e) {
+          QVERIFY2(std::string(e.what()).rfind("mem.json: ", 0) == 0, (what + ": " + e.what()).c_str());
+          ++refused;
+        } catch (const std::exception& e) {
+          QFAIL((what + ": escaped as " + typeid(e).name() + ": " + e.what()).c_str());
+        }
+      }
+    }
+    QVERIFY(nodes.size() > 150);
+    QVERIFY(accepted > 0 && refused > 0);
+    qInfo("%zu nodes x %zu values: %d accepted, %d refused", nodes.size(), replacements.size(),
+          accepted, refused);
   }
 
   // Deep nesting must end in an error, not a stack overflow.
