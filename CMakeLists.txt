@@ -38,8 +38,9 @@ add_subdirectory(core)
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Svg Test)
 if(DAL_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Charts)
-  add_subdirectory(widgets)
 endif()
+# Always: dal_figures (headless figures) lives here; dal_widgets only with DAL_BUILD_GUI.
+add_subdirectory(widgets)
 add_subdirectory(app)
 
 if(DAL_BUILD_TESTS)

@@ -1,6 +1,6 @@
 file(GLOB DAL_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(dualarm-lab ${DAL_APP_SOURCES})
-target_link_libraries(dualarm-lab PRIVATE dal_core Qt6::Core Qt6::Gui Qt6::Svg)
+target_link_libraries(dualarm-lab PRIVATE dal_core dal_figures Qt6::Core Qt6::Gui Qt6::Svg)
 if(DAL_BUILD_GUI)
   target_link_libraries(dualarm-lab PRIVATE dal_widgets)
   target_compile_definitions(dualarm-lab PRIVATE DAL_WITH_GUI=1)

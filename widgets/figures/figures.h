@@ -1,0 +1,52 @@
+#pragma once
+// Thesis-style figures of a recorded run, drawn with QPainter into a QImage (PNG) and a
+// QSvgGenerator (SVG). No widgets and no OpenGL, so the headless runner can draw them on
+// the offscreen platform. A QGuiApplication must exist (fonts).
+#include <string>
+#include <vector>
+
+#include "core/model/scene.h"
+#include "core/sim/simulation.h"
+
+namespace dal {
+
+/// Writes <dir>/<name>.png and <dir>/<name>.svg for each figure of the run:
+///   configuration        arms at the start (faded) and the end (solid), held object,
+///                        obstacles, the desired path and the master's traced path
+///   joint_positions      q_i(t) per joint against the model's limits and, dashed, the
+///                        joint-limit task's q_L and q_T (Tables 5.1, 5.4, 5.6)
+///   joint_velocities     dq_i(t) per joint against the bounds in force (faults show as a drop)
+///   errors               relative position/orientation error (4.10) and path error
+///   obstacle_distance    minimum link-obstacle distance with d_T (5.4-5.6), if obstacles
+///   relative_manipulability  r_i(t) per joint (6.2)
+///   scale_factor         SNS task scale factor s(t) (3.21)
+/// Returns the file stems written (e.g. "configuration"). Throws dal::Error naming the file
+/// when one cannot be written, or when `samples` is empty.
+std::vector<std::string> renderRunFigures(const Scene& scene, const std::vector<Sample>& samples,
+                                          const std::string& dir);
+
+/// One line of a sweep figure: y against the swept value x.
+struct SweepSeries {
+  std::string label;
+  std::vector<double> x, y;  ///< same size; NaN y values are gaps
+};
+
+/// One panel of a sweep figure (e.g. one joint's r_i).
+struct SweepPanel {
+  std::string title, ylabel;
+  std::vector<SweepSeries> series;
+};
+
+struct SweepFigure {
+  std::string title, xlabel;
+  /// When not empty, x values are indices 0..n-1 into these labels (non-numeric sweeps,
+  /// e.g. solver names).
+  std::vector<std::string> x_categories;
+  std::vector<SweepPanel> panels;
+};
+
+/// Writes <stem>.png and <stem>.svg: the panels in a grid, one line per series with markers
+/// at the swept values. Throws dal::Error naming the file when it cannot be written.
+void renderSweepFigure(const SweepFigure& figure, const std::string& stem);
+
+}  // namespace dal
