@@ -1,0 +1,243 @@
+// Soak: every planar preset in scenes/ runs under a seeded stream of live edits, one every
+// 0.5 s of simulated time: target moves (setTarget), obstacle moves, task priority and
+// enable toggles, supervisor toggles (setScene), fault injections and clears
+// (addFault / clearFaults). Checked: no NaN ever reaches q; the relative-task error bound
+// (below) holds; memory stays flat (VmRSS); two runs with the same seed give the same
+// trajectory bit for bit (hash of every q).
+//
+// Length: DAL_SOAK_SECONDS simulated seconds per preset (default 20, ~20 s of CTest on a
+// loaded 2-core machine). Documented long run, one simulated hour per preset:
+//   DAL_SOAK_SECONDS=3600 build/rel/tests/core_test_soak
+//
+// Relative-task bound: tol = 1e-3 m, checked at every step where the relative task is
+// enabled, has a priority strictly above every other enabled task, the step is not
+// SNS-scaled (s == 1, no kScaled/kInfeasible) and no fault is active (a faulty joint's
+// executed velocity is clipped by the Simulation, which the top level does not see until
+// the column is zeroed), and this condition has held for a settling time
+// T = 1.5 ln(max(e0, tol) / tol) / K_R + 0.05 s, e0 being the error when it began to hold:
+// the top level closes e' = -K_R e exactly (first order), so from e0 it is below tol after
+// ln(e0/tol)/K_R; the factor 1.5 and the 50 ms cover the Euler step and the moving target.
+// The presets' own expectation is 1e-4 m, so 1e-3 m is 10 times that. Not asserted for a
+// preset with controller.wrench = identity (obstacle_wheelchair_identity_wrench): that
+// preset exists to show the thesis's approximation of psi, whose missing S(P_R) term lets
+// the grasp drift by millimetres by design (its description); the soak measured 2.9 mm
+// there, and prints the figure instead.
+#include <QtTest>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "core/io/scene_io.h"
+#include "core/sim/simulation.h"
+
+using namespace dal;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kTol = 1e-3;  // m
+
+double soakSeconds() {
+  const char* e = std::getenv("DAL_SOAK_SECONDS");
+  if (e && *e) return std::atof(e);
+  return 20.0;
+}
+
+long vmRssKb() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::atol(line.c_str() + 6);
+  return -1;
+}
+
+struct SoakResult {
+  uint64_t hash = 1469598103934665603ull;
+  int steps = 0, edits = 0, refused = 0;
+  bool finite = true;
+  double firstNonFiniteT = -1;
+  int checkedSteps = 0, violations = 0;
+  double worstErr = 0, worstT = -1;
+  unsigned worstFlags = 0;
+  std::string lastEdit;
+  double maxErrChecked = 0;
+};
+
+void hashIn(uint64_t& h, const VecN& q) {
+  for (int i = 0; i < q.size(); ++i) {
+    uint64_t b;
+    const double v = q(i);
+    std::memcpy(&b, &v, sizeof b);
+    for (int k = 0; k < 8; ++k) {
+      h ^= (b >> (8 * k)) & 0xff;
+      h *= 1099511628211ull;
+    }
+  }
+}
+
+const TaskSpec* relativeTask(const Scene& s) { return s.findTask(TaskType::Relative); }
+
+bool relativeOnTop(const Scene& s) {
+  const TaskSpec* r = relativeTask(s);
+  if (!r || !r->enabled) return false;
+  for (const TaskSpec& t : s.tasks)
+    if (&t != r && t.enabled && t.priority <= r->priority) return false;
+  return true;
+}
+
+SoakResult soak(const Scene& preset, double seconds, uint32_t seed) {
+  SoakResult res;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Simulation sim(preset);
+  sim.setRecordLimit(256);
+  const double dt = preset.dt;
+  const int steps = static_cast<int>(std::llround(seconds / dt));
+  const int every = std::max(1, static_cast<int>(std::llround(0.5 / dt)));
+  const double kR = relativeTask(preset) ? relativeTask(preset)->gain : 1.0;
+  bool holding = false;
+  double holdSince = 0, settle = 0;
+  for (int k = 0; k < steps; ++k) {
+    if (k > 0 && k % every == 0) {
+      Scene s = sim.scene();
+      const int what = static_cast<int>(rng() % 7);
+      try {
+        switch (what) {
+          case 0: {  // target move: within 0.3 m of the master's current position
+            const Vec3 p = sim.controller().chain(s.master).ee.translation();
+            sim.setTarget(p + Vec3(0.3 * u(rng), 0.3 * u(rng), 0));
+            res.lastEdit = "target";
+            break;
+          }
+          case 1:  // obstacle move
+            for (Obstacle& o : s.obstacles) o.center += Vec3(0.1 * u(rng), 0.1 * u(rng), 0);
+            sim.setScene(s);
+            res.lastEdit = "obstacles";
+            break;
+          case 2: {  // priority toggle of one task: swap 1 <-> its original level
+            TaskSpec& t = s.tasks[rng() % s.tasks.size()];
+            t.priority = t.priority == 1 ? 1 + static_cast<int>(rng() % 3) + 1 : 1;
+            sim.setScene(s);
+            res.lastEdit = "priority";
+            break;
+          }
+          case 3: {  // enable toggle
+            TaskSpec& t = s.tasks[rng() % s.tasks.size()];
+            t.enabled = !t.enabled;
+            sim.setScene(s);
+            res.lastEdit = "enable";
+            break;
+          }
+          case 4:  // supervisor toggle
+            s.controller.supervisor = !s.controller.supervisor;
+            sim.setScene(s);
+            res.lastEdit = "supervisor";
+            break;
+          case 5: {  // fault injection
+            FaultSpec f;
+            f.arm = static_cast<int>(rng() % s.arms.size());
+            f.joint = static_cast<int>(rng() % s.arms[f.arm].model.dof());
+            f.kind = rng() % 2 ? FaultSpec::Kind::Locked : FaultSpec::Kind::PLJTF;
+            f.reduction = 0.5;
+            sim.addFault(f);
+            res.lastEdit = "fault";
+            break;
+          }
+          default:
+            sim.clearFaults();
+            res.lastEdit = "clear faults";
+        }
+        ++res.edits;
+      } catch (const Error&) {
+        ++res.refused;  // setScene validates; an edit the validator refuses changes nothing
+      }
+    }
+    sim.step();
+    ++res.steps;
+    hashIn(res.hash, sim.q());
+    if (!sim.q().allFinite() && res.finite) {
+      res.finite = false;
+      res.firstNonFiniteT = sim.t();
+    }
+    const StepReport& r = sim.report();
+    const bool faultActive = !sim.scene().faults.empty() &&
+                             std::any_of(sim.scene().faults.begin(), sim.scene().faults.end(),
+                                         [&](const FaultSpec& f) { return f.time <= r.t + 1e-12; });
+    const bool cond = relativeOnTop(sim.scene()) && r.s >= 1 && !(r.degraded & (kScaled | kInfeasible)) &&
+                      !faultActive;
+    if (cond && !holding) {
+      holding = true;
+      holdSince = r.t;
+      settle = 1.5 * std::log(std::max(r.rel_pos_error, kTol) / kTol) / kR + 0.05;
+    } else if (!cond) {
+      holding = false;
+    }
+    if (holding && r.t - holdSince >= settle) {
+      ++res.checkedSteps;
+      res.maxErrChecked = std::max(res.maxErrChecked, r.rel_pos_error);
+      if (r.rel_pos_error > kTol) {
+        ++res.violations;
+        if (r.rel_pos_error > res.worstErr) {
+          res.worstErr = r.rel_pos_error;
+          res.worstT = r.t;
+          res.worstFlags = r.degraded;
+        }
+      }
+    }
+  }
+  return res;
+}
+
+}  // namespace
+
+class TestSoak : public QObject {
+  Q_OBJECT
+ private slots:
+  void presets_data();
+  void presets();
+};
+
+void TestSoak::presets_data() {
+  QTest::addColumn<QString>("file");
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(DAL_SCENES_DIR))
+    if (e.path().extension() == ".json") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) QTest::newRow(fs::path(f).stem().string().c_str()) << QString::fromStdString(f);
+}
+
+void TestSoak::presets() {
+  QFETCH(QString, file);
+  const Scene preset = loadScene(file.toStdString()).scene;
+  if (preset.space() != Space::Planar) QSKIP("spatial scene");
+  const double seconds = soakSeconds();
+  const long rss0 = vmRssKb();
+  const SoakResult a = soak(preset, seconds, 12345);
+  const long rss1 = vmRssKb();
+  qInfo("%s: %g s at dt %g: %d steps, %d edits (%d refused), relative bound checked on %d steps, "
+        "max checked error %.3g m, %d violations (worst %.3g m at t %.2f s, flags 0x%x), VmRSS %ld -> %ld kB",
+        QTest::currentDataTag(), seconds, preset.dt, a.steps, a.edits, a.refused, a.checkedSteps,
+        a.maxErrChecked, a.violations, a.worstErr, a.worstT, a.worstFlags, rss0, rss1);
+  QVERIFY2(a.finite, qPrintable(QString("non-finite q at t = %1 s").arg(a.firstNonFiniteT)));
+  QVERIFY(a.edits > 0);
+  if (preset.controller.wrench == Wrench::Identity) {
+    qInfo("%s: identity wrench: relative bound not asserted (drift by design), max %.3g m", QTest::currentDataTag(),
+          a.maxErrChecked);
+  } else
+  QVERIFY2(a.violations == 0,
+           qPrintable(QString("relative error %1 m > %2 m at t = %3 s (flags 0x%4)")
+                          .arg(a.worstErr).arg(kTol).arg(a.worstT).arg(a.worstFlags, 0, 16)));
+  // Flat memory: the recorder is capped, nothing else may grow with the run length.
+  QVERIFY2(rss1 - rss0 < 16 * 1024, qPrintable(QString("VmRSS grew by %1 kB").arg(rss1 - rss0)));
+  // Same seed, same trajectory, bit for bit.
+  const SoakResult b = soak(preset, seconds, 12345);
+  QCOMPARE(b.hash, a.hash);
+  QCOMPARE(b.steps, a.steps);
+}
+
+QTEST_APPLESS_MAIN(TestSoak)
+#include "test_soak.moc"
