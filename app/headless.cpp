@@ -91,6 +91,12 @@ void ensureGui() {
   static int argc = 1;
   static char name[] = "dualarm-lab";
   static char* argv[] = {name, nullptr};
+  // Qt's note about XDG_RUNTIME_DIR (unset in CI and containers) is noise for a batch run.
+  static const QtMessageHandler previous = qInstallMessageHandler(
+      [](QtMsgType t, const QMessageLogContext& c, const QString& m) {
+        if (t == QtWarningMsg && m.startsWith("QStandardPaths:")) return;
+        if (previous) previous(t, c, m);
+      });
   static QGuiApplication app(argc, argv);
 }
 

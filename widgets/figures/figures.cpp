@@ -180,7 +180,9 @@ void drawPanel(QPainter& g, const QRectF& area, const Panel& p) {
   if (x1 - x0 <= 0) x0 -= 0.5, x1 += 0.5;
   if (!p.xcats.empty()) x0 -= 0.5, x1 += 0.5;
   if (p.logy) {
-    // Whole decades around the data, at least one.
+    // Whole decades around the data, at most nine below the peak: round-off zeros (1e-16)
+    // would otherwise squash the part that matters; smaller values sit on the floor.
+    y0 = std::max(y0, y1 * 1e-9);
     y0 = std::pow(10.0, std::floor(std::log10(y0)));
     y1 = std::pow(10.0, std::ceil(std::log10(y1)));
     if (y1 <= y0) y1 = y0 * 10;
@@ -274,7 +276,7 @@ void drawPanel(QPainter& g, const QRectF& area, const Panel& p) {
         open = false;
         continue;
       }
-      const QPointF a = m(q.x(), q.y());
+      const QPointF a = m(q.x(), p.logy ? std::max(q.y(), y0) : q.y());
       if (open) path.lineTo(a);
       else path.moveTo(a);
       open = true;

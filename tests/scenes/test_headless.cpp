@@ -1,0 +1,298 @@
+// The headless runner as a user calls it: the built dualarm-lab binary, run with QProcess
+// on the test scenes in tests/data/headless, checked through its exit codes and files.
+#include <QDir>
+#include <QFile>
+#include <QImage>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QSet>
+#include <QTemporaryDir>
+#include <QtTest>
+
+namespace {
+
+const QString kApp = QStringLiteral(DAL_APP_PATH);
+const QString kData = QStringLiteral(DAL_HEADLESS_DATA_DIR);
+const QString kScene = kData + "/two_arm_line.json";
+const QString kBaxter = kData + "/baxter_planar.json";
+
+struct Result {
+  int code = -1;
+  QString out, err;
+};
+
+Result run(const QStringList& args) {
+  QProcess p;
+  p.setProgram(kApp);
+  p.setArguments(args);
+  auto env = QProcessEnvironment::systemEnvironment();
+  env.insert("QT_QPA_PLATFORM", "offscreen");
+  p.setProcessEnvironment(env);
+  p.start();
+  Result r;
+  if (!p.waitForFinished(120000)) {
+    p.kill();
+    p.waitForFinished();
+    r.err = "timed out";
+    return r;
+  }
+  r.code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
+  r.out = QString::fromUtf8(p.readAllStandardOutput());
+  r.err = QString::fromUtf8(p.readAllStandardError());
+  return r;
+}
+
+QByteArray readAll(const QString& path) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly)) return {};
+  return f.readAll();
+}
+
+QJsonObject readJson(const QString& path) { return QJsonDocument::fromJson(readAll(path)).object(); }
+
+QStringList csvLines(const QString& path) {
+  QStringList l = QString::fromUtf8(readAll(path)).split('\n', Qt::SkipEmptyParts);
+  return l;
+}
+
+}  // namespace
+
+class TestHeadless : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void helpPrintsUsage() {
+    const Result r = run({"--help"});
+    QCOMPARE(r.code, 0);
+    QVERIFY(r.out.contains("usage:"));
+    QVERIFY(r.out.contains("--sweep"));
+  }
+
+  void runWritesConsistentSummary() {
+    QTemporaryDir dir;
+    const Result r = run({"--headless", kScene, "--out", dir.path()});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    // One line per expectation on stdout.
+    QCOMPARE(int(r.out.count("PASS ")), 3);
+
+    const QJsonObject s = readJson(dir.filePath("summary.json"));
+    for (const char* k : {"passed", "steps", "dt", "max_relative_position_error",
+                          "max_relative_orientation_error", "max_path_error",
+                          "min_obstacle_distance", "joint_limit_violations",
+                          "max_joint_limit_violation", "velocity_bound_violations",
+                          "min_task_scaling", "contacts", "wall_time_s", "expectations", "scene",
+                          "warnings", "metrics"})
+      QVERIFY2(s.contains(k), k);
+    QCOMPARE(s["scene"].toString(), QString("headless_two_arm_line"));
+    QVERIFY(s["passed"].toBool());
+    QCOMPARE(s["dt"].toDouble(), 0.005);
+    QCOMPARE(s["steps"].toInt(), 600);  // 3 s at 5 ms
+    QVERIFY(s["min_obstacle_distance"].isDouble());
+    QVERIFY(s["min_obstacle_distance"].toDouble() > 0);
+    QVERIFY(s["max_relative_position_error"].toDouble() < 1e-3);
+    QVERIFY(s["min_task_scaling"].toDouble() > 0 && s["min_task_scaling"].toDouble() <= 1);
+    QCOMPARE(s["metrics"].toObject()["max_path_error"].toDouble(), s["max_path_error"].toDouble());
+    const QJsonArray ex = s["expectations"].toArray();
+    QCOMPARE(int(ex.size()), 3);
+    for (const auto& e : ex) {
+      const QJsonObject o = e.toObject();
+      QVERIFY(o["passed"].toBool());
+      QVERIFY(o.contains("metric") && o.contains("value") && o.contains("min") && o.contains("max"));
+      QCOMPARE(o["value"].toDouble(), s["metrics"].toObject()[o["metric"].toString()].toDouble());
+    }
+
+    // CSV: a header plus one row per step, starting at t = 0, ending one dt before the end.
+    const QStringList lines = csvLines(dir.filePath("trajectory.csv"));
+    QCOMPARE(int(lines.size()), s["steps"].toInt() + 1);
+    QVERIFY(lines[0].startsWith("t,q_A1,"));
+    QCOMPARE(lines[1].section(',', 0, 0).toDouble(), 0.0);
+    QCOMPARE(lines.last().section(',', 0, 0).toDouble(), 2.995);
+    // The largest path error in the CSV is the summary's.
+    const int col = lines[0].split(',').indexOf("path_error");
+    QVERIFY(col > 0);
+    double mx = 0;
+    for (int i = 1; i < lines.size(); ++i) mx = std::max(mx, lines[i].split(',')[col].toDouble());
+    QCOMPARE(mx, s["max_path_error"].toDouble());
+  }
+
+  void runsAreDeterministic() {
+    QTemporaryDir a, b;
+    QCOMPARE(run({"--headless", kScene, "--out", a.path(), "--quiet"}).code, 0);
+    QCOMPARE(run({"--headless", kScene, "--out", b.path(), "--quiet"}).code, 0);
+    const QByteArray x = readAll(a.filePath("trajectory.csv"));
+    QVERIFY(x.size() > 1000);
+    QCOMPARE(x, readAll(b.filePath("trajectory.csv")));
+  }
+
+  void setChangesTheRun() {
+    QTemporaryDir a, b;
+    QCOMPARE(run({"--headless", kScene, "--out", a.path(), "--quiet"}).code, 0);
+    const Result r = run({"--headless", kScene, "--out", b.path(), "--quiet", "--set",
+                          "tasks[1].path.speed=0.3", "--duration", "1.5"});
+    QVERIFY2(r.code == 0 || r.code == 1, qPrintable(r.err));
+    const QJsonObject sa = readJson(a.filePath("summary.json"));
+    const QJsonObject sb = readJson(b.filePath("summary.json"));
+    QCOMPARE(sb["steps"].toInt(), 300);
+    QVERIFY(sb["overrides"].toArray().contains(QJsonValue("tasks[1].path.speed=0.3")));
+    // Three times the speed needs more than the 1 rad/s bounds: SNS scales the path
+    // (s < 1, 3.21) and the master falls behind it.
+    QCOMPARE(sa["min_task_scaling"].toDouble(), 1.0);
+    QVERIFY(sb["min_task_scaling"].toDouble() < 0.9);
+    QVERIFY(sb["max_path_error"].toDouble() > 2 * sa["max_path_error"].toDouble());
+    QCOMPARE(sb["velocity_bound_violations"].toInt(), 0);
+  }
+
+  void badSetPathExits2NamingThePath() {
+    QTemporaryDir d;
+    Result r = run({"--headless", kScene, "--out", d.path(), "--set", "tasks[1].gian=2"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("tasks[1].gian"), qPrintable(r.err));
+    r = run({"--headless", kScene, "--set", "arms[4].q0=[0,0,0]"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("arms[4]"), qPrintable(r.err));
+    // A value the scene format rejects names the same path the file uses.
+    r = run({"--headless", kScene, "--set", "sim.dt=-1"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("sim.dt"), qPrintable(r.err));
+    QVERIFY(!QFile::exists(d.filePath("summary.json")));
+  }
+
+  void malformedSceneExits2NamingTheFile() {
+    QTemporaryDir d;
+    const QString bad = d.filePath("broken.json");
+    QFile f(bad);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(readAll(kScene).left(400));  // cut in the middle of the arms
+    f.close();
+    Result r = run({"--headless", bad, "--out", d.path()});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains(bad), qPrintable(r.err));
+    QVERIFY(!QFile::exists(d.filePath("trajectory.csv")));
+    r = run({"--headless", d.filePath("missing.json")});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("missing.json"), qPrintable(r.err));
+    r = run({"--headless", kScene, "--no-such-option"});
+    QCOMPARE(r.code, 2);
+    QVERIFY(r.err.contains("--no-such-option"));
+  }
+
+  void failingExpectationExits1() {
+    QTemporaryDir d;
+    Result r = run({"--headless", kScene, "--out", d.path(), "--set",
+                    "expectations.max_path_error.max=1e-9"});
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.out.contains("FAIL max_path_error"), qPrintable(r.out));
+    QVERIFY(!readJson(d.filePath("summary.json"))["passed"].toBool());
+    // An expectation on a metric that does not exist fails and says so.
+    r = run({"--headless", kScene, "--set", "expectations.max_wobble.max=1"});
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.out.contains("max_wobble: unknown metric"), qPrintable(r.out));
+  }
+
+  void figuresArePngAndSvgAndNotBlank() {
+    QTemporaryDir d;
+    const QString figs = d.filePath("figs");  // created by the runner
+    const Result r = run({"--headless", kScene, "--figures", figs, "--quiet"});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    for (const char* stem : {"configuration", "joint_positions", "joint_velocities", "errors",
+                             "obstacle_distance", "relative_manipulability", "scale_factor"}) {
+      const QString png = figs + "/" + stem + ".png", svg = figs + "/" + stem + ".svg";
+      QImage img(png);
+      QVERIFY2(!img.isNull(), qPrintable(png));
+      QVERIFY(img.width() >= 800 && img.height() >= 300);
+      QSet<QRgb> colours;
+      for (int y = 0; y < img.height() && colours.size() < 10; y += 7)
+        for (int x = 0; x < img.width(); x += 7) colours.insert(img.pixel(x, y));
+      QVERIFY2(colours.size() > 2, qPrintable(png + " is blank"));
+      const QByteArray s = readAll(svg);
+      QVERIFY2(s.contains("<svg") && s.contains("</svg>"), qPrintable(svg));
+      QVERIFY(s.size() > 2000);
+    }
+  }
+
+  void sweepWritesOneRowPerCombination() {
+    QTemporaryDir d;
+    const Result r = run({"--headless", kScene, "--out", d.path(), "--figures", d.path(),
+                          "--duration", "1", "--sweep", "faults[0].time=0.2,0.5,0.8", "--sweep",
+                          "faults[0].reduction=0.5,0.8"});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    const QStringList lines = csvLines(d.filePath("sweep.csv"));
+    QCOMPARE(int(lines.size()), 1 + 3 * 2);
+    QVERIFY(lines[0].startsWith("run,faults[0].time,faults[0].reduction,passed,"));
+    QVERIFY(lines[0].contains("final_r_A1"));
+    // Deterministic order: first sweep slowest, values as given.
+    QCOMPARE(lines[1].section(',', 1, 2), QString("0.2,0.5"));
+    QCOMPARE(lines[2].section(',', 1, 2), QString("0.2,0.8"));
+    QCOMPARE(lines[6].section(',', 1, 2), QString("0.8,0.8"));
+    QCOMPARE(int(r.out.count("\nrun ")) + (r.out.startsWith("run ") ? 1 : 0), 6);
+    QVERIFY(!QImage(d.filePath("sweep_final_r_X.png")).isNull());
+    // The same combination alone gives the same numbers as in the sweep.
+    QTemporaryDir one;
+    QCOMPARE(run({"--headless", kScene, "--out", one.path(), "--quiet", "--duration", "1", "--set",
+                  "faults[0].time=0.8", "--set", "faults[0].reduction=0.8"})
+                 .code,
+             0);
+    const QJsonObject s = readJson(one.filePath("summary.json"));
+    const QStringList head = lines[0].split(',');
+    const QStringList row = lines[6].split(',');
+    QCOMPARE(row[head.indexOf("max_path_error")].toDouble(), s["max_path_error"].toDouble());
+    // A bad sweep path stops before any run.
+    const Result bad = run({"--headless", kScene, "--out", d.path(), "--sweep", "faults[3].time=1,2"});
+    QCOMPARE(bad.code, 2);
+    QVERIFY(bad.err.contains("faults[3]"));
+  }
+
+  void exportAndReplayBaxter() {
+    QTemporaryDir d;
+    const QString csv = d.filePath("baxter.csv");
+    Result r = run({"--headless", kBaxter, "--export", "baxter-csv", "--out", csv});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    const QStringList lines = csvLines(csv);
+    QVERIFY(lines[0].startsWith("time,left_s0,left_s1,"));
+    QCOMPARE(int(lines.size()), 1 + 251);  // 2.5 s at 100 Hz, both ends
+    r = run({"--headless", "--replay", csv, "--robot", "baxter", "--max-drift", "0.001"});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    QVERIFY(r.out.contains("251 points"));
+    QVERIFY2(r.out.contains("PASS relative pose drift"), qPrintable(r.out));
+    // Wrong robot for the file: a consistency failure.
+    r = run({"--headless", "--replay", csv, "--robot", "lwr4plus"});
+    QCOMPARE(r.code, 1);
+    r = run({"--headless", "--replay", csv, "--robot", "no_such_robot"});
+    QCOMPARE(r.code, 2);
+    QVERIFY(r.err.contains("no_such_robot"));
+    r = run({"--headless", "--replay", d.filePath("none.csv"), "--robot", "baxter"});
+    QCOMPARE(r.code, 2);
+    QVERIFY(r.err.contains("none.csv"));
+  }
+
+  void exportRefusesAndValidates() {
+    QTemporaryDir d;
+    Result r = run({"--headless", kBaxter, "--export", "pdf", "--out", d.filePath("x")});
+    QCOMPARE(r.code, 2);
+    QVERIFY(r.err.contains("baxter-csv") && r.err.contains("ros-yaml") && r.err.contains("krl"));
+    // Inline planar chains stand for no robot.
+    r = run({"--headless", kScene, "--export", "csv", "--out", d.filePath("x.csv")});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("stands for no real robot"), qPrintable(r.err));
+    // Past the velocity limit (joints overridden faster than Baxter's 1.5 rad/s, path sped
+    // up): refused and nothing written; --force writes and says so.
+    const QStringList fast = {"--headless", kBaxter, "--export", "baxter-csv", "--out",
+                              d.filePath("fast.csv"),
+                              "--set", "arms[0].joints=[{\"velocity\":10},{\"velocity\":10},{\"velocity\":10}]",
+                              "--set", "arms[1].joints=[{\"velocity\":10},{\"velocity\":10},{\"velocity\":10}]",
+                              "--set", "tasks[1].path.speed=1.5", "--set", "tasks[1].path.to=[0.5647,0.3]"};
+    r = run(fast);
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.contains("refused"), qPrintable(r.err));
+    QVERIFY(!QFile::exists(d.filePath("fast.csv")));
+    r = run(QStringList(fast) << "--force");
+    QCOMPARE(r.code, 0);
+    QVERIFY(r.err.contains("forced"));
+    QVERIFY(QFile::exists(d.filePath("fast.csv")));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestHeadless)
+#include "test_headless.moc"
