@@ -116,6 +116,19 @@ void requireAfter(const Trajectory& tr, double t, const std::string& where) {
                 num(tr.points.back().t) + " s (times must increase strictly)");
 }
 
+/// Importers reject absurd magnitudes, so that resampling and finite differences of an
+/// accepted file stay finite.
+constexpr double kMaxMagnitude = 1e6;  // rad, rad/s
+void requirePlausible(const TrajectoryPoint& p, const std::vector<std::string>& names, const std::string& where) {
+  for (size_t i = 0; i < p.q.size(); ++i)
+    if (!(std::abs(p.q[i]) <= kMaxMagnitude))
+      throw Error(where + ": position of " + names[i] + " (" + num(p.q[i]) + " rad) is not a plausible joint angle");
+  for (size_t i = 0; i < p.dq.size(); ++i)
+    if (!(std::abs(p.dq[i]) <= kMaxMagnitude))
+      throw Error(where + ": velocity of " + names[i] + " (" + num(p.dq[i]) + " rad/s) is not plausible");
+  if (!(std::abs(p.t) <= 1e9)) throw Error(where + ": time " + num(p.t) + " s is not plausible");
+}
+
 void requireNames(const Trajectory& tr, const std::vector<std::string>& expected,
                   const std::string& format) {
   if (tr.joint_names != expected)
@@ -236,6 +249,7 @@ Trajectory parseBaxterCsv(const std::string& text, const std::string& source) {
     p.t = v[0];
     p.q.assign(v.begin() + 1, v.begin() + 8);
     p.q.insert(p.q.end(), v.begin() + 9, v.begin() + 16);
+    requirePlausible(p, tr.joint_names, at);
     tr.points.push_back(std::move(p));
   }
   if (tr.points.empty()) throw Error(source + ": no rows after the header");
@@ -304,80 +318,85 @@ Trajectory parseRosYaml(const std::string& text, const std::string& source) {
   }
   if (docs.empty()) throw Error(source + ": no YAML document");
   Trajectory tr;
-  std::set<std::string> seen;
-  for (size_t d = 0; d < docs.size(); ++d) {
-    const YAML::Node& doc = docs[d];
-    const std::string atDoc = source + ": document " + std::to_string(d + 1);
-    auto lineOf = [](const YAML::Node& n) { return " (line " + std::to_string(n.Mark().line + 1) + ")"; };
-    if (!doc.IsMap()) throw Error(atDoc + ": expected a trajectory_msgs/JointTrajectory mapping");
-    const YAML::Node names = doc["joint_names"];
-    if (!names || !names.IsSequence() || names.size() == 0)
-      throw Error(atDoc + ": joint_names is missing or not a list of names");
-    const size_t first = tr.joint_names.size();
-    for (const auto& n : names) {
-      if (!n.IsScalar()) throw Error(atDoc + lineOf(n) + ": joint_names holds a non-name");
-      const std::string s = n.as<std::string>();
-      if (!seen.insert(s).second) throw Error(atDoc + lineOf(n) + ": joint '" + s + "' appears twice");
-      tr.joint_names.push_back(s);
-    }
-    const size_t count = tr.joint_names.size() - first;
-    const YAML::Node pts = doc["points"];
-    if (!pts || !pts.IsSequence() || pts.size() == 0) throw Error(atDoc + ": points is missing or empty");
-    if (d > 0 && pts.size() != tr.points.size())
-      throw Error(atDoc + ": " + std::to_string(pts.size()) + " points, document 1 has " +
-                  std::to_string(tr.points.size()) + " (all arms must share the times)");
-    for (size_t k = 0; k < pts.size(); ++k) {
-      const YAML::Node& p = pts[k];
-      const std::string at = atDoc + ", point " + std::to_string(k) + lineOf(p);
-      if (!p.IsMap()) throw Error(at + ": expected a mapping with positions and time_from_start");
-      auto vector = [&](const char* key, bool required) {
-        std::vector<double> v;
-        const YAML::Node n = p[key];
-        if (!n) {
-          if (required) throw Error(at + ": " + key + " is missing");
+  try {  // node conversions throw YAML exceptions too
+    std::set<std::string> seen;
+    for (size_t d = 0; d < docs.size(); ++d) {
+      const YAML::Node& doc = docs[d];
+      const std::string atDoc = source + ": document " + std::to_string(d + 1);
+      auto lineOf = [](const YAML::Node& n) { return " (line " + std::to_string(n.Mark().line + 1) + ")"; };
+      if (!doc.IsMap()) throw Error(atDoc + ": expected a trajectory_msgs/JointTrajectory mapping");
+      const YAML::Node names = doc["joint_names"];
+      if (!names || !names.IsSequence() || names.size() == 0)
+        throw Error(atDoc + ": joint_names is missing or not a list of names");
+      const size_t first = tr.joint_names.size();
+      for (const auto& n : names) {
+        if (!n.IsScalar()) throw Error(atDoc + lineOf(n) + ": joint_names holds a non-name");
+        const std::string s = n.as<std::string>();
+        if (!seen.insert(s).second) throw Error(atDoc + lineOf(n) + ": joint '" + s + "' appears twice");
+        tr.joint_names.push_back(s);
+      }
+      const size_t count = tr.joint_names.size() - first;
+      const YAML::Node pts = doc["points"];
+      if (!pts || !pts.IsSequence() || pts.size() == 0) throw Error(atDoc + ": points is missing or empty");
+      if (d > 0 && pts.size() != tr.points.size())
+        throw Error(atDoc + ": " + std::to_string(pts.size()) + " points, document 1 has " +
+                    std::to_string(tr.points.size()) + " (all arms must share the times)");
+      for (size_t k = 0; k < pts.size(); ++k) {
+        const YAML::Node& p = pts[k];
+        const std::string at = atDoc + ", point " + std::to_string(k) + lineOf(p);
+        if (!p.IsMap()) throw Error(at + ": expected a mapping with positions and time_from_start");
+        auto vector = [&](const char* key, bool required) {
+          std::vector<double> v;
+          const YAML::Node n = p[key];
+          if (!n) {
+            if (required) throw Error(at + ": " + key + " is missing");
+            return v;
+          }
+          if (!n.IsSequence()) throw Error(at + ": " + key + " is not a list");
+          if (n.size() != count)
+            throw Error(at + ": " + key + " has " + std::to_string(n.size()) + " values for " +
+                        std::to_string(count) + " joints");
+          for (size_t i = 0; i < n.size(); ++i) {
+            double x;
+            if (!n[i].IsScalar() || !parseNumber(n[i].Scalar(), x) || !std::isfinite(x))
+              throw Error(at + ": " + key + "[" + std::to_string(i) + "] (" + tr.joint_names[first + i] +
+                          ") is not a finite number: '" + (n[i].IsScalar() ? n[i].Scalar() : "?") + "'");
+            v.push_back(x);
+          }
           return v;
-        }
-        if (!n.IsSequence()) throw Error(at + ": " + key + " is not a list");
-        if (n.size() != count)
-          throw Error(at + ": " + key + " has " + std::to_string(n.size()) + " values for " +
-                      std::to_string(count) + " joints");
-        for (size_t i = 0; i < n.size(); ++i) {
+        };
+        const auto q = vector("positions", true);
+        const auto dq = vector("velocities", false);
+        const YAML::Node tfs = p["time_from_start"];
+        if (!tfs || !tfs.IsMap()) throw Error(at + ": time_from_start {secs, nsecs} is missing");
+        auto part = [&](const char* a, const char* b) {  // ROS 1 secs/nsecs or ROS 2 sec/nanosec
+          const YAML::Node n = tfs[a] ? tfs[a] : tfs[b];
           double x;
-          if (!n[i].IsScalar() || !parseNumber(n[i].Scalar(), x) || !std::isfinite(x))
-            throw Error(at + ": " + key + "[" + std::to_string(i) + "] (" + tr.joint_names[first + i] +
-                        ") is not a finite number: '" + (n[i].IsScalar() ? n[i].Scalar() : "?") + "'");
-          v.push_back(x);
+          if (!n || !n.IsScalar() || !parseNumber(n.Scalar(), x) || x != std::floor(x) || x < 0)
+            throw Error(at + ": time_from_start." + a + " is missing or not a non-negative integer");
+          return x;
+        };
+        const double secs = part("secs", "sec"), nsecs = part("nsecs", "nanosec");
+        if (nsecs >= 1e9) throw Error(at + ": time_from_start.nsecs " + num(nsecs) + " is not below 1e9");
+        const double t = secs + nsecs * 1e-9;
+        requirePlausible({t, q, dq}, std::vector<std::string>(tr.joint_names.begin() + first, tr.joint_names.end()), at);
+        if (d == 0) {
+          requireAfter(tr, t, at);
+          tr.points.push_back({t, q, dq});
+        } else {
+          TrajectoryPoint& tp = tr.points[k];
+          if (std::abs(tp.t - t) > 5e-10)
+            throw Error(at + ": time " + num(t) + " s differs from document 1's " + num(tp.t) +
+                        " s at this point (all arms must share the times)");
+          if (tp.dq.empty() != dq.empty())
+            throw Error(at + ": velocities given in one document and not in the other");
+          tp.q.insert(tp.q.end(), q.begin(), q.end());
+          tp.dq.insert(tp.dq.end(), dq.begin(), dq.end());
         }
-        return v;
-      };
-      const auto q = vector("positions", true);
-      const auto dq = vector("velocities", false);
-      const YAML::Node tfs = p["time_from_start"];
-      if (!tfs || !tfs.IsMap()) throw Error(at + ": time_from_start {secs, nsecs} is missing");
-      auto part = [&](const char* a, const char* b) {  // ROS 1 secs/nsecs or ROS 2 sec/nanosec
-        const YAML::Node n = tfs[a] ? tfs[a] : tfs[b];
-        double x;
-        if (!n || !n.IsScalar() || !parseNumber(n.Scalar(), x) || x != std::floor(x) || x < 0)
-          throw Error(at + ": time_from_start." + a + " is missing or not a non-negative integer");
-        return x;
-      };
-      const double secs = part("secs", "sec"), nsecs = part("nsecs", "nanosec");
-      if (nsecs >= 1e9) throw Error(at + ": time_from_start.nsecs " + num(nsecs) + " is not below 1e9");
-      const double t = secs + nsecs * 1e-9;
-      if (d == 0) {
-        requireAfter(tr, t, at);
-        tr.points.push_back({t, q, dq});
-      } else {
-        TrajectoryPoint& tp = tr.points[k];
-        if (std::abs(tp.t - t) > 5e-10)
-          throw Error(at + ": time " + num(t) + " s differs from document 1's " + num(tp.t) +
-                      " s at this point (all arms must share the times)");
-        if (tp.dq.empty() != dq.empty())
-          throw Error(at + ": velocities given in one document and not in the other");
-        tp.q.insert(tp.q.end(), q.begin(), q.end());
-        tp.dq.insert(tp.dq.end(), dq.begin(), dq.end());
       }
     }
+  } catch (const YAML::Exception& e) {
+    throw Error(source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
   tr.robot = robotFromNames(tr.joint_names);
   setRateFromTimes(tr);
@@ -474,7 +493,8 @@ Trajectory parseKrl(const std::string& text, const std::string& source) {
     requireAfter(tr, t, at);
     TrajectoryPoint p;
     p.t = t;
-    for (int i = 0; i < 7; ++i) p.q.push_back(deg[i] * kPi / 180.0);
+    for (int i = 0; i < 7; ++i) p.q.push_back(deg[i] / 180.0 * kPi);
+    requirePlausible(p, tr.joint_names, at);
     tr.points.push_back(std::move(p));
   }
   if (!inDef) throw Error(source + ":1: no 'DEF replay( )'");
@@ -576,6 +596,7 @@ Trajectory parsePlainCsv(const std::string& text, const std::string& source, con
     p.t = v[0];
     p.q.assign(v.begin() + 1, v.begin() + 1 + n);
     if (!vel.empty()) p.dq.assign(v.begin() + 1 + n, v.end());
+    requirePlausible(p, tr.joint_names, at);
     tr.points.push_back(std::move(p));
   }
   if (tr.points.empty()) throw Error(source + ": no rows after the header");
@@ -594,7 +615,11 @@ Trajectory parsePlainCsv(const std::string& text, const std::string& source, con
         throw Error(where + ": /joint_names differ from the CSV header (" + joinNames(tr.joint_names) + ")");
       if (j.contains("robot")) tr.robot = j["robot"].get<std::string>();
       if (j.contains("scene")) tr.scene = j["scene"].get<std::string>();
-      if (j.contains("rate_hz")) tr.rate_hz = j["rate_hz"].get<double>();
+      if (j.contains("rate_hz")) {
+        const double r = j["rate_hz"].get<double>();
+        if (!(r > 0) || !std::isfinite(r)) throw Error(where + ": /rate_hz must be a positive number");
+        tr.rate_hz = r;
+      }
     } catch (const nlohmann::json::type_error& e) {
       throw Error(where + ": wrong type: " + e.what());
     }
@@ -654,9 +679,9 @@ Trajectory resample(const Trajectory& tr, double rate_hz) {
     } else {
       const TrajectoryPoint &a = tr.points[seg], &b = tr.points[seg + 1];
       const double s = std::clamp((t - (a.t - t0)) / (b.t - a.t), 0.0, 1.0);
-      for (size_t i = 0; i < n; ++i) p.q.push_back(a.q[i] + s * (b.q[i] - a.q[i]));
+      for (size_t i = 0; i < n; ++i) p.q.push_back((1 - s) * a.q[i] + s * b.q[i]);
       if (vel)
-        for (size_t i = 0; i < n; ++i) p.dq.push_back(a.dq[i] + s * (b.dq[i] - a.dq[i]));
+        for (size_t i = 0; i < n; ++i) p.dq.push_back((1 - s) * a.dq[i] + s * b.dq[i]);
     }
     out.points.push_back(std::move(p));
   }
