@@ -75,6 +75,7 @@ struct Panel {
   std::vector<QRectF> extent;            // extra data extents (configuration drawing)
   std::function<void(QPainter&, const Mapper&)> draw;  // drawn under the lines
   std::vector<LegendEntry> extra_legend;
+  bool legend = true;
 };
 
 struct Figure {
@@ -107,7 +108,7 @@ QString tickLabel(double v, double step) {
   const double a = std::abs(v);
   if (a >= 1e5 || a < 1e-3) return QString::number(v, 'e', 1);
   const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
-  return QString::number(v, 'f', std::min(decimals, 6));
+  return QString::number(v, 'f', std::min(decimals, 8));
 }
 
 QString decadeLabel(int k) { return k == 0 ? "1" : QString("1e%1").arg(k); }
@@ -166,7 +167,7 @@ void drawLegend(QPainter& g, const QRectF& plot, const std::vector<LegendEntry>&
 }
 
 void drawPanel(QPainter& g, const QRectF& area, const Panel& p) {
-  const QRectF plot(area.left() + 78, area.top() + 30, area.width() - 78 - 16,
+  const QRectF plot(area.left() + 90, area.top() + 30, area.width() - 90 - 16,
                     area.height() - 30 - 48);
   Mapper m;
   m.rect = plot;
@@ -178,7 +179,12 @@ void drawPanel(QPainter& g, const QRectF& area, const Panel& p) {
   if (p.ymin) y0 = *p.ymin;
   if (p.ymax) y1 = *p.ymax;
   if (x1 - x0 <= 0) x0 -= 0.5, x1 += 0.5;
-  if (!p.xcats.empty()) x0 -= 0.5, x1 += 0.5;
+  if (!p.xcats.empty()) {
+    x0 -= 0.5, x1 += 0.5;
+  } else if (std::any_of(p.lines.begin(), p.lines.end(), [](const Line& l) { return l.markers; })) {
+    const double pad = 0.04 * (x1 - x0);  // markers at the ends stay whole
+    x0 -= pad, x1 += pad;
+  }
   if (p.logy) {
     // Whole decades around the data, at most nine below the peak: round-off zeros (1e-16)
     // would otherwise squash the part that matters; smaller values sit on the floor.
@@ -187,9 +193,14 @@ void drawPanel(QPainter& g, const QRectF& area, const Panel& p) {
     y1 = std::pow(10.0, std::ceil(std::log10(y1)));
     if (y1 <= y0) y1 = y0 * 10;
   } else {
-    if (y1 - y0 <= 1e-12 * std::max(1.0, std::abs(y0))) {
-      const double h = std::max(std::abs(y0) * 0.1, 1e-6);
-      y0 -= h, y1 += h;
+    // Spans below 1e-4 of the magnitude are round-off, not signal: show them flat.
+    const double minSpan = std::max(1e-4 * std::max(std::abs(y0), std::abs(y1)), 1e-9);
+    if (y1 - y0 < minSpan) {
+      const double c = 0.5 * (y0 + y1);
+      const double h = y1 - y0 <= 1e-12 * std::max(1.0, std::abs(c))
+                           ? (std::abs(c) < 1e-12 ? 1.0 : std::abs(c) * 0.1)
+                           : 0.5 * minSpan;
+      y0 = c - h, y1 = c + h;
     }
     const double pad = 0.06 * (y1 - y0);
     if (!p.ymin) y0 -= pad;
@@ -216,7 +227,7 @@ void drawPanel(QPainter& g, const QRectF& area, const Panel& p) {
   g.drawText(QRectF(plot.left(), plot.bottom() + 24, plot.width(), 22), Qt::AlignCenter,
              qs(p.xlabel));
   g.save();
-  g.translate(area.left() + 14, plot.center().y());
+  g.translate(area.left() + 12, plot.center().y());
   g.rotate(-90);
   g.drawText(QRectF(-plot.height() / 2, -10, plot.height(), 22), Qt::AlignCenter, qs(p.ylabel));
   g.restore();
@@ -295,6 +306,7 @@ void drawPanel(QPainter& g, const QRectF& area, const Panel& p) {
   g.setBrush(Qt::NoBrush);
   g.drawRect(plot);
 
+  if (!p.legend) return;
   std::vector<LegendEntry> legend = p.extra_legend;
   for (const Line& l : p.lines)
     if (!l.label.empty()) legend.push_back({l.label, l.color, l.style, l.width, false});
@@ -788,6 +800,7 @@ void renderSweepFigure(const SweepFigure& fig, const std::string& stem) {
     p.xlabel = fig.xlabel;
     p.ylabel = sp.ylabel;
     p.xcats = fig.x_categories;
+    p.legend = f.panels.empty();  // the groups are the same in every panel
     for (size_t k = 0; k < sp.series.size(); ++k) {
       const SweepSeries& ss = sp.series[k];
       Line l;
