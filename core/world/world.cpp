@@ -633,6 +633,8 @@ void World::step(double dt) {
       report(kMaxLinks * kMaxObstacles + j, Contact::Body::Object, -1, -1, j);
 }
 
+// |w_a| of (5.4) per arm: the minimum over links and obstacles of the surface distance, with
+// the closest point on the link's axis for the point Jacobian of (5.5).
 void World::refreshDistances() {
   Impl& w = *impl_;
   closest_ = ObstacleDistance{};

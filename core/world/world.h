@@ -42,6 +42,9 @@ struct Contact {
 
 class World {
  public:
+  /// Planar scenes only: a spatial scene gives an empty world (no obstacles, contacts or
+  /// distances). Throws dal::Error for bad sizes (non-positive radii, more than
+  /// kMaxObstacles obstacles, missing link widths, ...).
   explicit World(const Scene& scene);
   ~World();
   World(const World&) = delete;
@@ -59,6 +62,8 @@ class World {
   /// Throws dal::Error for an arm index outside 0..1.
   const ObstacleDistance& closestForArm(int arm) const;
 
+  /// Touching pairs of a link or the held object with an obstacle (obstacle-obstacle pairs
+  /// are not reported), at most kMaxContacts per step, in (arm, link, obstacle) order.
   int contactCount() const { return contact_count_; }
   /// Throws dal::Error for i outside 0..contactCount()-1.
   const Contact& contact(int i) const;
