@@ -34,16 +34,118 @@ double taskScalingFactor(const VecN& a, const VecN& b, const VecN& lower, const 
 }
 
 namespace {
-// dq = dqN + (J W)^+ (s xdot - J dqN)   (3.21), W zeroing saturated columns.
+using MatFT = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxTaskRows>;
+using MatTT = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskRows, kMaxTaskRows>;
+
+// Minimum-norm solutions y_a, y_r of J_f y = xdot and J_f y = r, J_f = the free columns of
+// J, by Householder QR of J_f^T = Q R: y = Q [R^-T b; 0]. Orthogonal, so the task error
+// stays at round-off (normal equations would square cond(J_f)). Only taken when
+// 1 / |R^-1|_F > tol, a lower bound on sigma_min: then the SVD would report full row rank
+// too. Returns false (caller uses the SVD) otherwise.
+bool reducedQR(const MatTN& J, const std::array<bool, kMaxDof>& free, double tol, const VecT& xdot,
+               const VecT& r, VecN& ya, VecN& yr, std::array<int, kMaxDof>& idx, int& nf) {
+  const int m = static_cast<int>(J.rows()), n = static_cast<int>(J.cols());
+  nf = 0;
+  for (int i = 0; i < n; ++i)
+    if (free[i]) idx[nf++] = i;
+  if (m == 0 || nf < m) return false;
+  MatFT A(nf, m);
+  for (int i = 0; i < nf; ++i)
+    for (int c = 0; c < m; ++c) A(i, c) = J(c, idx[i]);
+  std::array<double, kMaxTaskRows> tau;
+  for (int k = 0; k < m; ++k) {
+    double tail = 0;
+    for (int i = k + 1; i < nf; ++i) tail += A(i, k) * A(i, k);
+    const double c0 = A(k, k);
+    if (tail == 0) {
+      tau[k] = 0;
+      continue;
+    }
+    const double beta = -std::copysign(std::sqrt(c0 * c0 + tail), c0);
+    tau[k] = (beta - c0) / beta;
+    const double inv = 1.0 / (c0 - beta);
+    for (int i = k + 1; i < nf; ++i) A(i, k) *= inv;
+    A(k, k) = beta;
+    for (int j = k + 1; j < m; ++j) {
+      double w = A(k, j);
+      for (int i = k + 1; i < nf; ++i) w += A(i, k) * A(i, j);
+      w *= tau[k];
+      A(k, j) -= w;
+      for (int i = k + 1; i < nf; ++i) A(i, j) -= w * A(i, k);
+    }
+  }
+  for (int i = 0; i < m; ++i)
+    if (A(i, i) == 0) return false;
+  // |R^-1|_F^2 from the columns of the upper-triangular inverse.
+  MatTT Ri(m, m);
+  double fro2 = 0;
+  for (int c = 0; c < m; ++c)
+    for (int i = c; i >= 0; --i) {
+      double v = i == c ? 1.0 : 0.0;
+      for (int k = i + 1; k <= c; ++k) v -= A(i, k) * Ri(k, c);
+      Ri(i, c) = v / A(i, i);
+      fro2 += Ri(i, c) * Ri(i, c);
+    }
+  if (!(fro2 * tol * tol < 1.0)) return false;
+  // z = R^-T b (forward substitution), y = H_0 ... H_{m-1} [z; 0].
+  ya.setZero(nf);
+  yr.setZero(nf);
+  for (int i = 0; i < m; ++i) {
+    double va = xdot(i), vr = r(i);
+    for (int k = 0; k < i; ++k) {
+      va -= A(k, i) * ya(k);
+      vr -= A(k, i) * yr(k);
+    }
+    ya(i) = va / A(i, i);
+    yr(i) = vr / A(i, i);
+  }
+  for (int k = m - 1; k >= 0; --k) {
+    if (tau[k] == 0) continue;
+    double wa = ya(k), wr = yr(k);
+    for (int i = k + 1; i < nf; ++i) {
+      wa += A(i, k) * ya(i);
+      wr += A(i, k) * yr(i);
+    }
+    wa *= tau[k];
+    wr *= tau[k];
+    ya(k) -= wa;
+    yr(k) -= wr;
+    for (int i = k + 1; i < nf; ++i) {
+      ya(i) -= wa * A(i, k);
+      yr(i) -= wr * A(i, k);
+    }
+  }
+  return true;
+}
+
+// dq = dqN + (J W)^+ (s xdot - J dqN)   (3.21), W zeroing saturated columns; a = (J W)^+ xdot.
+// With need_rank > 0 the caller only wants to know whether rank(J W) < need_rank when
+// fewer free joints than that remain, so no solution is computed then.
 int reducedSolve(const MatTN& J, const VecT& xdot, const VecN& dqN,
-                 const std::array<bool, kMaxDof>& free, double s, double tol, VecN& dq, VecN& a) {
+                 const std::array<bool, kMaxDof>& free, double s, double tol, int need_rank,
+                 VecN& dq, VecN& a) {
+  const int n = static_cast<int>(J.cols()), m = static_cast<int>(J.rows());
+  VecT r(m);
+  r.noalias() = -J * dqN;
+  std::array<int, kMaxDof> idx;
+  int nf = 0;
+  VecN ya, yr;
+  if (reducedQR(J, free, tol, xdot, r, ya, yr, idx, nf)) {
+    dq = dqN;
+    a.setZero(n);
+    for (int i = 0; i < nf; ++i) {
+      a(idx[i]) = ya(i);
+      dq(idx[i]) += yr(i) + s * ya(i);
+    }
+    return m;
+  }
+  if (nf < need_rank) return nf;  // rank <= nf: the caller will discard this solution
   MatTN JW = J;
-  for (int i = 0; i < J.cols(); ++i)
+  for (int i = 0; i < n; ++i)
     if (!free[i]) JW.col(i).setZero();
   MatNT JWp;
   const int rank = pinv(JW, tol, JWp);
   a.noalias() = JWp * xdot;
-  VecT r = -J * dqN;
   dq = dqN;
   dq.noalias() += JWp * r;
   dq.noalias() += s * a;
@@ -66,7 +168,7 @@ SnsResult snsVelocity(const MatTN& J, const VecT& xdot, const VecN& lower, const
   free.fill(true);
   VecN dqN = VecN::Zero(n), a(n);
   double s = 1;
-  const int full_rank = reducedSolve(J, xdot, dqN, free, s, rank_tol, dq, a);
+  const int full_rank = reducedSolve(J, xdot, dqN, free, s, rank_tol, 0, dq, a);
   if (trace) trace->count = 0;
   double s_best = -1;
   std::array<bool, kMaxDof> free_best = free;
@@ -92,12 +194,12 @@ SnsResult snsVelocity(const MatTN& J, const VecT& xdot, const VecN& lower, const
     dqN(j) = dq(j) > upper(j) ? upper(j) : (dq(j) < lower(j) ? lower(j) : (a(j) > 0 ? upper(j) : lower(j)));
     if (trace) trace->saturated_joint[trace->count - 1] = j;
     ++res.iterations;
-    const int rank = reducedSolve(J, xdot, dqN, free, s, rank_tol, dq, a);
+    const int rank = reducedSolve(J, xdot, dqN, free, s, rank_tol, full_rank, dq, a);
     if (rank < full_rank) {  // the task can no longer be met exactly: scale it
       free = free_best;
       dqN = dqN_best;
       s = std::max(0.0, s_best);
-      reducedSolve(J, xdot, dqN, free, s, rank_tol, dq, a);
+      reducedSolve(J, xdot, dqN, free, s, rank_tol, 0, dq, a);
       if (s_best < 0) res.feasible = false;
       if (trace && trace->count < SnsTrace::kMax) {
         trace->dq[trace->count] = dq;
@@ -112,7 +214,7 @@ SnsResult snsVelocity(const MatTN& J, const VecT& xdot, const VecN& lower, const
     free = free_best;
     dqN = dqN_best;
     s = std::max(0.0, s_best);
-    reducedSolve(J, xdot, dqN, free, s, rank_tol, dq, a);
+    reducedSolve(J, xdot, dqN, free, s, rank_tol, 0, dq, a);
     if (s_best < 0) res.feasible = false;
   }
   // Round-off can leave a free joint 1e-16 past its bound; clip it (changes J dq by as much).

@@ -1,0 +1,557 @@
+// Control-loop benchmarks, each over 10 000 seeded random problems (precomputed, cycled),
+// every call timed on its own with steady_clock (about 20 ns of clock overhead included)
+// so the median and the worst call are reported, ruckig-style, not only the mean. Every
+// case also checks its answers and reports the largest error as a counter.
+//
+// Run it all (Release build, no -march=native: Debian's KDL crashes with it):
+//   cmake -S . -B build/bench -G Ninja -DCMAKE_BUILD_TYPE=Release -DDAL_BUILD_GUI=OFF -DDAL_BUILD_BENCH=ON
+//   cmake --build build/bench --target dal_bench && build/bench/tests/bench/dal_bench
+// A summary table (medians, ratios to KDL and to the targets) is printed at the end.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <kdl/chain.hpp>
+#include <kdl/chainiksolvervel_pinv.hpp>
+#include <kdl/chainiksolvervel_pinv_nso.hpp>
+#include <kdl/chainiksolvervel_wdls.hpp>
+#include <kdl/frames.hpp>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/control/controller.h"
+#include "core/control/path.h"
+#include "core/control/sns.h"
+#include "core/io/robot_io.h"
+#include "core/io/scene_io.h"
+#include "core/kinematics/relative.h"
+#include "core/math/linalg.h"
+#include "core/sim/simulation.h"
+
+using namespace dal;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr int kProblems = 10000;
+
+// Per-call timings of one benchmark; the summary reads them after the run.
+struct Stats {
+  double median_us = 0, p99_us = 0, max_us = 0, err = 0, extra = 0;
+};
+std::map<std::string, Stats>& results() {
+  static std::map<std::string, Stats> r;
+  return r;
+}
+
+struct Timer {
+  std::vector<double> ns;
+  Clock::time_point t0;
+  explicit Timer(size_t n) { ns.reserve(n); }
+  void start() { t0 = Clock::now(); }
+  void stop() { ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - t0).count()); }
+};
+
+void finish(benchmark::State& st, const std::string& key, Timer& t, double err, const char* err_name, double extra = 0,
+            const char* extra_name = nullptr) {
+  std::vector<double> v = t.ns;
+  std::sort(v.begin(), v.end());
+  Stats s;
+  if (!v.empty()) {
+    s.median_us = v[v.size() / 2] * 1e-3;
+    s.p99_us = v[static_cast<size_t>(0.99 * (v.size() - 1))] * 1e-3;
+    s.max_us = v.back() * 1e-3;
+  }
+  s.err = err;
+  s.extra = extra;
+  results()[key] = s;
+  st.counters["median_us"] = s.median_us;
+  st.counters["p99_us"] = s.p99_us;
+  st.counters["max_us"] = s.max_us;
+  st.counters[err_name] = err;
+  if (extra_name) st.counters[extra_name] = extra;
+}
+
+// ---------------------------------------------------------------- (1) SNS 6 x 7
+struct SnsProblem {
+  MatTN J;
+  VecT x;
+};
+const std::vector<SnsProblem>& snsProblems() {
+  static std::vector<SnsProblem> p = [] {
+    std::mt19937 rng(2024);
+    std::uniform_real_distribution<double> U(-1, 1);
+    std::vector<SnsProblem> v(kProblems);
+    for (auto& q : v) {
+      q.J = MatTN::NullaryExpr(6, 7, [&]() { return U(rng); });
+      q.x = VecT::NullaryExpr(6, [&]() { return U(rng); });
+    }
+    return v;
+  }();
+  return p;
+}
+
+void BM_Sns6x7(benchmark::State& st) {
+  const double scale = st.range(0) == 0 ? 1.0 : 0.2;
+  const auto& P = snsProblems();
+  const VecN lo = -VecN::Ones(7), hi = VecN::Ones(7);
+  std::vector<VecT> xs(P.size());
+  for (size_t i = 0; i < P.size(); ++i) xs[i] = scale * P[i].x;
+  Timer t(3 * P.size());
+  double task_err = 0, bound_err = 0;
+  int scaled = 0, calls = 0;
+  size_t i = 0;
+  VecN dq;
+  for (auto _ : st) {
+    t.start();
+    const SnsResult r = snsVelocity(P[i].J, xs[i], lo, hi, 1e-10, dq);
+    t.stop();
+    benchmark::DoNotOptimize(dq.data());
+    task_err = std::max(task_err, (P[i].J * dq - r.s * xs[i]).cwiseAbs().maxCoeff());
+    bound_err = std::max(bound_err, (dq.cwiseAbs().array() - 1).maxCoeff());
+    scaled += r.s < 1;
+    ++calls;
+    i = (i + 1) % P.size();
+  }
+  st.counters["bound_excess"] = std::max(0.0, bound_err);
+  st.counters["scaled_frac"] = double(scaled) / std::max(1, calls);
+  finish(st, scale == 1.0 ? "1_sns_6x7/xdot" : "1_sns_6x7/xdot*0.2", t, task_err, "task_err", std::max(0.0, bound_err), "bound_excess");
+}
+BENCHMARK(BM_Sns6x7)->Name("1_sns_6x7/xdot")->Arg(0)->Iterations(3 * kProblems);
+BENCHMARK(BM_Sns6x7)->Name("1_sns_6x7/xdot*0.2")->Arg(1)->Iterations(3 * kProblems);
+
+// ---------------------------------------------------------------- (2) LWR4+ vs KDL
+KDL::Frame toKdl(const Pose& T) {
+  const Mat3 R = T.linear();
+  const Vec3 p = T.translation();
+  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
+                    KDL::Vector(p.x(), p.y(), p.z()));
+}
+// Same construction as tests/core/kdl/test_kdl_crosscheck.cpp (FK and J agree there).
+KDL::Chain kdlChain(const RobotModel& m) {
+  KDL::Chain c;
+  c.addSegment(KDL::Segment("mount", KDL::Joint(KDL::Joint::Fixed), toKdl(m.mount)));
+  for (int i = 0; i < m.dof(); ++i) {
+    const DHRow& r = m.dh[i];
+    c.addSegment(KDL::Segment(m.joints[i].name, KDL::Joint(m.joints[i].name, KDL::Joint::RotZ, r.sign, r.theta_offset),
+                              KDL::Frame::DH(r.a, r.alpha, r.d, r.theta_offset)));
+  }
+  c.addSegment(KDL::Segment("tool", KDL::Joint(KDL::Joint::Fixed), toKdl(m.tool)));
+  return c;
+}
+
+struct Lwr {
+  RobotModel m = loadRobotModel("lwr4plus");
+  KDL::Chain chain = kdlChain(m);
+  std::vector<std::array<double, 7>> q;
+  std::vector<Eigen::Matrix<double, 6, 1>> v;
+  std::vector<KDL::JntArray> kq;
+  std::vector<KDL::Twist> kv;
+  VecN lower, upper, q_opt, weights;
+  double alpha = 0.25;
+  Lwr() {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> U(-1, 1);
+    lower.resize(7);
+    upper.resize(7);
+    q_opt.setZero(7);
+    weights.setOnes(7);
+    for (int j = 0; j < 7; ++j) {
+      upper(j) = m.joints[j].velocity;
+      lower(j) = -upper(j);
+    }
+    for (int k = 0; k < kProblems; ++k) {
+      std::array<double, 7> qa;
+      KDL::JntArray kqa(7);
+      for (int j = 0; j < 7; ++j) {
+        const JointSpec& js = m.joints[j];
+        qa[j] = std::uniform_real_distribution<double>(js.lower, js.upper)(rng);
+        kqa(j) = qa[j];
+      }
+      Eigen::Matrix<double, 6, 1> t;
+      for (int r = 0; r < 6; ++r) t(r) = U(rng);
+      q.push_back(qa);
+      kq.push_back(kqa);
+      v.push_back(t);
+      kv.push_back(KDL::Twist(KDL::Vector(t(0), t(1), t(2)), KDL::Vector(t(3), t(4), t(5))));
+    }
+  }
+};
+Lwr& lwr() {
+  static Lwr l;
+  return l;
+}
+
+// Project solvers include the Jacobian (FK + J + task rows), as KDL's CartToJnt does.
+enum LwrSolver { kPinv, kNso, kDls, kSns };
+void BM_LwrProject(benchmark::State& st) {
+  Lwr& L = lwr();
+  const auto which = static_cast<LwrSolver>(st.range(0));
+  Timer t(3 * kProblems);
+  ChainData d;
+  MatTN J;
+  MatNT Ji;
+  MatN P;
+  VecN dq(7);
+  double err = 0;
+  size_t i = 0;
+  for (auto _ : st) {
+    const VecT x = L.v[i];
+    t.start();
+    kinematics(L.m, Pose::Identity(), L.q[i].data(), d);
+    taskRows(Space::Spatial, d.J, true, J, 0, 7);
+    if (which == kPinv) {
+      pinv(J, 1e-5, Ji);
+      dq.noalias() = Ji * x;
+    } else if (which == kNso) {
+      pinv(J, 1e-5, Ji);
+      nullProjector(J, Ji, P);
+      VecN v0(7);
+      for (int j = 0; j < 7; ++j) v0(j) = L.alpha * L.weights(j) * (L.q_opt(j) - L.q[i][j]);
+      dq.noalias() = Ji * x;
+      dq.noalias() += P * v0;
+    } else if (which == kDls) {
+      dls(J, 0.01, 1e-5, Ji);
+      dq.noalias() = Ji * x;
+    } else {
+      snsVelocity(J, x, L.lower, L.upper, 1e-5, dq);
+    }
+    t.stop();
+    benchmark::DoNotOptimize(dq.data());
+    if (which == kPinv || which == kNso) err = std::max(err, (J * dq - x).cwiseAbs().maxCoeff());
+    if (which == kSns)
+      err = std::max(err, std::max((dq - L.upper).maxCoeff(), (L.lower - dq).maxCoeff()));
+    i = (i + 1) % kProblems;
+  }
+  static const char* keys[] = {"2_lwr4/project_pinv", "2_lwr4/project_pinv_nso", "2_lwr4/project_dls", "2_lwr4/project_sns"};
+  finish(st, keys[which], t, std::max(0.0, err), which == kSns ? "bound_excess" : which == kDls ? "unused" : "task_err");
+}
+BENCHMARK(BM_LwrProject)->Name("2_lwr4/project_pinv")->Arg(kPinv)->Iterations(3 * kProblems);
+BENCHMARK(BM_LwrProject)->Name("2_lwr4/project_pinv_nso")->Arg(kNso)->Iterations(3 * kProblems);
+BENCHMARK(BM_LwrProject)->Name("2_lwr4/project_dls")->Arg(kDls)->Iterations(3 * kProblems);
+BENCHMARK(BM_LwrProject)->Name("2_lwr4/project_sns")->Arg(kSns)->Iterations(3 * kProblems);
+
+// KDL on the same inputs; "diff" is the largest |dq_KDL - dq_project| (project pinv for
+// pinv/wdls: KDL's wdls damps only below eps, so it equals pinv away from singularities;
+// project pinv + projector for nso).
+void BM_LwrKdl(benchmark::State& st) {
+  Lwr& L = lwr();
+  const auto which = static_cast<LwrSolver>(st.range(0));
+  KDL::JntArray opt(7), w(7), qdot(7);
+  for (int j = 0; j < 7; ++j) {
+    opt(j) = L.q_opt(j);
+    w(j) = L.weights(j);
+  }
+  KDL::ChainIkSolverVel_pinv pinvS(L.chain, 1e-5, 150);
+  KDL::ChainIkSolverVel_pinv_nso nsoS(L.chain, opt, w, 1e-5, 150, L.alpha);
+  KDL::ChainIkSolverVel_wdls wdlsS(L.chain, 1e-5, 150);
+  wdlsS.setLambda(0.01);
+  Timer t(3 * kProblems);
+  ChainData d;
+  MatTN J;
+  MatNT Ji;
+  MatN P;
+  double diff = 0;
+  size_t i = 0;
+  for (auto _ : st) {
+    t.start();
+    if (which == kPinv) pinvS.CartToJnt(L.kq[i], L.kv[i], qdot);
+    else if (which == kNso) nsoS.CartToJnt(L.kq[i], L.kv[i], qdot);
+    else wdlsS.CartToJnt(L.kq[i], L.kv[i], qdot);
+    t.stop();
+    benchmark::DoNotOptimize(qdot.data.data());
+    kinematics(L.m, Pose::Identity(), L.q[i].data(), d);
+    taskRows(Space::Spatial, d.J, true, J, 0, 7);
+    pinv(J, 1e-5, Ji);
+    const VecT x = L.v[i];
+    VecN ref = Ji * x;
+    if (which == kNso) {
+      nullProjector(J, Ji, P);
+      VecN v0(7);
+      for (int j = 0; j < 7; ++j) v0(j) = L.alpha * L.weights(j) * (L.q_opt(j) - L.q[i][j]);
+      ref += P * v0;
+    }
+    for (int j = 0; j < 7; ++j) diff = std::max(diff, std::abs(qdot(j) - ref(j)));
+    i = (i + 1) % kProblems;
+  }
+  static const char* keys[] = {"2_lwr4/kdl_pinv", "2_lwr4/kdl_pinv_nso", "2_lwr4/kdl_wdls"};
+  finish(st, keys[which == kDls ? 2 : which], t, diff, "diff_vs_project");
+}
+BENCHMARK(BM_LwrKdl)->Name("2_lwr4/kdl_pinv")->Arg(kPinv)->Iterations(3 * kProblems);
+BENCHMARK(BM_LwrKdl)->Name("2_lwr4/kdl_pinv_nso")->Arg(kNso)->Iterations(3 * kProblems);
+BENCHMARK(BM_LwrKdl)->Name("2_lwr4/kdl_wdls")->Arg(kDls)->Iterations(3 * kProblems);
+
+// ---------------------------------------------------------------- (3)(4) full steps
+// Random states around the scene's initial configuration; the target near the master's
+// end-effector. Checks: bounds, and the top (relative) level J_R dq = s_1 K_R e_R.
+struct StepCase {
+  Scene scene;
+  std::vector<VecN> q;
+  std::vector<Vec3> p;
+};
+
+Scene baxterScene() {
+  Scene s;
+  s.name = "bench_baxter";
+  s.title = "Baxter, relative + absolute + mid-range, SNS";
+  const std::vector<double> qL = {0.3, -0.55, -0.2, 1.0, 0.2, 0.9, 0.1};
+  const std::vector<double> qR = {-0.3, -0.55, 0.2, 1.0, -0.2, 0.9, -0.1};
+  for (int a = 0; a < 2; ++a) {
+    ArmSpec arm;
+    arm.name = a ? "B" : "A";
+    arm.robot = a ? "baxter_right" : "baxter_left";
+    arm.model = loadRobotModel(arm.robot);
+    arm.q0 = a ? qR : qL;
+    arm.orientation_specified = true;
+    s.arms.push_back(arm);
+  }
+  ChainData d;
+  kinematics(s.arms[0].model, s.arms[0].base, qL.data(), d);
+  TaskSpec rel;
+  rel.type = TaskType::Relative;
+  rel.priority = 1;
+  rel.gain = 10;
+  TaskSpec abs;
+  abs.type = TaskType::Absolute;
+  abs.priority = 2;
+  abs.gain = 5;
+  abs.path.kind = Path::Kind::Line;
+  abs.path.from = d.ee.translation();
+  abs.path.to = d.ee.translation() + Vec3(0.0, 0.0, 0.2);
+  abs.path.speed = 0.1;
+  TaskSpec mid;
+  mid.type = TaskType::MidRange;
+  mid.priority = 3;
+  mid.gain = 1;
+  s.tasks = {rel, abs, mid};
+  s.controller.solver = Solver::SNS;
+  s.dt = 0.001;
+  s.duration = 2.0;
+  validate(s);
+  return s;
+}
+
+StepCase makeStepCase(const Scene& scene, double dq_spread, double p_spread, unsigned seed) {
+  StepCase c;
+  c.scene = scene;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const int n = scene.dof();
+  VecN q0(n);
+  for (int a = 0, i = 0; a < static_cast<int>(scene.arms.size()); ++a)
+    for (double v : scene.arms[a].q0) q0(i++) = v;
+  ChainData d;
+  kinematics(scene.arms[scene.master].model, scene.arms[scene.master].base,
+             q0.data() + (scene.master ? scene.arms[0].model.dof() : 0), d);
+  for (int k = 0; k < kProblems; ++k) {
+    VecN q = q0;
+    for (int i = 0; i < n; ++i) q(i) += dq_spread * U(rng);
+    Vec3 p = d.ee.translation() + p_spread * Vec3(U(rng), U(rng), scene.space() == Space::Planar ? 0 : U(rng));
+    c.q.push_back(q);
+    c.p.push_back(p);
+  }
+  return c;
+}
+
+void runSteps(benchmark::State& st, const std::string& key, const StepCase& c) {
+  const Scene& scene = c.scene;
+  const int n = scene.dof();
+  VecN q0 = c.q[0];
+  Controller ctl(scene, q0.data());
+  World world(scene);
+  const TaskSpec* rel = scene.findTask(TaskType::Relative);
+  Timer t(3 * kProblems);
+  StepReport rep;
+  double err = 0, bound = 0;
+  int scaled = 0, calls = 0;
+  size_t i = 0;
+  std::array<ChainData, 2> ch;
+  for (auto _ : st) {
+    for (int a = 0; a < static_cast<int>(scene.arms.size()); ++a)
+      forwardKinematics(scene.arms[a].model, scene.arms[a].base, c.q[i].data() + (a ? scene.arms[0].model.dof() : 0),
+                        ch[a]);
+    world.syncArms(ch.data(), static_cast<int>(scene.arms.size()));
+    ControlInput in;
+    in.t = 1.0;
+    in.q = c.q[i].data();
+    in.p_Ad = c.p[i];
+    in.world = &world;
+    t.start();
+    ctl.step(in, rep);
+    t.stop();
+    benchmark::DoNotOptimize(rep.dq.data());
+    for (int j = 0; j < n; ++j) bound = std::max({bound, rep.dq(j) - rep.upper(j), rep.lower(j) - rep.dq(j)});
+    if (rel && scene.dualArm()) {
+      MatTN J_R;
+      relativeJacobian(scene.space(), ctl.chain(scene.master), ctl.chain(1 - scene.master), scene.controller.wrench,
+                       J_R);
+      if (scene.master == 1) {
+        MatTN tmp = J_R;
+        const int nA = scene.arms[0].model.dof(), nB = scene.arms[1].model.dof();
+        J_R.leftCols(nA) = tmp.rightCols(nA);
+        J_R.rightCols(nB) = tmp.leftCols(nB);
+      }
+      const VecT x = rep.level[0].s * rel->gain * rep.e_R;
+      err = std::max(err, (J_R * rep.dq - x).cwiseAbs().maxCoeff());
+    }
+    scaled += rep.s < 1;
+    ++calls;
+    i = (i + 1) % kProblems;
+  }
+  st.counters["bound_excess"] = std::max(0.0, bound);
+  st.counters["scaled_frac"] = double(scaled) / std::max(1, calls);
+  finish(st, key, t, err, "rel_task_err", std::max(0.0, bound), "bound_excess");
+}
+
+const Scene& wheelchair() {
+  static Scene s = loadScene(std::string(DAL_SCENES_DIR) + "/obstacle_wheelchair.json").scene;
+  return s;
+}
+const Scene& baxter() {
+  static Scene s = baxterScene();
+  return s;
+}
+
+void BM_StepPlanar(benchmark::State& st) {
+  static StepCase c = makeStepCase(wheelchair(), 0.1, 0.05, 31);
+  runSteps(st, "3_step_planar_3+3_pinv_obstacle", c);
+}
+BENCHMARK(BM_StepPlanar)->Name("3_step_planar_3+3_pinv_obstacle")->Iterations(3 * kProblems);
+
+void BM_StepPlanarSns(benchmark::State& st) {
+  static StepCase c = [] {
+    Scene s = loadScene(std::string(DAL_SCENES_DIR) + "/fault_tolerance_fast_q1_80_t5.json").scene;
+    return makeStepCase(s, 0.1, 0.05, 32);
+  }();
+  runSteps(st, "3b_step_planar_3+3_sns_fault_scene", c);
+}
+BENCHMARK(BM_StepPlanarSns)->Name("3b_step_planar_3+3_sns_fault_scene")->Iterations(3 * kProblems);
+
+void BM_StepBaxter(benchmark::State& st) {
+  static StepCase c = makeStepCase(baxter(), 0.2, 0.1, 33);
+  runSteps(st, "4_step_baxter_14dof_sns", c);
+}
+BENCHMARK(BM_StepBaxter)->Name("4_step_baxter_14dof_sns")->Iterations(3 * kProblems);
+
+// ---------------------------------------------------------------- (5) relativeJacobian
+void BM_RelJ(benchmark::State& st) {
+  const Scene& s = st.range(0) == 0 ? wheelchair() : baxter();
+  static std::map<int, StepCase> cases;
+  if (!cases.count(st.range(0))) cases[st.range(0)] = makeStepCase(s, 0.5, 0, 40 + st.range(0));
+  const StepCase& c = cases[st.range(0)];
+  Timer t(3 * kProblems);
+  std::array<ChainData, 2> ch;
+  MatTN J_R;
+  double err = 0;
+  size_t i = 0;
+  const int nA = s.arms[0].model.dof(), nB = s.arms[1].model.dof();
+  for (auto _ : st) {
+    kinematics(s.arms[0].model, s.arms[0].base, c.q[i].data(), ch[0]);
+    kinematics(s.arms[1].model, s.arms[1].base, c.q[i].data() + nA, ch[1]);
+    t.start();
+    relativeJacobian(s.space(), ch[0], ch[1], Wrench::Exact, J_R);
+    t.stop();
+    benchmark::DoNotOptimize(J_R.data());
+    if (i % 100 == 0) {
+      // Identity check: J_R dq = finite-difference rate of the relative pose (position rows).
+      VecN dq = VecN::Ones(nA + nB) * 0.3;
+      const double h = 1e-7;
+      VecN q2 = c.q[i] + h * dq;
+      std::array<ChainData, 2> c2;
+      kinematics(s.arms[0].model, s.arms[0].base, q2.data(), c2[0]);
+      kinematics(s.arms[1].model, s.arms[1].base, q2.data() + nA, c2[1]);
+      const Vec3 dp = (relativePose(c2[0], c2[1]).translation() - relativePose(ch[0], ch[1]).translation()) / h;
+      const VecT v = J_R * dq;
+      const int pr = positionRows(s.space());
+      for (int r = 0; r < pr; ++r) err = std::max(err, std::abs(v(r) - dp(r)));
+    }
+    i = (i + 1) % kProblems;
+  }
+  (void)nB;
+  finish(st, st.range(0) == 0 ? "5_relativeJacobian/planar_3+3" : "5_relativeJacobian/spatial_7+7", t, err, "fd_err");
+}
+BENCHMARK(BM_RelJ)->Name("5_relativeJacobian/planar_3+3")->Arg(0)->Iterations(3 * kProblems);
+BENCHMARK(BM_RelJ)->Name("5_relativeJacobian/spatial_7+7")->Arg(1)->Iterations(3 * kProblems);
+
+// ---------------------------------------------------------------- (6) throughput
+void BM_Run(benchmark::State& st) {
+  const Scene s = st.range(0) == 0
+                      ? loadScene(std::string(DAL_SCENES_DIR) + "/fault_tolerance_fast_q1_80_t5.json").scene
+                      : baxter();
+  double best = 0, worst = 1e300;
+  long steps = 0;
+  double bound = 0;
+  for (auto _ : st) {
+    st.PauseTiming();
+    Simulation sim(s);
+    st.ResumeTiming();
+    const auto t0 = Clock::now();
+    sim.run();
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    st.PauseTiming();
+    steps = sim.steps();
+    best = std::max(best, steps / wall);
+    worst = std::min(worst, steps / wall);
+    for (const Sample& sm : sim.samples())
+      for (int j = 0; j < sm.dq.size(); ++j)
+        bound = std::max({bound, sm.dq(j) - sm.upper(j), sm.lower(j) - sm.dq(j)});
+    st.ResumeTiming();
+  }
+  Stats r;
+  r.median_us = 1e6 / worst;  // per step, slowest run
+  r.extra = worst;
+  r.err = bound;
+  results()[st.range(0) == 0 ? "6_run/fault_tolerance_fast_q1_80_t5" : "6_run/baxter_sns"] = r;
+  st.counters["steps"] = steps;
+  st.counters["steps_per_s_min"] = worst;
+  st.counters["steps_per_s_max"] = best;
+  st.counters["bound_excess"] = std::max(0.0, bound);
+}
+BENCHMARK(BM_Run)->Name("6_run/fault_tolerance_fast_q1_80_t5")->Arg(0)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Run)->Name("6_run/baxter_sns")->Arg(1)->Iterations(3)->Unit(benchmark::kMillisecond);
+
+void summary() {
+  auto& R = results();
+  auto get = [&](const std::string& k) { return R.count(k) ? R[k] : Stats{}; };
+  std::printf("\n%-44s %10s %10s %10s %12s\n", "case", "median_us", "p99_us", "max_us", "check");
+  for (auto& [k, s] : R)
+    std::printf("%-44s %10.3f %10.3f %10.3f %12.3g\n", k.c_str(), s.median_us, s.p99_us, s.max_us, s.err);
+  std::printf("\nproject / KDL (median):\n");
+  const char* pairs[][2] = {{"2_lwr4/project_pinv", "2_lwr4/kdl_pinv"},
+                            {"2_lwr4/project_pinv_nso", "2_lwr4/kdl_pinv_nso"},
+                            {"2_lwr4/project_dls", "2_lwr4/kdl_wdls"},
+                            {"2_lwr4/project_sns", "2_lwr4/kdl_pinv"}};
+  for (auto& p : pairs) {
+    const double a = get(p[0]).median_us, b = get(p[1]).median_us;
+    if (a > 0 && b > 0) std::printf("  %-26s / %-22s = %.3f\n", p[0], p[1], a / b);
+  }
+  std::printf("\ntargets (median per call; throughput = slowest of 3 runs):\n");
+  auto target = [&](const char* name, const std::string& k, double v, double lim, bool le, const char* unit) {
+    if (!R.count(k)) return;
+    std::printf("  %-40s %12.3f %-8s target %s %g  -> %s (ratio %.2f)\n", name, v, unit, le ? "<=" : ">=", lim,
+                (le ? v <= lim : v >= lim) ? "MET" : "NOT MET", v / lim);
+  };
+  target("case 1 SNS 6x7 (xdot)", "1_sns_6x7/xdot", get("1_sns_6x7/xdot").median_us, 1.5, true, "us");
+  target("case 1 SNS 6x7 (0.2 xdot)", "1_sns_6x7/xdot*0.2", get("1_sns_6x7/xdot*0.2").median_us, 1.5, true, "us");
+  target("case 3 planar 3+3 step", "3_step_planar_3+3_pinv_obstacle",
+         get("3_step_planar_3+3_pinv_obstacle").median_us, 2.0, true, "us");
+  target("case 4 Baxter 14-DOF SNS step", "4_step_baxter_14dof_sns", get("4_step_baxter_14dof_sns").median_us, 10.0,
+         true, "us");
+  target("case 6 Baxter run", "6_run/baxter_sns", get("6_run/baxter_sns").extra, 1e5, false, "steps/s");
+  std::printf("  %-40s %12.0f steps/s (no target)\n", "case 6 fault_tolerance_fast_q1_80_t5 run",
+              get("6_run/fault_tolerance_fast_q1_80_t5").extra);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  summary();
+  return 0;
+}
