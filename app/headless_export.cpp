@@ -214,13 +214,13 @@ int runExport(const Options& o) {
     ensureDir(parent.string(), "--out");
   std::string report;
   exportTrajectory(traj, o.export_format, o.out, pick->models, o.force, report);
-  if (!violations.empty())
-    std::fprintf(stderr, "warning: forced export of %s over %s's limits: %s\n", o.out.c_str(),
-                 traj.robot.c_str(), describeViolations(violations).c_str());
+  // A forced export says so on stderr even with --quiet: the file is not safe as it is.
+  if (!violations.empty()) std::fprintf(stderr, "warning: forced export over the limits: %s\n", report.c_str());
   if (!o.quiet)
-    std::printf("%s: %s, %zu points at %g Hz, %s s -> %s (%s)\n", sc.name.c_str(),
-                traj.robot.c_str(), traj.points.size(), o.rate,
-                fmt(traj.points.back().t).c_str(), o.out.c_str(), report.c_str());
+    std::printf("%s: %s (%zu joints), %zu points at %g Hz over %s s -> %s%s\n", sc.name.c_str(),
+                traj.robot.c_str(), traj.joint_names.size(), traj.points.size(), o.rate,
+                fmt(traj.points.back().t).c_str(), o.out.c_str(),
+                violations.empty() ? ", within the limits" : ", FORCED over the limits");
   return 0;
 }
 
@@ -271,8 +271,10 @@ int runReplay(const Options& o) {
       const double lim = joints[j].velocity;
       if (std::isfinite(lim) && lim > 0 && v / lim > worst) worst = v / lim, worstV = v, worstJ = j;
       if (hasDq && std::isfinite(lim) && lim > 0) {
-        // Trapezoidal rule: q must advance by the mean of the two velocities.
-        const double d = std::abs(fd - 0.5 * (P[k].dq[j] + P[k - 1].dq[j])) / lim;
+        // q must advance by the velocity at the start, at the end (forward or backward
+        // differences) or their mean (smooth motion); wrong units or columns match none.
+        const double a = P[k - 1].dq[j], b = P[k].dq[j];
+        const double d = std::min({std::abs(fd - a), std::abs(fd - b), std::abs(fd - 0.5 * (a + b))}) / lim;
         if (d > mismatch) mismatch = d, mismatchJ = j;
       }
     }

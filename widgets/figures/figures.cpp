@@ -265,7 +265,7 @@ void drawPanel(QPainter& g, const QRectF& area, const Panel& p) {
     const int every = std::max(1, (k1 - k0) / 8);
     for (int k = k0; k <= k1; k += every) ytick(std::pow(10.0, k), decadeLabel(k));
   } else {
-    const double st = niceStep(y1 - y0, std::max(3, static_cast<int>(plot.height() / 45)));
+    const double st = niceStep(y1 - y0, std::max(3, static_cast<int>(plot.height() / 60)));
     for (double y = std::ceil(y0 / st) * st; y <= y1 + st * 1e-9; y += st) ytick(y, tickLabel(y, st));
   }
 
@@ -573,8 +573,9 @@ Panel configurationPanel(const Scene& sc, const std::vector<Sample>& s) {
         const RobotModel& rm = sc.arms[a].model;
         for (size_t i = 1; i + 2 < pts.size(); ++i) {
           const size_t link = i - 1;
-          const double wm = link < rm.link_width.size() ? rm.link_width[link] : 0.05;
-          QPen pen(col, std::max(2.0, wm * ppm));
+          // Planar links at their collision width; spatial links, seen from above, thin.
+          const double px = rm.planar && link < rm.link_width.size() ? rm.link_width[link] * ppm : 6.0;
+          QPen pen(col, std::clamp(px, 2.0, 40.0));
           pen.setCapStyle(Qt::RoundCap);
           g.setPen(pen);
           g.drawLine(m(pts[i].x(), pts[i].y()), m(pts[i + 1].x(), pts[i + 1].y()));
