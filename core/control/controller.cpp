@@ -63,6 +63,35 @@ Controller::Controller(const Scene& scene, const double* q_init) {
 void Controller::setScene(const Scene& scene) {
   if (static_cast<int>(scene.arms.size()) != arms_ || scene.dof() != n_)
     throw Error("controller: a live edit cannot change the arms");
+  // Each level's stacked rows must fit the bounded task size (kMaxTaskRows).
+  {
+    std::array<int, 64> prio{}, rows{};
+    int L = 0;
+    for (const TaskSpec& t : scene.tasks) {
+      if (!t.enabled) continue;
+      int r = 0;
+      const int m = scene.master;
+      if (t.type == TaskType::Relative && arms_ == 2) r = poseRows(space_);
+      if (t.type == TaskType::Absolute)
+        r = (scene.arms[m].orientation_specified ? poseRows(space_) : positionRows(space_)) +
+            (arms_ == 2 ? poseRows(space_) : 0);
+      if (t.type == TaskType::Orientation) r = orientationRows(space_);
+      int k = 0;
+      while (k < L && prio[k] != t.priority) ++k;
+      if (k == L) {
+        if (L == 64) throw Error("controller: too many priority levels");
+        prio[L++] = t.priority;
+      }
+      rows[k] += r;
+      if (rows[k] > kMaxTaskRows)
+        throw Error("controller: priority " + std::to_string(t.priority) + " stacks " +
+                    std::to_string(rows[k]) + " task rows, at most " +
+                    std::to_string(kMaxTaskRows) + " fit in one level; give the tasks different priorities");
+    }
+    if (L > kMaxLevels)
+      throw Error("controller: " + std::to_string(L) + " priority levels, at most " +
+                  std::to_string(kMaxLevels));
+  }
   scene_ = scene;
   for (const TaskSpec& t : scene_.tasks) {
     if (t.type == TaskType::FaultTolerance)
@@ -170,9 +199,11 @@ void Controller::buildLevels(const ControlInput& in, StepReport& out) {
               // P_ab = blkdiag(P_A, P_B) (4.16): the slave's specified rows bound lower levels.
               armTaskRows(sl, ori_s, rows);
               appendRows(lv.J_proj, rows);
-            } else if (ori_s) {
-              // Strict form: the slave's position follows from the grasp; its specified
-              // orientation is a task row of its own (hold the initial orientation).
+            } else if (ori_s && !ori) {
+              // Strict form: the slave's position follows from the grasp, and so does its
+              // orientation when the master's is specified (rows that would only repeat
+              // level 1 and 2 numerically). Otherwise its specified orientation is a task
+              // row of its own (hold the initial orientation).
               MatTN full;
               armTaskRows(sl, true, full);
               const int pr2 = positionRows(space_);
@@ -545,13 +576,19 @@ void Controller::step(const ControlInput& in, StepReport& out) {
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxDof> Jpos = J_R.topRows(pr);
     ellipse(Jpos, out.rel_ellipse_axes, out.rel_ellipse_dirs, pr);
   }
-  // Coupled redundancy left by the task levels above the joint-limit level.
+  // Coupled redundancy left by the task levels down to the absolute one: rank of the
+  // augmented projector, built level by level (no stacked Jacobian needed).
   {
-    MatTN stack(0, n_);
-    for (int k = 0; k < L_ && k <= abs_level_; ++k)
-      if (lv_[k].task) appendRows(stack, lv_[k].J_vel);
-    MatNT Sp;
-    out.dr_coupled = n_ - (stack.rows() ? pinv(stack, scene_.controller.rank_tolerance, Sp) : 0);
+    MatN P = MatN::Identity(n_, n_);
+    MatTN JP;
+    MatNT JPp;
+    for (int k = 0; k < L_ && k <= abs_level_; ++k) {
+      if (!lv_[k].task) continue;
+      JP = lv_[k].J_vel * P;
+      pinv(JP, scene_.controller.rank_tolerance, JPp);
+      P.noalias() -= JPp * JP;
+    }
+    out.dr_coupled = numericalRank(P, 1e-9);
   }
   updateSupervisor(out);
   out.levels = L_;
