@@ -308,6 +308,8 @@ RobotModel loadRobotModel(const std::string& idOrPath) {
     const size_t col = at - (nl == std::string::npos ? 0 : nl + 1) + 1;
     throw Error(path + ":" + std::to_string(line) + ":" + std::to_string(col) +
                 ": invalid JSON: " + e.what());
+  } catch (const json::exception& e) {  // e.g. a number too large for a double
+    throw Error(path + ": invalid JSON: " + e.what());
   }
   RobotModel m = parseRobotModel(j, path);
   if (!byPath && m.id != idOrPath)
