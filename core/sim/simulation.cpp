@@ -27,8 +27,38 @@ std::string jointLabel(const Scene& s, int a, int j) {
 }
 }  // namespace
 
+namespace {
+// Upper bound on how far an arm's tool point can get from its base.
+double reach(const RobotModel& m) {
+  double r = m.mount.translation().norm() + m.tool.translation().norm();
+  for (const DHRow& d : m.dh) r += std::hypot(d.a, d.d);
+  return r;
+}
+
+// A relative target farther apart than the two arms can ever be is refused up front.
+void checkGraspReachable(const Scene& s) {
+  if (s.arms.size() != 2) return;
+  for (size_t k = 0; k < s.tasks.size(); ++k) {
+    const TaskSpec& t = s.tasks[k];
+    if (t.type != TaskType::Relative || t.relative_from_initial || t.relative_target.size() < 2)
+      continue;
+    const int pr = positionRows(s.space());
+    double d2 = 0;
+    for (int i = 0; i < pr && i < static_cast<int>(t.relative_target.size()); ++i)
+      d2 += t.relative_target[i] * t.relative_target[i];
+    const double need = std::sqrt(d2);
+    const double most = reach(s.arms[0].model) + reach(s.arms[1].model) +
+                        (s.arms[0].base.translation() - s.arms[1].base.translation()).norm();
+    if (need > most)
+      throw Error("tasks[" + std::to_string(k) + "].target: the grasp cannot be reached: the end-effectors would be " +
+                  std::to_string(need) + " m apart, the arms reach at most " + std::to_string(most) + " m apart");
+  }
+}
+}  // namespace
+
 Simulation::Simulation(const Scene& scene) : scene_(scene) {
   validate(scene_);
+  checkGraspReachable(scene_);
   reset();
 }
 

@@ -4,8 +4,8 @@
 // QTemporaryDir (nothing is committed but this table). Each message is printed with
 // qInfo, so `core_test_bad_input -v1` (or the CTest log) lists the whole catalogue.
 //
-// Outside the catalogue: a grasp the arms cannot reach is not a file error (the validator
-// does not check reachability), so reachability() runs it and checks the state stays finite.
+// Outside the file catalogue: a grasp the arms cannot reach parses, and the Simulation
+// refuses it (reachability()).
 #include <QtTest>
 #include <unistd.h>
 
@@ -289,30 +289,29 @@ void TestBadInput::unknownRobotId() {
   QVERIFY(msg.find("lwr4plus") != std::string::npos);  // the known ids are listed
 }
 
-// A relative target 20 m long: the end-effectors can be at most 2.1 + 3 + 3 = 8.1 m apart. validate() does
-// not check reachability (it is a property of the motion, not of the file), so the scene
-// loads; the run must stay finite and the relative error must show the grasp is not held.
+// A relative target 20 m long: the end-effectors can be at most 2.1 + 3 + 3 = 8.1 m apart.
+// The file itself is well formed, so it parses; building the Simulation refuses it with a
+// message naming the task and both distances.
 void TestBadInput::reachability() {
   json j = sceneGood();
   j["tasks"][0]["target"] = {20.0, 0.0, 0.0};  // B's end-effector 20 m from A's, in A_e
-  j["sim"]["duration"] = 2.0;
   j["controller"]["solver"] = "pinv";
-  Scene s = parseSceneJson(j, "unreachable").scene;  // accepted: no reachability check
-  Simulation sim(s);
-  double maxErr = 0;
-  unsigned degraded = 0;
-  for (int k = 0; k < 1000; ++k) {
-    sim.step();
-    QVERIFY2(sim.q().allFinite(), qPrintable(QString("q not finite at step %1").arg(k + 1)));
-    QVERIFY(sim.report().dq.allFinite());
-    maxErr = std::max(maxErr, sim.report().rel_pos_error);
-    degraded |= sim.report().degraded;
+  Scene s = parseSceneJson(j, "unreachable").scene;
+  std::string msg;
+  try {
+    Simulation sim(s);
+  } catch (const Error& e) {
+    msg = e.what();
   }
-  const double finalErr = sim.report().rel_pos_error;
-  qInfo("unreachable grasp (20 m; at most 8.1 m possible): accepted; after %d steps "
-        "rel_pos_error %.3f m (max %.3f), degraded flags 0x%x",
-        sim.steps(), finalErr, maxErr, degraded);
-  QVERIFY(finalErr > 0.5);  // the grasp cannot be reached: the error stays large
+  qInfo("unreachable grasp -> %s", msg.c_str());
+  QVERIFY(msg.find("tasks[0].target") != std::string::npos);
+  QVERIFY(msg.find("cannot be reached") != std::string::npos);
+  QVERIFY(msg.find("20.0") != std::string::npos);
+  // A reachable target (0.5 m) is accepted and runs finite.
+  j["tasks"][0]["target"] = {0.5, 0.0, 0.0};
+  Simulation ok(parseSceneJson(j, "reachable").scene);
+  for (int k = 0; k < 200; ++k) ok.step();
+  QVERIFY(ok.q().allFinite());
 }
 
 QTEST_APPLESS_MAIN(TestBadInput)
