@@ -25,6 +25,7 @@ enum Degraded : unsigned {
   kSupervisorRaised = 1u << 3,  ///< a critical joint was raised to the absolute level
   kInfeasible = 1u << 4,        ///< bounds could not all be met; command clipped
   kNonFinite = 1u << 5,         ///< non-finite input or result; zero velocity commanded
+  kFaultClipped = 1u << 6,      ///< a faulty joint could not give the commanded velocity
 };
 
 struct LevelReport {

@@ -177,7 +177,10 @@ void Simulation::step() {
   // A faulty joint physically cannot exceed its reduced bound, whatever is commanded.
   VecN dq_exec = report_.dq;
   for (int i = 0; i < n; ++i)
-    if (faulty[i]) dq_exec(i) = std::min(upper(i), std::max(lower(i), dq_exec(i)));
+    if (faulty[i]) {
+      dq_exec(i) = std::min(upper(i), std::max(lower(i), dq_exec(i)));
+      if (std::abs(dq_exec(i) - report_.dq(i)) > 1e-12) report_.degraded |= kFaultClipped;
+    }
   record();
   q_ += dq_exec * scene_.dt;  // Euler (2.27)
   t_ = (steps_ + 1) * scene_.dt;  // no accumulated round-off in time
