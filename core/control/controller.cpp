@@ -131,7 +131,8 @@ void Controller::buildLevels(const ControlInput& in, StepReport& out) {
     for (int k = 0; k < L_; ++k) seen |= prio[k] == t.priority;
     if (!seen && L_ < kMaxLevels) prio[L_++] = t.priority;
   }
-  std::sort(prio.begin(), prio.begin() + L_);
+  for (int a = 1; a < L_; ++a)  // insertion sort: at most kMaxLevels entries
+    for (int b = a; b > 0 && prio[b - 1] > prio[b]; --b) std::swap(prio[b - 1], prio[b]);
   abs_level_ = jl_level_ = -1;
   out.w.setZero(n_);
   out.dq_limits.setZero(n_);

@@ -7,12 +7,16 @@ namespace dal {
 RobotModel RobotModel::planarChain(const std::vector<double>& lengths) {
   RobotModel m;
   m.id = "planar";
-  m.name = "planar " + std::to_string(lengths.size()) + "R";
+  // Built with append: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string here.
+  m.name = "planar ";
+  m.name += std::to_string(lengths.size());
+  m.name += 'R';
   m.planar = true;
   for (size_t i = 0; i < lengths.size(); ++i) {
     m.dh.push_back(DHRow{lengths[i], 0, 0, 0, 1});
     JointSpec j;
-    j.name = "q" + std::to_string(i + 1);
+    j.name = std::to_string(i + 1);
+    j.name.insert(0, 1, 'q');
     m.joints.push_back(j);
     m.link_width.push_back(0.04);
   }

@@ -67,8 +67,8 @@ struct Convex {
 /// Signed distance between the surfaces of A (point or segment) and B.
 struct PairDistance {
   double distance = 0;   ///< surface to surface; negative when penetrating
-  Vec2 pa, pb;           ///< closest points on the cores (A's centre segment, B's core)
-  Vec2 normal;           ///< unit, B -> A: direction in which moving A increases distance
+  Vec2 pa = Vec2::Zero(), pb = Vec2::Zero();  ///< closest points on the cores (A's centre segment, B's core)
+  Vec2 normal = Vec2::UnitX();  ///< unit, B -> A: direction in which moving A increases distance
 };
 
 Vec2 closestOnSegment(const Vec2& a, const Vec2& b, const Vec2& p) {
