@@ -1,6 +1,7 @@
 #include "core/io/scene_io.h"
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -947,6 +948,56 @@ bool isPrefixPath(const std::string& a, const std::string& b) {
   return b.size() == a.size() || b[a.size()] == '.' || b[a.size()] == '[';
 }
 
+// JSON objects keep only the last of repeated keys; a hand-edited file with two "gain"s
+// would silently lose one, so the text parse reports them with their path.
+class DuplicateKeyFinder {
+ public:
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    using E = json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        frames_.push_back({event == E::object_start, {}, "", 0});
+        break;
+      case E::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second)
+          found.push_back({pathHere(), ": duplicate key (the last value is used)"});
+        break;
+      }
+      case E::object_end:
+      case E::array_end:
+        frames_.pop_back();
+        elementDone();
+        break;
+      case E::value:
+        elementDone();
+        break;
+    }
+    return true;
+  }
+  std::vector<Finding> found;
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;  // object: key of the member being read
+    size_t count;     // array: elements read so far
+  };
+  // Built only for a finding: storing a path per frame costs O(depth^2) on deep input.
+  std::string pathHere() const {
+    std::string p;
+    for (const Frame& f : frames_) p = f.object ? member(p, f.key) : idx(p, f.count);
+    return p;
+  }
+  void elementDone() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().count;
+  }
+  std::vector<Frame> frames_;
+};
+
 }  // namespace
 
 LoadResult parseSceneJson(const nlohmann::json& j, const std::string& source_name) {
@@ -955,8 +1006,9 @@ LoadResult parseSceneJson(const nlohmann::json& j, const std::string& source_nam
 
 LoadResult parseScene(const std::string& text, const std::string& source_name) {
   json j;
+  DuplicateKeyFinder duplicates;
   try {
-    j = json::parse(text);
+    j = json::parse(text, std::ref(duplicates));
   } catch (const json::parse_error& e) {
     // Drop nlohmann's "[json.exception.parse_error.101] " tag; keep line and column.
     std::string what = e.what();
@@ -973,7 +1025,10 @@ LoadResult parseScene(const std::string& text, const std::string& source_name) {
     if (const auto k = what.find("] "); k != std::string::npos) what = what.substr(k + 2);
     throw Error(source_name + ": not valid JSON: " + what);
   }
-  return parseSceneJson(j, source_name);
+  LoadResult r = parseSceneJson(j, source_name);
+  for (const Finding& f : duplicates.found)
+    r.warnings.push_back(source_name + ": " + f.path + f.problem);
+  return r;
 }
 
 LoadResult loadScene(const std::string& path) {
@@ -982,7 +1037,11 @@ LoadResult loadScene(const std::string& path) {
 
 std::string sceneToJson(const Scene& s) {
   if (s.arms.empty()) throw Error("scene writer: the scene has no arms");
-  return writeScene(s).dump(2) + "\n";
+  try {
+    return writeScene(s).dump(2) + "\n";
+  } catch (const ojson::exception& e) {  // e.g. a name that is not valid UTF-8
+    throw Error(std::string("scene writer: ") + e.what());
+  }
 }
 
 void saveScene(const Scene& s, const std::string& path) {

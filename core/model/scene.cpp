@@ -1,5 +1,6 @@
 #include "core/model/scene.h"
 
+#include <cctype>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -358,6 +359,10 @@ void validate(const Scene& s) {
     const Expectation& e = s.expectations[i];
     const std::string w = "expectations." + e.metric;
     if (e.metric.empty()) fail(idx("expectations", i), ": metric name is empty");
+    // Summary keys are identifiers; a '.' or '[' would make the path above ambiguous.
+    for (char ch : e.metric)
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'))
+        fail(w, ": metric names use letters, digits and _ only");
     if (!metrics.insert(e.metric).second) fail(w, ": metric listed twice");
     if (!e.min && !e.max) fail(w, ": needs \"min\", \"max\" or both");
     if (e.min) requireFinite(*e.min, w + ".min");

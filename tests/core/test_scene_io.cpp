@@ -341,6 +341,21 @@ class TestSceneIo : public QObject {
     QVERIFY(r.scene == loadScene(kGood).scene);
   }
 
+  void duplicateKeyWarns() {
+    std::string text = slurp(kGood);
+    // A second "gain" in tasks[1] and a second "dt" in sim.
+    text.replace(text.find("\"gain\": 5,"), 10, "\"gain\": 5, \"gain\": 7,");
+    text.replace(text.find("\"dt\": 0.002"), 11, "\"dt\": 0.002, \"dt\": 0.004");
+    const LoadResult r = parseScene(text, "dup.json");
+    QCOMPARE(r.warnings.size(), size_t(2));
+    QCOMPARE(QString::fromStdString(r.warnings[0]),
+             QString("dup.json: tasks[1].gain: duplicate key (the last value is used)"));
+    QCOMPARE(QString::fromStdString(r.warnings[1]),
+             QString("dup.json: sim.dt: duplicate key (the last value is used)"));
+    QCOMPARE(r.scene.tasks[1].gain, 7.0);
+    QCOMPARE(r.scene.dt, 0.004);
+  }
+
   void missingSchemaWarns() {
     json j = goodJson();
     j.erase("schema");
@@ -655,11 +670,20 @@ class TestSceneIo : public QObject {
     QCOMPARE(QString::fromStdString(errorOf([&] { validate(s); })),
              QString("arms[1].links[2].length must be > 0, got 0"));
     s = loadScene(kGood).scene;
+    s.expectations[0].metric = "a.b";
+    QVERIFY(errorOf([&] { validate(s); }).find("letters, digits and _ only") != std::string::npos);
+    s = loadScene(kGood).scene;
     s.expectations.push_back(s.expectations[0]);  // a file cannot hold a metric twice
     QVERIFY(errorOf([&] { validate(s); }).find("listed twice") != std::string::npos);
     s = loadScene(kGood).scene;
     s.arms[0].joint_overrides.resize(1);
     QVERIFY(errorOf([&] { validate(s); }).find("arms[0].joints: a planar arm keeps") == 0);
+  }
+
+  void writerRefusesInvalidUtf8() {
+    Scene s = loadScene(kGood).scene;
+    s.title = "caf\xe9";  // Latin-1, not UTF-8
+    QVERIFY(errorOf([&] { sceneToJson(s); }).rfind("scene writer: ", 0) == 0);
   }
 
   void saveRefusesInvalidAndKeepsOldFile() {
