@@ -27,10 +27,27 @@ void appendVec(VecT& x, const VecT& v) {
   x.tail(v.size()) = v;
 }
 
-// Generalised inverse chosen by the scene's solver (pinv or DLS; SNS uses pinv inside).
-int inverse(const ControllerSpec& c, const MatTN& J, MatNT& Jinv) {
+// Singularity robustness of the pseudo-inverse: below sigma_min = kSigmaDamp the inverse
+// is damped with lambda^2 = (1 - (sigma_min / kSigmaDamp)^2) kLambdaMax^2, so the gain
+// |J^#| stays below 1 / (2 kLambdaMax) instead of growing as 1 / sigma_min; far from
+// singularities the result is the exact pseudo-inverse (3.10).
+constexpr double kSigmaDamp = 0.04;   // m (or rad) per rad
+constexpr double kLambdaMax = 0.05;
+
+// Generalised inverse chosen by the scene's solver (pinv or DLS). Sets *damped when the
+// singularity-robust damping acted.
+int inverse(const ControllerSpec& c, const MatTN& J, MatNT& Jinv, bool* damped = nullptr) {
   if (c.solver == Solver::DLS) return dls(J, c.damping, c.rank_tolerance, Jinv);
-  return pinv(J, c.rank_tolerance, Jinv);
+  const int rank = pinv(J, c.rank_tolerance, Jinv);
+  // |J^+|_F >= 1 / sigma_min: a cheap test that rules out a near-singular J.
+  if (rank == 0 || Jinv.norm() * kSigmaDamp <= 1.0) return rank;
+  Eigen::JacobiSVD<MatTN> svd(J);
+  const double smin = svd.singularValues()(std::min(J.rows(), J.cols()) - 1);
+  if (smin >= kSigmaDamp) return rank;
+  const double r = smin / kSigmaDamp;
+  dls(J, kLambdaMax * std::sqrt(1.0 - r * r), c.rank_tolerance, Jinv);
+  if (damped) *damped = true;
+  return rank;
 }
 }  // namespace
 
@@ -436,6 +453,7 @@ void Controller::solve(int upto, const std::array<bool, kMaxDof>& free, const Ve
   MatTN JW;
   MatN Pk;
   VecN c(n_);
+  bool damped = false;
   for (int k = 0; k < upto; ++k) {
     const TaskLevel& lv = lv_[k];
     c.setZero(n_);
@@ -448,7 +466,7 @@ void Controller::solve(int upto, const std::array<bool, kMaxDof>& free, const Ve
       if (ctl.hierarchy == Hierarchy::Successive) {
         // v_k = (J_k W)^+ (s_k x_k - J_k dqN);  dq = dqN + v_1 + P_1 (v_2 + P_2 (...)) (3.26)
         JW = lv.J_vel * W;
-        rank = inverse(ctl, JW, Jinv);
+        rank = inverse(ctl, JW, Jinv, &damped);
         VecT x = s[k] * lv.x_vel;
         x.noalias() -= lv.J_vel * dqN;
         c.noalias() = Pcum * (Jinv * x);
@@ -463,7 +481,7 @@ void Controller::solve(int upto, const std::array<bool, kMaxDof>& free, const Ve
       } else {
         // dq += (J_k P)^+ (s_k x_k - J_k dq);  P -= (J_k P)^+ (J_k P)  (augmented projector)
         JW = lv.J_vel * P;
-        rank = inverse(ctl, JW, Jinv);
+        rank = inverse(ctl, JW, Jinv, &damped);
         VecT x = s[k] * lv.x_vel;
         x.noalias() -= lv.J_vel * dq;
         c.noalias() = Jinv * x;
@@ -475,6 +493,7 @@ void Controller::solve(int upto, const std::array<bool, kMaxDof>& free, const Ve
         if (k == abs_level_) P_abs = P;
       }
       if (rank < lv.J_vel.rows() && out) out->degraded |= kSingular;
+      if (damped && out) out->degraded |= kDamped | kSingular;
     }
     if (lv.js || lv.jl) {
       VecN v = W * (s[k] * lv.v_js);
