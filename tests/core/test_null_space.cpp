@@ -63,7 +63,7 @@ class TestNullSpace : public QObject {
       const Pose T1 = relativePoseAt(s, qh.data());
       // Relative velocity in the master's end-effector frame (rows x, y, theta).
       const Vec3 dp = (T1.translation() - T0.translation()) / h;  // dP_R/dq_i in A_e
-      const double dth = (planarAngle(T1) - planarAngle(T0)) / h;
+      const double dth = std::remainder(planarAngle(T1) - planarAngle(T0), 2 * M_PI) / h;  // angle near pi wraps
       QVERIFY2(std::abs(dp.x() - J(0, i)) < 1e-5 && std::abs(dp.y() - J(1, i)) < 1e-5 &&
                    std::abs(dth - J(2, i)) < 1e-5,
                qPrintable(QString("column %1").arg(i)));

@@ -1,0 +1,75 @@
+// GUI start: application setup, the main window, and the --screenshot mode for the README.
+#ifdef DAL_WITH_GUI
+#include "app/gui.h"
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QFileInfo>
+#include <QMessageBox>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <cstdio>
+
+#include "widgets/main_window.h"
+
+namespace dal {
+
+int runGui(int argc, char** argv) {
+  QApplication::setHighDpiScaleFactorRoundingPolicy(Qt::HighDpiScaleFactorRoundingPolicy::PassThrough);
+  QSurfaceFormat fmt;
+  fmt.setSamples(4);  // multisampled QOpenGLWidget: smooth lines with QPainter
+  QSurfaceFormat::setDefaultFormat(fmt);
+  QApplication app(argc, argv);
+  QApplication::setApplicationName("DualArmLab");
+  QApplication::setOrganizationName("DualArmLab");
+
+  QCommandLineParser cl;
+  cl.setApplicationDescription("DualArmLab: kinematic control of cooperative dual-arm robots");
+  cl.addHelpOption();
+  cl.addPositionalArgument("scene", "Scene file to open (default: scenes/sandbox.json)");
+  QCommandLineOption shot("screenshot", "Render the window after some frames to FILE (PNG) and exit.", "FILE");
+  QCommandLineOption frames("frames", "Frames to run before the screenshot (default 90).", "N", "90");
+  QCommandLineOption size("size", "Window size WxH (default 1280x800).", "WxH", "1280x800");
+  QCommandLineOption play("play", "Start playing at once.");
+  cl.addOptions({shot, frames, size, play});
+  cl.process(app);
+
+  MainWindow w;
+  const QStringList sz = cl.value(size).split('x');
+  if (sz.size() == 2) w.resize(sz[0].toInt(), sz[1].toInt());
+  QString scene = cl.positionalArguments().value(0);
+  if (scene.isEmpty()) {
+    scene = MainWindow::scenesDir() + "/sandbox.json";
+    if (!QFileInfo::exists(scene) && !MainWindow::presetFiles().isEmpty()) scene = MainWindow::presetFiles().first();
+  }
+  w.show();
+  if (!scene.isEmpty()) w.openFile(scene);
+
+  if (cl.isSet(shot)) {
+    const QString file = cl.value(shot);
+    const int n = std::max(1, cl.value(frames).toInt());
+    w.runner()->setPlaying(true);
+    int count = 0;
+    // Count frames; grab and quit from the event loop, never from inside paintGL.
+    QObject::connect(w.view(), &SceneView::frameDrawn, &w, [&, file, n](double) {
+      if (++count != n) return;
+      QTimer::singleShot(0, &w, [&w, file] {
+        w.plots()->refresh();
+        const QImage img = w.grab().toImage();
+        const bool ok = img.save(file);
+        std::fprintf(ok ? stdout : stderr, ok ? "wrote %s\n" : "could not write %s\n", file.toLocal8Bit().constData());
+        QTimer::singleShot(0, qApp, [ok] { QApplication::exit(ok ? 0 : 1); });
+      });
+    });
+    // Keep frames coming while the simulation runs.
+    auto* pump = new QTimer(&w);
+    QObject::connect(pump, &QTimer::timeout, w.view(), qOverload<>(&SceneView::update));
+    pump->start(16);
+  } else if (cl.isSet(play)) {
+    w.runner()->setPlaying(true);
+  }
+  return app.exec();
+}
+
+}  // namespace dal
+#endif

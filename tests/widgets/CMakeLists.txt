@@ -1,0 +1,22 @@
+# Widget suites: real windows with a QOpenGLWidget, so they run under Xvfb (Qt 6.4's
+# offscreen platform cannot create GL contexts).
+set(CMAKE_AUTOMOC ON)
+find_program(DAL_XVFB_RUN xvfb-run)
+function(dal_add_widget_test name)
+  add_executable(widgets_${name} ${name}.cpp)
+  target_link_libraries(widgets_${name} PRIVATE dal_widgets Qt6::Test)
+  target_compile_definitions(widgets_${name} PRIVATE DAL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+  if(DAL_XVFB_RUN)
+    add_test(NAME widgets_${name}
+             COMMAND ${DAL_XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:widgets_${name}>)
+    set_tests_properties(widgets_${name} PROPERTIES LABELS widgets TIMEOUT 600)
+  endif()
+endfunction()
+
+dal_add_widget_test(test_mainwindow)
+dal_add_widget_test(test_document)
+
+# Frame-time benchmark (prints figures, asserts none): 1280x800, every overlay on.
+add_executable(widgets_bench_frames bench_frames.cpp)
+target_link_libraries(widgets_bench_frames PRIVATE dal_widgets)
+target_compile_definitions(widgets_bench_frames PRIVATE DAL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")

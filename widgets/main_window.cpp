@@ -1,0 +1,352 @@
+#include "widgets/main_window.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QCoreApplication>
+#include <QDir>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPainter>
+#include <QSaveFile>
+#include <QScrollArea>
+#include <QSettings>
+#include <QStatusBar>
+#include <QSvgGenerator>
+#include <QToolBar>
+#include <QUndoStack>
+
+namespace dal {
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  doc_ = new Document(this);
+  runner_ = new SimRunner(doc_, this);
+  view_ = new SceneView(doc_, runner_, this);
+  setCentralWidget(view_);
+  base_font_pt_ = QApplication::font().pointSizeF() > 0 ? QApplication::font().pointSizeF() : 9;
+
+  auto dock = [this](const QString& title, QWidget* w, Qt::DockWidgetArea area, bool scroll = false) {
+    auto* d = new QDockWidget(title, this);
+    d->setObjectName(title);
+    if (scroll) {
+      auto* sa = new QScrollArea(d);
+      sa->setWidget(w);
+      sa->setWidgetResizable(true);
+      d->setWidget(sa);
+    } else {
+      d->setWidget(w);
+    }
+    addDockWidget(area, d);
+    return d;
+  };
+  tasks_ = new TaskPanel(doc_);
+  controller_ = new ControllerPanel(doc_);
+  faults_ = new FaultPanel(doc_, runner_);
+  null_ = new NullSpacePanel(doc_, runner_, view_);
+  plots_ = new PlotsPanel(doc_, runner_);
+  lesson_ = new LessonPanel(doc_);
+  auto* dTasks = dock(tr("Task stack"), tasks_, Qt::LeftDockWidgetArea);
+  auto* dCtl = dock(tr("Controller"), controller_, Qt::LeftDockWidgetArea, true);
+  auto* dFault = dock(tr("Faults"), faults_, Qt::LeftDockWidgetArea, true);
+  auto* dNull = dock(tr("Null space"), null_, Qt::RightDockWidgetArea);
+  auto* dLesson = dock(tr("Lesson"), lesson_, Qt::RightDockWidgetArea);
+  auto* dPlots = dock(tr("Plots"), plots_, Qt::BottomDockWidgetArea);
+  tabifyDockWidget(dCtl, dFault);
+  dCtl->raise();
+  tabifyDockWidget(dNull, dLesson);
+  dNull->raise();
+  resizeDocks({dTasks, dNull}, {300, 330}, Qt::Horizontal);
+  resizeDocks({dPlots}, {240}, Qt::Vertical);
+
+  frame_label_ = new QLabel(this);
+  status_label_ = new QLabel(this);
+  statusBar()->addWidget(status_label_, 1);
+  statusBar()->addPermanentWidget(frame_label_);
+  connect(view_, &SceneView::status, status_label_, &QLabel::setText);
+  connect(runner_, &SimRunner::editRefused, this, [this](const QString& why) {
+    statusBar()->showMessage(tr("Edit refused: %1").arg(why), 6000);
+  });
+  connect(view_, &SceneView::frameDrawn, this, [this](double ms) {
+    // Status: paint time of the scene view, smoothed.
+    static double avg = 0;
+    avg = avg == 0 ? ms : 0.9 * avg + 0.1 * ms;
+    frame_label_->setText(tr("paint %1 ms | plots %2 ms").arg(avg, 0, 'f', 1).arg(plots_->lastRefreshMs(), 0, 'f', 1));
+  });
+  connect(doc_, &Document::fileChanged, this, &MainWindow::updateTitle);
+  connect(doc_->undoStack(), &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
+  buildMenus();
+  QSettings st;
+  restoreGeometry(st.value("window/geometry").toByteArray());
+  updateTitle();
+}
+
+QString MainWindow::scenesDir() {
+  const QString beside = QCoreApplication::applicationDirPath() + "/scenes";
+  if (QDir(beside).exists()) return beside;
+  return QStringLiteral(DAL_SCENES_DIR);
+}
+
+QStringList MainWindow::presetFiles() {
+  QStringList out;
+  const QDir d(scenesDir());
+  for (const QString& f : d.entryList({"*.json"}, QDir::Files, QDir::Name)) out << d.filePath(f);
+  return out;
+}
+
+bool MainWindow::openFile(const QString& path, QString* error) {
+  try {
+    runner_->setPlaying(false);
+    doc_->load(path);
+    addRecent(path);
+    return true;
+  } catch (const std::exception& e) {
+    const QString msg = QString::fromStdString(e.what());
+    if (error) *error = msg;
+    QMessageBox::critical(this, tr("Cannot open scene"),
+                          tr("Could not open %1:\n\n%2\n\nThe current scene is kept.").arg(QDir::toNativeSeparators(path), msg));
+    return false;
+  }
+}
+
+bool MainWindow::saveFile(const QString& path) {
+  try {
+    doc_->save(path);
+    addRecent(path);
+    return true;
+  } catch (const std::exception& e) {
+    QMessageBox::critical(this, tr("Cannot save scene"),
+                          tr("Could not save %1:\n\n%2").arg(QDir::toNativeSeparators(path), QString::fromStdString(e.what())));
+    return false;
+  }
+}
+
+bool MainWindow::exportScene(const QString& path) {
+  if (path.endsWith(".svg", Qt::CaseInsensitive)) {
+    QSvgGenerator gen;
+    gen.setFileName(path);
+    gen.setSize(view_->size());
+    gen.setViewBox(QRect(QPoint(0, 0), view_->size()));
+    gen.setTitle(windowTitle());
+    QPainter p(&gen);
+    if (!p.isActive()) return false;
+    view_->paintScene(p);
+    return p.end();
+  }
+  const QImage img = view_->grabFramebuffer();
+  return !img.isNull() && img.save(path);
+}
+
+bool MainWindow::exportPlot(int i, const QString& path) {
+  PlotChart* c = plots_->chart(i);
+  plots_->refresh();
+  if (path.endsWith(".csv", Qt::CaseInsensitive)) {
+    QSaveFile f(path);
+    if (!f.open(QIODevice::WriteOnly)) return false;
+    f.write(c->csv().toUtf8());
+    return f.commit();
+  }
+  if (path.endsWith(".svg", Qt::CaseInsensitive)) {
+    QSvgGenerator gen;
+    gen.setFileName(path);
+    gen.setSize(c->size());
+    gen.setViewBox(QRect(QPoint(0, 0), c->size()));
+    QPainter p(&gen);
+    if (!p.isActive()) return false;
+    c->render(&p);
+    return p.end();
+  }
+  return c->grab().save(path);
+}
+
+void MainWindow::setUiScale(double s) {
+  ui_scale_ = std::clamp(s, 0.6, 3.0);
+  QFont f = QApplication::font();
+  f.setPointSizeF(base_font_pt_ * ui_scale_);
+  QApplication::setFont(f);
+  view_->setFontScale(ui_scale_);
+}
+
+void MainWindow::buildMenus() {
+  // ---- File
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("&Open..."), QKeySequence::Open, this, [this] {
+    if (!confirmDiscard()) return;
+    const QString f = QFileDialog::getOpenFileName(this, tr("Open scene"), scenesDir(), tr("Scenes (*.json)"));
+    if (!f.isEmpty()) openFile(f);
+  });
+  presets_menu_ = file->addMenu(tr("&Presets"));
+  connect(presets_menu_, &QMenu::aboutToShow, this, &MainWindow::updatePresetsMenu);
+  updatePresetsMenu();
+  recent_menu_ = file->addMenu(tr("Open &recent"));
+  updateRecentMenu();
+  file->addAction(tr("&Save"), QKeySequence::Save, this, [this] {
+    if (doc_->filePath().isEmpty()) {
+      const QString f = QFileDialog::getSaveFileName(this, tr("Save scene"), QString(), tr("Scenes (*.json)"));
+      if (!f.isEmpty()) saveFile(f);
+    } else {
+      saveFile(doc_->filePath());
+    }
+  });
+  file->addAction(tr("Save &as..."), QKeySequence::SaveAs, this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, tr("Save scene"), doc_->filePath(), tr("Scenes (*.json)"));
+    if (!f.isEmpty()) saveFile(f);
+  });
+  file->addSeparator();
+  file->addAction(tr("Export scene &image..."), this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, tr("Export scene"), "scene.png", tr("PNG (*.png);;SVG (*.svg)"));
+    if (!f.isEmpty() && !exportScene(f)) QMessageBox::warning(this, tr("Export"), tr("Could not write %1").arg(f));
+  });
+  for (int i = 0; i < 2; ++i) {
+    file->addAction(tr("Export plot %1 (PNG/SVG/CSV)...").arg(i + 1), this, [this, i] {
+      const QString f = QFileDialog::getSaveFileName(this, tr("Export plot"), "plot.png",
+                                                     tr("PNG (*.png);;SVG (*.svg);;CSV data (*.csv)"));
+      if (!f.isEmpty() && !exportPlot(i, f)) QMessageBox::warning(this, tr("Export"), tr("Could not write %1").arg(f));
+    });
+  }
+  file->addSeparator();
+  file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+
+  // ---- Edit
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undo = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = doc_->undoStack()->createRedoAction(this, tr("&Redo"));
+  QList<QKeySequence> redoKeys = QKeySequence::keyBindings(QKeySequence::Redo);
+  if (!redoKeys.contains(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z)))
+    redoKeys.prepend(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z));
+  redo->setShortcuts(redoKeys);
+  edit->addAction(undo);
+  edit->addAction(redo);
+  edit->addSeparator();
+  edit->addAction(tr("Add obstacle at view centre"), this, [this] {
+    view_->addObstacleAt(view_->toWorld(QPointF(view_->width() / 2.0, view_->height() / 2.0)));
+  });
+  QAction* del = edit->addAction(tr("Delete selected obstacle"), this, [this] { view_->deleteSelected(); });
+  del->setShortcut(QKeySequence::Delete);
+  del->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+  view_->addAction(del);
+
+  // ---- Simulation
+  QMenu* sim = menuBar()->addMenu(tr("&Simulation"));
+  QToolBar* tb = addToolBar(tr("Simulation"));
+  tb->setObjectName("simulation");
+  play_action_ = sim->addAction(tr("&Play / pause"));
+  play_action_->setCheckable(true);
+  play_action_->setShortcut(Qt::Key_Space);
+  play_action_->setShortcutContext(Qt::ApplicationShortcut);
+  play_action_->setToolTip(tr("Run the fixed-step loop (Euler, 2.27) at the scene's dt (Space)"));
+  connect(play_action_, &QAction::triggered, runner_, &SimRunner::setPlaying);
+  connect(runner_, &SimRunner::playingChanged, play_action_, &QAction::setChecked);
+  QAction* step = sim->addAction(tr("&Step"), runner_, &SimRunner::stepOnce);
+  step->setShortcuts({QKeySequence(Qt::Key_S), QKeySequence(Qt::Key_Right)});
+  step->setToolTip(tr("One control step of dt (S or Right)"));
+  QAction* reset = sim->addAction(tr("&Reset"), runner_, &SimRunner::reset);
+  reset->setShortcut(Qt::Key_R);
+  reset->setToolTip(tr("Back to q0 at t = 0 (R)"));
+  QAction* slower = sim->addAction(tr("Slower"), runner_, &SimRunner::slower);
+  slower->setShortcut(Qt::Key_BracketLeft);
+  QAction* faster = sim->addAction(tr("Faster"), runner_, &SimRunner::faster);
+  faster->setShortcut(Qt::Key_BracketRight);
+  slower->setToolTip(tr("Halve the simulation speed, down to 0.1x ([)"));
+  faster->setToolTip(tr("Double the simulation speed, up to 10x (])"));
+  for (QAction* a : {step, reset, slower, faster}) a->setShortcutContext(Qt::ApplicationShortcut);
+  tb->addAction(play_action_);
+  tb->addAction(step);
+  tb->addAction(reset);
+  tb->addAction(slower);
+  tb->addAction(faster);
+  auto* speed = new QLabel(tr(" speed 1x "), this);
+  speed->setToolTip(tr("Simulated seconds per wall second"));
+  tb->addWidget(speed);
+  connect(runner_, &SimRunner::speedChanged, speed, [speed](double s) { speed->setText(QString(" speed %1x ").arg(s)); });
+
+  // ---- View
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  auto toggle = [this, view](const QString& name, bool Overlays::*m, const QString& tip) {
+    QAction* a = view->addAction(name);
+    a->setCheckable(true);
+    a->setChecked(view_->overlays().*m);
+    a->setToolTip(tip);
+    connect(a, &QAction::toggled, this, [this, m](bool on) {
+      view_->overlays().*m = on;
+      view_->update();
+    });
+  };
+  view->setToolTipsVisible(true);
+  toggle(tr("Grid"), &Overlays::grid, tr("Metres grid"));
+  toggle(tr("Manipulability ellipses"), &Overlays::ellipses, tr("Velocity ellipses of J J^T per arm (3.18) and of J_R (4.7)"));
+  toggle(tr("Joint limits"), &Overlays::limits, tr("Limit arcs, threshold zones q_T and activation w_i (5.9-5.11)"));
+  toggle(tr("SNS saturation"), &Overlays::sns, tr("Saturated joints and the task scale s (3.21)"));
+  toggle(tr("Obstacle distance"), &Overlays::obstacle, tr("Closest points, d_T zone (5.4-5.6), contacts"));
+  toggle(tr("Relative manipulability r_i"), &Overlays::r_bars, tr("r_i per joint (6.2)"));
+  toggle(tr("Self-motion ghosts"), &Overlays::ghosts, tr("Configurations along null(J_R)"));
+  toggle(tr("Read-out"), &Overlays::hud, tr("Time, errors and degraded flags"));
+  view->addSeparator();
+  view->addAction(tr("Fit scene"), QKeySequence(Qt::Key_F), view_, &SceneView::fitScene);
+  view->addAction(tr("Larger text"), QKeySequence::ZoomIn, this, [this] { setUiScale(ui_scale_ * 1.15); });
+  view->addAction(tr("Smaller text"), QKeySequence::ZoomOut, this, [this] { setUiScale(ui_scale_ / 1.15); });
+  view->addAction(tr("Normal text"), QKeySequence(Qt::CTRL | Qt::Key_0), this, [this] { setUiScale(1); });
+  view->addSeparator();
+  for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
+}
+
+void MainWindow::updatePresetsMenu() {
+  presets_menu_->clear();
+  const QStringList files = presetFiles();
+  if (files.isEmpty()) presets_menu_->addAction(tr("(no scenes in %1)").arg(scenesDir()))->setEnabled(false);
+  for (const QString& f : files)
+    presets_menu_->addAction(QFileInfo(f).completeBaseName(), this, [this, f] {
+      if (confirmDiscard()) openFile(f);
+    });
+}
+
+void MainWindow::addRecent(const QString& path) {
+  QSettings st;
+  QStringList r = st.value("recentFiles").toStringList();
+  const QString abs = QFileInfo(path).absoluteFilePath();
+  r.removeAll(abs);
+  r.prepend(abs);
+  while (r.size() > 10) r.removeLast();
+  st.setValue("recentFiles", r);
+  updateRecentMenu();
+}
+
+void MainWindow::updateRecentMenu() {
+  if (!recent_menu_) return;
+  recent_menu_->clear();
+  const QStringList r = QSettings().value("recentFiles").toStringList();
+  for (const QString& f : r)
+    recent_menu_->addAction(f, this, [this, f] {
+      if (confirmDiscard()) openFile(f);
+    });
+  recent_menu_->setEnabled(!r.isEmpty());
+}
+
+void MainWindow::updateTitle() {
+  const Scene& s = doc_->scene();
+  const QString name = doc_->filePath().isEmpty() ? QString::fromStdString(s.name) : QFileInfo(doc_->filePath()).fileName();
+  setWindowTitle(QString("%1%2 - DualArmLab").arg(name, doc_->isModified() ? "*" : ""));
+}
+
+bool MainWindow::confirmDiscard() {
+  if (!doc_->isModified() || !isVisible()) return true;
+  const auto b = QMessageBox::question(this, tr("Unsaved changes"),
+                                       tr("The scene has unsaved edits. Discard them?"),
+                                       QMessageBox::Discard | QMessageBox::Cancel);
+  return b == QMessageBox::Discard;
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  if (!confirmDiscard()) {
+    e->ignore();
+    return;
+  }
+  QSettings().setValue("window/geometry", saveGeometry());
+  e->accept();
+}
+
+}  // namespace dal

@@ -1,0 +1,77 @@
+#pragma once
+// Main window: the scene view in the centre, docks for the task stack, controller, faults,
+// null space, plots and lesson; menus for files, presets, simulation and view.
+#include <QMainWindow>
+
+#include "widgets/document.h"
+#include "widgets/panels.h"
+#include "widgets/plots.h"
+#include "widgets/scene_view.h"
+#include "widgets/sim_runner.h"
+
+class QLabel;
+class QMenu;
+
+namespace dal {
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+
+  /// Opens a scene file; on failure shows a dialog naming the file and the problem, keeps
+  /// the current scene and returns false (error text in *error if given).
+  bool openFile(const QString& path, QString* error = nullptr);
+  /// Saves through core saveScene (atomic write); false + dialog on failure.
+  bool saveFile(const QString& path);
+  /// Every scenes/*.json found (DAL_SCENES_DIR, or scenes/ beside the binary).
+  static QStringList presetFiles();
+  static QString scenesDir();
+
+  /// Scene view to PNG (or SVG by the extension).
+  bool exportScene(const QString& path);
+  /// Plot `i` (0 or 1) to PNG / SVG, or its data to CSV (by the extension).
+  bool exportPlot(int i, const QString& path);
+
+  Document* document() { return doc_; }
+  SimRunner* runner() { return runner_; }
+  SceneView* view() { return view_; }
+  TaskPanel* tasks() { return tasks_; }
+  ControllerPanel* controllerPanel() { return controller_; }
+  FaultPanel* faults() { return faults_; }
+  NullSpacePanel* nullSpace() { return null_; }
+  PlotsPanel* plots() { return plots_; }
+  LessonPanel* lesson() { return lesson_; }
+
+  /// Label/zoom scale for projectors (Ctrl+plus / Ctrl+minus).
+  void setUiScale(double s);
+  double uiScale() const { return ui_scale_; }
+
+ protected:
+  void closeEvent(QCloseEvent* e) override;
+
+ private:
+  void buildMenus();
+  void addRecent(const QString& path);
+  void updateRecentMenu();
+  void updatePresetsMenu();
+  void updateTitle();
+  bool confirmDiscard();
+
+  Document* doc_;
+  SimRunner* runner_;
+  SceneView* view_;
+  TaskPanel* tasks_;
+  ControllerPanel* controller_;
+  FaultPanel* faults_;
+  NullSpacePanel* null_;
+  PlotsPanel* plots_;
+  LessonPanel* lesson_;
+  QMenu *recent_menu_ = nullptr, *presets_menu_ = nullptr;
+  QLabel *frame_label_, *status_label_;
+  QAction* play_action_ = nullptr;
+  double ui_scale_ = 1;
+  double base_font_pt_ = 9;
+};
+
+}  // namespace dal

@@ -1,0 +1,598 @@
+#include "widgets/panels.h"
+
+#include <QCoreApplication>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QPainter>
+#include <QVBoxLayout>
+
+#include "core/control/null_space.h"
+#include "widgets/scene_view.h"
+
+namespace dal {
+
+QString taskName(TaskType t) {
+  switch (t) {
+    case TaskType::Relative: return QObject::tr("Relative (grasp)");
+    case TaskType::Absolute: return QObject::tr("Absolute (path)");
+    case TaskType::Obstacle: return QObject::tr("Obstacle");
+    case TaskType::JointLimits: return QObject::tr("Joint limits");
+    case TaskType::Manipulability: return QObject::tr("Manipulability");
+    case TaskType::MidRange: return QObject::tr("Mid-range");
+    case TaskType::FaultTolerance: return QObject::tr("Fault tolerance");
+    case TaskType::Orientation: return QObject::tr("Orientation");
+  }
+  return {};
+}
+
+namespace {
+QString taskEquation(TaskType t) {
+  switch (t) {
+    case TaskType::Relative: return "J_R dq = xdot_R + K_R e_R  (4.7, 4.10)";
+    case TaskType::Absolute: return "master end-effector along the path, K = gain  (5.2)";
+    case TaskType::Obstacle: return "k_a grad d, active inside d_T  (5.4-5.6)";
+    case TaskType::JointLimits: return "repulsive H W (q_T - q), smooth activation  (5.9-5.11)";
+    case TaskType::Manipulability: return "gradient of sqrt(det J J^T)  (3.18)";
+    case TaskType::MidRange: return "gradient of the mid-range objective  (3.19)";
+    case TaskType::FaultTolerance: return "gradient of H toward the fault-tolerant configuration  (6.12-6.14)";
+    case TaskType::Orientation: return "master end-effector orientation alone (3.2.5)";
+  }
+  return {};
+}
+const QColor kLevelColors[] = {QColor(70, 110, 200), QColor(220, 120, 40), QColor(60, 160, 90),
+                               QColor(190, 60, 140), QColor(120, 120, 120), QColor(40, 170, 190),
+                               QColor(180, 160, 40), QColor(120, 70, 40)};
+}  // namespace
+
+// ---------------------------------------------------------------- TaskPanel
+TaskPanel::TaskPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
+  auto* lay = new QVBoxLayout(this);
+  table_ = new QTableWidget(0, 4, this);
+  table_->setHorizontalHeaderLabels({tr("On"), tr("Task"), tr("Priority"), tr("Gain")});
+  table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
+  table_->verticalHeader()->hide();
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  table_->setToolTip(tr("The task stack: levels are combined by successive projection (3.26, 4.15) or "
+                        "the recursive form; 1 = highest priority, equal numbers share a level."));
+  lay->addWidget(table_);
+  auto* row = new QHBoxLayout;
+  auto* up = new QPushButton(tr("Priority up"), this);
+  auto* down = new QPushButton(tr("Priority down"), this);
+  up->setToolTip(tr("Raise the selected task one level: its null-space projector (3.14) then constrains the others"));
+  down->setToolTip(tr("Lower the selected task one level: it acts only in the null space of the levels above (3.26)"));
+  row->addWidget(up);
+  row->addWidget(down);
+  lay->addLayout(row);
+  connect(up, &QPushButton::clicked, this, [this] { movePriority(table_->currentRow(), -1); });
+  connect(down, &QPushButton::clicked, this, [this] { movePriority(table_->currentRow(), +1); });
+  connect(doc_, &Document::changed, this, [this](Document::Changes w) {
+    if (w & (Document::Tasks | Document::Target)) rebuild();
+  });
+  rebuild();
+}
+
+void TaskPanel::rebuild() {
+  building_ = true;
+  const Scene& s = doc_->scene();
+  const int cur = table_->currentRow();
+  table_->setRowCount(static_cast<int>(s.tasks.size()));
+  for (int i = 0; i < static_cast<int>(s.tasks.size()); ++i) {
+    const TaskSpec& t = s.tasks[i];
+    auto* on = new QCheckBox;
+    on->setChecked(t.enabled);
+    on->setToolTip(tr("Enable or disable this task live"));
+    connect(on, &QCheckBox::toggled, this, [this, i](bool v) { setEnabled(i, v); });
+    table_->setCellWidget(i, 0, on);
+    auto* name = new QTableWidgetItem(taskName(t.type));
+    name->setFlags(Qt::ItemIsSelectable | Qt::ItemIsEnabled);
+    name->setToolTip(taskEquation(t.type));
+    table_->setItem(i, 1, name);
+    auto* pr = new QSpinBox;
+    pr->setRange(1, kMaxLevels);
+    pr->setValue(t.priority);
+    pr->setToolTip(tr("Priority level (1 = highest; equal numbers share a level)"));
+    connect(pr, &QSpinBox::valueChanged, this, [this, i](int v) {
+      if (building_) return;
+      Scene s = doc_->scene();
+      s.tasks[i].priority = v;
+      doc_->edit(s, Document::Tasks, tr("Change priority"));
+    });
+    table_->setCellWidget(i, 2, pr);
+    auto* g = new QDoubleSpinBox;
+    g->setRange(0, 1000);
+    g->setDecimals(3);
+    g->setValue(t.gain);
+    g->setToolTip(tr("Gain of the task: %1").arg(taskEquation(t.type)));
+    connect(g, &QDoubleSpinBox::valueChanged, this, [this, i](double v) {
+      if (building_) return;
+      Scene s = doc_->scene();
+      s.tasks[i].gain = v;
+      doc_->edit(s, Document::Tasks, tr("Change gain"));
+    });
+    table_->setCellWidget(i, 3, g);
+  }
+  if (cur >= 0 && cur < table_->rowCount()) table_->selectRow(cur);
+  building_ = false;
+}
+
+void TaskPanel::movePriority(int row, int delta) {
+  const Scene& cur = doc_->scene();
+  if (row < 0 || row >= static_cast<int>(cur.tasks.size())) return;
+  Scene s = cur;
+  const int p = std::clamp(s.tasks[row].priority + delta, 1, kMaxLevels);
+  if (p == s.tasks[row].priority) return;
+  s.tasks[row].priority = p;
+  doc_->edit(s, Document::Tasks, delta < 0 ? tr("Raise priority") : tr("Lower priority"));
+  table_->selectRow(row);
+}
+
+void TaskPanel::setEnabled(int row, bool on) {
+  if (building_) return;
+  Scene s = doc_->scene();
+  if (row < 0 || row >= static_cast<int>(s.tasks.size()) || s.tasks[row].enabled == on) return;
+  s.tasks[row].enabled = on;
+  doc_->edit(s, Document::Tasks, on ? tr("Enable task") : tr("Disable task"));
+}
+
+// ---------------------------------------------------------------- ControllerPanel
+ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
+  auto* f = new QFormLayout(this);
+  solver_ = new QComboBox(this);
+  solver_->addItems({tr("Pseudo-inverse"), tr("Damped least squares"), tr("SNS")});
+  solver_->setToolTip(tr("Inverse used at every level: J^+ (3.10), DLS J^T(JJ^T+k^2 I)^-1 (3.11), "
+                         "or saturation in the null space with task scaling (3.21, 6.16-6.19)"));
+  damping_ = new QDoubleSpinBox(this);
+  damping_->setRange(0, 1);
+  damping_->setDecimals(4);
+  damping_->setSingleStep(0.005);
+  damping_->setToolTip(tr("DLS damping k (3.11)"));
+  rank_tol_ = new QDoubleSpinBox(this);
+  rank_tol_->setRange(1e-12, 1e-1);
+  rank_tol_->setDecimals(12);
+  rank_tol_->setToolTip(tr("Singular values below this are zero in J^+ (3.10) and in the ranks of Table 5.2"));
+  hierarchy_ = new QComboBox(this);
+  hierarchy_->addItems({tr("Successive (thesis)"), tr("Recursive (augmented)")});
+  hierarchy_->setToolTip(tr("Successive projection of the thesis (3.26, 4.15, 5.12) or the strict "
+                            "recursive form with augmented projectors (Siciliano-Slotine)"));
+  wrench_ = new QComboBox(this);
+  wrench_->addItems({tr("Exact psi"), tr("Identity")});
+  wrench_->setToolTip(tr("Wrench term psi of the relative Jacobian (4.8), or its identity approximation"));
+  supervisor_ = new QCheckBox(tr("Supervisor"), this);
+  supervisor_->setToolTip(tr("Raise critical joints to the absolute level while redundancy lasts (5.16-5.17)"));
+  hand_back_ = new QCheckBox(tr("Hand back priority"), this);
+  hand_back_->setToolTip(tr("Extension: a joint no longer critical returns to its level (time-variant B/C, 5.17)"));
+  redundancy_ = new QComboBox(this);
+  redundancy_->addItems({tr("Per arm (dr)"), tr("Coupled")});
+  redundancy_->setToolTip(tr("How the supervisor counts remaining redundancy: per arm dr = rank P_X (5.15) or coupled"));
+  fault_gain_off_ = new QCheckBox(tr("k_q off after a fault"), this);
+  fault_gain_off_->setToolTip(tr("Switch the fault-tolerance gain off once a fault is active (section 6.4)"));
+  f->addRow(tr("Solver"), solver_);
+  f->addRow(tr("Damping k"), damping_);
+  f->addRow(tr("Rank tolerance"), rank_tol_);
+  f->addRow(tr("Hierarchy"), hierarchy_);
+  f->addRow(tr("Wrench"), wrench_);
+  f->addRow(supervisor_);
+  f->addRow(hand_back_);
+  f->addRow(tr("Redundancy"), redundancy_);
+  f->addRow(fault_gain_off_);
+  for (int a = 0; a < 2; ++a) {
+    orient_[a] = new QComboBox(this);
+    orient_[a]->addItems({tr("free"), tr("specified")});
+    orient_[a]->setToolTip(tr("End-effector orientation specified (task rows include it) or free: "
+                              "functional redundancy (section 2.3)"));
+    orient_label_[a] = new QLabel(this);
+    f->addRow(orient_label_[a], orient_[a]);
+    connect(orient_[a], &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change orientation")); });
+  }
+  connect(solver_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change solver")); });
+  connect(hierarchy_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change hierarchy")); });
+  connect(wrench_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change wrench")); });
+  connect(redundancy_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change redundancy")); });
+  connect(damping_, &QDoubleSpinBox::valueChanged, this, [this] { commit(tr("Change damping")); });
+  connect(rank_tol_, &QDoubleSpinBox::valueChanged, this, [this] { commit(tr("Change rank tolerance")); });
+  connect(supervisor_, &QCheckBox::toggled, this, [this] { commit(tr("Toggle supervisor")); });
+  connect(hand_back_, &QCheckBox::toggled, this, [this] { commit(tr("Toggle hand-back")); });
+  connect(fault_gain_off_, &QCheckBox::toggled, this, [this] { commit(tr("Toggle fault gain")); });
+  connect(doc_, &Document::changed, this, [this](Document::Changes w) {
+    if (w & Document::Controller) rebuild();
+  });
+  rebuild();
+}
+
+void ControllerPanel::rebuild() {
+  building_ = true;
+  const Scene& s = doc_->scene();
+  const ControllerSpec& c = s.controller;
+  solver_->setCurrentIndex(static_cast<int>(c.solver));
+  damping_->setValue(c.damping);
+  rank_tol_->setValue(c.rank_tolerance);
+  hierarchy_->setCurrentIndex(static_cast<int>(c.hierarchy));
+  wrench_->setCurrentIndex(static_cast<int>(c.wrench));
+  supervisor_->setChecked(c.supervisor);
+  hand_back_->setChecked(c.hand_back);
+  redundancy_->setCurrentIndex(static_cast<int>(c.redundancy));
+  fault_gain_off_->setChecked(c.fault_gain_off);
+  for (int a = 0; a < 2; ++a) {
+    const bool has = a < static_cast<int>(s.arms.size());
+    orient_[a]->setVisible(has);
+    orient_label_[a]->setVisible(has);
+    if (has) {
+      orient_label_[a]->setText(tr("Arm %1 orientation").arg(QString::fromStdString(s.arms[a].name)));
+      orient_[a]->setCurrentIndex(s.arms[a].orientation_specified ? 1 : 0);
+    }
+  }
+  building_ = false;
+}
+
+void ControllerPanel::commit(const QString& what) {
+  if (building_) return;
+  Scene s = doc_->scene();
+  ControllerSpec& c = s.controller;
+  c.solver = static_cast<Solver>(solver_->currentIndex());
+  c.damping = damping_->value();
+  c.rank_tolerance = rank_tol_->value();
+  c.hierarchy = static_cast<Hierarchy>(hierarchy_->currentIndex());
+  c.wrench = static_cast<Wrench>(wrench_->currentIndex());
+  c.supervisor = supervisor_->isChecked();
+  c.hand_back = hand_back_->isChecked();
+  c.redundancy = static_cast<Redundancy>(redundancy_->currentIndex());
+  c.fault_gain_off = fault_gain_off_->isChecked();
+  for (size_t a = 0; a < s.arms.size() && a < 2; ++a) s.arms[a].orientation_specified = orient_[a]->currentIndex() == 1;
+  if (s == doc_->scene()) return;
+  doc_->edit(s, Document::Controller, what);
+}
+
+// ---------------------------------------------------------------- FaultPanel
+FaultPanel::FaultPanel(Document* doc, SimRunner* runner, QWidget* parent)
+    : QWidget(parent), doc_(doc), runner_(runner) {
+  auto* f = new QFormLayout(this);
+  arm_ = new QComboBox(this);
+  arm_->setToolTip(tr("Arm of the faulty joint"));
+  joint_ = new QSpinBox(this);
+  joint_->setToolTip(tr("Joint index (1 = nearest the base)"));
+  kind_ = new QComboBox(this);
+  kind_->addItems({tr("Partial loss of torque (PLJTF)"), tr("Locked joint")});
+  kind_->setToolTip(tr("PLJTF shrinks the joint's velocity bound; a locked joint gets bound 0 (section 6.4, 6.16-6.19)"));
+  reduction_ = new QDoubleSpinBox(this);
+  reduction_->setRange(0, 100);
+  reduction_->setSuffix(" %");
+  reduction_->setValue(50);
+  reduction_->setToolTip(tr("Fraction of the velocity bound lost: |dq_i| <= (1 - r) V_i (PLJTF, section 6.4)"));
+  now_ = new QCheckBox(tr("Now"), this);
+  now_->setChecked(true);
+  now_->setToolTip(tr("Inject at the current time, or schedule at the time below"));
+  time_ = new QDoubleSpinBox(this);
+  time_->setRange(0, 1e5);
+  time_->setSuffix(" s");
+  time_->setToolTip(tr("Scene time at which the fault occurs"));
+  auto* inject = new QPushButton(tr("Inject fault"), this);
+  inject->setToolTip(tr("Add the fault: the SNS bounds (6.16-6.19) shrink from its time on"));
+  auto* clear = new QPushButton(tr("Clear faults"), this);
+  clear->setToolTip(tr("Remove every fault (undoable)"));
+  list_ = new QListWidget(this);
+  list_->setToolTip(tr("Faults of the scene; active ones are marked"));
+  f->addRow(tr("Arm"), arm_);
+  f->addRow(tr("Joint"), joint_);
+  f->addRow(tr("Kind"), kind_);
+  f->addRow(tr("Bound lost"), reduction_);
+  f->addRow(now_, time_);
+  auto* row = new QHBoxLayout;
+  row->addWidget(inject);
+  row->addWidget(clear);
+  f->addRow(row);
+  f->addRow(list_);
+  connect(now_, &QCheckBox::toggled, time_, [this](bool on) { time_->setEnabled(!on); });
+  time_->setEnabled(false);
+  connect(kind_, &QComboBox::currentIndexChanged, this, [this](int k) { reduction_->setEnabled(k == 0); });
+  connect(arm_, &QComboBox::currentIndexChanged, this, [this](int a) {
+    const Scene& s = doc_->scene();
+    if (a >= 0 && a < static_cast<int>(s.arms.size())) joint_->setRange(1, s.arms[a].model.dof());
+  });
+  connect(inject, &QPushButton::clicked, this, &FaultPanel::inject);
+  connect(clear, &QPushButton::clicked, runner_, &SimRunner::clearFaults);
+  connect(doc_, &Document::changed, this, [this](Document::Changes w) {
+    if (w == Document::Everything) rebuild();
+    refreshStatus();
+  });
+  connect(runner_, &SimRunner::stepped, this, &FaultPanel::refreshStatus);
+  rebuild();
+}
+
+void FaultPanel::rebuild() {
+  const Scene& s = doc_->scene();
+  arm_->clear();
+  for (const ArmSpec& a : s.arms) arm_->addItem(QString::fromStdString(a.name));
+  refreshStatus();
+}
+
+void FaultPanel::refreshStatus() {
+  const Scene& s = doc_->scene();
+  const Simulation* sim = runner_->sim();
+  const double t = sim ? sim->t() : 0;
+  if (list_->count() != static_cast<int>(s.faults.size())) list_->clear();
+  for (size_t i = 0; i < s.faults.size(); ++i) {
+    const FaultSpec& f = s.faults[i];
+    const QString name = f.arm < static_cast<int>(s.arms.size()) ? QString::fromStdString(s.arms[f.arm].name) : "?";
+    const QString text = QString("%1%2 %3 at %4 s%5")
+                             .arg(name).arg(f.joint + 1)
+                             .arg(f.kind == FaultSpec::Kind::Locked ? tr("locked") : tr("PLJTF %1 %").arg(f.reduction * 100, 0, 'f', 0))
+                             .arg(f.time, 0, 'f', 2)
+                             .arg(f.time <= t + 1e-12 ? tr("  [active]") : QString());
+    if (static_cast<int>(i) < list_->count())
+      list_->item(static_cast<int>(i))->setText(text);
+    else
+      list_->addItem(text);
+  }
+}
+
+void FaultPanel::inject() {
+  FaultSpec f;
+  f.arm = std::max(0, arm_->currentIndex());
+  f.joint = joint_->value() - 1;
+  f.kind = kind_->currentIndex() == 1 ? FaultSpec::Kind::Locked : FaultSpec::Kind::PLJTF;
+  f.reduction = reduction_->value() / 100.0;
+  f.time = now_->isChecked() ? 0.0 : time_->value();
+  runner_->injectFault(f);
+}
+
+// ---------------------------------------------------------------- LevelBars
+LevelBars::LevelBars(SimRunner* runner, QWidget* parent) : QWidget(parent), runner_(runner) {
+  setMinimumHeight(120);
+  setToolTip(tr("Each level's share of dq per joint (StepReport level contributions): the successive "
+                "projection sums them (3.26, 4.15)"));
+  connect(runner_, &SimRunner::stepped, this, qOverload<>(&LevelBars::update));
+}
+
+void LevelBars::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing);
+  p.fillRect(rect(), Qt::white);
+  const Simulation* sim = runner_->sim();
+  if (!sim || sim->steps() == 0) {
+    p.drawText(rect(), Qt::AlignCenter, tr("Run or step the simulation to see the levels"));
+    return;
+  }
+  const StepReport& r = sim->report();
+  const int n = r.n;
+  if (n <= 0) return;
+  double vmax = 1e-9;
+  for (int i = 0; i < n; ++i) {
+    double pos = 0, neg = 0;
+    for (int k = 0; k < r.levels; ++k) {
+      const double v = r.level[k].contribution.size() > i ? r.level[k].contribution(i) : 0;
+      (v > 0 ? pos : neg) += v;
+    }
+    vmax = std::max({vmax, pos, -neg});
+  }
+  const double left = 34, right = width() - 6, top = 18, bottom = height() - 18;
+  const double mid = 0.5 * (top + bottom), half = 0.5 * (bottom - top);
+  const double bw = (right - left) / n;
+  p.setPen(QColor(150, 150, 150));
+  p.drawLine(QPointF(left, mid), QPointF(right, mid));
+  p.setFont(QFont(font().family(), 7));
+  p.drawText(QPointF(2, top + 8), QString::number(vmax, 'g', 2));
+  p.drawText(QPointF(2, bottom), QString::number(-vmax, 'g', 2));
+  for (int i = 0; i < n; ++i) {
+    double pos = 0, neg = 0;
+    for (int k = 0; k < r.levels; ++k) {
+      const double v = r.level[k].contribution.size() > i ? r.level[k].contribution(i) : 0;
+      const double h = std::abs(v) / vmax * half;
+      p.setPen(Qt::NoPen);
+      p.setBrush(kLevelColors[k % 8]);
+      if (v > 0) {
+        p.drawRect(QRectF(left + i * bw + 2, mid - pos - h, bw - 4, h));
+        pos += h;
+      } else {
+        p.drawRect(QRectF(left + i * bw + 2, mid + neg, bw - 4, h));
+        neg += h;
+      }
+    }
+    if (r.saturated[i]) {
+      p.setPen(QPen(QColor(0, 120, 220), 2));
+      p.setBrush(Qt::NoBrush);
+      p.drawRect(QRectF(left + i * bw + 1, top, bw - 2, bottom - top));
+    }
+    p.setPen(Qt::black);
+    p.drawText(QRectF(left + i * bw, bottom, bw, 16), Qt::AlignCenter, QString::number(i + 1));
+  }
+  // Legend
+  double x = left;
+  for (int k = 0; k < r.levels; ++k) {
+    p.setBrush(kLevelColors[k % 8]);
+    p.setPen(Qt::NoPen);
+    p.drawRect(QRectF(x, 3, 10, 10));
+    p.setPen(Qt::black);
+    p.drawText(QPointF(x + 13, 12), tr("L%1").arg(r.level[k].priority));
+    x += 40;
+  }
+}
+
+// ---------------------------------------------------------------- NullSpacePanel
+NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view, QWidget* parent)
+    : QWidget(parent), doc_(doc), runner_(runner), view_(view) {
+  auto* lay = new QVBoxLayout(this);
+  bars_ = new LevelBars(runner_, this);
+  lay->addWidget(bars_, 2);
+  levels_ = new QTableWidget(0, 5, this);
+  levels_->setHorizontalHeaderLabels({tr("Level"), tr("Rows"), tr("Rank"), tr("Null rank"), tr("s")});
+  levels_->verticalHeader()->hide();
+  levels_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  levels_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  levels_->setToolTip(tr("Per level: task rows, rank of the level's Jacobian, rank of the projector "
+                         "after it (the remaining redundancy, 3.14) and the SNS scale s (3.21): a live Table 5.2"));
+  lay->addWidget(levels_, 2);
+  redundancy_ = new QLabel(this);
+  redundancy_->setWordWrap(true);
+  redundancy_->setToolTip(tr("dr = rank P_X of each arm (5.15) and the coupled redundancy n - rank[J_R; J_A]"));
+  lay->addWidget(redundancy_);
+  auto* row = new QHBoxLayout;
+  direction_ = new QSpinBox(this);
+  direction_->setPrefix(tr("direction "));
+  direction_->setRange(1, 1);
+  direction_->setToolTip(tr("Which basis vector of null(J_R) (SVD) the slider follows"));
+  slider_ = new QSlider(Qt::Horizontal, this);
+  slider_->setRange(-100, 100);
+  slider_->setValue(0);
+  slider_->setToolTip(tr("Self-motion: move the arms through null(J_R) with a CLIK correction (4.10); the grasp stays fixed"));
+  row->addWidget(direction_);
+  row->addWidget(slider_, 1);
+  lay->addLayout(row);
+  auto* row2 = new QHBoxLayout;
+  ghosts_ = new QCheckBox(tr("Ghost arms"), this);
+  ghosts_->setChecked(true);
+  ghosts_->setToolTip(tr("Draw configurations along the null space of the relative task J_R (4.7)"));
+  apply_ = new QPushButton(tr("Use as start"), this);
+  apply_->setToolTip(tr("Make the slider's configuration the scene's q0 (undoable; restarts the run)"));
+  row2->addWidget(ghosts_);
+  row2->addWidget(apply_);
+  lay->addLayout(row2);
+  motion_label_ = new QLabel(this);
+  motion_label_->setWordWrap(true);
+  lay->addWidget(motion_label_);
+  connect(slider_, &QSlider::valueChanged, this, &NullSpacePanel::updateSelfMotion);
+  connect(direction_, &QSpinBox::valueChanged, this, &NullSpacePanel::updateSelfMotion);
+  connect(ghosts_, &QCheckBox::toggled, this, &NullSpacePanel::updateSelfMotion);
+  connect(apply_, &QPushButton::clicked, this, [this] {
+    if (preview_q_.size() == 0) return;
+    Scene s = doc_->scene();
+    for (size_t a = 0, i = 0; a < s.arms.size(); ++a)
+      for (double& v : s.arms[a].q0) v = preview_q_(static_cast<int>(i++));
+    slider_->setValue(0);
+    doc_->edit(s, Document::Arms, tr("Self-motion start"));
+  });
+  // 5 Hz: the table and the ghosts follow the running arms without costing every frame.
+  timer_.setInterval(200);
+  connect(&timer_, &QTimer::timeout, this, [this] {
+    if (isVisible()) refresh();
+  });
+  timer_.start();
+  connect(runner_, &SimRunner::sceneRebuilt, this, [this] { refresh(); });
+}
+
+void NullSpacePanel::refresh() {
+  const Simulation* sim = runner_->sim();
+  if (!sim) return;
+  const StepReport& r = sim->report();
+  const Scene& s = doc_->scene();
+  levels_->setRowCount(r.levels);
+  for (int k = 0; k < r.levels; ++k) {
+    const LevelReport& L = r.level[k];
+    QStringList names;
+    for (const TaskSpec& t : s.tasks)
+      if (L.tasks & (1u << static_cast<int>(t.type))) names << taskName(t.type);
+    names.removeDuplicates();
+    const QString cells[5] = {QString("%1: %2").arg(L.priority).arg(names.join(", ")), QString::number(L.rows),
+                              QString::number(L.rank), QString::number(L.null_rank), QString::number(L.s, 'f', 3)};
+    for (int c = 0; c < 5; ++c) {
+      auto* it = levels_->item(k, c);
+      if (!it) levels_->setItem(k, c, it = new QTableWidgetItem);
+      it->setText(cells[c]);
+    }
+  }
+  QStringList red;
+  for (int a = 0; a < r.arms && a < static_cast<int>(s.arms.size()); ++a)
+    red << tr("%1: n = %2, task rows %3, dr = %4").arg(QString::fromStdString(s.arms[a].name))
+               .arg(r.arm[a].n).arg(r.arm[a].task_rows).arg(r.arm[a].dr);
+  if (r.arms == 2) red << tr("coupled dr = %1").arg(r.dr_coupled);
+  redundancy_->setText(sim->steps() ? red.join("; ") : tr("Step the simulation to fill the table."));
+  updateSelfMotion();
+}
+
+void NullSpacePanel::updateSelfMotion() {
+  const Simulation* sim = runner_->sim();
+  const Scene& s = doc_->scene();
+  preview_q_.resize(0);
+  if (!sim || !s.dualArm()) {
+    motion_label_->setText(tr("Self-motion of the grasp needs two arms."));
+    slider_->setEnabled(false);
+    view_->setGhosts({}, std::nullopt);
+    return;
+  }
+  slider_->setEnabled(true);
+  const VecN q = sim->q();
+  const Pose rel = relativePoseAt(s, q.data());  // hold the grasp as it is now
+  std::vector<VecN> ghosts;
+  int dim = 0;
+  if (ghosts_->isChecked()) {
+    for (double a : {-0.8, -0.4, 0.4, 0.8}) {
+      const SelfMotion m = selfMotion(s, q, rel, direction_->value() - 1, a, 0.05);
+      dim = m.null_dim;
+      if (m.ok) ghosts.push_back(m.q);
+    }
+  }
+  std::optional<VecN> preview;
+  const double amount = slider_->value() / 100.0 * 1.5;
+  if (slider_->value() != 0) {
+    const SelfMotion m = selfMotion(s, q, rel, direction_->value() - 1, amount, 0.02);
+    dim = m.null_dim;
+    if (m.ok) {
+      preview = m.q;
+      preview_q_ = m.q;
+      preview_err_ = m.rel_pos_error;
+    }
+    motion_label_->setText(tr("dim null(J_R) = %1; slider %2 rad along direction %3: grasp error %4 m, %5 rad%6")
+                               .arg(m.null_dim).arg(amount, 0, 'f', 2).arg(direction_->value())
+                               .arg(m.rel_pos_error, 0, 'e', 1).arg(m.rel_ori_error, 0, 'e', 1)
+                               .arg(m.ok ? QString() : tr(" (stopped: singular or diverged)")));
+  } else {
+    if (dim == 0) dim = selfMotion(s, q, rel, 0, 0.0).null_dim;
+    motion_label_->setText(tr("dim null(J_R) = %1: move the slider to slide the arms through it").arg(dim));
+  }
+  direction_->setRange(1, std::max(1, dim));
+  apply_->setEnabled(preview.has_value());
+  view_->setGhosts(std::move(ghosts), std::move(preview));
+}
+
+// ---------------------------------------------------------------- LessonPanel
+LessonPanel::LessonPanel(Document* doc, QWidget* parent) : QTextBrowser(parent), doc_(doc) {
+  setOpenExternalLinks(true);
+  setToolTip(tr("What this scene shows, the equations behind it, and what to try"));
+  connect(doc_, &Document::changed, this, [this](Document::Changes w) {
+    if (w == Document::Everything) load();
+  });
+  load();
+}
+
+QString LessonPanel::lessonsDir() {
+  const QString beside = QCoreApplication::applicationDirPath() + "/lessons";
+  if (QDir(beside).exists()) return beside;
+#ifdef DAL_LESSONS_DIR
+  return QStringLiteral(DAL_LESSONS_DIR);
+#else
+  return beside;
+#endif
+}
+
+QString LessonPanel::lessonFile(const QString& id) {
+  for (const char* ext : {".md", ".html"}) {
+    const QString f = lessonsDir() + "/" + id + ext;
+    if (QFileInfo::exists(f)) return f;
+  }
+  return {};
+}
+
+void LessonPanel::load() {
+  const Scene& s = doc_->scene();
+  // A lesson named after the scene itself, else the scene's lesson id (shared by variants).
+  QString file = lessonFile(QString::fromStdString(s.name));
+  if (file.isEmpty() && !s.lesson.empty()) file = lessonFile(QString::fromStdString(s.lesson));
+  QFile f(file);
+  if (!file.isEmpty() && f.open(QIODevice::ReadOnly)) {
+    const QString text = QString::fromUtf8(f.readAll());
+    if (file.endsWith(".md")) setMarkdown(text);
+    else setHtml(text);
+    return;
+  }
+  // No lesson file: show what the scene says about itself.
+  QString md = "# " + QString::fromStdString(s.title.empty() ? s.name : s.title) + "\n\n" +
+               QString::fromStdString(s.description) + "\n";
+  for (const std::string& n : s.notes) md += "\n- " + QString::fromStdString(n);
+  setMarkdown(md);
+}
+
+}  // namespace dal

@@ -1,0 +1,150 @@
+#pragma once
+// Dock panels: task stack, controller settings, faults, null space, lesson. Each edits the
+// Document (undoable) and reads every number it shows from the Simulation's StepReport or
+// from core functions.
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QListWidget>
+#include <QPushButton>
+#include <QSlider>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QTextBrowser>
+#include <QTimer>
+#include <QWidget>
+
+#include "widgets/document.h"
+#include "widgets/sim_runner.h"
+
+namespace dal {
+
+class SceneView;
+
+/// Human name of a task type.
+QString taskName(TaskType t);
+
+/// Task stack: enabled, priority (up/down), gain and the type's own parameter, live.
+class TaskPanel : public QWidget {
+  Q_OBJECT
+ public:
+  TaskPanel(Document* doc, QWidget* parent = nullptr);
+  QTableWidget* table() { return table_; }
+  /// Moves task `row` one priority level up (-1) or down (+1).
+  void movePriority(int row, int delta);
+  void setEnabled(int row, bool on);
+
+ private:
+  void rebuild();
+  Document* doc_;
+  QTableWidget* table_;
+  bool building_ = false;
+};
+
+/// Controller switches: solver, damping, hierarchy form, wrench, supervisor, hand-back,
+/// per-arm orientation.
+class ControllerPanel : public QWidget {
+  Q_OBJECT
+ public:
+  ControllerPanel(Document* doc, QWidget* parent = nullptr);
+  QCheckBox* supervisor() { return supervisor_; }
+  QComboBox* solver() { return solver_; }
+
+ private:
+  void rebuild();
+  void commit(const QString& what);
+  Document* doc_;
+  QComboBox *solver_, *hierarchy_, *wrench_, *redundancy_;
+  QDoubleSpinBox *damping_, *rank_tol_;
+  QCheckBox *supervisor_, *hand_back_, *fault_gain_off_;
+  QComboBox* orient_[2];
+  QLabel* orient_label_[2];
+  bool building_ = false;
+};
+
+/// Joint faults: PLJTF (% of the velocity bound lost) or locked, now or at a time (6.4).
+class FaultPanel : public QWidget {
+  Q_OBJECT
+ public:
+  FaultPanel(Document* doc, SimRunner* runner, QWidget* parent = nullptr);
+  /// Injects the fault described by the controls.
+  void inject();
+  QComboBox* arm() { return arm_; }
+  QSpinBox* joint() { return joint_; }
+  QComboBox* kind() { return kind_; }
+  QCheckBox* now() { return now_; }
+
+ private:
+  void rebuild();
+  void refreshStatus();
+  Document* doc_;
+  SimRunner* runner_;
+  QComboBox *arm_, *kind_;
+  QSpinBox* joint_;
+  QDoubleSpinBox *reduction_, *time_;
+  QCheckBox* now_;
+  QListWidget* list_;
+};
+
+/// Stacked bars of each level's joint-velocity contribution (StepReport::level[k]).
+class LevelBars : public QWidget {
+  Q_OBJECT
+ public:
+  LevelBars(SimRunner* runner, QWidget* parent = nullptr);
+  QSize sizeHint() const override { return {320, 160}; }
+
+ protected:
+  void paintEvent(QPaintEvent*) override;
+
+ private:
+  SimRunner* runner_;
+};
+
+/// Null space: per level rank / null_rank / s (a live Table 5.2), per-arm dr and the
+/// coupled redundancy, and the self-motion of the grasp (null(J_R), core/control/null_space).
+class NullSpacePanel : public QWidget {
+  Q_OBJECT
+ public:
+  NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view, QWidget* parent = nullptr);
+  QSlider* slider() { return slider_; }
+  /// Recomputes the table, the ghosts and the slider configuration now.
+  void refresh();
+  /// Joint configuration the slider shows (empty when none).
+  const VecN& previewQ() const { return preview_q_; }
+  double previewError() const { return preview_err_; }
+
+ private:
+  void updateSelfMotion();
+  Document* doc_;
+  SimRunner* runner_;
+  SceneView* view_;
+  LevelBars* bars_;
+  QTableWidget* levels_;
+  QLabel* redundancy_;
+  QSpinBox* direction_;
+  QSlider* slider_;
+  QLabel* motion_label_;
+  QCheckBox* ghosts_;
+  QPushButton* apply_;
+  QTimer timer_;
+  VecN preview_q_;
+  double preview_err_ = 0;
+};
+
+/// Lesson text of the scene (resources/lessons/<lesson or name>.md).
+class LessonPanel : public QTextBrowser {
+  Q_OBJECT
+ public:
+  LessonPanel(Document* doc, QWidget* parent = nullptr);
+  /// Directory searched for lesson files.
+  static QString lessonsDir();
+  /// File of a lesson id, empty if none.
+  static QString lessonFile(const QString& id);
+
+ private:
+  void load();
+  Document* doc_;
+};
+
+}  // namespace dal

@@ -1,0 +1,717 @@
+#include "widgets/scene_view.h"
+
+#include <QContextMenuEvent>
+#include <QMenu>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+
+#include "core/control/path.h"
+
+namespace dal {
+
+namespace {
+const QColor kBg(250, 250, 247);
+const QColor kGridMinor(232, 232, 228), kGridMajor(205, 205, 200);
+const QColor kArmColor[2] = {QColor(40, 90, 170), QColor(190, 90, 30)};
+const QColor kTarget(200, 30, 60), kPath(120, 120, 120);
+const QColor kObstacle(90, 90, 95), kMovable(120, 100, 70);
+
+QColor mix(const QColor& a, const QColor& b, double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  return QColor::fromRgbF(a.redF() + (b.redF() - a.redF()) * t, a.greenF() + (b.greenF() - a.greenF()) * t,
+                          a.blueF() + (b.blueF() - a.blueF()) * t, a.alphaF() + (b.alphaF() - a.alphaF()) * t);
+}
+double deg(double rad) { return rad * 180.0 / M_PI; }
+}  // namespace
+
+SceneView::SceneView(Document* doc, SimRunner* runner, QWidget* parent)
+    : QOpenGLWidget(parent), doc_(doc), runner_(runner) {
+  setMouseTracking(true);
+  setContextMenuPolicy(Qt::PreventContextMenu);  // right drag pans; menu on a right click
+  setFocusPolicy(Qt::StrongFocus);
+  setMinimumSize(320, 240);
+  setToolTip(tr("Left drag: target, obstacles, bases, waypoints. Middle/right drag: pan. Wheel: zoom."));
+  connect(runner_, &SimRunner::stepped, this, qOverload<>(&SceneView::update));
+  connect(runner_, &SimRunner::scrubChanged, this, qOverload<>(&SceneView::update));
+  connect(runner_, &SimRunner::sceneRebuilt, this, [this] {
+    ghosts_.clear();
+    preview_.reset();
+  });
+  connect(doc_, &Document::changed, this, [this](Document::Changes w) {
+    if (w == Document::Everything) {
+      sel_obstacle_ = -1;
+      fitted_ = false;
+    }
+    update();
+  });
+}
+
+void SceneView::setGhosts(std::vector<VecN> ghosts, std::optional<VecN> preview) {
+  ghosts_ = std::move(ghosts);
+  preview_ = std::move(preview);
+  update();
+}
+
+QPointF SceneView::toScreen(const Vec3& p) const {
+  return {width() * 0.5 + (p.x() - centre_.x()) * scale_, height() * 0.5 - (p.y() - centre_.y()) * scale_};
+}
+
+Vec3 SceneView::toWorld(const QPointF& s) const {
+  return {centre_.x() + (s.x() - width() * 0.5) / scale_, centre_.y() - (s.y() - height() * 0.5) / scale_, 0.0};
+}
+
+QFont SceneView::labelFont(double pt) const {
+  QFont f = font();
+  f.setPointSizeF(pt * font_scale_);
+  // A style strategy of its own gives the GL painter font engines nobody else shares: Qt
+  // Charts keeps a static text item whose font engine, if it also held GL glyph caches,
+  // would be destroyed after the GL context at exit and crash (seen with Qt 6.4).
+  f.setStyleStrategy(QFont::PreferAntialias);
+  return f;
+}
+
+void SceneView::fitScene() {
+  const Scene& s = doc_->scene();
+  if (s.arms.empty() || width() <= 0) return;
+  Eigen::AlignedBox2d box;
+  for (const ArmSpec& a : s.arms) {
+    double reach = 0;
+    for (const DHRow& r : a.model.dh) reach += std::hypot(r.a, r.d);
+    reach += a.model.tool.translation().norm();
+    const Vec3 b = a.base.translation();
+    box.extend(Eigen::Vector2d(b.x() - reach, b.y() - 0.25 * reach));
+    box.extend(Eigen::Vector2d(b.x() + reach, b.y() + reach));
+  }
+  for (const Obstacle& o : s.obstacles) box.extend(o.center.head<2>());
+  const Eigen::Vector2d c = box.center(), d = box.sizes();
+  centre_ = Vec3(c.x(), c.y(), 0);
+  scale_ = std::min(width() / std::max(0.1, d.x() * 1.1), height() / std::max(0.1, d.y() * 1.1));
+  fitted_ = true;
+  update();
+}
+
+void SceneView::chainsAt(const VecN& q, std::array<ChainData, 2>& ch) const {
+  const Scene& s = doc_->scene();
+  int off = 0;
+  for (size_t a = 0; a < s.arms.size() && a < 2; ++a) {
+    forwardKinematics(s.arms[a].model, s.arms[a].base, q.data() + off, ch[a]);
+    off += s.arms[a].model.dof();
+  }
+}
+
+Vec3 SceneView::targetPoint() const {
+  const Scene& s = doc_->scene();
+  const int k = doc_->absoluteTask();
+  if (k < 0) return Vec3::Zero();
+  const Simulation* sim = runner_->sim();
+  Vec3 p, v;
+  evaluatePath(s.tasks[k].path, sim ? sim->t() : 0.0, p, v);
+  return p;
+}
+
+void SceneView::initializeGL() {}
+
+void SceneView::paintGL() {
+  frame_clock_.start();
+  if (!fitted_) fitScene();
+  QPainter p(this);
+  paintScene(p);
+  p.end();
+  const double ms = frame_clock_.nsecsElapsed() * 1e-6;
+  frame_ms_.push_back(ms);
+  if (frame_ms_.size() > 100000) frame_ms_.erase(frame_ms_.begin(), frame_ms_.begin() + 50000);
+  emit frameDrawn(ms);
+}
+
+void SceneView::paintScene(QPainter& p) {
+  p.setRenderHint(QPainter::Antialiasing);
+  p.fillRect(rect(), kBg);
+  const Scene& s = doc_->scene();
+  const Simulation* sim = runner_->sim();
+  if (ov_.grid) drawGrid(p);
+  if (!sim || s.arms.empty()) {
+    p.setPen(Qt::darkRed);
+    p.setFont(labelFont(11));
+    p.drawText(rect().adjusted(20, 20, -20, -20), Qt::AlignCenter | Qt::TextWordWrap,
+               tr("The scene cannot run:\n%1").arg(runner_->lastError()));
+    return;
+  }
+  const Sample* scrub = nullptr;
+  if (runner_->scrubIndex() >= 0 && runner_->scrubIndex() < static_cast<int>(sim->samples().size()))
+    scrub = &sim->samples()[runner_->scrubIndex()];
+  // The live report belongs to the live state; while scrubbing only the recorded q is drawn.
+  const StepReport* r = (!scrub && sim->steps() > 0) ? &sim->report() : nullptr;
+  const VecN q = scrub ? scrub->q : sim->q();
+  std::array<ChainData, 2> ch;
+  chainsAt(q, ch);
+
+  drawPath(p, r);
+  drawObstacles(p, r);
+  if (ov_.ghosts) {
+    for (const VecN& g : ghosts_)
+      drawArms(p, g, QColor(60, 150, 90, 50), QColor(60, 150, 90, 70), false);
+    if (preview_) drawArms(p, *preview_, QColor(40, 160, 80, 150), QColor(20, 110, 50, 200), false);
+  }
+  if (s.object) drawObject(p, ch);
+  drawArms(p, q, QColor(), QColor(), true);
+  if (r && ov_.limits) drawLimits(p, ch, q, *r);
+  if (r && ov_.ellipses) drawEllipses(p, ch, *r);
+  if (r && ov_.r_bars) drawRBars(p, ch, *r);
+  if (ov_.hud) drawHud(p, r, scrub);
+}
+
+void SceneView::drawGrid(QPainter& p) {
+  // Metres grid: minor lines every 0.1 m (or 1 m when zoomed out), majors every metre.
+  const Vec3 lo = toWorld(QPointF(0, height())), hi = toWorld(QPointF(width(), 0));
+  const double minor = scale_ > 60 ? 0.1 : (scale_ > 8 ? 1.0 : 10.0);
+  const double major = minor * 10;
+  for (int pass = 0; pass < 2; ++pass) {
+    const double step = pass ? major : minor;
+    p.setPen(QPen(pass ? kGridMajor : kGridMinor, pass ? 1.2 : 1.0));
+    for (double x = std::floor(lo.x() / step) * step; x <= hi.x(); x += step) {
+      const double sx = toScreen(Vec3(x, 0, 0)).x();
+      p.drawLine(QPointF(sx, 0), QPointF(sx, height()));
+    }
+    for (double y = std::floor(lo.y() / step) * step; y <= hi.y(); y += step) {
+      const double sy = toScreen(Vec3(0, y, 0)).y();
+      p.drawLine(QPointF(0, sy), QPointF(width(), sy));
+    }
+  }
+  // Axes and a scale label.
+  p.setPen(QPen(QColor(170, 170, 165), 1.5));
+  const QPointF o = toScreen(Vec3::Zero());
+  p.drawLine(QPointF(o.x(), 0), QPointF(o.x(), height()));
+  p.drawLine(QPointF(0, o.y()), QPointF(width(), o.y()));
+  p.setFont(labelFont(8));
+  p.setPen(QColor(130, 130, 125));
+  for (double x = std::floor(lo.x() / major) * major; x <= hi.x(); x += major)
+    p.drawText(toScreen(Vec3(x, 0, 0)) + QPointF(3, -3), QString::number(x, 'g', 3) + " m");
+  const double bar_px = minor * scale_ * (minor * scale_ < 40 ? 10 : 1);
+  const double bar_m = bar_px / scale_;
+  const QPointF b0(width() - bar_px - 16, height() - 14);
+  p.setPen(QPen(QColor(80, 80, 80), 2));
+  p.drawLine(b0, b0 + QPointF(bar_px, 0));
+  p.drawText(b0 + QPointF(0, -5), QString::number(bar_m, 'g', 3) + " m");
+}
+
+void SceneView::drawPath(QPainter& p, const StepReport* r) {
+  const Scene& s = doc_->scene();
+  const int k = doc_->absoluteTask();
+  if (k < 0) return;
+  const Path& path = s.tasks[k].path;
+  QPen pen(kPath, 1.5, Qt::DashLine);
+  p.setPen(pen);
+  p.setBrush(Qt::NoBrush);
+  auto handle = [&](const Vec3& w, const QColor& c) {
+    p.setPen(QPen(c, 1.5));
+    p.setBrush(QColor(c.red(), c.green(), c.blue(), 60));
+    p.drawEllipse(toScreen(w), 6, 6);
+  };
+  switch (path.kind) {
+    case Path::Kind::Line:
+      if ((path.to - path.from).norm() > 1e-12) {
+        p.drawLine(toScreen(path.from), toScreen(path.to));
+        handle(path.from, kPath);
+        handle(path.to, kPath);
+      }
+      break;
+    case Path::Kind::Circle: {
+      const QPointF c = toScreen(path.center);
+      p.drawEllipse(c, path.radius * scale_, path.radius * scale_);
+      handle(path.center, kPath);
+      break;
+    }
+    case Path::Kind::Waypoints: {
+      QPolygonF poly;
+      for (const Vec3& w : path.points) poly << toScreen(w);
+      p.drawPolyline(poly);
+      for (const Vec3& w : path.points) handle(w, kPath);
+      break;
+    }
+    case Path::Kind::Hold:
+      break;
+  }
+  // Desired point p_Ad(t) from the report, or the path at t when not yet stepped.
+  const Vec3 pd = r ? r->p_Ad : targetPoint();
+  const QPointF c = toScreen(pd);
+  p.setPen(QPen(kTarget, 2));
+  p.setBrush(Qt::NoBrush);
+  p.drawEllipse(c, 9, 9);
+  p.drawLine(c - QPointF(13, 0), c + QPointF(13, 0));
+  p.drawLine(c - QPointF(0, 13), c + QPointF(0, 13));
+  p.setFont(labelFont(8));
+  p.drawText(c + QPointF(12, -10), tr("target"));
+}
+
+void SceneView::drawObstacles(QPainter& p, const StepReport* r) {
+  const Scene& s = doc_->scene();
+  const Simulation* sim = runner_->sim();
+  const World& w = sim->world();
+  const TaskSpec* ob = s.findTask(TaskType::Obstacle);
+  for (size_t i = 0; i < s.obstacles.size(); ++i) {
+    const Obstacle& o = s.obstacles[i];
+    const bool live = static_cast<int>(i) < w.obstacleCount();
+    const Vec3 c = live ? w.obstacleCenter(static_cast<int>(i)) : o.center;
+    const double ang = live ? w.obstacleAngle(static_cast<int>(i)) : o.angle;
+    const QPointF sc = toScreen(c);
+    const bool sel = static_cast<int>(i) == sel_obstacle_;
+    p.setPen(QPen(sel ? QColor(250, 170, 0) : QColor(40, 40, 40), sel ? 3 : 1.2));
+    p.setBrush(o.movable ? kMovable : kObstacle);
+    if (o.shape == Shape::Circle) {
+      p.drawEllipse(sc, o.radius * scale_, o.radius * scale_);
+    } else {
+      p.save();
+      p.translate(sc);
+      p.rotate(-deg(ang));
+      p.drawRect(QRectF(-0.5 * o.width * scale_, -0.5 * o.height * scale_, o.width * scale_, o.height * scale_));
+      p.restore();
+    }
+    // d_T zone (5.5): surface-to-surface threshold where the obstacle task activates.
+    if (ov_.obstacle && ob && ob->enabled) {
+      p.setPen(QPen(QColor(220, 120, 0, 150), 1, Qt::DotLine));
+      p.setBrush(QColor(255, 170, 60, 22));
+      if (o.shape == Shape::Circle) {
+        const double R = (o.radius + ob->threshold) * scale_;
+        p.drawEllipse(sc, R, R);
+      } else {
+        p.save();
+        p.translate(sc);
+        p.rotate(-deg(ang));
+        const double t = ob->threshold * scale_;
+        p.drawRoundedRect(QRectF(-0.5 * o.width * scale_ - t, -0.5 * o.height * scale_ - t,
+                                 o.width * scale_ + 2 * t, o.height * scale_ + 2 * t), t, t);
+        p.restore();
+      }
+    }
+    if (!o.name.empty()) {
+      p.setPen(QColor(60, 60, 60));
+      p.setFont(labelFont(8));
+      p.drawText(sc + QPointF(-20, -(o.shape == Shape::Circle ? o.radius : 0.5 * o.height) * scale_ - 6),
+                 QString::fromStdString(o.name));
+    }
+  }
+  if (!ov_.obstacle) return;
+  // Closest link-obstacle pair (from the report when the obstacle task ran, else the world).
+  const ObstacleDistance& cd = (r && r->closest.valid) ? r->closest : w.closest();
+  if (cd.valid) {
+    const double dT = ob ? ob->threshold : 0;
+    const bool inside = ob && cd.distance < dT;
+    p.setPen(QPen(inside ? QColor(220, 40, 30) : QColor(60, 130, 60), 2));
+    p.drawLine(toScreen(cd.point_arm), toScreen(cd.point_obstacle));
+    p.setBrush(p.pen().color());
+    p.drawEllipse(toScreen(cd.point_arm), 3, 3);
+    p.drawEllipse(toScreen(cd.point_obstacle), 3, 3);
+    p.setFont(labelFont(8));
+    QString label = QString("d = %1 m").arg(cd.distance, 0, 'f', 3);
+    if (r && r->k_a > 0) label += QString("  k_a = %1").arg(r->k_a, 0, 'g', 3);
+    p.drawText(0.5 * (toScreen(cd.point_arm) + toScreen(cd.point_obstacle)) + QPointF(8, 4), label);
+  }
+  // Contacts: a flash ring, larger the step a contact begins.
+  for (int i = 0; i < w.contactCount(); ++i) {
+    const Contact& c = w.contact(i);
+    p.setPen(QPen(QColor(230, 0, 0), c.began ? 4 : 2));
+    p.setBrush(QColor(255, 60, 0, 90));
+    p.drawEllipse(toScreen(c.point), c.began ? 16 : 10, c.began ? 16 : 10);
+  }
+}
+
+void SceneView::drawArms(QPainter& p, const VecN& q, const QColor& link, const QColor& joint, bool solid) {
+  const Scene& s = doc_->scene();
+  std::array<ChainData, 2> ch;
+  chainsAt(q, ch);
+  for (size_t a = 0; a < s.arms.size() && a < 2; ++a) {
+    const RobotModel& m = s.arms[a].model;
+    const ChainData& d = ch[a];
+    const QColor lc = solid ? kArmColor[a] : link;
+    const QColor jc = solid ? QColor(30, 30, 30) : joint;
+    if (solid) {
+      // Base: a hatched pedestal.
+      const QPointF b = toScreen(s.arms[a].base.translation());
+      p.setPen(QPen(QColor(50, 50, 50), 1.5));
+      p.setBrush(QColor(170, 170, 170));
+      QPolygonF ped;
+      ped << b << b + QPointF(-14, 18) << b + QPointF(14, 18);
+      p.drawPolygon(ped);
+      p.drawLine(b + QPointF(-20, 18), b + QPointF(20, 18));
+    }
+    for (int i = 0; i < m.dof(); ++i) {
+      const double wdt = i < static_cast<int>(m.link_width.size()) ? m.link_width[i] : 0.04;
+      QPen pen(lc, std::max(3.0, wdt * scale_), Qt::SolidLine, Qt::RoundCap);
+      p.setPen(pen);
+      p.drawLine(toScreen(d.frames[i].translation()), toScreen(d.frames[i + 1].translation()));
+    }
+    // Tool segment (flange -> tool point), thin.
+    p.setPen(QPen(lc, 2));
+    p.drawLine(toScreen(d.frames[m.dof()].translation()), toScreen(d.ee.translation()));
+    p.setPen(QPen(jc, 1.2));
+    p.setBrush(solid ? QColor(255, 255, 255) : joint);
+    for (int i = 0; i < m.dof(); ++i) p.drawEllipse(toScreen(d.frames[i].translation()), 4.5, 4.5);
+    if (solid) {
+      // End-effector frame (x axis) and arm name.
+      const QPointF e = toScreen(d.ee.translation());
+      const Vec3 xa = d.ee.translation() + 0.12 * d.ee.linear().col(0);
+      p.setPen(QPen(lc.darker(140), 2));
+      p.drawLine(e, toScreen(xa));
+      p.setBrush(lc);
+      p.drawEllipse(e, 4, 4);
+      p.setFont(labelFont(9));
+      p.setPen(lc.darker(150));
+      const QPointF b = toScreen(s.arms[a].base.translation());
+      p.drawText(b + QPointF(-30, 34), QString::fromStdString(s.arms[a].name) +
+                                           (static_cast<int>(a) == s.master && s.dualArm() ? tr(" (master)") : QString()));
+    }
+  }
+}
+
+void SceneView::drawObject(QPainter& p, const std::array<ChainData, 2>& ch) {
+  const Scene& s = doc_->scene();
+  const HeldObject& o = *s.object;
+  // Same placement as the world: centre between the end-effectors, along master -> slave.
+  const Vec3 pa = ch[s.master].ee.translation();
+  Vec3 c = pa;
+  double ang = planarAngle(ch[s.master].ee);
+  if (s.dualArm()) {
+    const Vec3 pb = ch[1 - s.master].ee.translation();
+    c = 0.5 * (pa + pb);
+    if ((pb - pa).head<2>().norm() > 1e-12) ang = std::atan2(pb.y() - pa.y(), pb.x() - pa.x());
+  }
+  p.setPen(QPen(QColor(90, 60, 20), 1.5));
+  p.setBrush(QColor(230, 190, 110, 200));
+  const QPointF sc = toScreen(c);
+  if (o.shape == Shape::Circle) {
+    p.drawEllipse(sc, o.radius * scale_, o.radius * scale_);
+  } else {
+    p.save();
+    p.translate(sc);
+    p.rotate(-deg(ang));
+    p.drawRect(QRectF(-0.5 * o.width * scale_, -0.5 * o.height * scale_, o.width * scale_, o.height * scale_));
+    p.restore();
+  }
+}
+
+void SceneView::drawLimits(QPainter& p, const std::array<ChainData, 2>& ch, const VecN& q, const StepReport& r) {
+  const Scene& s = doc_->scene();
+  const TaskSpec* jl = s.findTask(TaskType::JointLimits);
+  const double R = 22;
+  for (size_t a = 0, i0 = 0; a < s.arms.size() && a < 2; i0 += s.arms[a].model.dof(), ++a) {
+    const RobotModel& m = s.arms[a].model;
+    for (int j = 0; j < m.dof(); ++j) {
+      const int i = static_cast<int>(i0) + j;
+      double lo = m.joints[j].lower, hi = m.joints[j].upper;
+      double tlo = lo, thi = hi;
+      bool listed = false;
+      if (jl)
+        for (const CriticalJoint& c : jl->joints)
+          if (c.arm == static_cast<int>(a) && c.joint == j) {
+            lo = c.limit_lower;
+            hi = c.limit_upper;
+            tlo = c.threshold_lower;
+            thi = c.threshold_upper;
+            listed = true;
+          }
+      if (m.joints[j].continuous && !listed) continue;
+      if (!std::isfinite(lo) || !std::isfinite(hi)) continue;
+      // World angle of joint value v: frame i's x axis turned by sign*v + offset (DH theta).
+      const double phi0 = planarAngle(ch[a].frames[j]);
+      const double sg = m.dh[j].sign, off = m.dh[j].theta_offset;
+      auto wa = [&](double v) { return phi0 + sg * v + off; };
+      const QPointF c = toScreen(ch[a].frames[j].translation());
+      const QRectF box(c.x() - R, c.y() - R, 2 * R, 2 * R);
+      auto arc = [&](double v0, double v1, const QColor& col, double width) {
+        double a0 = wa(v0), a1 = wa(v1);
+        p.setPen(QPen(col, width, Qt::SolidLine, Qt::FlatCap));
+        p.setBrush(Qt::NoBrush);
+        // QPainter angles: 1/16 degree, counter-clockwise on screen = counter-clockwise in world.
+        p.drawArc(box, static_cast<int>(deg(a0) * 16), static_cast<int>(deg(a1 - a0) * 16));
+      };
+      const double w = r.w.size() > i ? r.w(i) : 0;
+      arc(lo, hi, mix(QColor(120, 170, 120, 160), QColor(230, 30, 30, 230), w), 3);
+      // Threshold zones q_T..q_L (5.10): where the activation w_i rises.
+      if (listed) {
+        arc(lo, tlo, QColor(255, 140, 0, 200), 5);
+        arc(thi, hi, QColor(255, 140, 0, 200), 5);
+      }
+      // Needle at the current q, limit ticks.
+      const double aq = wa(q(i));
+      p.setPen(QPen(QColor(30, 30, 30), 1.5));
+      p.drawLine(c, c + QPointF(std::cos(aq) * (R + 5), -std::sin(aq) * (R + 5)));
+      for (double v : {lo, hi}) {
+        const double av = wa(v);
+        p.drawLine(c + QPointF(std::cos(av) * (R - 4), -std::sin(av) * (R - 4)),
+                   c + QPointF(std::cos(av) * (R + 4), -std::sin(av) * (R + 4)));
+      }
+      if (r.critical[i] || r.raised[i]) {
+        p.setPen(QPen(r.raised[i] ? QColor(170, 0, 200) : QColor(220, 30, 30), r.raised[i] ? 3.5 : 2.5));
+        p.setBrush(Qt::NoBrush);
+        p.drawEllipse(c, 8, 8);
+        p.setFont(labelFont(8));
+        p.drawText(c + QPointF(10, 16), QString("w=%1%2").arg(w, 0, 'f', 2).arg(r.raised[i] ? tr(" raised") : QString()));
+      }
+    }
+  }
+  // SNS: saturated joints get a square marker (3.21).
+  if (ov_.sns) {
+    for (size_t a = 0, i0 = 0; a < s.arms.size() && a < 2; i0 += s.arms[a].model.dof(), ++a)
+      for (int j = 0; j < s.arms[a].model.dof(); ++j)
+        if (r.saturated[i0 + j]) {
+          const QPointF c = toScreen(ch[a].frames[j].translation());
+          p.setPen(QPen(QColor(0, 120, 220), 2.5));
+          p.setBrush(Qt::NoBrush);
+          p.drawRect(QRectF(c.x() - 9, c.y() - 9, 18, 18));
+        }
+  }
+}
+
+void SceneView::drawEllipses(QPainter& p, const std::array<ChainData, 2>& ch, const StepReport& r) {
+  const Scene& s = doc_->scene();
+  const double k = 0.25;  // drawn at 1/4 size: semi-axes are m/s per rad/s
+  auto ellipse = [&](const Vec3& c, const Vec3& axes, const Mat3& dirs, const QColor& col, const QString& label) {
+    const QPointF sc = toScreen(c);
+    const double ang = std::atan2(dirs(1, 0), dirs(0, 0));
+    p.save();
+    p.translate(sc);
+    p.rotate(-deg(ang));
+    p.setPen(QPen(col, 1.5));
+    p.setBrush(QColor(col.red(), col.green(), col.blue(), 28));
+    p.drawEllipse(QPointF(0, 0), k * axes(0) * scale_, std::max(1.0, k * axes(1) * scale_));
+    p.restore();
+    p.setPen(col.darker(130));
+    p.setFont(labelFont(8));
+    p.drawText(sc + QPointF(10, 18), label);
+  };
+  for (int a = 0; a < r.arms && a < static_cast<int>(s.arms.size()); ++a)
+    ellipse(ch[a].ee.translation(), r.arm[a].ellipse_axes, r.arm[a].ellipse_dirs, kArmColor[a],
+            QString("w_%1=%2").arg(QString::fromStdString(s.arms[a].name)).arg(r.arm[a].manipulability, 0, 'f', 3));
+  if (s.dualArm()) {
+    // J_R is expressed in the master's end-effector frame (4.7): turn its axes into the world.
+    const Mat3 dirs = ch[s.master].ee.linear() * r.rel_ellipse_dirs;
+    const Vec3 c = 0.5 * (ch[0].ee.translation() + ch[1].ee.translation());
+    ellipse(c + Vec3(0, 0, 0), r.rel_ellipse_axes, dirs, QColor(130, 40, 160),
+            QString("w_R=%1").arg(r.rel_manipulability, 0, 'f', 3));
+  }
+}
+
+void SceneView::drawRBars(QPainter& p, const std::array<ChainData, 2>& ch, const StepReport& r) {
+  // r_i (6.2) as a small vertical bar beside each joint; full height = 1.
+  const Scene& s = doc_->scene();
+  const double H = 26;
+  for (int a = 0; a < r.arms && a < static_cast<int>(s.arms.size()); ++a)
+    for (int j = 0; j < r.arm[a].n && j < r.arm[a].r.size(); ++j) {
+      const QPointF c = toScreen(ch[a].frames[j].translation()) + QPointF(-16, 6);
+      const double v = std::clamp(r.arm[a].r(j), 0.0, 1.0);
+      p.setPen(Qt::NoPen);
+      p.setBrush(QColor(0, 0, 0, 30));
+      p.drawRect(QRectF(c.x(), c.y(), 5, H));
+      p.setBrush(QColor(20, 140, 140));
+      p.drawRect(QRectF(c.x(), c.y() + H * (1 - v), 5, H * v));
+    }
+}
+
+void SceneView::drawHud(QPainter& p, const StepReport* r, const Sample* scrub) {
+  const Simulation* sim = runner_->sim();
+  QStringList lines;
+  if (scrub) {
+    lines << tr("t = %1 s (recorded, scrubbing)").arg(scrub->t, 0, 'f', 3);
+    lines << tr("e_R = %1 m   path error = %2 m").arg(scrub->rel_pos_error, 0, 'e', 2).arg(scrub->path_error, 0, 'e', 2);
+  } else {
+    lines << tr("t = %1 s   %2   x%3").arg(sim->t(), 0, 'f', 3).arg(runner_->playing() ? tr("running") : tr("paused")).arg(runner_->speed());
+    if (r) {
+      lines << tr("e_R = %1 m, %2 rad   path error = %3 m")
+                   .arg(r->rel_pos_error, 0, 'e', 2).arg(r->rel_ori_error, 0, 'e', 2).arg(r->path_error, 0, 'e', 2);
+      QString deg;
+      if (r->degraded & kSingular) deg += tr(" singular");
+      if (r->degraded & kDamped) deg += tr(" damped");
+      if (r->degraded & kScaled) deg += tr(" scaled");
+      if (r->degraded & kSupervisorRaised) deg += tr(" raised");
+      if (r->degraded & kInfeasible) deg += tr(" infeasible");
+      if (r->degraded & kNonFinite) deg += tr(" non-finite");
+      if (!deg.isEmpty()) lines << tr("degraded:%1").arg(deg);
+    }
+  }
+  p.setFont(labelFont(9));
+  const QFontMetrics fm(p.font());
+  const int lh = fm.height();
+  int wmax = 0;
+  for (const QString& l : lines) wmax = std::max(wmax, fm.horizontalAdvance(l));
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor(255, 255, 255, 210));
+  p.drawRoundedRect(QRectF(8, 8, wmax + 16, lh * lines.size() + 10), 4, 4);
+  p.setPen(QColor(30, 30, 30));
+  for (int i = 0; i < lines.size(); ++i) p.drawText(QPointF(16, 8 + 5 + fm.ascent() + i * lh), lines[i]);
+  // SNS scale factor s as a gauge (3.21): full = 1, the task is not scaled.
+  if (r && ov_.sns) {
+    const QRectF g(width() - 34, 14, 16, 120);
+    p.setPen(QPen(QColor(60, 60, 60), 1));
+    p.setBrush(QColor(255, 255, 255, 200));
+    p.drawRect(g);
+    const double sv = std::clamp(r->s, 0.0, 1.0);
+    p.setBrush(sv < 1 ? QColor(0, 120, 220) : QColor(120, 190, 120));
+    p.drawRect(QRectF(g.left(), g.bottom() - g.height() * sv, g.width(), g.height() * sv));
+    p.setPen(QColor(30, 30, 30));
+    p.setFont(labelFont(8));
+    p.drawText(QPointF(g.left() - 12, g.bottom() + 14), QString("s=%1").arg(r->s, 0, 'f', 2));
+  }
+}
+
+SceneView::Hit SceneView::hitTest(const QPointF& sp) const {
+  const Scene& s = doc_->scene();
+  const Simulation* sim = runner_->sim();
+  auto near = [&](const Vec3& w, double px) { return QLineF(toScreen(w), sp).length() <= px; };
+  const int k = doc_->absoluteTask();
+  if (k >= 0) {
+    const Vec3 t = (sim && sim->steps() > 0) ? sim->report().p_Ad : targetPoint();
+    if (near(t, 12)) return {Item::Target, k, -1};
+    const Path& path = s.tasks[k].path;
+    if (path.kind == Path::Kind::Waypoints)
+      for (size_t i = 0; i < path.points.size(); ++i)
+        if (near(path.points[i], 9)) return {Item::Waypoint, k, static_cast<int>(i)};
+    if (path.kind == Path::Kind::Line && (path.to - path.from).norm() > 1e-12) {
+      if (near(path.from, 9)) return {Item::Waypoint, k, 0};
+      if (near(path.to, 9)) return {Item::Waypoint, k, 1};
+    }
+    if (path.kind == Path::Kind::Circle && near(path.center, 9)) return {Item::Waypoint, k, 0};
+  }
+  for (size_t a = 0; a < s.arms.size(); ++a)
+    if (near(s.arms[a].base.translation(), 14)) return {Item::Base, static_cast<int>(a), -1};
+  const Vec3 w = toWorld(sp);
+  for (int i = static_cast<int>(s.obstacles.size()) - 1; i >= 0; --i) {
+    const Obstacle& o = s.obstacles[i];
+    const Vec3 c = (sim && i < sim->world().obstacleCount()) ? sim->world().obstacleCenter(i) : o.center;
+    const double r = o.shape == Shape::Circle ? o.radius : 0.5 * std::hypot(o.width, o.height);
+    if ((w - c).head<2>().norm() <= r + 6 / scale_) return {Item::Obstacle, i, -1};
+  }
+  return {};
+}
+
+void SceneView::mousePressEvent(QMouseEvent* e) {
+  last_mouse_ = e->position();
+  if (e->button() == Qt::MiddleButton || (e->button() == Qt::RightButton && (e->modifiers() & Qt::ShiftModifier))) {
+    panning_ = true;
+    return;
+  }
+  if (e->button() == Qt::RightButton) {
+    // Right drag pans; a right click without motion opens the context menu on release.
+    panning_ = true;
+    right_press_ = e->position();
+    return;
+  }
+  if (e->button() != Qt::LeftButton) return;
+  drag_ = hitTest(e->position());
+  const Scene& s = doc_->scene();
+  const Vec3 w = toWorld(e->position());
+  grab_offset_.setZero();
+  if (drag_.item == Item::Obstacle) {
+    sel_obstacle_ = drag_.index;
+    grab_offset_ = s.obstacles[drag_.index].center - w;
+  } else if (drag_.item == Item::Base) {
+    grab_offset_ = s.arms[drag_.index].base.translation() - w;
+  } else {
+    sel_obstacle_ = -1;
+  }
+  if (drag_.item != Item::None) doc_->beginDrag();
+  update();
+}
+
+void SceneView::mouseMoveEvent(QMouseEvent* e) {
+  const QPointF d = e->position() - last_mouse_;
+  last_mouse_ = e->position();
+  if (panning_) {
+    centre_ -= Vec3(d.x() / scale_, -d.y() / scale_, 0);
+    update();
+    return;
+  }
+  const Vec3 w = toWorld(e->position());
+  Vec3 pz = w;
+  switch (drag_.item) {
+    case Item::None: {
+      const Hit h = hitTest(e->position());
+      setCursor(h.item == Item::None ? Qt::ArrowCursor : Qt::OpenHandCursor);
+      emit status(QString("x = %1 m, y = %2 m").arg(w.x(), 0, 'f', 3).arg(w.y(), 0, 'f', 3));
+      return;
+    }
+    case Item::Target:
+      doc_->setTarget(pz);
+      // Paused: let the arms follow the hand (a short settle at the fixed dt).
+      if (!runner_->playing() && runner_->sim()) runner_->settle(0.05);
+      break;
+    case Item::Obstacle:
+      doc_->moveObstacle(drag_.index, w + grab_offset_);
+      break;
+    case Item::Base:
+      doc_->moveBase(drag_.index, w + grab_offset_);
+      break;
+    case Item::Waypoint:
+      doc_->moveWaypoint(drag_.index, drag_.sub, w);
+      break;
+  }
+  update();
+}
+
+void SceneView::mouseReleaseEvent(QMouseEvent* e) {
+  if (panning_ && (e->button() == Qt::MiddleButton || e->button() == Qt::RightButton)) panning_ = false;
+  if (e->button() == Qt::RightButton && QLineF(right_press_, e->position()).length() < 4)
+    showContextMenu(e->position().toPoint(), e->globalPosition().toPoint());
+  if (e->button() == Qt::LeftButton && drag_.item != Item::None) {
+    doc_->endDrag();
+    drag_ = {};
+  }
+}
+
+void SceneView::wheelEvent(QWheelEvent* e) {
+  // Zoom about the cursor: the world point under it stays put.
+  const Vec3 before = toWorld(e->position());
+  const double f = std::pow(1.0015, e->angleDelta().y());
+  scale_ = std::clamp(scale_ * f, 2.0, 20000.0);
+  const Vec3 after = toWorld(e->position());
+  centre_ += before - after;
+  update();
+}
+
+void SceneView::addObstacleAt(const Vec3& p) {
+  Obstacle o;
+  o.name = "obstacle " + std::to_string(doc_->scene().obstacles.size() + 1);
+  o.shape = Shape::Circle;
+  o.center = p;
+  o.radius = 0.08;
+  doc_->addObstacle(o);
+}
+
+void SceneView::deleteSelected() {
+  if (sel_obstacle_ < 0) return;
+  doc_->removeObstacle(sel_obstacle_);
+  sel_obstacle_ = -1;
+}
+
+void SceneView::contextMenuEvent(QContextMenuEvent* e) {
+  if (e->reason() != QContextMenuEvent::Mouse) showContextMenu(e->pos(), e->globalPos());
+}
+
+void SceneView::showContextMenu(const QPoint& pos, const QPoint& global) {
+  const Hit h = hitTest(pos);
+  const Vec3 w = toWorld(pos);
+  QMenu menu(this);
+  if (h.item == Item::Obstacle) {
+    sel_obstacle_ = h.index;
+    menu.addAction(tr("Delete obstacle"), this, [this] { deleteSelected(); });
+  }
+  menu.addAction(tr("Add obstacle here"), this, [this, w] { addObstacleAt(w); });
+  if (doc_->absoluteTask() >= 0)
+    menu.addAction(tr("Put target here"), this, [this, w] { doc_->setTarget(w); });
+  menu.addSeparator();
+  menu.addAction(tr("Fit view"), this, [this] { fitScene(); });
+  menu.exec(global);
+}
+
+void SceneView::keyPressEvent(QKeyEvent* e) {
+  if (e->key() == Qt::Key_Delete || e->key() == Qt::Key_Backspace) {
+    deleteSelected();
+    return;
+  }
+  QOpenGLWidget::keyPressEvent(e);
+}
+
+}  // namespace dal

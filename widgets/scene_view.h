@@ -1,0 +1,116 @@
+#pragma once
+// The scene view: a QOpenGLWidget painted with QPainter (it owns only GL state, as in Qt's
+// hellogl2; geometry comes from the Scene and every number from the Simulation's report).
+// Pan: middle or right drag. Zoom: wheel, about the cursor. Left drag moves the target,
+// obstacles, bases and waypoints through the Document (one undo step per drag).
+#include <QElapsedTimer>
+#include <QOpenGLWidget>
+#include <optional>
+#include <vector>
+
+#include "core/sim/simulation.h"
+#include "widgets/document.h"
+#include "widgets/sim_runner.h"
+
+namespace dal {
+
+/// Overlay switches (one plain settings struct, as Box2D's testbed keeps them).
+struct Overlays {
+  bool grid = true;
+  bool ellipses = true;      ///< manipulability ellipses (3.18) of each arm and of J_R (4.7)
+  bool limits = true;        ///< joint-limit arcs, threshold zones, w_i (5.9-5.11)
+  bool sns = true;           ///< saturated joints and the scale factor s (3.21)
+  bool obstacle = true;      ///< closest points, d_T zone (5.4-5.6), contacts
+  bool r_bars = true;        ///< relative manipulability r_i per joint (6.2)
+  bool ghosts = true;        ///< self-motion of the grasp (null space of J_R)
+  bool hud = true;           ///< text read-out
+};
+
+class SceneView : public QOpenGLWidget {
+  Q_OBJECT
+ public:
+  SceneView(Document* doc, SimRunner* runner, QWidget* parent = nullptr);
+
+  Overlays& overlays() { return ov_; }
+  void setOverlays(const Overlays& o) { ov_ = o; update(); }
+  /// Label size multiplier (projectors).
+  void setFontScale(double s) { font_scale_ = s; update(); }
+  double fontScale() const { return font_scale_; }
+  /// Fits the arms' reach, obstacles and path into the view.
+  void fitScene();
+  /// Ghost configurations (self-motions computed by core/control/null_space) and the
+  /// slider's configuration, drawn over the arms; empty to clear.
+  void setGhosts(std::vector<VecN> ghosts, std::optional<VecN> preview);
+
+  /// Paints the whole scene with any painter of the widget's size (screen, SVG, image).
+  void paintScene(QPainter& p);
+
+  QPointF toScreen(const Vec3& p) const;
+  Vec3 toWorld(const QPointF& s) const;
+  double pixelsPerMetre() const { return scale_; }
+
+  /// Paint times of the frames drawn so far, ms (benchmark and status bar).
+  const std::vector<double>& frameTimes() const { return frame_ms_; }
+  void clearFrameTimes() { frame_ms_.clear(); }
+
+  int selectedObstacle() const { return sel_obstacle_; }
+  void deleteSelected();
+  void addObstacleAt(const Vec3& p);
+
+ signals:
+  void frameDrawn(double ms);
+  void status(const QString& text);
+
+ protected:
+  void initializeGL() override;
+  void paintGL() override;
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
+  void wheelEvent(QWheelEvent* e) override;
+  void contextMenuEvent(QContextMenuEvent* e) override;
+  void keyPressEvent(QKeyEvent* e) override;
+
+ private:
+  enum class Item { None, Target, Obstacle, Base, Waypoint };
+  struct Hit {
+    Item item = Item::None;
+    int index = -1, sub = -1;
+  };
+  Hit hitTest(const QPointF& s) const;
+  void showContextMenu(const QPoint& pos, const QPoint& global);
+  void drawGrid(QPainter& p);
+  void drawPath(QPainter& p, const StepReport* r);
+  void drawObstacles(QPainter& p, const StepReport* r);
+  void drawArms(QPainter& p, const VecN& q, const QColor& link, const QColor& joint, bool solid);
+  void drawObject(QPainter& p, const std::array<ChainData, 2>& ch);
+  void drawLimits(QPainter& p, const std::array<ChainData, 2>& ch, const VecN& q, const StepReport& r);
+  void drawEllipses(QPainter& p, const std::array<ChainData, 2>& ch, const StepReport& r);
+  void drawRBars(QPainter& p, const std::array<ChainData, 2>& ch, const StepReport& r);
+  void drawHud(QPainter& p, const StepReport* r, const Sample* scrub);
+  void chainsAt(const VecN& q, std::array<ChainData, 2>& ch) const;
+  Vec3 targetPoint() const;
+  QFont labelFont(double pt = 9) const;
+
+  Document* doc_;
+  SimRunner* runner_;
+  Overlays ov_;
+  double scale_ = 150;          ///< pixels per metre
+  Vec3 centre_ = Vec3::Zero();  ///< world point at the widget centre
+  double font_scale_ = 1;
+  bool fitted_ = false;
+  // Interaction
+  Hit drag_;
+  bool panning_ = false;
+  QPointF last_mouse_, right_press_;
+  Vec3 grab_offset_ = Vec3::Zero();
+  int sel_obstacle_ = -1;
+  // Self-motion ghosts
+  std::vector<VecN> ghosts_;
+  std::optional<VecN> preview_;
+  // Timing
+  QElapsedTimer frame_clock_;
+  std::vector<double> frame_ms_;
+};
+
+}  // namespace dal

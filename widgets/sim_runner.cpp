@@ -1,0 +1,147 @@
+#include "widgets/sim_runner.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dal {
+
+SimRunner::SimRunner(Document* doc, QObject* parent) : QObject(parent), doc_(doc) {
+  connect(doc_, &Document::changed, this, &SimRunner::onDocChanged);
+  timer_.setTimerType(Qt::PreciseTimer);
+  timer_.setInterval(10);
+  connect(&timer_, &QTimer::timeout, this, &SimRunner::tick);
+  timer_.start();
+  clock_.start();
+  rebuild();
+}
+
+SimRunner::~SimRunner() = default;
+
+void SimRunner::rebuild() {
+  error_.clear();
+  scrub_ = -1;
+  try {
+    sim_ = std::make_unique<Simulation>(doc_->scene());
+    sim_->setRecordLimit(kRecordLimit);
+  } catch (const std::exception& e) {
+    sim_.reset();
+    error_ = QString::fromStdString(e.what());
+    emit editRefused(error_);
+  }
+  acc_ = 0;
+  emit sceneRebuilt();
+  emit stepped();
+}
+
+void SimRunner::onDocChanged(Document::Changes what) {
+  // Arms (bases, q0) define the initial grasp: restart. Everything else is a live edit.
+  if (!sim_ || (what & Document::Arms) || what == Document::Everything) {
+    rebuild();
+    return;
+  }
+  try {
+    sim_->setScene(doc_->scene());
+    error_.clear();
+  } catch (const std::exception& e) {
+    error_ = QString::fromStdString(e.what());
+    emit editRefused(error_);
+  }
+  emit stepped();
+}
+
+void SimRunner::setPlaying(bool on) {
+  if (on == playing_) return;
+  playing_ = on;
+  if (on) {
+    setScrubIndex(-1);
+    clock_.restart();
+    acc_ = 0;
+  }
+  emit playingChanged(on);
+}
+
+void SimRunner::tick() {
+  const double wall = clock_.restart() * 1e-3;
+  if (!playing_ || !sim_) return;
+  const double dt = sim_->scene().dt;
+  acc_ += std::min(wall, 0.1) * speed_;
+  int n = static_cast<int>(std::floor(acc_ / dt));
+  if (n <= 0) return;
+  if (n > max_steps_) {
+    n = max_steps_;
+    acc_ = 0;  // drop the backlog: slow motion instead of a spiral of death
+  } else {
+    acc_ -= n * dt;
+  }
+  for (int k = 0; k < n; ++k) sim_->step();
+  emit stepped();
+}
+
+void SimRunner::stepOnce() {
+  if (!sim_) return;
+  setPlaying(false);
+  setScrubIndex(-1);
+  sim_->step();
+  emit stepped();
+}
+
+void SimRunner::settle(double seconds) {
+  if (!sim_) return;
+  setScrubIndex(-1);
+  const int n = std::min(max_steps_, static_cast<int>(std::lround(seconds / sim_->scene().dt)));
+  for (int k = 0; k < n; ++k) sim_->step();
+  emit stepped();
+}
+
+void SimRunner::reset() { rebuild(); }
+
+void SimRunner::setSpeed(double s) {
+  s = std::clamp(s, 0.1, 10.0);
+  if (s == speed_) return;
+  speed_ = s;
+  emit speedChanged(s);
+}
+
+// Speed steps 0.1, 0.2, 0.5, 1, 2, 5, 10.
+void SimRunner::faster() {
+  static const double k[] = {0.1, 0.2, 0.5, 1, 2, 5, 10};
+  for (double v : k)
+    if (v > speed_ + 1e-9) return setSpeed(v);
+}
+void SimRunner::slower() {
+  static const double k[] = {10, 5, 2, 1, 0.5, 0.2, 0.1};
+  for (double v : k)
+    if (v < speed_ - 1e-9) return setSpeed(v);
+}
+
+void SimRunner::setScrubIndex(int i) {
+  if (!sim_) return;
+  const int n = static_cast<int>(sim_->samples().size());
+  if (i >= n) i = -1;
+  if (i == scrub_) return;
+  scrub_ = i;
+  if (i >= 0 && playing_) {
+    playing_ = false;
+    emit playingChanged(false);
+  }
+  emit scrubChanged(i);
+}
+
+void SimRunner::injectFault(const FaultSpec& f) {
+  // The document keeps the fault (so a reset replays it at the same time); setScene then
+  // hands the whole fault list to the simulation.
+  Scene s = doc_->scene();
+  FaultSpec g = f;
+  if (sim_ && g.time < sim_->t()) g.time = sim_->t();
+  s.faults.push_back(g);
+  doc_->edit(s, Document::Faults, tr("Inject fault"));
+}
+
+void SimRunner::clearFaults() {
+  Scene s = doc_->scene();
+  if (s.faults.empty()) return;
+  s.faults.clear();
+  doc_->edit(s, Document::Faults, tr("Clear faults"));
+}
+
+}  // namespace dal

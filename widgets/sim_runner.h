@@ -1,0 +1,79 @@
+#pragma once
+// Runs the document's scene in a Simulation at its fixed dt, independent of the frame rate:
+// each tick accumulates wall time x speed and performs that many steps (capped per tick so
+// a slow machine degrades to slow motion, not to a frozen window). Live document edits
+// reach the simulation through Simulation::setScene; edits to the arms restart it.
+#include <QElapsedTimer>
+#include <QObject>
+#include <QTimer>
+#include <memory>
+
+#include "core/sim/simulation.h"
+#include "widgets/document.h"
+
+namespace dal {
+
+class SimRunner : public QObject {
+  Q_OBJECT
+ public:
+  explicit SimRunner(Document* doc, QObject* parent = nullptr);
+  ~SimRunner() override;
+
+  /// Null only when the document's scene is invalid.
+  Simulation* sim() { return sim_.get(); }
+  const Simulation* sim() const { return sim_.get(); }
+  bool playing() const { return playing_; }
+  double speed() const { return speed_; }
+  /// Most steps one tick may run (keeps the GUI responsive).
+  void setMaxStepsPerTick(int n) { max_steps_ = n; }
+  /// Samples kept for the plots and the timeline.
+  static constexpr size_t kRecordLimit = 40000;
+
+  /// Scrubbing: index into sim()->samples() shown instead of the live state (-1 = live).
+  int scrubIndex() const { return scrub_; }
+  void setScrubIndex(int i);
+
+  /// Last error of a live edit the simulation refused (empty if none).
+  const QString& lastError() const { return error_; }
+
+ public slots:
+  void setPlaying(bool on);
+  void togglePlaying() { setPlaying(!playing_); }
+  void stepOnce();
+  /// Runs `seconds` of simulated time now (at most max steps per tick), e.g. so a paused
+  /// arm follows a dragged target.
+  void settle(double seconds);
+  void reset();
+  void setSpeed(double s);
+  void faster();
+  void slower();
+  /// A fault injected live (time = now) or scheduled; recorded in the document too.
+  void injectFault(const FaultSpec& f);
+  void clearFaults();
+
+ signals:
+  void stepped();          ///< the state advanced (or was reset)
+  void playingChanged(bool);
+  void speedChanged(double);
+  void sceneRebuilt();     ///< new Simulation (reset or new scene)
+  void scrubChanged(int);
+  void editRefused(const QString& why);
+
+ private:
+  void onDocChanged(Document::Changes what);
+  void tick();
+  void rebuild();
+
+  Document* doc_;
+  std::unique_ptr<Simulation> sim_;
+  QTimer timer_;
+  QElapsedTimer clock_;
+  double acc_ = 0;       ///< simulated seconds owed
+  double speed_ = 1;
+  bool playing_ = false;
+  int max_steps_ = 400;
+  int scrub_ = -1;
+  QString error_;
+};
+
+}  // namespace dal
