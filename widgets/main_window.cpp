@@ -17,6 +17,7 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QSvgGenerator>
+#include <QTimer>
 #include <QToolBar>
 #include <QUndoStack>
 
@@ -70,12 +71,18 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(runner_, &SimRunner::editRefused, this, [this](const QString& why) {
     statusBar()->showMessage(tr("Edit refused: %1").arg(why), 6000);
   });
-  connect(view_, &SceneView::frameDrawn, this, [this](double ms) {
-    // Status: paint time of the scene view, smoothed.
-    static double avg = 0;
-    avg = avg == 0 ? ms : 0.9 * avg + 0.1 * ms;
-    frame_label_->setText(tr("paint %1 ms | plots %2 ms").arg(avg, 0, 'f', 1).arg(plots_->lastRefreshMs(), 0, 'f', 1));
+  // Status: smoothed paint time, refreshed at 2 Hz (a label changing every frame would make
+  // the GL compositor re-upload the window's raster parts every frame).
+  auto* status_timer = new QTimer(this);
+  connect(status_timer, &QTimer::timeout, this, [this] {
+    const auto& ft = view_->frameTimes();
+    if (ft.empty()) return;
+    double sum = 0;
+    const size_t n = std::min<size_t>(ft.size(), 30);
+    for (size_t i = ft.size() - n; i < ft.size(); ++i) sum += ft[i];
+    frame_label_->setText(tr("paint %1 ms | plots %2 ms").arg(sum / n, 0, 'f', 1).arg(plots_->lastRefreshMs(), 0, 'f', 1));
   });
+  status_timer->start(500);
   connect(doc_, &Document::fileChanged, this, &MainWindow::updateTitle);
   connect(doc_->undoStack(), &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
   buildMenus();

@@ -53,7 +53,9 @@ TaskPanel::TaskPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(doc
   auto* lay = new QVBoxLayout(this);
   table_ = new QTableWidget(0, 4, this);
   table_->setHorizontalHeaderLabels({tr("On"), tr("Task"), tr("Priority"), tr("Gain")});
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
+  table_->setMinimumWidth(330);
   table_->verticalHeader()->hide();
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
@@ -519,7 +521,7 @@ void NullSpacePanel::updateSelfMotion() {
   std::vector<VecN> ghosts;
   int dim = 0;
   if (ghosts_->isChecked()) {
-    for (double a : {-0.8, -0.4, 0.4, 0.8}) {
+    for (double a : {-0.6, 0.6}) {
       const SelfMotion m = selfMotion(s, q, rel, direction_->value() - 1, a, 0.05);
       dim = m.null_dim;
       if (m.ok) ghosts.push_back(m.q);
