@@ -1,5 +1,6 @@
 #include "core/io/scene_io.h"
 
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -1014,10 +1015,15 @@ LoadResult parseScene(const std::string& text, const std::string& source_name) {
     std::string what = e.what();
     if (const auto k = what.find("] "); what.rfind("[json.exception", 0) == 0 && k != std::string::npos)
       what = what.substr(k + 2);
-    const size_t at = e.byte > 0 ? e.byte - 1 : 0;
-    const std::string near = at < text.size() ? text.substr(at > 8 ? at - 8 : 0, 20) : "";
-    if (near.find("NaN") != std::string::npos || near.find("Infinity") != std::string::npos ||
-        near.find("inf") != std::string::npos)
+    // The word the lexer stopped in: NaN, Infinity, inf are common in files written by
+    // other tools, and the plain message ("invalid literal") does not say why.
+    const auto alpha = [&](size_t k) { return k < text.size() && std::isalpha(static_cast<unsigned char>(text[k])); };
+    size_t b = e.byte > 0 ? e.byte - 1 : 0, end = b;
+    while (b > 0 && alpha(b - 1)) --b;
+    while (alpha(end)) ++end;
+    std::string word = end > b ? text.substr(b, end - b) : "";
+    for (char& ch : word) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (word == "nan" || word == "inf" || word == "infinity")
       what += " (NaN and Infinity are not JSON numbers)";
     throw Error(source_name + ": not valid JSON: " + what);
   } catch (const json::exception& e) {  // e.g. a number too large for a double

@@ -159,6 +159,7 @@ const std::vector<BadCase>& badCases() {
       {"truncated", "not valid JSON: parse error at line"},
       {"nan_literal", "(NaN and Infinity are not JSON numbers)"},
       {"infinity_literal", "(NaN and Infinity are not JSON numbers)"},
+      {"negative_infinity_literal", "(NaN and Infinity are not JSON numbers)"},
       {"number_overflow", "not valid JSON: number overflow"},
       {"not_json", "not valid JSON: parse error at line 1, column 2"},
       {"top_level_array", "the scene must be a JSON object, got array"},

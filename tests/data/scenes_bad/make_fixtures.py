@@ -136,6 +136,8 @@ with open("nan_literal.json", "w") as f:
     f.write(good.replace('"gain": 10', '"gain": NaN'))
 with open("infinity_literal.json", "w") as f:
     f.write(good.replace('"gain": 10', '"gain": Infinity'))
+with open("negative_infinity_literal.json", "w") as f:
+    f.write(good.replace('"gain": 10', '"gain": -Infinity'))
 with open("number_overflow.json", "w") as f:
     f.write(good.replace('"gain": 10', '"gain": 1e999'))
 with open("not_json.json", "w") as f:
