@@ -41,13 +41,14 @@ case "${1:-}" in
     build_release
     ctest --preset release
     if [ "${DAL_SKIP_ASAN:-0}" != 1 ]; then
-      # AddressSanitizer + UndefinedBehaviorSanitizer build of the unit and scene tests.
+      # One clang build serves both: the unit and scene tests under AddressSanitizer +
+      # UndefinedBehaviorSanitizer, and the libFuzzer targets of the file importers.
       cmake --preset asan
       cmake --build --preset asan -j "$(nproc)"
       ctest --preset asan
-    fi
-    if [ "${DAL_SKIP_FUZZ:-0}" != 1 ] && [ -x tests/fuzz/run_fuzz.sh ]; then
-      tests/fuzz/run_fuzz.sh "${DAL_FUZZ_SECONDS:-60}"
+      if [ "${DAL_SKIP_FUZZ:-0}" != 1 ]; then
+        DAL_FUZZ_GUI=OFF bash tests/fuzz/run_fuzz.sh "${DAL_FUZZ_SECONDS:-60}" build/asan
+      fi
     fi
     echo "All tests passed."
     ;;
