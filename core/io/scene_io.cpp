@@ -1005,7 +1005,8 @@ LoadResult parseSceneJson(const nlohmann::json& j, const std::string& source_nam
   return parseWithFindings(j, source_name, nullptr);
 }
 
-LoadResult parseScene(const std::string& text, const std::string& source_name) {
+nlohmann::json parseSceneText(const std::string& text, const std::string& source_name,
+                              std::vector<std::string>* warnings) {
   json j;
   DuplicateKeyFinder duplicates;
   try {
@@ -1031,9 +1032,17 @@ LoadResult parseScene(const std::string& text, const std::string& source_name) {
     if (const auto k = what.find("] "); k != std::string::npos) what = what.substr(k + 2);
     throw Error(source_name + ": not valid JSON: " + what);
   }
+  if (warnings)
+    for (const Finding& f : duplicates.found)
+      warnings->push_back(source_name + ": " + f.path + f.problem);
+  return j;
+}
+
+LoadResult parseScene(const std::string& text, const std::string& source_name) {
+  std::vector<std::string> duplicates;
+  const json j = parseSceneText(text, source_name, &duplicates);
   LoadResult r = parseSceneJson(j, source_name);
-  for (const Finding& f : duplicates.found)
-    r.warnings.push_back(source_name + ": " + f.path + f.problem);
+  r.warnings.insert(r.warnings.end(), duplicates.begin(), duplicates.end());
   return r;
 }
 

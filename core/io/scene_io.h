@@ -27,7 +27,13 @@ struct LoadResult {
 /// directory anchors relative robot file paths. Throws dal::Error on any invalid input.
 LoadResult parseScene(const std::string& text, const std::string& source_name);
 
-/// Same, from already-parsed JSON (e.g. after applyOverride).
+/// The JSON step alone, for callers that apply overrides before parsing: syntax errors are
+/// worded as parseScene words them (line, column, NaN hint) and keys written twice in one
+/// object are appended to `warnings` ("<source>: sim.dt: duplicate key ...").
+nlohmann::json parseSceneText(const std::string& text, const std::string& source_name,
+                              std::vector<std::string>* warnings = nullptr);
+
+/// Same as parseScene, from already-parsed JSON (e.g. after applyOverride).
 LoadResult parseSceneJson(const nlohmann::json& j, const std::string& source_name);
 
 /// Reads (at most kMaxSceneBytes) and parses a scene file.

@@ -355,6 +355,13 @@ class TestSceneIo : public QObject {
              QString("dup.json: sim.dt: duplicate key (the last value is used)"));
     QCOMPARE(r.scene.tasks[1].gain, 7.0);
     QCOMPARE(r.scene.dt, 0.004);
+    // The JSON step alone (headless: text -> JSON -> overrides -> scene) reports them too.
+    std::vector<std::string> w;
+    const json j = parseSceneText(text, "dup.json", &w);
+    QCOMPARE(w, r.warnings);
+    QCOMPARE(j["sim"]["dt"], json(0.004));
+    QVERIFY(errorOf([] { parseSceneText("{\"a\": NaN}", "n.json"); })
+                .rfind("n.json: not valid JSON: parse error at line 1, column 7", 0) == 0);
   }
 
   void missingSchemaWarns() {
