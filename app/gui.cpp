@@ -44,6 +44,7 @@ int runGui(int argc, char** argv) {
   }
   w.show();
   if (!scene.isEmpty()) w.openFile(scene);
+  if (!cl.isSet(shot)) w.offerRecovery();  // after a crash, offer the unsaved scene back
 
   if (cl.isSet(shot)) {
     const QString file = cl.value(shot);

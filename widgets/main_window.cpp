@@ -15,16 +15,26 @@
 #include <QSaveFile>
 #include <QScrollArea>
 #include <QSettings>
+#include <QStandardPaths>
 #include <QStatusBar>
 #include <QSvgGenerator>
 #include <QTimer>
 #include <QToolBar>
 #include <QUndoStack>
 
+#include "core/io/scene_io.h"
+
 namespace dal {
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   doc_ = new Document(this);
+  // Autosave for crash recovery; the file goes once the scene is saved, reloaded or closed.
+  auto* autosave = new QTimer(this);
+  connect(autosave, &QTimer::timeout, this, [this]() { autosaveNow(); });
+  autosave->start(3000);
+  connect(doc_, &Document::fileChanged, this, [this]() {
+    if (!doc_->isModified()) QFile::remove(recoveryPath());
+  });
   runner_ = new SimRunner(doc_, this);
   view_ = new SceneView(doc_, runner_, this);
   setCentralWidget(view_);
@@ -353,7 +363,56 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     return;
   }
   QSettings().setValue("window/geometry", saveGeometry());
+  QFile::remove(recoveryPath());  // a deliberate close: nothing to recover
   e->accept();
+}
+
+QString MainWindow::recoveryPath() {
+  const QByteArray env = qgetenv("DAL_RECOVERY_FILE");
+  if (!env.isEmpty()) return QString::fromLocal8Bit(env);
+  const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation);
+  QDir().mkpath(dir);
+  return dir + "/recovery.json";
+}
+
+bool MainWindow::autosaveNow() {
+  if (!doc_->isModified()) return false;
+  std::string text;
+  try {
+    text = sceneToJson(doc_->scene());
+  } catch (const std::exception&) {
+    return false;  // an edit the writer refuses is not worth a dialog every 3 s
+  }
+  QSaveFile f(recoveryPath());
+  if (!f.open(QIODevice::WriteOnly)) return false;
+  f.write(text.data(), static_cast<qint64>(text.size()));
+  return f.commit();
+}
+
+bool MainWindow::offerRecovery(bool ask) {
+  const QString path = recoveryPath();
+  if (!QFileInfo::exists(path)) return false;
+  if (ask && QMessageBox::question(this, tr("Recover scene"),
+                                   tr("DualArmLab did not close cleanly last time. Recover the "
+                                      "scene with its unsaved edits?"),
+                                   QMessageBox::Yes | QMessageBox::No) != QMessageBox::Yes) {
+    QFile::remove(path);
+    return false;
+  }
+  try {
+    const LoadResult r = loadScene(path.toStdString());
+    doc_->setScene(r.scene, QString());
+    // Left unsaved on purpose (the user chooses where it goes): closing asks, autosave goes on.
+    doc_->edit(r.scene, Document::Everything, tr("recover unsaved scene"));
+    autosaveNow();
+    statusBar()->showMessage(tr("Recovered the unsaved scene; save it to keep it"), 8000);
+    return true;
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, tr("Recover scene"),
+                         tr("The recovery file %1 cannot be read: %2").arg(path, e.what()));
+    QFile::remove(path);
+    return false;
+  }
 }
 
 }  // namespace dal

@@ -43,6 +43,15 @@ class MainWindow : public QMainWindow {
   PlotsPanel* plots() { return plots_; }
   LessonPanel* lesson() { return lesson_; }
 
+  /// Crash recovery: while the scene has unsaved edits it is written every few seconds to
+  /// recoveryPath() (atomically); a clean save, load or close removes the file.
+  static QString recoveryPath();
+  /// Writes the recovery file now if the scene has unsaved edits; true if written.
+  bool autosaveNow();
+  /// If a recovery file from an earlier session exists, offers it (ask = false: takes it
+  /// without asking, for tests) and opens it as an unsaved scene. True if recovered.
+  bool offerRecovery(bool ask = true);
+
   /// Label/zoom scale for projectors (Ctrl+plus / Ctrl+minus).
   void setUiScale(double s);
   double uiScale() const { return ui_scale_; }

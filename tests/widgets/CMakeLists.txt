@@ -9,7 +9,9 @@ function(dal_add_widget_test name)
   if(DAL_XVFB_RUN)
     add_test(NAME widgets_${name}
              COMMAND ${DAL_XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:widgets_${name}>)
-    set_tests_properties(widgets_${name} PROPERTIES LABELS widgets TIMEOUT 600)
+    # Keep the tests' autosaves out of the user's own recovery file.
+    set_tests_properties(widgets_${name} PROPERTIES LABELS widgets TIMEOUT 600
+                         ENVIRONMENT "DAL_RECOVERY_FILE=${CMAKE_CURRENT_BINARY_DIR}/recovery_${name}.json")
   endif()
 endfunction()
 
@@ -20,3 +22,4 @@ dal_add_widget_test(test_document)
 add_executable(widgets_bench_frames bench_frames.cpp)
 target_link_libraries(widgets_bench_frames PRIVATE dal_widgets)
 target_compile_definitions(widgets_bench_frames PRIVATE DAL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+dal_add_widget_test(test_recovery)
