@@ -27,6 +27,19 @@ void appendVec(VecT& x, const VecT& v) {
   x.tail(v.size()) = v;
 }
 
+// A task's rows go both into the level's velocity rows and its projector rows.
+void addTaskRows(TaskLevel& lv, const MatTN& J, const VecT& x) {
+  appendRows(lv.J_vel, J);
+  appendVec(lv.x_vel, x);
+  appendRows(lv.J_proj, J);
+}
+
+// Rotation from a rotation vector (axis * angle).
+Mat3 fromRotationVector(const Vec3& rv) {
+  return rv.norm() > 0 ? Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix()
+                       : Mat3::Identity();
+}
+
 // Singularity robustness of the pseudo-inverse: below sigma_min = kSigmaDamp the inverse
 // is damped with lambda^2 = (1 - (sigma_min / kSigmaDamp)^2) kLambdaMax^2, so the gain
 // |J^#| stays below 1 / (2 kLambdaMax) instead of growing as 1 / sigma_min; far from
@@ -123,8 +136,7 @@ void Controller::setScene(const Scene& scene) {
       } else {
         rel_d_ = Pose::Identity();
         rel_d_.translation() = Vec3(v[0], v[1], v[2]);
-        const Vec3 rv(v[3], v[4], v[5]);
-        if (rv.norm() > 0) rel_d_.linear() = Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix();
+        rel_d_.linear() = fromRotationVector(Vec3(v[3], v[4], v[5]));
       }
     }
   }
@@ -133,6 +145,19 @@ void Controller::setScene(const Scene& scene) {
 // Rows of arm a's own task (position, plus orientation if asked), embedded in n columns.
 void Controller::armTaskRows(int a, bool orientation, MatTN& J) const {
   taskRows(space_, chain_[a].J, orientation, J, a ? nA_ : 0, n_);
+}
+
+// Orientation rows of arm a and their desired velocity K e_o toward R_d (4.10, 2.29).
+void Controller::orientationTask(int a, const Mat3& R_d, double gain, MatTN& J, VecT& x) const {
+  MatTN full;
+  armTaskRows(a, true, full);
+  J = full.bottomRows(orientationRows(space_));
+  Pose D = Pose::Identity(), A = Pose::Identity();
+  D.linear() = R_d;
+  A.linear() = chain_[a].ee.linear();
+  VecT e;
+  poseError(space_, D, A, e);
+  x = gain * e.tail(orientationRows(space_));
 }
 
 void Controller::buildLevels(const ControlInput& in, StepReport& out) {
@@ -185,10 +210,7 @@ void Controller::buildLevels(const ControlInput& in, StepReport& out) {
           VecT e;
           poseError(space_, rel_d_, relativePose(chain_[m], chain_[sl]), e);
           out.e_R = e;
-          VecT x = t.gain * e;
-          appendRows(lv.J_vel, J_R);
-          appendVec(lv.x_vel, x);
-          appendRows(lv.J_proj, J_R);
+          addTaskRows(lv, J_R, VecT(t.gain * e));
           lv.task = true;
           break;
         }
@@ -201,16 +223,12 @@ void Controller::buildLevels(const ControlInput& in, StepReport& out) {
           const int pr = positionRows(space_);
           for (int i = 0; i < pr; ++i) x(i) = in.v_Ad(i) + t.gain * ep(i);
           if (ori) {
-            Pose Rd = Pose::Identity(), Ra = Pose::Identity();
-            Rd.linear() = R0_[m];
-            Ra.linear() = chain_[m].ee.linear();
-            VecT e;
-            poseError(space_, Rd, Ra, e);
-            for (int i = pr; i < rows.rows(); ++i) x(i) = t.gain * e(i);
+            MatTN o;
+            VecT xo;
+            orientationTask(m, R0_[m], t.gain, o, xo);
+            x.tail(xo.size()) = xo;
           }
-          appendRows(lv.J_vel, rows);
-          appendVec(lv.x_vel, x);
-          appendRows(lv.J_proj, rows);
+          addTaskRows(lv, rows, x);
           if (dual) {
             const bool ori_s = scene_.arms[sl].orientation_specified;
             if (scene_.controller.hierarchy == Hierarchy::Successive) {
@@ -222,19 +240,10 @@ void Controller::buildLevels(const ControlInput& in, StepReport& out) {
               // orientation when the master's is specified (rows that would only repeat
               // level 1 and 2 numerically). Otherwise its specified orientation is a task
               // row of its own (hold the initial orientation).
-              MatTN full;
-              armTaskRows(sl, true, full);
-              const int pr2 = positionRows(space_);
-              MatTN o = full.bottomRows(full.rows() - pr2);
-              Pose Rd = Pose::Identity(), Rb = Pose::Identity();
-              Rd.linear() = R0_[sl];
-              Rb.linear() = chain_[sl].ee.linear();
-              VecT e;
-              poseError(space_, Rd, Rb, e);
-              VecT x2 = t.gain * e.tail(o.rows());
-              appendRows(lv.J_vel, o);
-              appendVec(lv.x_vel, x2);
-              appendRows(lv.J_proj, o);
+              MatTN o;
+              VecT xo;
+              orientationTask(sl, R0_[sl], t.gain, o, xo);
+              addTaskRows(lv, o, xo);
             }
           }
           abs_level_ = k;
@@ -243,29 +252,16 @@ void Controller::buildLevels(const ControlInput& in, StepReport& out) {
           break;
         }
         case TaskType::Orientation: {
-          MatTN full;
-          armTaskRows(m, true, full);
-          const int pr = positionRows(space_);
-          MatTN o = full.bottomRows(full.rows() - pr);
-          Pose Rd = Pose::Identity(), Ra = Pose::Identity();
-          Rd.linear() = R0_[m];
-          if (!t.orientation_target.empty()) {
-            const auto& v = t.orientation_target;
-            if (space_ == Space::Planar) {
-              Rd.linear() = Eigen::AngleAxisd(v[0], Vec3::UnitZ()).toRotationMatrix();
-            } else if (v.size() == 3) {
-              const Vec3 rv(v[0], v[1], v[2]);
-              Rd.linear() = rv.norm() > 0 ? Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix()
-                                          : Mat3::Identity();
-            }
-          }
-          Ra.linear() = chain_[m].ee.linear();
-          VecT e;
-          poseError(space_, Rd, Ra, e);
-          VecT x = t.gain * e.tail(o.rows());
-          appendRows(lv.J_vel, o);
-          appendVec(lv.x_vel, x);
-          appendRows(lv.J_proj, o);
+          Mat3 R_d = R0_[m];
+          const auto& v = t.orientation_target;
+          if (space_ == Space::Planar && v.size() == 1)
+            R_d = Eigen::AngleAxisd(v[0], Vec3::UnitZ()).toRotationMatrix();
+          else if (space_ == Space::Spatial && v.size() == 3)
+            R_d = fromRotationVector(Vec3(v[0], v[1], v[2]));
+          MatTN o;
+          VecT xo;
+          orientationTask(m, R_d, t.gain, o, xo);
+          addTaskRows(lv, o, xo);
           lv.task = true;
           break;
         }

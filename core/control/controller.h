@@ -132,6 +132,7 @@ class Controller {
              std::array<int, kMaxLevels>* ranks);
   void updateSupervisor(StepReport& out);
   void armTaskRows(int a, bool orientation, MatTN& J) const;
+  void orientationTask(int a, const Mat3& R_d, double gain, MatTN& J, VecT& x) const;
 
   Scene scene_;
   int n_ = 0, nA_ = 0, nB_ = 0, arms_ = 1;
