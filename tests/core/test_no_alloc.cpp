@@ -16,7 +16,12 @@
 #include "core/io/scene_io.h"
 #include "core/sim/simulation.h"
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)  // clang spells it this way
+#define DAL_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(DAL_ASAN)
 #define DAL_COUNT_MALLOC 0  // ASan owns malloc; the test then only runs the steps
 #else
 #define DAL_COUNT_MALLOC 1
