@@ -87,19 +87,32 @@ std::vector<double> numbers(const json& v, const At& at, int expected_size = -1)
   return out;
 }
 
-/// URDF convention: R = Rz(yaw) Ry(pitch) Rx(roll), then translate by xyz.
+/// URDF convention: R = Rz(yaw) Ry(pitch) Rx(roll).
+Mat3 rpyRotation(const std::vector<double>& r) {
+  return (Eigen::AngleAxisd(r[2], Vec3::UnitZ()) * Eigen::AngleAxisd(r[1], Vec3::UnitY()) *
+          Eigen::AngleAxisd(r[0], Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+/// xyz, then rpy (or an exact rotation matrix).
 Pose parseFrame(const json& v, const At& at) {
-  checkKeys(v, at, {"xyz", "rpy"});
+  checkKeys(v, at, {"xyz", "rpy", "rotation"});
   Pose T = Pose::Identity();
   if (v.contains("xyz")) {
     const auto p = numbers(v["xyz"], at / "xyz", 3);
     T.translation() = Vec3(p[0], p[1], p[2]);
   }
-  if (v.contains("rpy")) {
-    const auto r = numbers(v["rpy"], at / "rpy", 3);
-    T.linear() = (Eigen::AngleAxisd(r[2], Vec3::UnitZ()) * Eigen::AngleAxisd(r[1], Vec3::UnitY()) *
-                  Eigen::AngleAxisd(r[0], Vec3::UnitX()))
-                     .toRotationMatrix();
+  if (v.contains("rpy") && v.contains("rotation"))
+    at.fail("give either rpy or rotation, not both");
+  if (v.contains("rpy")) T.linear() = rpyRotation(numbers(v["rpy"], at / "rpy", 3));
+  if (v.contains("rotation")) {
+    // Row-major 3x3, written when rpy would not reproduce the matrix bit for bit.
+    const auto r = numbers(v["rotation"], at / "rotation", 9);
+    Mat3 R;
+    R << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
+    if ((R * R.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-9 || R.determinant() < 0)
+      (at / "rotation").fail("not a rotation matrix");
+    T.linear() = R;
   }
   return T;
 }
@@ -117,7 +130,11 @@ json frameToJson(const Pose& T) {
     yaw = std::atan2(-R(0, 1), R(1, 1));
   }
   const Vec3 p = T.translation();
-  return {{"xyz", {p.x(), p.y(), p.z()}}, {"rpy", {roll, pitch, yaw}}};
+  if (rpyRotation({roll, pitch, yaw}) == R)
+    return {{"xyz", {p.x(), p.y(), p.z()}}, {"rpy", {roll, pitch, yaw}}};
+  // rpy would change the matrix in the last bit: write it exactly, so files round-trip.
+  return {{"xyz", {p.x(), p.y(), p.z()}},
+          {"rotation", {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)}}};
 }
 
 HardwareMap parseHardware(const json& v, const At& at, int dof) {

@@ -310,6 +310,24 @@ std::string toRosYaml(const Trajectory& tr, const std::vector<RobotModel>& arms)
 }
 
 Trajectory parseRosYaml(const std::string& text, const std::string& source) {
+  // yaml-cpp 0.7 (Debian 12) loops forever on a line that starts with ',' followed by a flow
+  // indicator (found by fuzz_trajectory); no JointTrajectory writer starts a line that way,
+  // so such a line is refused before the parser sees it.
+  {
+    size_t line = 1, i = 0;
+    while (i < text.size()) {
+      size_t j = i;
+      while (j < text.size() && (text[j] == ' ' || text[j] == '\t')) ++j;
+      if (j < text.size() && text[j] == ',')
+        throw Error(source + ":" + std::to_string(line) +
+                    ": a line starting with ',' is not accepted (split flow sequences are not "
+                    "supported)");
+      const size_t nl = text.find('\n', i);
+      if (nl == std::string::npos) break;
+      i = nl + 1;
+      ++line;
+    }
+  }
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(text);
