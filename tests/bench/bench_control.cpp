@@ -30,6 +30,7 @@
 #include "core/kinematics/relative.h"
 #include "core/math/linalg.h"
 #include "core/sim/simulation.h"
+#include "tests/common/kdl_chain.h"
 
 using namespace dal;
 using Clock = std::chrono::steady_clock;
@@ -124,24 +125,8 @@ BENCHMARK(BM_Sns6x7)->Name("1_sns_6x7/xdot")->Arg(0)->Iterations(3 * kProblems);
 BENCHMARK(BM_Sns6x7)->Name("1_sns_6x7/xdot*0.2")->Arg(1)->Iterations(3 * kProblems);
 
 // ---------------------------------------------------------------- (2) LWR4+ vs KDL
-KDL::Frame toKdl(const Pose& T) {
-  const Mat3 R = T.linear();
-  const Vec3 p = T.translation();
-  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
-                    KDL::Vector(p.x(), p.y(), p.z()));
-}
-// Same construction as tests/core/kdl/test_kdl_crosscheck.cpp (FK and J agree there).
-KDL::Chain kdlChain(const RobotModel& m) {
-  KDL::Chain c;
-  c.addSegment(KDL::Segment("mount", KDL::Joint(KDL::Joint::Fixed), toKdl(m.mount)));
-  for (int i = 0; i < m.dof(); ++i) {
-    const DHRow& r = m.dh[i];
-    c.addSegment(KDL::Segment(m.joints[i].name, KDL::Joint(m.joints[i].name, KDL::Joint::RotZ, r.sign, r.theta_offset),
-                              KDL::Frame::DH(r.a, r.alpha, r.d, r.theta_offset)));
-  }
-  c.addSegment(KDL::Segment("tool", KDL::Joint(KDL::Joint::Fixed), toKdl(m.tool)));
-  return c;
-}
+using dal::testing::kdlChain;
+using dal::testing::toKdl;
 
 struct Lwr {
   RobotModel m = loadRobotModel("lwr4plus");
