@@ -310,22 +310,48 @@ std::string toRosYaml(const Trajectory& tr, const std::vector<RobotModel>& arms)
 }
 
 Trajectory parseRosYaml(const std::string& text, const std::string& source) {
-  // yaml-cpp 0.7 (Debian 12) loops forever on a line that starts with ',' followed by a flow
-  // indicator (found by fuzz_trajectory); no JointTrajectory writer starts a line that way,
-  // so such a line is refused before the parser sees it.
+  // yaml-cpp 0.7 (Debian 12) loops forever on some malformed input (found by
+  // fuzz_trajectory: a line starting with ',' before a flow indicator; a tag '!' in a flow
+  // mapping). A JointTrajectory file needs none of: control characters, tags, anchors,
+  // aliases, lines starting with ','; they are refused before yaml-cpp sees the text.
   {
-    size_t line = 1, i = 0;
-    while (i < text.size()) {
-      size_t j = i;
-      while (j < text.size() && (text[j] == ' ' || text[j] == '\t')) ++j;
-      if (j < text.size() && text[j] == ',')
-        throw Error(source + ":" + std::to_string(line) +
-                    ": a line starting with ',' is not accepted (split flow sequences are not "
-                    "supported)");
-      const size_t nl = text.find('\n', i);
-      if (nl == std::string::npos) break;
-      i = nl + 1;
-      ++line;
+    size_t line = 1;
+    bool line_start = true, token_start = true;
+    char quote = 0;
+    for (size_t i = 0; i < text.size(); ++i) {
+      const char c = text[i];
+      const std::string at = source + ":" + std::to_string(line) + ": ";
+      if (c == '\n') {
+        ++line;
+        line_start = token_start = true;
+        quote = 0;
+        continue;
+      }
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\r') {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned char>(c));
+        throw Error(at + "control character " + hex + " is not allowed");
+      }
+      if (quote) {
+        if (c == quote) quote = 0;
+        continue;
+      }
+      if (c == ' ' || c == '\t') {
+        token_start = true;
+        continue;
+      }
+      if (c == '#' && token_start) {  // comment: skip to the end of the line
+        while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+        continue;
+      }
+      if (line_start && c == ',')
+        throw Error(at + "a line starting with ',' is not accepted (split flow sequences are not supported)");
+      if (token_start && (c == '!' || c == '&' || c == '*'))
+        throw Error(at + "YAML tags, anchors and aliases ('" + std::string(1, c) +
+                    "') are not used by trajectory files");
+      if ((c == '"' || c == '\'') && token_start) quote = c;
+      line_start = false;
+      token_start = c == '[' || c == '{' || c == ',' || c == ':' || c == '-';
     }
   }
   std::vector<YAML::Node> docs;

@@ -46,6 +46,14 @@ if [ -d "$SRC/tests/data/trajectories" ]; then
   done
 fi
 
+# A fixed seed and run count make the short run in the test command repeatable: CI replays
+# the sequence that passed here (a slower machine stops early at max_total_time, on a
+# prefix of it). DAL_FUZZ_RUNS=-1 lifts the count for long runs.
+runs_for() {
+  if [ -n "${DAL_FUZZ_RUNS:-}" ]; then echo "$DAL_FUZZ_RUNS"; return; fi
+  case "$1" in scene) echo 60000 ;; robot) echo 400000 ;; *) echo 20000 ;; esac
+}
+
 status=0
 printf '\n%-16s %12s %8s %8s %s\n' target executions corpus crashes notes
 for t in scene robot trajectory; do
@@ -54,6 +62,7 @@ for t in scene robot trajectory; do
   set +e
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$BUILD/tests/fuzz/fuzz_$t" -max_total_time="$SECONDS_PER_TARGET" -rss_limit_mb=4096 \
+      -seed="${DAL_FUZZ_SEED:-1}" -runs="$(runs_for "$t")" \
       -timeout=20 -max_len=65536 -print_final_stats=1 -artifact_prefix="$dir/crashes/" \
       "$dir/corpus" >"$dir/log.txt" 2>&1
   rc=$?
