@@ -19,6 +19,11 @@ endif()
 # Never -march=native: Debian's prebuilt KDL is built without it and mixing
 # Eigen alignment assumptions crashes (see design notes).
 add_compile_options(-Wall -Wextra)
+# GCC 12 reports -Wrestrict on plain `"," + std::string` inside libstdc++'s char_traits
+# (GCC bug 105329, fixed in 13); every site it names is such a concatenation.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(DAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -163,7 +163,7 @@ class TestRobotIo : public QObject {
       }
       ChainData dp, df;
       double maxPos = 0, maxOut = 0, maxRot = 0;
-      Mat3 Rc0;
+      Mat3 Rc0 = Mat3::Identity();  // set at trial 0; initialised for GCC 12
       for (int trial = 0; trial < 2000; ++trial) {
         std::vector<double> q(p.dof());
         for (int i = 0; i < p.dof(); ++i) q[i] = randomIn(rng, p.joints[i]);
