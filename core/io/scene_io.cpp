@@ -1,5 +1,7 @@
 #include "core/io/scene_io.h"
 
+#include "core/model/message_text.h"
+
 #include <cctype>
 #include <cmath>
 #include <functional>
@@ -58,16 +60,8 @@ const char* wordOf(const Spelling<E> (&table)[N], E v) {
   throw Error("scene writer: enum value without a spelling");
 }
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
-std::string idx(const std::string& base, size_t i) {
-  return base + "[" + std::to_string(i) + "]";
-}
+using text::idx;
+using text::num;
 std::string member(const std::string& base, const std::string& key) {
   return base.empty() ? key : base + "." + key;
 }

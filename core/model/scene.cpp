@@ -1,5 +1,7 @@
 #include "core/model/scene.h"
 
+#include "core/model/message_text.h"
+
 #include <cctype>
 #include <cmath>
 #include <set>
@@ -9,17 +11,8 @@ namespace dal {
 
 namespace {
 
-// Short, exact-enough numbers for messages ("3.2", not "3.200000").
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
-std::string idx(const std::string& base, size_t i) {
-  return base + "[" + std::to_string(i) + "]";
-}
+using text::idx;
+using text::num;
 
 [[noreturn]] void fail(const std::string& path, const std::string& problem) {
   throw Error(path + problem);
