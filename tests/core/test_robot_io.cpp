@@ -7,6 +7,7 @@
 #include <fstream>
 #include <random>
 
+#include "tests/common/error_text.h"
 #include "core/io/hardware.h"
 #include "core/io/robot_io.h"
 #include "core/kinematics/chain.h"
@@ -16,14 +17,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using dal::testing::errorOf;
 
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/common/error_text.h"
 #include "core/io/atomic_file.h"
 #include "core/io/robot_io.h"
 #include "core/io/trajectory_io.h"
@@ -19,14 +20,7 @@ namespace {
 
 const std::string kData = DAL_TEST_DATA_DIR "/trajectories/";
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using dal::testing::errorOf;
 
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
