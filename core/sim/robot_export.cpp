@@ -1,0 +1,253 @@
+#include "core/sim/robot_export.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/io/hardware.h"
+#include "core/io/robot_io.h"
+#include "core/kinematics/chain.h"
+#include "core/kinematics/relative.h"
+
+namespace dal {
+
+namespace {
+
+std::string joinNames(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+/// "baxter_left" -> "baxter" with side "left"; ids without a side come back whole.
+std::string sideStem(const std::string& id, std::string& side) {
+  for (const char* s : {"_left", "_right"})
+    if (id.size() > std::strlen(s) && id.ends_with(s)) {
+      side = s + 1;
+      return id.substr(0, id.size() - std::strlen(s));
+    }
+  side.clear();
+  return id;
+}
+
+std::vector<std::string> jointNames(const std::vector<RobotModel>& models) {
+  std::vector<std::string> names;
+  for (const auto& m : models)
+    for (const auto& j : m.joints) names.push_back(j.name);
+  return names;
+}
+
+}  // namespace
+
+std::vector<RobotModel> modelsForRobot(const std::string& name) {
+  if (name == "baxter") return {loadRobotModel("baxter_left"), loadRobotModel("baxter_right")};
+  return {loadRobotModel(name)};
+}
+
+std::string RobotExport::label() const { return traj.robot + " (arm " + joinNames(arm_names) + ")"; }
+
+std::vector<RobotExport> robotExports(const Simulation& sim) {
+  const Scene& sc = sim.scene();
+  const auto& S = sim.samples();
+  if (S.empty()) throw Error("the run recorded no samples: run the scene first");
+  if (S.front().t > 0.5 * sc.dt)
+    throw Error("the run's record starts at t = " + std::to_string(S.front().t) +
+                " s (older samples were dropped); an export needs the whole run from t = 0");
+  const int na = static_cast<int>(sc.arms.size());
+  const int off[2] = {0, sc.arms[0].model.dof()};
+  std::vector<double> times;
+  std::vector<VecN> q;
+  for (const Sample& s : S) {
+    times.push_back(s.t);
+    q.push_back(s.q);
+  }
+  times.push_back(sim.t());
+  q.push_back(sim.q());
+  const size_t N = times.size();
+  std::vector<VecN> dq(N);
+  for (size_t k = 0; k + 1 < N; ++k) dq[k] = (q[k + 1] - q[k]) / (times[k + 1] - times[k]);
+  dq[N - 1] = N > 1 ? dq[N - 2] : VecN::Zero(q[0].size());
+
+  auto armRows = [&](int a, const std::vector<VecN>& src) {
+    std::vector<std::vector<double>> rows(N);
+    for (size_t k = 0; k < N; ++k)
+      rows[k].assign(src[k].data() + off[a], src[k].data() + off[a] + sc.arms[a].model.dof());
+    return rows;
+  };
+
+  std::vector<RobotExport> out;
+  std::vector<PlanarArmHistory> planar;
+  std::vector<int> planar_arms, spatial_arms;
+  for (int a = 0; a < na; ++a) {
+    const ArmSpec& arm = sc.arms[a];
+    if (arm.model.hardware) {
+      planar.push_back({arm.model, armRows(a, q), armRows(a, dq)});
+      planar_arms.push_back(a);
+    } else if (!arm.model.planar && arm.robot != "planar") {
+      spatial_arms.push_back(a);
+    } else {
+      throw Error("arm '" + arm.name + "' (robot \"" + arm.robot +
+                  "\") stands for no real robot: use a robot file (lwr4plus, jaco2, "
+                  "baxter_left, ...) or a hardware-configured planar model (lwr4plus_planar, "
+                  "jaco2_planar, baxter_left_planar, baxter_right_planar)");
+    }
+  }
+  if (!planar.empty()) {
+    for (Trajectory& t : hardwareTrajectories(times, planar, sc.name)) {
+      RobotExport e;
+      e.models = modelsForRobot(t.robot);
+      if (jointNames(e.models) != t.joint_names) e.models = {loadRobotModel(t.robot)};
+      for (int a : planar_arms) {
+        const HardwareMap& h = *sc.arms[a].model.hardware;
+        std::string side;
+        if (h.robot == t.robot || sideStem(h.robot, side) == t.robot) e.arm_names.push_back(sc.arms[a].name);
+      }
+      e.traj = std::move(t);
+      out.push_back(std::move(e));
+    }
+  }
+  // Robot-file arms: their own joints; X_left + X_right make one robot X (Baxter).
+  std::vector<bool> used(na, false);
+  for (int a : spatial_arms) {
+    if (used[a]) continue;
+    std::vector<int> group = {a};
+    std::string side_a, side_b;
+    const std::string stem = sideStem(sc.arms[a].model.id, side_a);
+    for (int b : spatial_arms)
+      if (b != a && !used[b] && !side_a.empty() && sideStem(sc.arms[b].model.id, side_b) == stem &&
+          side_b != side_a)
+        group.push_back(b);
+    std::sort(group.begin(), group.end(), [&](int x, int y) {
+      std::string sx, sy;
+      sideStem(sc.arms[x].model.id, sx);
+      sideStem(sc.arms[y].model.id, sy);
+      return sx < sy;  // left before right
+    });
+    RobotExport e;
+    e.traj.robot = group.size() > 1 ? stem : sc.arms[a].model.id;
+    e.traj.scene = sc.name;
+    e.traj.rate_hz = 1.0 / sc.dt;
+    for (int g : group) {
+      used[g] = true;
+      e.models.push_back(sc.arms[g].model);
+      e.arm_names.push_back(sc.arms[g].name);
+      for (const JointSpec& j : sc.arms[g].model.joints) e.traj.joint_names.push_back(j.name);
+    }
+    for (size_t k = 0; k < N; ++k) {
+      TrajectoryPoint p;
+      p.t = times[k];
+      for (int g : group)
+        for (int j = 0; j < sc.arms[g].model.dof(); ++j) {
+          p.q.push_back(q[k](off[g] + j));
+          p.dq.push_back(dq[k](off[g] + j));
+        }
+      e.traj.points.push_back(std::move(p));
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+const RobotExport& pickRobotExport(const std::vector<RobotExport>& ex, const std::string& name) {
+  std::vector<std::string> robots;
+  for (const auto& e : ex) robots.push_back(e.label());
+  if (ex.empty()) throw Error("the scene drives no robot");
+  if (name.empty()) {
+    if (ex.size() > 1)
+      throw Error("the scene drives " + std::to_string(ex.size()) + " robots (" + joinNames(robots) +
+                  "); choose one");
+    return ex.front();
+  }
+  for (const auto& e : ex)
+    if (e.traj.robot == name || std::find(e.arm_names.begin(), e.arm_names.end(), name) != e.arm_names.end())
+      return e;
+  throw Error("robot " + name + ": the scene drives no such robot (it drives " + joinNames(robots) + ")");
+}
+
+PreparedExport prepareExport(const RobotExport& e, double rate_hz, const std::string& scene) {
+  PreparedExport p;
+  p.traj = resample(e.traj, rate_hz);
+  p.traj.scene = scene;
+  p.models = e.models;
+  p.violations = checkLimits(p.traj, p.models, 0.01);
+  return p;
+}
+
+std::vector<Pose> replayPoses(const TrajectoryPoint& p, const std::vector<RobotModel>& models) {
+  std::vector<Pose> ee;
+  ChainData d;
+  size_t off = 0;
+  for (const RobotModel& m : models) {
+    if (off + m.dof() > p.q.size()) throw Error("trajectory point has fewer joints than the robot");
+    forwardKinematics(m, Pose::Identity(), p.q.data() + off, d);  // the model carries its mount
+    off += m.dof();
+    ee.push_back(d.ee);
+  }
+  return ee;
+}
+
+ReplayCheck checkReplay(const Trajectory& traj, const std::vector<RobotModel>& models) {
+  ReplayCheck c;
+  c.model_joints = jointNames(models);
+  const auto& P = traj.points;
+  if (!P.empty()) c.duration = P.back().t - P.front().t;
+  if (P.size() > 1 && c.duration > 0) c.rate_hz = (P.size() - 1) / c.duration;
+  c.joints_match = c.model_joints == traj.joint_names;
+  if (!c.joints_match) return c;
+  c.violations = checkLimits(traj, models, 0.01);
+
+  std::vector<JointSpec> joints;
+  for (const auto& m : models) joints.insert(joints.end(), m.joints.begin(), m.joints.end());
+  c.has_dq = !P.empty() && std::all_of(P.begin(), P.end(), [](const TrajectoryPoint& p) { return !p.dq.empty(); });
+  for (size_t k = 1; k < P.size(); ++k) {
+    const double h = P[k].t - P[k - 1].t;
+    for (size_t j = 0; j < joints.size(); ++j) {
+      const double fd = (P[k].q[j] - P[k - 1].q[j]) / h;
+      const double v = c.has_dq ? std::max(std::abs(P[k].dq[j]), std::abs(P[k - 1].dq[j])) : std::abs(fd);
+      const double lim = joints[j].velocity;
+      if (!(std::isfinite(lim) && lim > 0)) continue;
+      if (v / lim > c.worst_velocity_fraction) {
+        c.worst_velocity_fraction = v / lim;
+        c.worst_velocity = v;
+        c.worst_velocity_joint = joints[j].name;
+        c.worst_velocity_bound = lim;
+      }
+      if (c.has_dq) {
+        // q must advance by the velocity at the start, at the end (forward or backward
+        // differences) or their mean (smooth motion); wrong units or columns match none.
+        const double a = P[k - 1].dq[j], b = P[k].dq[j];
+        const double d = std::min({std::abs(fd - a), std::abs(fd - b), std::abs(fd - 0.5 * (a + b))}) / lim;
+        if (d > c.dq_mismatch) c.dq_mismatch = d, c.dq_mismatch_joint = joints[j].name;
+      }
+    }
+  }
+  // A quarter of the bound: far above interpolation error, far below a wrong column.
+  c.consistent = !c.has_dq || c.dq_mismatch <= 0.25;
+
+  // End-effector path per arm (2.10) and the relative pose (4.1) of two arms.
+  std::vector<ChainData> d(models.size());
+  std::vector<Vec3> prev(models.size());
+  c.path_length.assign(models.size(), 0.0);
+  c.has_relative = models.size() == 2;
+  Pose rel0 = Pose::Identity();
+  for (size_t k = 0; k < P.size(); ++k) {
+    size_t off = 0;
+    for (size_t a = 0; a < models.size(); ++a) {
+      forwardKinematics(models[a], Pose::Identity(), P[k].q.data() + off, d[a]);
+      off += models[a].dof();
+      const Vec3 p = d[a].ee.translation();
+      if (k > 0) c.path_length[a] += (p - prev[a]).norm();
+      prev[a] = p;
+    }
+    if (c.has_relative) {
+      const Pose rel = relativePose(d[0], d[1]);
+      if (k == 0) rel0 = rel;
+      c.drift_position = std::max(c.drift_position, (rel.translation() - rel0.translation()).norm());
+      c.drift_rotation =
+          std::max(c.drift_rotation, Eigen::AngleAxisd(rel0.linear().transpose() * rel.linear()).angle());
+    }
+  }
+  return c;
+}
+
+}  // namespace dal

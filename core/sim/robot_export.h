@@ -1,0 +1,81 @@
+#pragma once
+// From a simulated run to the joint trajectories of the real robots the scene's arms stand
+// for, and the check of a trajectory file against a robot model (replay). Shared by the
+// headless runner and the GUI's export and replay dialogs, so both say the same thing.
+#include <string>
+#include <vector>
+
+#include "core/io/trajectory_io.h"
+#include "core/sim/simulation.h"
+
+namespace dal {
+
+/// Models of a robot name: "baxter" is both Baxter arms (left, then right, the order of
+/// Baxter's replay CSV); anything else is one model id or model file.
+std::vector<RobotModel> modelsForRobot(const std::string& name);
+
+/// One physical robot a run drives: its full joint trajectory at the simulation's dt and
+/// the models whose limits it must respect, in joint order.
+struct RobotExport {
+  Trajectory traj;
+  std::vector<RobotModel> models;
+  std::vector<std::string> arm_names;  ///< the scene arms that drive it
+  /// "lwr4plus (arm A)": how a menu or message names this robot.
+  std::string label() const;
+};
+
+/// Every robot a finished run drives. Planar arms with a hardware map become their robot's
+/// full joint vector (core/io/hardware.h); robot-file arms give their own joints, and the
+/// left and right arm of one robot (baxter_left + baxter_right) make one trajectory.
+/// Velocities are the executed ones, (q[k+1] - q[k]) / dt of the Euler step (2.27), so they
+/// agree with q exactly. Throws dal::Error if an arm stands for no real robot, naming it.
+std::vector<RobotExport> robotExports(const Simulation& sim);
+
+/// The export named by a robot id or an arm name; with an empty name the only one.
+/// Throws dal::Error listing the robots the scene drives when the choice is ambiguous or
+/// unknown.
+const RobotExport& pickRobotExport(const std::vector<RobotExport>& exports, const std::string& name);
+
+/// A trajectory resampled for one robot at rate_hz, with its limit check (1 % velocity
+/// tolerance, as every export uses).
+struct PreparedExport {
+  Trajectory traj;
+  std::vector<RobotModel> models;
+  std::vector<LimitViolation> violations;
+};
+PreparedExport prepareExport(const RobotExport& e, double rate_hz, const std::string& scene);
+
+/// What replaying a trajectory on a robot would do, checked before anything moves.
+struct ReplayCheck {
+  bool joints_match = false;            ///< the file's joints are the models' joints, in order
+  std::vector<std::string> model_joints;
+  std::vector<LimitViolation> violations;  ///< position, and velocity beyond 1 %
+  bool has_dq = false;
+  /// Fastest joint relative to its bound (file velocities, else finite differences).
+  double worst_velocity = 0, worst_velocity_fraction = 0;
+  std::string worst_velocity_joint;
+  double worst_velocity_bound = 0;
+  /// Worst disagreement of dq with the q differences, as a fraction of the joint's bound.
+  double dq_mismatch = 0;
+  std::string dq_mismatch_joint;
+  bool consistent = true;               ///< dq_mismatch <= 0.25 (or no dq)
+  std::vector<double> path_length;      ///< end-effector path length per model, m
+  /// Two models: the largest change of the relative pose (4.1) from its first value.
+  bool has_relative = false;
+  double drift_position = 0, drift_rotation = 0;  ///< m, rad
+  double duration = 0, rate_hz = 0;     ///< s, points per second
+  /// Joints match, no limit violation, consistent velocities (the drift bound is the
+  /// caller's, see passes()).
+  bool ok() const { return joints_match && violations.empty() && consistent; }
+  bool passes(double max_drift) const { return ok() && (!has_relative || drift_position <= max_drift); }
+};
+
+/// Checks `traj` against `models` (joint order = models in order). No exception for a
+/// failing check; dal::Error only if a point cannot be evaluated (wrong sizes are reported
+/// as joints_match = false and nothing else is computed).
+ReplayCheck checkReplay(const Trajectory& traj, const std::vector<RobotModel>& models);
+
+/// End-effector poses of every model at one point of a trajectory whose joints match.
+std::vector<Pose> replayPoses(const TrajectoryPoint& p, const std::vector<RobotModel>& models);
+
+}  // namespace dal
