@@ -52,11 +52,11 @@ int runGui(int argc, char** argv) {
     w.runner()->setPlaying(true);
     int count = 0;
     // Count frames; grab and quit from the event loop, never from inside paintGL.
-    QObject::connect(w.view(), &SceneView::frameDrawn, &w, [&, file, n](double) {
+    QObject::connect(&w, &MainWindow::frameDrawn, &w, [&, file, n](double) {
       if (++count != n) return;
       QTimer::singleShot(0, &w, [&w, file] {
         w.plots()->refresh();
-        const QImage img = w.grab().toImage();
+        const QImage img = w.grabWindowImage();
         const bool ok = img.save(file);
         std::fprintf(ok ? stdout : stderr, ok ? "wrote %s\n" : "could not write %s\n", file.toLocal8Bit().constData());
         QTimer::singleShot(0, qApp, [ok] { QApplication::exit(ok ? 0 : 1); });
@@ -64,7 +64,10 @@ int runGui(int argc, char** argv) {
     });
     // Keep frames coming while the simulation runs.
     auto* pump = new QTimer(&w);
-    QObject::connect(pump, &QTimer::timeout, w.view(), qOverload<>(&SceneView::update));
+    QObject::connect(pump, &QTimer::timeout, &w, [&w] {
+      w.view()->update();
+      w.view3d()->update();
+    });
     pump->start(16);
   } else if (cl.isSet(play)) {
     w.runner()->setPlaying(true);

@@ -204,7 +204,7 @@ Options parseArgs(const std::vector<std::string>& a) {
     else if (s == "--max-drift") {
       takeValue(a, i, v);
       double d;
-      if (!isNumber(v, d) || d < 0) throw Error("--max-drift " + v + ": must be metres >= 0");
+      if (!isNumber(v, d) || d <= 0) throw Error("--max-drift " + v + ": must be metres above 0");
       o.max_drift = d;
     } else if (s.rfind("-", 0) == 0)
       throw Error("unknown option " + s + " (see --help)");

@@ -88,44 +88,9 @@ int runReplay(const Options& o) {
   const std::vector<RobotModel> models = modelsForRobot(o.robot);
   const Trajectory traj = loadTrajectory(o.replay);
   const ReplayCheck c = checkReplay(traj, models);
-  std::printf("replay %s on %s: %zu points, %s s", o.replay.c_str(), o.robot.c_str(), traj.points.size(),
-              fmt(c.duration).c_str());
-  if (c.rate_hz > 0) std::printf(", about %s Hz", fmt(c.rate_hz, "%.4g").c_str());
-  std::printf("%s\n", traj.robot.empty() || traj.robot == o.robot ? ""
-                                                                  : (" (file says robot " + traj.robot + ")").c_str());
-  if (!c.joints_match) {
-    std::printf("FAIL joints: the file has %zu joints (%s), %s has %zu (%s)\n", traj.joint_names.size(),
-                joinNames(traj.joint_names).c_str(), o.robot.c_str(), c.model_joints.size(),
-                joinNames(c.model_joints).c_str());
-    std::printf("result: FAILED\n");
-    return 1;
-  }
-  std::printf("%s limits: %s\n", c.violations.empty() ? "PASS" : "FAIL",
-              c.violations.empty() ? "0 violations (position; velocity within 1 % tolerance)"
-                                   : describeViolations(c.violations).c_str());
-  if (!c.worst_velocity_joint.empty())
-    std::printf("velocity: max %s rad/s at %s = %s %% of its %s rad/s bound (%s)\n",
-                fmt(c.worst_velocity, "%.4g").c_str(), c.worst_velocity_joint.c_str(),
-                fmt(100 * c.worst_velocity_fraction, "%.1f").c_str(), fmt(c.worst_velocity_bound, "%.4g").c_str(),
-                c.has_dq ? "file velocities" : "finite differences");
-  if (c.has_dq && traj.points.size() > 1)
-    std::printf("%s consistency: dq against the q differences, worst %s %% of the bound at %s\n",
-                c.consistent ? "PASS" : "FAIL", fmt(100 * c.dq_mismatch, "%.2f").c_str(),
-                c.dq_mismatch_joint.c_str());
-  std::string lens;
-  for (size_t a = 0; a < models.size(); ++a)
-    lens += (a ? ", " : "") + models[a].id + " " + fmt(c.path_length[a], "%.4f") + " m";
-  std::printf("end-effector path: %s\n", lens.c_str());
-  bool ok = c.ok();
-  if (c.has_relative) {
-    const bool good = !o.max_drift || c.drift_position <= *o.max_drift;
-    std::printf("%s relative pose drift: %s mm, %s deg%s\n", o.max_drift ? (good ? "PASS" : "FAIL") : "INFO",
-                fmt(1000 * c.drift_position, "%.4g").c_str(), fmt(c.drift_rotation * 180 / M_PI, "%.4g").c_str(),
-                o.max_drift ? (" (max " + fmt(1000 * *o.max_drift, "%.4g") + " mm)").c_str() : "");
-    ok &= good;
-  }
-  std::printf("result: %s\n", ok ? "passed" : "FAILED");
-  return ok ? 0 : 1;
+  const double max_drift = o.max_drift.value_or(0);
+  std::fputs(replayReport(o.replay, o.robot, traj, models, c, max_drift).c_str(), stdout);
+  return (max_drift > 0 ? c.passes(max_drift) : c.ok()) ? 0 : 1;
 }
 
 }  // namespace dal::cli

@@ -15,6 +15,7 @@
 #include <QSaveFile>
 #include <QScrollArea>
 #include <QSettings>
+#include <QStackedWidget>
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QSvgGenerator>
@@ -37,7 +38,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   });
   runner_ = new SimRunner(doc_, this);
   view_ = new SceneView(doc_, runner_, this);
-  setCentralWidget(view_);
+  view3d_ = new View3D(doc_, runner_, this);
+  view3d_->setOverlays(&view_->overlays());  // one set of switches for both views
+  central_ = new QStackedWidget(this);
+  central_->addWidget(view_);
+  central_->addWidget(view3d_);
+  setCentralWidget(central_);
+  connect(view_, &SceneView::frameDrawn, this, &MainWindow::frameDrawn);
+  connect(view3d_, &View3D::frameDrawn, this, &MainWindow::frameDrawn);
   base_font_pt_ = QApplication::font().pointSizeF() > 0 ? QApplication::font().pointSizeF() : 9;
 
   auto dock = [this](const QString& title, QWidget* w, Qt::DockWidgetArea area, bool scroll = false) {
@@ -60,15 +68,18 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   null_ = new NullSpacePanel(doc_, runner_, view_);
   plots_ = new PlotsPanel(doc_, runner_);
   lesson_ = new LessonPanel(doc_);
+  replay_ = new ReplayPanel(view3d_);
   auto* dTasks = dock(tr("Task stack"), tasks_, Qt::LeftDockWidgetArea);
   auto* dCtl = dock(tr("Controller"), controller_, Qt::LeftDockWidgetArea, true);
   auto* dFault = dock(tr("Faults"), faults_, Qt::LeftDockWidgetArea, true);
   auto* dNull = dock(tr("Null space"), null_, Qt::RightDockWidgetArea);
   auto* dLesson = dock(tr("Lesson"), lesson_, Qt::RightDockWidgetArea);
   auto* dPlots = dock(tr("Plots"), plots_, Qt::BottomDockWidgetArea);
+  auto* dReplay = dock(tr("Replay"), replay_, Qt::RightDockWidgetArea);
   tabifyDockWidget(dCtl, dFault);
   dCtl->raise();
   tabifyDockWidget(dNull, dLesson);
+  tabifyDockWidget(dLesson, dReplay);
   dNull->raise();
   resizeDocks({dTasks, dNull}, {300, 330}, Qt::Horizontal);
   resizeDocks({dPlots}, {240}, Qt::Vertical);
@@ -85,7 +96,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   // the GL compositor re-upload the window's raster parts every frame).
   auto* status_timer = new QTimer(this);
   connect(status_timer, &QTimer::timeout, this, [this] {
-    const auto& ft = view_->frameTimes();
+    const auto& ft = is3D() ? view3d_->frameTimes() : view_->frameTimes();
     if (ft.empty()) return;
     double sum = 0;
     const size_t n = std::min<size_t>(ft.size(), 30);
@@ -94,6 +105,16 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   });
   status_timer->start(500);
   connect(doc_, &Document::fileChanged, this, &MainWindow::updateTitle);
+  // A new scene shows in the view of its space (spatial robots in 3D, planar arms in 2D).
+  connect(doc_, &Document::changed, this, [this](Document::Changes w) {
+    if (w == Document::Everything && !replay_->active()) show3D(doc_->scene().space() == Space::Spatial);
+  });
+  connect(replay_, &ReplayPanel::started, this, [this, dReplay] {
+    dReplay->show();
+    dReplay->raise();
+    show3D(true);
+  });
+  connect(replay_, &ReplayPanel::stopped, this, [this] { show3D(doc_->scene().space() == Space::Spatial); });
   connect(doc_->undoStack(), &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
   buildMenus();
   QSettings st;
@@ -142,6 +163,11 @@ bool MainWindow::saveFile(const QString& path) {
 }
 
 bool MainWindow::exportScene(const QString& path) {
+  if (is3D()) {
+    if (path.endsWith(".svg", Qt::CaseInsensitive)) return false;  // shaded GL has no vector form
+    const QImage img = view3d_->grabFramebuffer();
+    return !img.isNull() && img.save(path);
+  }
   if (path.endsWith(".svg", Qt::CaseInsensitive)) {
     QSvgGenerator gen;
     gen.setFileName(path);
@@ -155,6 +181,15 @@ bool MainWindow::exportScene(const QString& path) {
   }
   const QImage img = view_->grabFramebuffer();
   return !img.isNull() && img.save(path);
+}
+
+QImage MainWindow::grabWindowImage() {
+  QImage img = grab().toImage();
+  if (is3D()) {
+    QPainter p(&img);
+    p.drawImage(QRect(view3d_->mapTo(this, QPoint(0, 0)), view3d_->size()), view3d_->grabFramebuffer());
+  }
+  return img;
 }
 
 bool MainWindow::exportPlot(int i, const QString& path) {
@@ -179,12 +214,37 @@ bool MainWindow::exportPlot(int i, const QString& path) {
   return c->grab().save(path);
 }
 
+void MainWindow::show3D(bool on) {
+  central_->setCurrentWidget(on ? static_cast<QWidget*>(view3d_) : static_cast<QWidget*>(view_));
+  if (view3d_action_) {
+    const QSignalBlocker b(view3d_action_);
+    view3d_action_->setChecked(on);
+  }
+}
+
+bool MainWindow::is3D() const { return central_->currentWidget() == view3d_; }
+
+ExportDialog* MainWindow::openExportDialog(bool exec) {
+  runner_->setPlaying(false);
+  auto* d = new ExportDialog(doc_->scene(), this);
+  d->setAttribute(Qt::WA_DeleteOnClose);
+  connect(d, &ExportDialog::exported, this, [this](const QString& path) {
+    statusBar()->showMessage(tr("Exported %1").arg(QDir::toNativeSeparators(path)), 8000);
+  });
+  if (exec)
+    d->exec();
+  else
+    d->show();
+  return exec ? nullptr : d;
+}
+
 void MainWindow::setUiScale(double s) {
   ui_scale_ = std::clamp(s, 0.6, 3.0);
   QFont f = QApplication::font();
   f.setPointSizeF(base_font_pt_ * ui_scale_);
   QApplication::setFont(f);
   view_->setFontScale(ui_scale_);
+  view3d_->setFontScale(ui_scale_);
 }
 
 void MainWindow::buildMenus() {
@@ -215,7 +275,11 @@ void MainWindow::buildMenus() {
   file->addSeparator();
   file->addAction(tr("Export scene &image..."), this, [this] {
     const QString f = QFileDialog::getSaveFileName(this, tr("Export scene"), "scene.png", tr("PNG (*.png);;SVG (*.svg)"));
-    if (!f.isEmpty() && !exportScene(f)) QMessageBox::warning(this, tr("Export"), tr("Could not write %1").arg(f));
+    if (!f.isEmpty() && !exportScene(f))
+      QMessageBox::warning(this, tr("Export"),
+                           is3D() && f.endsWith(".svg", Qt::CaseInsensitive)
+                               ? tr("The 3D view exports PNG only; choose a .png file or switch to the 2D view.")
+                               : tr("Could not write %1").arg(f));
   });
   for (int i = 0; i < 2; ++i) {
     file->addAction(tr("Export plot %1 (PNG/SVG/CSV)...").arg(i + 1), this, [this, i] {
@@ -224,6 +288,16 @@ void MainWindow::buildMenus() {
       if (!f.isEmpty() && !exportPlot(i, f)) QMessageBox::warning(this, tr("Export"), tr("Could not write %1").arg(f));
     });
   }
+  file->addSeparator();
+  QAction* ex = file->addAction(tr("Export robot &trajectory..."), QKeySequence(Qt::CTRL | Qt::Key_E), this,
+                                [this] { openExportDialog(); });
+  ex->setToolTip(tr("Run the scene and write one robot's joint trajectory (Baxter CSV, ROS YAML, KRL, CSV), "
+                    "checked against its limits"));
+  file->addAction(tr("Re&play trajectory..."), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_P), this, [this] {
+    for (QDockWidget* d : findChildren<QDockWidget*>())
+      if (d->widget() == replay_) d->show(), d->raise();
+    replay_->chooseFile();
+  });
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
 
@@ -291,9 +365,16 @@ void MainWindow::buildMenus() {
     connect(a, &QAction::toggled, this, [this, m](bool on) {
       view_->overlays().*m = on;
       view_->update();
+      view3d_->update();
     });
   };
   view->setToolTipsVisible(true);
+  view3d_action_ = view->addAction(tr("&3D view"));
+  view3d_action_->setCheckable(true);
+  view3d_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_3));
+  view3d_action_->setToolTip(tr("Shaded 3D view (orbit, pan, zoom; drag the target on the task plane)"));
+  connect(view3d_action_, &QAction::toggled, this, &MainWindow::show3D);
+  view->addSeparator();
   toggle(tr("Grid"), &Overlays::grid, tr("Metres grid"));
   toggle(tr("Manipulability ellipses"), &Overlays::ellipses, tr("Velocity ellipses of J J^T per arm (3.18) and of J_R (4.7)"));
   toggle(tr("Joint limits"), &Overlays::limits, tr("Limit arcs, threshold zones q_T and activation w_i (5.9-5.11)"));
@@ -303,7 +384,12 @@ void MainWindow::buildMenus() {
   toggle(tr("Self-motion ghosts"), &Overlays::ghosts, tr("Configurations along null(J_R)"));
   toggle(tr("Read-out"), &Overlays::hud, tr("Time, errors and degraded flags"));
   view->addSeparator();
-  view->addAction(tr("Fit scene"), QKeySequence(Qt::Key_F), view_, &SceneView::fitScene);
+  view->addAction(tr("Fit scene"), QKeySequence(Qt::Key_F), this, [this] {
+    if (is3D())
+      view3d_->fitScene();
+    else
+      view_->fitScene();
+  });
   view->addAction(tr("Larger text"), QKeySequence::ZoomIn, this, [this] { setUiScale(ui_scale_ * 1.15); });
   view->addAction(tr("Smaller text"), QKeySequence::ZoomOut, this, [this] { setUiScale(ui_scale_ / 1.15); });
   view->addAction(tr("Normal text"), QKeySequence(Qt::CTRL | Qt::Key_0), this, [this] { setUiScale(1); });

@@ -4,13 +4,17 @@
 #include <QMainWindow>
 
 #include "widgets/document.h"
+#include "widgets/export_dialog.h"
 #include "widgets/panels.h"
 #include "widgets/plots.h"
+#include "widgets/replay_panel.h"
 #include "widgets/scene_view.h"
 #include "widgets/sim_runner.h"
+#include "widgets/view3d.h"
 
 class QLabel;
 class QMenu;
+class QStackedWidget;
 
 namespace dal {
 
@@ -28,14 +32,25 @@ class MainWindow : public QMainWindow {
   static QStringList presetFiles();
   static QString scenesDir();
 
-  /// Scene view to PNG (or SVG by the extension).
+  /// Scene view to PNG (or SVG by the extension; the 3D view writes PNG only).
   bool exportScene(const QString& path);
+  /// The whole window as an image. QWidget::grab re-renders the 3D view without the text it
+  /// paints over the GL scene, so the showing GL view's own framebuffer is laid over it.
+  QImage grabWindowImage();
   /// Plot `i` (0 or 1) to PNG / SVG, or its data to CSV (by the extension).
   bool exportPlot(int i, const QString& path);
 
   Document* document() { return doc_; }
   SimRunner* runner() { return runner_; }
   SceneView* view() { return view_; }
+  View3D* view3d() { return view3d_; }
+  ReplayPanel* replayPanel() { return replay_; }
+  /// Central view: the 3D one (spatial scenes and replays) or the planar one. Opening a
+  /// scene picks by its space; View > 3D view switches by hand.
+  void show3D(bool on);
+  bool is3D() const;
+  /// The robot-trajectory export dialog on the open scene (modal when `exec`).
+  ExportDialog* openExportDialog(bool exec = true);
   TaskPanel* tasks() { return tasks_; }
   ControllerPanel* controllerPanel() { return controller_; }
   FaultPanel* faults() { return faults_; }
@@ -56,6 +71,10 @@ class MainWindow : public QMainWindow {
   void setUiScale(double s);
   double uiScale() const { return ui_scale_; }
 
+ signals:
+  /// A frame of whichever view is showing was drawn (screenshot mode counts these).
+  void frameDrawn(double ms);
+
  protected:
   void closeEvent(QCloseEvent* e) override;
 
@@ -70,6 +89,10 @@ class MainWindow : public QMainWindow {
   Document* doc_;
   SimRunner* runner_;
   SceneView* view_;
+  View3D* view3d_;
+  QStackedWidget* central_;
+  ReplayPanel* replay_;
+  QAction* view3d_action_ = nullptr;
   TaskPanel* tasks_;
   ControllerPanel* controller_;
   FaultPanel* faults_;

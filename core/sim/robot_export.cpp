@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "core/io/hardware.h"
@@ -28,6 +29,12 @@ std::string sideStem(const std::string& id, std::string& side) {
     }
   side.clear();
   return id;
+}
+
+std::string fmt(double v, const char* f = "%.6g") {
+  char b[48];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
 }
 
 std::vector<std::string> jointNames(const std::vector<RobotModel>& models) {
@@ -248,6 +255,39 @@ ReplayCheck checkReplay(const Trajectory& traj, const std::vector<RobotModel>& m
     }
   }
   return c;
+}
+
+std::string replayReport(const std::string& file, const std::string& robot, const Trajectory& traj,
+                         const std::vector<RobotModel>& models, const ReplayCheck& c, double max_drift) {
+  std::string out = "replay " + file + " on " + robot + ": " + std::to_string(traj.points.size()) + " points, " +
+                    fmt(c.duration) + " s";
+  if (c.rate_hz > 0) out += ", about " + fmt(c.rate_hz, "%.4g") + " Hz";
+  if (!traj.robot.empty() && traj.robot != robot) out += " (file says robot " + traj.robot + ")";
+  out += "\n";
+  if (!c.joints_match)
+    return out + "FAIL joints: the file has " + std::to_string(traj.joint_names.size()) + " joints (" +
+           joinNames(traj.joint_names) + "), " + robot + " has " + std::to_string(c.model_joints.size()) + " (" +
+           joinNames(c.model_joints) + ")\nresult: FAILED\n";
+  out += c.violations.empty() ? "PASS limits: 0 violations (position; velocity within 1 % tolerance)\n"
+                              : "FAIL limits: " + describeViolations(c.violations) + "\n";
+  if (!c.worst_velocity_joint.empty())
+    out += "velocity: max " + fmt(c.worst_velocity, "%.4g") + " rad/s at " + c.worst_velocity_joint + " = " +
+           fmt(100 * c.worst_velocity_fraction, "%.1f") + " % of its " + fmt(c.worst_velocity_bound, "%.4g") +
+           " rad/s bound (" + (c.has_dq ? "file velocities" : "finite differences") + ")\n";
+  if (c.has_dq && traj.points.size() > 1)
+    out += std::string(c.consistent ? "PASS" : "FAIL") + " consistency: dq against the q differences, worst " +
+           fmt(100 * c.dq_mismatch, "%.2f") + " % of the bound at " + c.dq_mismatch_joint + "\n";
+  std::string lens;
+  for (size_t a = 0; a < models.size() && a < c.path_length.size(); ++a)
+    lens += (a ? ", " : "") + models[a].id + " " + fmt(c.path_length[a], "%.4f") + " m";
+  out += "end-effector path: " + lens + "\n";
+  if (c.has_relative)
+    out += std::string(max_drift > 0 ? (c.drift_position <= max_drift ? "PASS" : "FAIL") : "INFO") +
+           " relative pose drift: " + fmt(1000 * c.drift_position, "%.4g") + " mm, " +
+           fmt(c.drift_rotation * 180 / M_PI, "%.4g") + " deg" +
+           (max_drift > 0 ? " (max " + fmt(1000 * max_drift, "%.4g") + " mm)" : "") + "\n";
+  const bool ok = max_drift > 0 ? c.passes(max_drift) : c.ok();
+  return out + "result: " + (ok ? "passed" : "FAILED") + "\n";
 }
 
 }  // namespace dal

@@ -2,6 +2,7 @@
 // From a simulated run to the joint trajectories of the real robots the scene's arms stand
 // for, and the check of a trajectory file against a robot model (replay). Shared by the
 // headless runner and the GUI's export and replay dialogs, so both say the same thing.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,12 @@ struct ReplayCheck {
 /// failing check; dal::Error only if a point cannot be evaluated (wrong sizes are reported
 /// as joints_match = false and nothing else is computed).
 ReplayCheck checkReplay(const Trajectory& traj, const std::vector<RobotModel>& models);
+
+/// The check as text, one line per item ("PASS limits: ...", "result: passed"), as the
+/// headless replay prints it and the GUI's replay panel shows it. max_drift <= 0: the drift
+/// is informative only.
+std::string replayReport(const std::string& file, const std::string& robot, const Trajectory& traj,
+                         const std::vector<RobotModel>& models, const ReplayCheck& c, double max_drift = 0);
 
 /// End-effector poses of every model at one point of a trajectory whose joints match.
 std::vector<Pose> replayPoses(const TrajectoryPoint& p, const std::vector<RobotModel>& models);

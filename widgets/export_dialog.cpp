@@ -1,0 +1,245 @@
+#include "widgets/export_dialog.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QElapsedTimer>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPlainTextEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+namespace dal {
+
+ExportDialog::ExportDialog(const Scene& scene, QWidget* parent) : QDialog(parent), scene_(scene) {
+  setWindowTitle(tr("Export robot trajectory"));
+  setMinimumWidth(560);
+  auto* lay = new QVBoxLayout(this);
+  info_ = new QLabel(tr("Runs \"%1\" from t = 0 to %2 s (dt %3 s), then writes the joint trajectory of one "
+                        "real robot, resampled from the initial configuration and checked against its "
+                        "position and velocity limits.")
+                         .arg(QString::fromStdString(scene.name))
+                         .arg(scene.duration)
+                         .arg(scene.dt),
+                     this);
+  info_->setWordWrap(true);
+  lay->addWidget(info_);
+  bar_ = new QProgressBar(this);
+  bar_->setRange(0, 1000);
+  bar_->setFormat(tr("simulating %p %"));
+  lay->addWidget(bar_);
+
+  auto* form = new QFormLayout;
+  robot_ = new QComboBox(this);
+  robot_->setToolTip(tr("The physical robot whose joints are written (a planar hardware arm becomes its "
+                        "robot's full joint vector; Baxter's two arms make one trajectory)"));
+  format_ = new QComboBox(this);
+  for (const std::string& f : trajectoryFormats()) format_->addItem(QString::fromStdString(f));
+  format_->setToolTip(tr("baxter-csv: Baxter SDK joint trajectory playback; ros-yaml: trajectory_msgs/"
+                         "JointTrajectory per arm; krl: KUKA KRL PTP list (degrees, E1 = third LWR joint); "
+                         "csv: plain CSV + JSON metadata"));
+  rate_ = new QDoubleSpinBox(this);
+  rate_->setRange(1, 1000);
+  rate_->setDecimals(1);
+  rate_->setValue(100);
+  rate_->setSuffix(" Hz");
+  rate_->setToolTip(tr("Sample rate of the file (the robot's command rate; 100 Hz by default)"));
+  auto* pathRow = new QHBoxLayout;
+  path_ = new QLineEdit(this);
+  path_->setToolTip(tr("Written atomically: a temporary file, then a rename (an existing file is never half "
+                       "overwritten)"));
+  browse_ = new QPushButton(tr("Browse..."), this);
+  pathRow->addWidget(path_, 1);
+  pathRow->addWidget(browse_);
+  force_ = new QCheckBox(tr("Write it even though it leaves the robot's limits"), this);
+  force_->setToolTip(tr("Forced files say so in the report; do not send them to a real robot"));
+  form->addRow(tr("Robot"), robot_);
+  form->addRow(tr("Format"), format_);
+  form->addRow(tr("Rate"), rate_);
+  form->addRow(tr("File"), pathRow);
+  form->addRow(QString(), force_);
+  lay->addLayout(form);
+  report_ = new QPlainTextEdit(this);
+  report_->setReadOnly(true);
+  report_->setMinimumHeight(150);
+  lay->addWidget(report_, 1);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, this);
+  export_ = buttons->addButton(tr("Export"), QDialogButtonBox::AcceptRole);
+  lay->addWidget(buttons);
+
+  const QString stem = QString::fromStdString(scene.name.empty() ? "trajectory" : scene.name);
+  path_->setText(QDir::home().filePath(stem + extensionFor(format_->currentText())));
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+  connect(export_, &QPushButton::clicked, this, [this] { exportNow(); });
+  connect(browse_, &QPushButton::clicked, this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, tr("Export trajectory"), path_->text());
+    if (!f.isEmpty()) path_->setText(f);
+  });
+  connect(robot_, &QComboBox::currentIndexChanged, this, [this] { prepare(); });
+  connect(rate_, &QDoubleSpinBox::valueChanged, this, [this] { prepare(); });
+  connect(format_, &QComboBox::currentTextChanged, this, [this](const QString& f) {
+    // Follow the format with the extension, unless the user typed another one.
+    const QString p = path_->text();
+    const QFileInfo fi(p);
+    for (const std::string& g : trajectoryFormats())
+      if (p.endsWith(extensionFor(QString::fromStdString(g)))) {
+        path_->setText(fi.path() + "/" + fi.completeBaseName() + extensionFor(f));
+        break;
+      }
+    updateButtons();
+  });
+  connect(path_, &QLineEdit::textChanged, this, [this] { updateButtons(); });
+  connect(force_, &QCheckBox::toggled, this, [this] { updateButtons(); });
+
+  try {
+    sim_ = std::make_unique<Simulation>(scene_);
+  } catch (const std::exception& e) {
+    run_error_ = tr("The scene cannot run: %1").arg(e.what());
+  }
+  if (sim_) {
+    connect(&slicer_, &QTimer::timeout, this, &ExportDialog::runSlice);
+    slicer_.start(0);
+  } else {
+    onRunFinished();
+  }
+  updateButtons();
+}
+
+ExportDialog::~ExportDialog() = default;
+
+QString ExportDialog::extensionFor(const QString& format) {
+  if (format == "ros-yaml") return ".yaml";
+  if (format == "krl") return ".src";
+  return ".csv";
+}
+
+int ExportDialog::progress() const { return bar_->value(); }
+
+void ExportDialog::runSlice() {
+  // About 20 ms of stepping per slice: the progress bar and Close stay responsive.
+  QElapsedTimer t;
+  t.start();
+  try {
+    while (sim_->t() < scene_.duration - 0.5 * scene_.dt && t.elapsed() < 20) sim_->step();
+  } catch (const std::exception& e) {
+    run_error_ = tr("The run failed at t = %1 s: %2").arg(sim_->t()).arg(e.what());
+  }
+  bar_->setValue(static_cast<int>(1000 * std::min(1.0, sim_->t() / std::max(1e-9, scene_.duration))));
+  if (!run_error_.isEmpty() || sim_->t() >= scene_.duration - 0.5 * scene_.dt) onRunFinished();
+}
+
+void ExportDialog::finishRun() {
+  while (!done_) runSlice();
+}
+
+void ExportDialog::onRunFinished() {
+  slicer_.stop();
+  done_ = true;
+  bar_->setValue(1000);
+  bar_->setFormat(run_error_.isEmpty() ? tr("run complete") : tr("run failed"));
+  if (run_error_.isEmpty()) {
+    try {
+      exports_ = robotExports(*sim_);
+    } catch (const std::exception& e) {
+      run_error_ = tr("Nothing to export: %1").arg(e.what());
+    }
+  }
+  const QSignalBlocker block(robot_);
+  robot_->clear();
+  for (const RobotExport& e : exports_) robot_->addItem(QString::fromStdString(e.label()));
+  if (!exports_.empty() && exports_.front().traj.robot == "baxter") format_->setCurrentText("baxter-csv");
+  prepare();
+}
+
+void ExportDialog::prepare() {
+  prepared_.reset();
+  last_result_.clear();
+  const int i = robot_->currentIndex();
+  if (done_ && run_error_.isEmpty() && i >= 0 && i < static_cast<int>(exports_.size())) {
+    try {
+      prepared_ = prepareExport(exports_[i], rate_->value(), scene_.name);
+    } catch (const std::exception& e) {
+      run_error_ = tr("Cannot resample: %1").arg(e.what());
+    }
+  }
+  updateButtons();
+}
+
+const std::vector<LimitViolation>& ExportDialog::violations() const {
+  static const std::vector<LimitViolation> none;
+  return prepared_ ? prepared_->violations : none;
+}
+
+bool ExportDialog::canExport() const {
+  return prepared_ && !path_->text().trimmed().isEmpty() && (prepared_->violations.empty() || force_->isChecked());
+}
+
+void ExportDialog::updateButtons() {
+  const bool over = prepared_ && !prepared_->violations.empty();
+  force_->setEnabled(over);
+  export_->setEnabled(canExport());
+  QString text;
+  if (!done_) text = tr("Simulating...");
+  if (!run_error_.isEmpty()) text = run_error_;
+  if (prepared_) {
+    const Trajectory& t = prepared_->traj;
+    text = tr("%1: %2 joints, %3 points at %4 Hz over %5 s.\n")
+               .arg(QString::fromStdString(t.robot))
+               .arg(t.joint_names.size())
+               .arg(t.points.size())
+               .arg(rate_->value())
+               .arg(t.points.back().t, 0, 'f', 3);
+    if (prepared_->violations.empty())
+      text += tr("Within the robot's position and velocity limits (velocity tolerance 1 %).");
+    else
+      text += tr("REFUSED unless forced: the trajectory leaves the limits: %1")
+                  .arg(QString::fromStdString(describeViolations(prepared_->violations, 8)));
+  }
+  if (!last_result_.isEmpty()) text += "\n\n" + last_result_;
+  report_->setPlainText(text);
+}
+
+bool ExportDialog::exportNow() {
+  if (!canExport()) {
+    last_result_ = prepared_ ? tr("Not written: the trajectory leaves the limits and \"force\" is off.")
+                             : tr("Not written: nothing to export yet.");
+    updateButtons();
+    return false;
+  }
+  const QString path = path_->text().trimmed();
+  bool ok = false;
+  try {
+    std::string summary;
+    exportTrajectory(prepared_->traj, format_->currentText().toStdString(), path.toStdString(), prepared_->models,
+                     force_->isChecked(), summary);
+    last_result_ = summary.empty() ? tr("Wrote %1").arg(QDir::toNativeSeparators(path)) : QString::fromStdString(summary);
+    ok = true;
+  } catch (const std::exception& e) {
+    last_result_ = tr("Not written (any existing file is untouched): %1").arg(e.what());
+  }
+  updateButtons();
+  if (ok) emit exported(path);
+  return ok;
+}
+
+QString ExportDialog::report() const { return report_->toPlainText(); }
+QStringList ExportDialog::robots() const {
+  QStringList r;
+  for (int i = 0; i < robot_->count(); ++i) r << robot_->itemText(i);
+  return r;
+}
+void ExportDialog::setRobot(int i) { robot_->setCurrentIndex(i); }
+void ExportDialog::setFormat(const QString& f) { format_->setCurrentText(f); }
+void ExportDialog::setRate(double hz) { rate_->setValue(hz); }
+void ExportDialog::setPath(const QString& p) { path_->setText(p); }
+void ExportDialog::setForce(bool on) { force_->setChecked(on); }
+
+}  // namespace dal

@@ -1,0 +1,664 @@
+#include "widgets/view3d.h"
+
+#include <QMouseEvent>
+#include <QPainter>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+
+#include "core/control/path.h"
+#include "core/kinematics/chain.h"
+
+namespace dal {
+
+namespace {
+
+const QColor kBg(246, 246, 243);
+const QColor kArm[2] = {QColor(55, 100, 175), QColor(200, 105, 45)};
+const QColor kJoint(70, 70, 76), kLimit(215, 40, 30), kCritical(230, 180, 20), kRaised(170, 40, 170);
+const QColor kTarget(205, 30, 60), kPath(110, 110, 110), kObject(140, 120, 90);
+constexpr double kFovDeg = 35;
+
+// GLSL 1.10 (compatibility contexts, as Mesa's llvmpipe gives under Xvfb). Normals are in
+// world space, so the key light stays put while the camera orbits.
+const char* kVertex = R"(
+attribute vec3 a_pos;
+attribute vec3 a_nrm;
+uniform mat4 u_mvp;
+uniform mat3 u_nrm;
+varying vec3 v_n;
+void main() {
+  v_n = u_nrm * a_nrm;
+  gl_Position = u_mvp * vec4(a_pos, 1.0);
+})";
+const char* kFragment = R"(
+uniform vec4 u_col;
+uniform float u_lit;
+varying vec3 v_n;
+void main() {
+  vec3 n = normalize(v_n);
+  float key = abs(dot(n, normalize(vec3(0.35, 0.25, 0.9))));
+  float fill = abs(dot(n, normalize(vec3(-0.6, -0.5, 0.2))));
+  float k = mix(1.0, 0.32 + 0.55 * key + 0.2 * fill, u_lit);
+  gl_FragColor = vec4(min(u_col.rgb * k, vec3(1.0)), u_col.a);
+})";
+
+QColor mix(const QColor& a, const QColor& b, double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  return QColor::fromRgbF(a.redF() + (b.redF() - a.redF()) * t, a.greenF() + (b.greenF() - a.greenF()) * t,
+                          a.blueF() + (b.blueF() - a.blueF()) * t, a.alphaF() + (b.alphaF() - a.alphaF()) * t);
+}
+
+QMatrix4x4 toQt(const Eigen::Matrix4d& m) {
+  float v[16];
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) v[4 * r + c] = static_cast<float>(m(r, c));
+  return QMatrix4x4(v);  // row-major
+}
+
+void push(std::vector<float>& v, const Vec3& p, const Vec3& n) {
+  for (int i = 0; i < 3; ++i) v.push_back(static_cast<float>(p(i)));
+  for (int i = 0; i < 3; ++i) v.push_back(static_cast<float>(n(i)));
+}
+
+// Unit sphere (radius 1) and unit cylinder (radius 1, z from 0 to 1), as triangles.
+std::vector<float> sphereMesh(int stacks = 12, int slices = 20) {
+  std::vector<float> v;
+  auto at = [&](int i, int j) {
+    const double th = M_PI * i / stacks, ph = 2 * M_PI * j / slices;
+    return Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+  };
+  for (int i = 0; i < stacks; ++i)
+    for (int j = 0; j < slices; ++j) {
+      const Vec3 a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+      for (const Vec3& p : {a, b, c, a, c, d}) push(v, p, p);
+    }
+  return v;
+}
+
+std::vector<float> cylinderMesh(int slices = 20) {
+  std::vector<float> v;
+  for (int j = 0; j < slices; ++j) {
+    const double a0 = 2 * M_PI * j / slices, a1 = 2 * M_PI * (j + 1) / slices;
+    const Vec3 r0(std::cos(a0), std::sin(a0), 0), r1(std::cos(a1), std::sin(a1), 0), z(0, 0, 1);
+    for (const Vec3& p : {r0, r1, Vec3(r1 + z), r0, Vec3(r1 + z), Vec3(r0 + z)}) push(v, p, Vec3(p.x(), p.y(), 0));
+    for (const Vec3& p : {Vec3::Zero().eval(), r1, r0}) push(v, p, -z);
+    for (const Vec3& p : {z, Vec3(r0 + z), Vec3(r1 + z)}) push(v, p, z);
+  }
+  return v;
+}
+
+/// Text rasterised on the CPU and drawn as an image: text painted straight onto a GL
+/// surface gives its font engine a GL glyph cache, which Qt 6.4 then destroys after the GL
+/// context at exit (a crash seen with Qt Charts' cached text items), and a window grab
+/// lost such text.
+void drawLabel(QPainter& p, const QFont& f, const QPointF& baseline, const QString& text, const QColor& c) {
+  const QFontMetrics fm(f);
+  const qreal dpr = p.device()->devicePixelRatioF();
+  const QSize sz(fm.horizontalAdvance(text) + 4, fm.height() + 2);
+  QImage img(sz * dpr, QImage::Format_ARGB32_Premultiplied);
+  img.setDevicePixelRatio(dpr);
+  img.fill(Qt::transparent);
+  QPainter ip(&img);
+  ip.setFont(f);
+  ip.setPen(QColor(255, 255, 255, 210));  // a light halo keeps it readable over the arms
+  ip.drawText(QPointF(2, 1 + fm.ascent() + 1), text);
+  ip.setPen(c);
+  ip.drawText(QPointF(1, 1 + fm.ascent()), text);
+  ip.end();
+  p.drawImage(baseline - QPointF(1, 1 + fm.ascent()), img);
+}
+
+}  // namespace
+
+View3D::View3D(Document* doc, SimRunner* runner, QWidget* parent)
+    : QOpenGLWidget(parent), doc_(doc), runner_(runner) {
+  setMinimumSize(320, 240);
+  setFocusPolicy(Qt::StrongFocus);
+  setToolTip(tr("3D view. Left drag on the red target: move it on the task plane (grey square). "
+                "Left drag elsewhere: orbit. Right or middle drag: pan. Wheel: zoom. F: fit."));
+  connect(runner_, &SimRunner::stepped, this, qOverload<>(&View3D::update));
+  connect(runner_, &SimRunner::scrubChanged, this, qOverload<>(&View3D::update));
+  connect(doc_, &Document::changed, this, [this](Document::Changes w) {
+    if (w == Document::Everything) fitted_ = false;
+    update();
+  });
+}
+
+View3D::~View3D() {
+  if (!gl_ready_) return;
+  makeCurrent();
+  for (Mesh* m : {&sphere_, &cylinder_, &lines_}) m->vbo.destroy();
+  doneCurrent();
+}
+
+void View3D::setReplay(std::shared_ptr<const ReplayState> r) {
+  replay_ = std::move(r);
+  fitted_ = false;
+  update();
+}
+
+// ---------------------------------------------------------------- camera
+
+QMatrix4x4 View3D::viewProjection() const {
+  const Vec3 eye = centre_ + dist_ * Vec3(std::cos(pitch_) * std::cos(yaw_), std::cos(pitch_) * std::sin(yaw_),
+                                          std::sin(pitch_));
+  QMatrix4x4 proj, view;
+  proj.perspective(kFovDeg, std::max(1, width()) / double(std::max(1, height())), 0.02 * dist_, 30 * dist_);
+  view.lookAt(QVector3D(eye.x(), eye.y(), eye.z()), QVector3D(centre_.x(), centre_.y(), centre_.z()),
+              QVector3D(0, 0, 1));
+  return proj * view;
+}
+
+bool View3D::project(const Vec3& p, QPointF& s) const {
+  const QVector4D c = viewProjection() * QVector4D(p.x(), p.y(), p.z(), 1);
+  if (c.w() <= 1e-9) return false;
+  s = QPointF((c.x() / c.w() + 1) * 0.5 * width(), (1 - c.y() / c.w()) * 0.5 * height());
+  return true;
+}
+
+bool View3D::unprojectOnPlane(const QPointF& s, const Vec3& o, const Vec3& n, Vec3& hit) const {
+  bool invertible = false;
+  const QMatrix4x4 inv = viewProjection().inverted(&invertible);
+  if (!invertible) return false;
+  const double x = 2 * s.x() / std::max(1, width()) - 1, y = 1 - 2 * s.y() / std::max(1, height());
+  auto at = [&](double z) {
+    const QVector4D w = inv * QVector4D(x, y, z, 1);
+    return Vec3(w.x() / w.w(), w.y() / w.w(), w.z() / w.w());
+  };
+  const Vec3 a = at(-1), b = at(1), d = (b - a).normalized();
+  const double den = n.dot(d);
+  if (std::abs(den) < 1e-6) return false;  // ray along the plane
+  const double t = n.dot(o - a) / den;
+  if (t < 0) return false;
+  hit = a + t * d;
+  return true;
+}
+
+Vec3 View3D::targetPoint() const {
+  const Simulation* sim = runner_->sim();
+  if (sim && sim->steps() > 0) return sim->report().p_Ad;
+  const int k = doc_->absoluteTask();
+  if (k < 0) return Vec3::Zero();
+  Vec3 p, v;
+  evaluatePath(doc_->scene().tasks[k].path, sim ? sim->t() : 0.0, p, v);
+  return p;
+}
+
+void View3D::taskPlane(Vec3& origin, Vec3& normal) const {
+  origin = targetPoint();
+  normal = Vec3::UnitZ();
+  const int k = doc_->absoluteTask();
+  if (k < 0) return;
+  const Path& path = doc_->scene().tasks[k].path;
+  if (path.kind == Path::Kind::Circle && path.normal.norm() > 1e-12) normal = path.normal.normalized();
+}
+
+void View3D::sceneBounds(double& floor_z, Vec3& centre, double& radius) const {
+  std::vector<Vec3> pts;
+  ChainData d;
+  auto addChain = [&](const RobotModel& m, const Pose& base, const double* q) {
+    forwardKinematics(m, base, q, d);
+    pts.push_back(base.translation());
+    for (int i = 0; i <= d.n; ++i) pts.push_back(d.frames[i].translation());
+    pts.push_back(d.ee.translation());
+  };
+  if (replay_) {
+    size_t off = 0;
+    for (const RobotModel& m : replay_->models) {
+      addChain(m, Pose::Identity(), replay_->traj.points.front().q.data() + off);
+      off += m.dof();
+    }
+    for (const auto& path : replay_->ee_path) pts.insert(pts.end(), path.begin(), path.end());
+  } else {
+    const Scene& s = doc_->scene();
+    const Simulation* sim = runner_->sim();
+    int off = 0;
+    for (const ArmSpec& a : s.arms) {
+      const double* q = sim ? sim->q().data() + off : a.q0.data();
+      addChain(a.model, a.base, q);
+      off += a.model.dof();
+    }
+    pts.push_back(targetPoint());
+  }
+  Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9);
+  for (const Vec3& p : pts) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  if (pts.empty()) lo = hi = Vec3::Zero();
+  centre = 0.5 * (lo + hi);
+  radius = std::max(0.3, 0.5 * (hi - lo).norm());
+  floor_z = std::min(0.0, lo.z());
+}
+
+void View3D::fitScene() {
+  double floor_z;
+  sceneBounds(floor_z, centre_, dist_);
+  dist_ = 1.15 * dist_ / std::sin(0.5 * kFovDeg * M_PI / 180);
+  // Look from the side the arms reach toward, turned a little for depth.
+  Vec3 reach = Vec3::UnitX();
+  if (!replay_ && !doc_->scene().arms.empty()) {
+    const Scene& s = doc_->scene();
+    Vec3 bases = Vec3::Zero();
+    for (const ArmSpec& a : s.arms) bases += a.base * a.model.mount.translation();
+    bases /= double(s.arms.size());
+    reach = targetPoint() - bases;
+    reach.z() = 0;
+  }
+  const bool planar = !replay_ && doc_->scene().space() == Space::Planar;
+  yaw_ = (reach.norm() > 1e-6 ? std::atan2(reach.y(), reach.x()) : 0.0) + 0.6;
+  pitch_ = planar ? 1.0 : 0.35;
+  fitted_ = true;
+  update();
+}
+
+// ---------------------------------------------------------------- GL
+
+void View3D::initializeGL() {
+  initializeOpenGLFunctions();
+  if (!prog_.addShaderFromSourceCode(QOpenGLShader::Vertex, kVertex) ||
+      !prog_.addShaderFromSourceCode(QOpenGLShader::Fragment, kFragment) || !prog_.link()) {
+    qWarning("View3D: shader build failed: %s", qPrintable(prog_.log()));
+    return;
+  }
+  uploadMesh(sphere_, sphereMesh());
+  uploadMesh(cylinder_, cylinderMesh());
+  lines_.vbo.create();
+  lines_.vbo.setUsagePattern(QOpenGLBuffer::StreamDraw);
+  gl_ready_ = true;
+}
+
+void View3D::resizeGL(int, int) {}
+
+void View3D::uploadMesh(Mesh& m, const std::vector<float>& v) {
+  m.vbo.create();
+  m.vbo.bind();
+  m.vbo.allocate(v.data(), static_cast<int>(v.size() * sizeof(float)));
+  m.vbo.release();
+  m.vertices = static_cast<int>(v.size() / 6);
+}
+
+void View3D::drawMesh(Mesh& m, const QMatrix4x4& model, const QColor& c, GLenum mode) {
+  m.vbo.bind();
+  prog_.setUniformValue("u_mvp", vp_ * model);
+  prog_.setUniformValue("u_nrm", model.normalMatrix());
+  prog_.setUniformValue("u_col", c);
+  prog_.setUniformValue("u_lit", mode == GL_TRIANGLES && &m != &lines_ ? 1.0f : 0.0f);
+  prog_.enableAttributeArray("a_pos");
+  prog_.enableAttributeArray("a_nrm");
+  prog_.setAttributeBuffer("a_pos", GL_FLOAT, 0, 3, 6 * sizeof(float));
+  prog_.setAttributeBuffer("a_nrm", GL_FLOAT, 3 * sizeof(float), 3, 6 * sizeof(float));
+  glDrawArrays(mode, 0, m.vertices);
+  m.vbo.release();
+}
+
+void View3D::drawSphere(const Vec3& c, double r, const QColor& col) {
+  QMatrix4x4 m;
+  m.translate(c.x(), c.y(), c.z());
+  m.scale(r);
+  drawMesh(sphere_, m, col);
+}
+
+void View3D::drawCylinder(const Vec3& a, const Vec3& b, double r, const QColor& col) {
+  const Vec3 d = b - a;
+  const double L = d.norm();
+  if (L < 1e-9) return;
+  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+  M.topLeftCorner<3, 3>() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d).toRotationMatrix() *
+                            Vec3(r, r, L).asDiagonal();
+  M.topRightCorner<3, 1>() = a;
+  drawMesh(cylinder_, toQt(M), col);
+}
+
+void View3D::drawEllipsoid(const Vec3& c, const Vec3& axes, const Mat3& dirs, const QColor& col) {
+  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+  M.topLeftCorner<3, 3>() = dirs * axes.cwiseMax(1e-4).asDiagonal();
+  M.topRightCorner<3, 1>() = c;
+  drawMesh(sphere_, toQt(M), col);
+}
+
+void View3D::drawLines(const std::vector<Vec3>& pts, const QColor& col, GLenum mode) {
+  if (pts.size() < 2) return;
+  std::vector<float> v;
+  v.reserve(pts.size() * 6);
+  for (const Vec3& p : pts) push(v, p, Vec3::UnitZ());
+  lines_.vbo.bind();
+  lines_.vbo.allocate(v.data(), static_cast<int>(v.size() * sizeof(float)));
+  lines_.vbo.release();
+  lines_.vertices = static_cast<int>(pts.size());
+  drawMesh(lines_, QMatrix4x4(), col, mode);
+}
+
+void View3D::drawGrid(double z) {
+  // 10 cm lines over a 4 m square about the view centre, metre lines darker.
+  std::vector<Vec3> minor, major;
+  const double cx = std::round(centre_.x()), cy = std::round(centre_.y());
+  for (int i = -20; i <= 20; ++i) {
+    auto& v = (i % 10 == 0) ? major : minor;
+    v.push_back({cx + 0.1 * i, cy - 2, z});
+    v.push_back({cx + 0.1 * i, cy + 2, z});
+    v.push_back({cx - 2, cy + 0.1 * i, z});
+    v.push_back({cx + 2, cy + 0.1 * i, z});
+  }
+  drawLines(minor, QColor(222, 222, 216), GL_LINES);
+  drawLines(major, QColor(185, 185, 178), GL_LINES);
+  // World axes at the origin: x red, y green, z blue, 0.2 m.
+  drawLines({Vec3(0, 0, z), Vec3(0.2, 0, z)}, QColor(200, 40, 40), GL_LINES);
+  drawLines({Vec3(0, 0, z), Vec3(0, 0.2, z)}, QColor(40, 150, 40), GL_LINES);
+  drawLines({Vec3(0, 0, z), Vec3(0, 0, z + 0.2)}, QColor(40, 70, 200), GL_LINES);
+}
+
+void View3D::drawChain(const RobotModel& m, const Pose& base, const double* q, const QColor& link,
+                       const std::vector<QColor>& joint_colours) {
+  ChainData d;
+  forwardKinematics(m, base, q, d);
+  double reach = 0;
+  for (const DHRow& r : m.dh) reach += std::abs(r.a) + std::abs(r.d);
+  const double r = std::clamp(0.035 * reach, 0.012, 0.045);
+  drawCylinder(base.translation(), d.frames[0].translation(), 1.2 * r, link.darker(140));  // mount
+  for (int i = 0; i < d.n; ++i) drawCylinder(d.frames[i].translation(), d.frames[i + 1].translation(), r, link);
+  drawCylinder(d.frames[d.n].translation(), d.ee.translation(), 0.7 * r, link.darker(120));
+  // Joint i turns about frames[i].z: a short drum along that axis.
+  for (int i = 0; i < d.n; ++i) {
+    const Vec3 o = d.frames[i].translation(), z = d.frames[i].linear().col(2);
+    drawCylinder(o - 1.6 * r * z, o + 1.6 * r * z, 1.45 * r,
+                 i < static_cast<int>(joint_colours.size()) ? joint_colours[i] : kJoint);
+  }
+  drawSphere(d.ee.translation(), 1.1 * r, link.darker(160));
+}
+
+void View3D::paintGL() {
+  clock_.start();
+  if (!fitted_) fitScene();
+  // Raw GL inside begin/endNativePainting, so QPainter's GL engine restores its own state
+  // before the read-out is painted over the shaded scene.
+  QPainter p(this);
+  p.beginNativePainting();
+  glClearColor(kBg.redF(), kBg.greenF(), kBg.blueF(), 1);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (gl_ready_) {
+    vp_ = viewProjection();
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_CULL_FACE);
+    prog_.bind();
+    if (replay_)
+      drawReplay();
+    else
+      drawLive();
+    prog_.disableAttributeArray("a_pos");
+    prog_.disableAttributeArray("a_nrm");
+    prog_.release();
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+  }
+  p.endNativePainting();
+  p.setRenderHint(QPainter::Antialiasing);
+  paintHud(p);
+  p.end();
+  const double ms = clock_.nsecsElapsed() * 1e-6;
+  frame_ms_.push_back(ms);
+  if (frame_ms_.size() > 100000) frame_ms_.erase(frame_ms_.begin(), frame_ms_.begin() + 50000);
+  emit frameDrawn(ms);
+}
+
+void View3D::drawLive() {
+  const Scene& s = doc_->scene();
+  const Simulation* sim = runner_->sim();
+  const Overlays& ov = ov_ ? *ov_ : default_ov_;
+  double floor_z;
+  Vec3 c;
+  double rad;
+  sceneBounds(floor_z, c, rad);
+  if (ov.grid) drawGrid(floor_z);
+  if (!sim || s.arms.empty()) return;
+  const int scrub_i = runner_->scrubIndex();
+  const Sample* scrub = scrub_i >= 0 && scrub_i < static_cast<int>(sim->samples().size()) ? &sim->samples()[scrub_i] : nullptr;
+  const StepReport* r = (!scrub && sim->steps() > 0) ? &sim->report() : nullptr;
+  const VecN q = scrub ? scrub->q : sim->q();
+
+  // Joint colours: activation w_i (5.11) shades toward red, critical yellow, raised by the
+  // supervisor purple, saturated by SNS red (what the 2D view shows with arcs and rings).
+  int off = 0;
+  std::array<ChainData, 2> ch;
+  for (size_t a = 0; a < s.arms.size() && a < 2; ++a) {
+    const RobotModel& m = s.arms[a].model;
+    std::vector<QColor> jc(m.dof(), kJoint);
+    for (int j = 0; j < m.dof(); ++j) {
+      const int k = off + j;
+      const double w = scrub ? (k < scrub->w.size() ? scrub->w(k) : 0) : (r && k < r->w.size() ? r->w(k) : 0);
+      const bool raised = scrub ? scrub->raised[k] : (r && r->raised[k]);
+      const bool sat = scrub ? scrub->saturated[k] : (r && r->saturated[k]);
+      const bool critical = r && r->critical[k];
+      if (ov.limits) {
+        if (critical) jc[j] = mix(kCritical, kLimit, w);
+        if (raised) jc[j] = kRaised;
+      }
+      if (ov.sns && sat) jc[j] = kLimit;
+    }
+    drawChain(m, s.arms[a].base, q.data() + off, kArm[a], jc);
+    forwardKinematics(m, s.arms[a].base, q.data() + off, ch[a]);
+    off += m.dof();
+  }
+  if (s.dualArm()) drawCylinder(ch[0].ee.translation(), ch[1].ee.translation(), 0.012, kObject);  // the grasp
+
+  // Obstacles (planar scenes seen in 3D): upright discs at their height.
+  for (const Obstacle& o : s.obstacles) {
+    if (o.shape == Shape::Circle)
+      drawCylinder(o.center, o.center + Vec3(0, 0, 0.05), o.radius, QColor(110, 110, 116));
+    else
+      drawCylinder(o.center, o.center + Vec3(0, 0, 0.05), 0.5 * std::hypot(o.width, o.height), QColor(110, 110, 116));
+  }
+
+  // Path, target, master trail.
+  const int k = doc_->absoluteTask();
+  if (k >= 0) {
+    const Path& path = s.tasks[k].path;
+    std::vector<Vec3> line;
+    Vec3 p, v;
+    if (path.kind == Path::Kind::Circle) {
+      for (int i = 0; i <= 96; ++i) {
+        evaluatePath(path, path.start_time + path.period * i / 96.0, p, v);
+        line.push_back(p);
+      }
+      drawSphere(path.center, 0.01, kPath);
+    } else if (path.kind == Path::Kind::Line) {
+      line = {path.from, path.to};
+    } else if (path.kind == Path::Kind::Waypoints) {
+      line = path.points;
+    }
+    drawLines(line, kPath, GL_LINE_STRIP);
+    std::vector<Vec3> trail;
+    const auto& S = sim->samples();
+    const size_t n = S.size(), stride = std::max<size_t>(1, n / 400);
+    ChainData d;
+    const int mo = s.master == 0 ? 0 : s.arms[0].model.dof();
+    for (size_t i = 0; i < n; i += stride) {
+      forwardKinematics(s.arms[s.master].model, s.arms[s.master].base, S[i].q.data() + mo, d);
+      trail.push_back(d.ee.translation());
+    }
+    drawLines(trail, kArm[s.master].lighter(130), GL_LINE_STRIP);
+    drawSphere(r ? r->p_Ad : targetPoint(), 0.018, kTarget);
+  }
+
+  // Translucent layers last: manipulability ellipsoids (3.18, 4.7) and the task plane.
+  glEnable(GL_BLEND);
+  // Colour blends; the framebuffer's alpha stays 1, or the window compositor would show
+  // the widget as see-through where the translucent layers are.
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+  glDepthMask(GL_FALSE);
+  if (r && ov.ellipses) {
+    const double kScale = 0.25;  // as the 2D view: semi-axes in m/s per rad/s, drawn at 1/4
+    for (int a = 0; a < r->arms && a < static_cast<int>(s.arms.size()); ++a)
+      drawEllipsoid(ch[a].ee.translation(), kScale * r->arm[a].ellipse_axes, r->arm[a].ellipse_dirs,
+                    QColor(kArm[a].red(), kArm[a].green(), kArm[a].blue(), 60));
+    if (s.dualArm())
+      drawEllipsoid(0.5 * (ch[0].ee.translation() + ch[1].ee.translation()), kScale * r->rel_ellipse_axes,
+                    ch[s.master].ee.linear() * r->rel_ellipse_dirs, QColor(130, 40, 160, 50));
+  }
+  if (k >= 0) {
+    Vec3 o, n;
+    taskPlane(o, n);
+    const Path& path = s.tasks[k].path;
+    if (path.kind == Path::Kind::Circle) o = path.center;
+    const double half = path.kind == Path::Kind::Circle ? 2.2 * path.radius + 0.05 : 0.15;
+    const Vec3 u = n.unitOrthogonal(), w = n.cross(u);
+    drawLines({o + half * (u + w), o + half * (w - u), o - half * (u + w), o + half * (u - w)},
+              QColor(120, 120, 130, 45), GL_TRIANGLE_FAN);
+  }
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+}
+
+void View3D::drawReplay() {
+  const ReplayState& rs = *replay_;
+  double floor_z;
+  Vec3 c;
+  double rad;
+  sceneBounds(floor_z, c, rad);
+  if (!ov_ || ov_->grid) drawGrid(floor_z);
+  const TrajectoryPoint& pt = rs.traj.points[std::clamp<size_t>(rs.index, 0, rs.traj.points.size() - 1)];
+  size_t off = 0;
+  std::vector<Vec3> ee;
+  for (size_t a = 0; a < rs.models.size(); ++a) {
+    const RobotModel& m = rs.models[a];
+    if (a < rs.ee_path.size() && rs.index < static_cast<int>(rs.ee_path[a].size())) ee.push_back(rs.ee_path[a][rs.index]);
+    // Joints at their position limit are shown red.
+    std::vector<QColor> jc(m.dof(), kJoint);
+    for (int j = 0; j < m.dof(); ++j) {
+      const JointSpec& js = m.joints[j];
+      const double v = pt.q[off + j];
+      if (!js.continuous && (v <= js.lower + 1e-9 || v >= js.upper - 1e-9)) jc[j] = kLimit;
+    }
+    drawChain(m, Pose::Identity(), pt.q.data() + off, kArm[a % 2], jc);
+    off += m.dof();
+    if (a < rs.ee_path.size()) drawLines(rs.ee_path[a], kArm[a % 2].lighter(130), GL_LINE_STRIP);
+  }
+  if (ee.size() == 2) drawCylinder(ee[0], ee[1], 0.012, kObject);  // the grasp, as in the live view
+}
+
+void View3D::paintHud(QPainter& p) {
+  const Overlays& ov = ov_ ? *ov_ : default_ov_;
+  QFont f = font();
+  f.setPointSizeF(9 * font_scale_);
+  p.setFont(f);
+  const QFontMetrics fm(f);
+  QStringList lines;
+  if (!gl_ready_) lines << tr("OpenGL shaders are unavailable: the 3D view cannot draw.");
+  if (replay_) {
+    const ReplayState& rs = *replay_;
+    const int i = std::clamp<int>(rs.index, 0, static_cast<int>(rs.traj.points.size()) - 1);
+    lines << tr("Replay of %1 on %2").arg(QString::fromStdString(rs.traj.scene.empty() ? "a trajectory" : rs.traj.scene),
+                                          QString::fromStdString(rs.traj.robot))
+          << tr("point %1 / %2   t = %3 s").arg(i + 1).arg(rs.traj.points.size()).arg(rs.traj.points[i].t, 0, 'f', 2);
+  } else if (const Simulation* sim = runner_->sim(); sim && ov.hud) {
+    const Scene& s = doc_->scene();
+    lines << QString::fromStdString(s.title.empty() ? s.name : s.title);
+    if (sim->steps() > 0 && runner_->scrubIndex() < 0) {
+      const StepReport& r = sim->report();
+      lines << tr("t = %1 s   grasp error %2 mm   path error %3 mm   s = %4")
+                   .arg(sim->t(), 0, 'f', 2)
+                   .arg(1000 * r.rel_pos_error, 0, 'g', 3)
+                   .arg(1000 * r.path_error, 0, 'g', 3)
+                   .arg(r.s, 0, 'f', 3);
+      QStringList crit;
+      int off = 0;
+      for (size_t a = 0; a < s.arms.size(); ++a) {
+        for (int j = 0; j < s.arms[a].model.dof(); ++j)
+          if (r.critical[off + j] || r.raised[off + j])
+            crit << QString("%1%2").arg(QString::fromStdString(s.arms[a].model.joints[j].name),
+                                        r.raised[off + j] ? tr(" (raised)") : QString());
+        off += s.arms[a].model.dof();
+      }
+      if (!crit.isEmpty()) lines << tr("in the threshold zone: %1").arg(crit.join(", "));
+    } else {
+      lines << tr("t = %1 s").arg(sim->t(), 0, 'f', 2);
+    }
+  }
+  int y = 8 + fm.ascent();
+  for (const QString& l : lines) {
+    drawLabel(p, f, QPointF(10, y), l, QColor(30, 30, 35));
+    y += fm.height();
+  }
+  if (!replay_ && doc_->absoluteTask() >= 0) {
+    QPointF t;
+    if (project(targetPoint(), t)) {
+      drawLabel(p, f, t + QPointF(10, -8), tr("target"), kTarget);
+    }
+  }
+  drawLabel(p, f, QPointF(10, height() - 8), tr("drag target: task plane   drag: orbit   right drag: pan   wheel: zoom"),
+            QColor(90, 90, 95));
+}
+
+// ---------------------------------------------------------------- mouse
+
+void View3D::mousePressEvent(QMouseEvent* e) {
+  last_mouse_ = e->position();
+  drag_ = Drag::None;
+  if (e->button() == Qt::LeftButton) {
+    drag_ = Drag::Orbit;
+    const int k = doc_->absoluteTask();
+    if (!replay_ && k >= 0) {
+      QPointF s;
+      const Path& path = doc_->scene().tasks[k].path;
+      if (project(targetPoint(), s) && QLineF(s, e->position()).length() < 14) {
+        drag_ = Drag::Target;
+      } else if (path.kind == Path::Kind::Circle && project(path.center, s) && QLineF(s, e->position()).length() < 10) {
+        drag_ = Drag::Centre;
+      }
+      if (drag_ == Drag::Target || drag_ == Drag::Centre) {
+        taskPlane(drag_origin_, drag_normal_);  // fixed for the whole drag
+        doc_->beginDrag();
+      }
+    }
+  } else if (e->button() == Qt::RightButton || e->button() == Qt::MiddleButton) {
+    drag_ = Drag::Pan;
+  }
+}
+
+void View3D::mouseMoveEvent(QMouseEvent* e) {
+  const QPointF d = e->position() - last_mouse_;
+  last_mouse_ = e->position();
+  switch (drag_) {
+    case Drag::Orbit:
+      yaw_ -= 0.01 * d.x();
+      pitch_ = std::clamp(pitch_ + 0.01 * d.y(), -1.5, 1.5);
+      update();
+      break;
+    case Drag::Pan: {
+      const double k = 2 * dist_ * std::tan(0.5 * kFovDeg * M_PI / 180) / std::max(1, height());
+      const Vec3 right(-std::sin(yaw_), std::cos(yaw_), 0);
+      const Vec3 fwd = -Vec3(std::cos(pitch_) * std::cos(yaw_), std::cos(pitch_) * std::sin(yaw_), std::sin(pitch_));
+      const Vec3 up = right.cross(fwd);
+      centre_ += k * (-d.x() * right + d.y() * up);
+      update();
+      break;
+    }
+    case Drag::Target:
+    case Drag::Centre: {
+      Vec3 hit;
+      if (!unprojectOnPlane(e->position(), drag_origin_, drag_normal_, hit)) break;
+      if (drag_ == Drag::Target) {
+        doc_->setTarget(hit);
+        // Paused: let the arms follow the hand (a short settle at the fixed dt).
+        if (!runner_->playing() && runner_->sim()) runner_->settle(0.05);
+      } else {
+        doc_->moveWaypoint(doc_->absoluteTask(), 0, hit);
+      }
+      break;
+    }
+    case Drag::None:
+      break;
+  }
+}
+
+void View3D::mouseReleaseEvent(QMouseEvent*) {
+  if (drag_ == Drag::Target || drag_ == Drag::Centre) doc_->endDrag();
+  drag_ = Drag::None;
+}
+
+void View3D::wheelEvent(QWheelEvent* e) {
+  dist_ = std::clamp(dist_ * std::pow(0.999, e->angleDelta().y()), 0.05, 100.0);
+  update();
+}
+
+}  // namespace dal
