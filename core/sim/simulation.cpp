@@ -93,9 +93,12 @@ void Simulation::setScene(const Scene& scene) {
   validate(scene);
   if (scene.arms.size() != scene_.arms.size() || scene.dof() != scene_.dof())
     throw Error("a live edit cannot change the arms; reload the scene instead");
+  // The controller checks what it can stack (row budget) and throws before it changes
+  // anything; only then does the simulation take the scene, so a refused edit leaves both
+  // as they were.
+  controller_->setScene(scene);
   const Scene old = scene_;
   scene_ = scene;
-  controller_->setScene(scene_);
   // Obstacles edited in place move in the world; added/removed ones rebuild it.
   if (scene.obstacles.size() != old.obstacles.size() || scene.object != old.object) {
     world_ = std::make_unique<World>(scene_);
@@ -111,12 +114,14 @@ void Simulation::setScene(const Scene& scene) {
 }
 
 void Simulation::setTarget(const Vec3& p) {
-  for (TaskSpec& t : scene_.tasks)
+  Scene s = scene_;
+  for (TaskSpec& t : s.tasks)
     if (t.type == TaskType::Absolute) {
       t.path.kind = Path::Kind::Hold;
       t.path.to = p;
     }
-  controller_->setScene(scene_);
+  controller_->setScene(s);
+  scene_ = std::move(s);
 }
 
 void Simulation::addFault(const FaultSpec& f) {

@@ -91,6 +91,7 @@ class TestBadInput : public QObject {
   void catalogue();
   void unknownRobotId();
   void reachability();
+  void refusedLiveEditChangesNothing();
 };
 
 // Columns: which loader, the file name, its content (or a special: "@big" 100 MB sparse,
@@ -312,6 +313,31 @@ void TestBadInput::reachability() {
   Simulation ok(parseSceneJson(j, "reachable").scene);
   for (int k = 0; k < 200; ++k) ok.step();
   QVERIFY(ok.q().allFinite());
+}
+
+// A live edit the controller cannot stack (18 task rows in one spatial level) is refused,
+// and the simulation keeps the scene it had: a later target move and steps still work.
+// (Found by the soak: the simulation used to take the scene before the controller refused.)
+void TestBadInput::refusedLiveEditChangesNothing() {
+  Simulation sim(loadScene(std::string(DAL_SCENES_DIR) + "/baxter_circle_case_III.json").scene);
+  for (int k = 0; k < 10; ++k) sim.step();
+  const Scene before = sim.scene();
+  Scene bad = before;
+  for (TaskSpec& t : bad.tasks)
+    if (t.type == TaskType::Absolute) t.priority = 1;  // joins the relative task's 6 rows
+  std::string msg;
+  try {
+    sim.setScene(bad);
+  } catch (const Error& e) {
+    msg = e.what();
+  }
+  qInfo("refused live edit -> %s", msg.c_str());
+  QVERIFY(msg.find("18 task rows") != std::string::npos);
+  QVERIFY(sim.scene() == before);
+  sim.setTarget(sim.report().p_Ad + Vec3(0.01, 0, 0));
+  for (int k = 0; k < 10; ++k) sim.step();
+  QVERIFY(sim.q().allFinite());
+  QCOMPARE(sim.steps(), 20);
 }
 
 QTEST_APPLESS_MAIN(TestBadInput)
