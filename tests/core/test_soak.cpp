@@ -1,13 +1,15 @@
-// Soak: every planar preset in scenes/ runs under a seeded stream of live edits, one every
-// 0.5 s of simulated time: target moves (setTarget), obstacle moves, task priority and
-// enable toggles, supervisor toggles (setScene), fault injections and clears
-// (addFault / clearFaults). Checked: no NaN ever reaches q; the relative-task error bound
-// (below) holds; memory stays flat (VmRSS); two runs with the same seed give the same
-// trajectory bit for bit (hash of every q).
+// Soak: every preset in scenes/ (planar and spatial) runs under a seeded stream of live
+// edits, one every 0.5 s of simulated time: target drags (setTarget every step for 0.5 s,
+// toward a point within 0.15 m per axis, as a mouse drag makes them), obstacle moves, task
+// priority and enable toggles, supervisor toggles (setScene), fault injections and clears
+// (addFault / clearFaults). The seed is fixed per preset (base seed ^ hash of its name), so
+// presets see different streams. Checked: no NaN ever reaches q; the relative-task error
+// bound (below) holds; the joint-limit bound (below) holds; memory stays flat (VmRSS); two
+// runs with the same seed give the same trajectory bit for bit (hash of every q).
 //
-// Length: DAL_SOAK_SECONDS simulated seconds per preset (default 20, ~20 s of CTest on a
+// Length: DAL_SOAK_SECONDS simulated seconds per preset (default 20, ~15 s of CTest on a
 // loaded 2-core machine). Documented long run, one simulated hour per preset:
-//   DAL_SOAK_SECONDS=3600 build/rel/tests/core_test_soak
+//   DAL_SOAK_SECONDS=3600 build/release/tests/core_test_soak
 //
 // Relative-task bound: tol = 1e-3 m, checked at every step where the relative task is
 // enabled, has a priority strictly above every other enabled task, the step is not
@@ -22,6 +24,20 @@
 // preset exists to show the thesis's approximation of psi, whose missing S(P_R) term lets
 // the grasp drift by millimetres by design (its description); the soak measured 2.9 mm
 // there, and prints the figure instead.
+//
+// Joint-limit bound: 1e-3 rad past a critical joint's limit (Tables 5.1, 5.4, 5.6), checked
+// while the supervisor is on, the joint-limit task is enabled on the level right below the
+// absolute task (the arrangement (5.16) is written for) and no fault is active, for a
+// joint that was inside its limits when that began ("a feasible path exists": a joint
+// caught outside, because the supervisor was just switched on, has no way to have stayed
+// in). Target jumps are not in the stream: with the supervisor's (5.16) the raised joint's
+// repulsive velocity is added at the absolute task's priority, not put above it, so a
+// 0.1 m jump under K = 10 can drive a wrist joint past its limit (seen: 0.056 rad, Baxter
+// w1) as the equations say; a drag at GUI speed does not. Nor is the joint-limit task
+// checked when a toggle puts it above the absolute task: its velocities H W (q_T - q)
+// (5.9) are a joint-space objective with no Jacobian, so a level above does not restrict
+// the levels below it, and the absolute task can still drive a critical joint out (seen:
+// Jaco joint 3, 0.031 rad, with the joint-limit task sharing priority 1).
 #include <QtTest>
 
 #include <cmath>
@@ -39,7 +55,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kTol = 1e-3;  // m
+constexpr double kTol = 1e-3;       // m
+constexpr double kLimitTol = 1e-3;  // rad
 
 double soakSeconds() {
   const char* e = std::getenv("DAL_SOAK_SECONDS");
@@ -65,6 +82,10 @@ struct SoakResult {
   unsigned worstFlags = 0;
   std::string lastEdit;
   double maxErrChecked = 0;
+  // Joint limits under the supervisor
+  int limitChecked = 0, limitViolations = 0;
+  double worstExcess = 0, worstExcessT = -1;
+  std::string worstJoint;
 };
 
 void hashIn(uint64_t& h, const VecN& q) {
@@ -89,6 +110,17 @@ bool relativeOnTop(const Scene& s) {
   return true;
 }
 
+// The arrangement the supervisor (5.16, 5.17) is defined for: the joint-limit task on the
+// level right below the (enabled) absolute task.
+bool jlBelowAbsolute(const Scene& s) {
+  const TaskSpec* jl = s.findTask(TaskType::JointLimits);
+  const TaskSpec* ab = s.findTask(TaskType::Absolute);
+  if (!jl || !ab || !jl->enabled || !ab->enabled || jl->priority <= ab->priority) return false;
+  for (const TaskSpec& t : s.tasks)
+    if (t.enabled && t.priority > ab->priority && t.priority < jl->priority) return false;
+  return true;
+}
+
 SoakResult soak(const Scene& preset, double seconds, uint32_t seed) {
   SoakResult res;
   std::mt19937 rng(seed);
@@ -101,15 +133,20 @@ SoakResult soak(const Scene& preset, double seconds, uint32_t seed) {
   const double kR = relativeTask(preset) ? relativeTask(preset)->gain : 1.0;
   bool holding = false;
   double holdSince = 0, settle = 0;
+  std::vector<bool> armed;
+  Vec3 drag_from = Vec3::Zero(), drag_to = Vec3::Zero();
+  int drag_k0 = -1;
   for (int k = 0; k < steps; ++k) {
     if (k > 0 && k % every == 0) {
       Scene s = sim.scene();
       const int what = static_cast<int>(rng() % 7);
       try {
         switch (what) {
-          case 0: {  // target move: within 0.3 m of the master's current position
-            const Vec3 p = sim.controller().chain(s.master).ee.translation();
-            sim.setTarget(p + Vec3(0.3 * u(rng), 0.3 * u(rng), 0));
+          case 0: {  // target drag, as the GUI makes it: over the next 0.5 s to a point
+                     // within 0.15 m (per axis) of the master's current position
+            drag_from = sim.report().p_Ad;
+            drag_to = sim.controller().chain(s.master).ee.translation() + Vec3(0.15 * u(rng), 0.15 * u(rng), 0);
+            drag_k0 = k;
             res.lastEdit = "target";
             break;
           }
@@ -156,6 +193,11 @@ SoakResult soak(const Scene& preset, double seconds, uint32_t seed) {
         ++res.refused;  // setScene validates; an edit the validator refuses changes nothing
       }
     }
+    if (drag_k0 >= 0) {
+      const double f = std::min(1.0, double(k - drag_k0 + 1) / every);
+      sim.setTarget(drag_from + f * (drag_to - drag_from));
+      if (f >= 1) drag_k0 = -1;
+    }
     sim.step();
     ++res.steps;
     hashIn(res.hash, sim.q());
@@ -175,6 +217,35 @@ SoakResult soak(const Scene& preset, double seconds, uint32_t seed) {
       settle = 1.5 * std::log(std::max(r.rel_pos_error, kTol) / kTol) / kR + 0.05;
     } else if (!cond) {
       holding = false;
+    }
+    // Joint limits: while the supervisor is on, the joint-limit task is enabled and every
+    // velocity bound is intact, a critical joint that is inside its limits must stay there
+    // (to kLimitTol). A joint caught outside (the supervisor was just switched on, or a
+    // fault just cleared) is checked once it is back in: there was no feasible way to be
+    // inside before.
+    const Scene& cur = sim.scene();
+    const TaskSpec* jl = cur.findTask(TaskType::JointLimits);
+    const bool jlCond = cur.controller.supervisor && jl && jl->enabled && !faultActive && jlBelowAbsolute(cur);
+    if (jl) {
+      armed.resize(jl->joints.size(), false);
+      for (size_t i = 0; i < jl->joints.size(); ++i) {
+        const CriticalJoint& c = jl->joints[i];
+        const int k = (c.arm == 0 ? 0 : cur.arms[0].model.dof()) + c.joint;
+        const double qk = sim.q()(k);
+        const double excess = std::max(c.limit_lower - qk, qk - c.limit_upper);
+        if (!jlCond) armed[i] = false;
+        else if (!armed[i] && excess <= 0) armed[i] = true;
+        if (!armed[i]) continue;
+        ++res.limitChecked;
+        if (excess > kLimitTol) {
+          ++res.limitViolations;
+          if (excess > res.worstExcess) {
+            res.worstExcess = excess;
+            res.worstExcessT = r.t;
+            res.worstJoint = cur.arms[c.arm].name + "." + cur.arms[c.arm].model.joints[c.joint].name;
+          }
+        }
+      }
     }
     if (holding && r.t - holdSince >= settle) {
       ++res.checkedSteps;
@@ -213,15 +284,20 @@ void TestSoak::presets_data() {
 void TestSoak::presets() {
   QFETCH(QString, file);
   const Scene preset = loadScene(file.toStdString()).scene;
-  if (preset.space() != Space::Planar) QSKIP("spatial scene");
   const double seconds = soakSeconds();
   const long rss0 = vmRssKb();
-  const SoakResult a = soak(preset, seconds, 12345);
+  uint64_t h = 1469598103934665603ull;  // FNV-1a of the preset's name
+  for (char ch : preset.name) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+  const uint32_t seed = 12345u ^ static_cast<uint32_t>(h);
+  const SoakResult a = soak(preset, seconds, seed);
   const long rss1 = vmRssKb();
   qInfo("%s: %g s at dt %g: %d steps, %d edits (%d refused), relative bound checked on %d steps, "
-        "max checked error %.3g m, %d violations (worst %.3g m at t %.2f s, flags 0x%x), VmRSS %ld -> %ld kB",
+        "max checked error %.3g m, %d violations (worst %.3g m at t %.2f s, flags 0x%x); limits under the "
+        "supervisor checked on %d joint-steps, %d past by > %g rad (worst %.3g rad, %s at t %.2f s); "
+        "VmRSS %ld -> %ld kB",
         QTest::currentDataTag(), seconds, preset.dt, a.steps, a.edits, a.refused, a.checkedSteps,
-        a.maxErrChecked, a.violations, a.worstErr, a.worstT, a.worstFlags, rss0, rss1);
+        a.maxErrChecked, a.violations, a.worstErr, a.worstT, a.worstFlags, a.limitChecked, a.limitViolations,
+        kLimitTol, a.worstExcess, a.worstJoint.c_str(), a.worstExcessT, rss0, rss1);
   QVERIFY2(a.finite, qPrintable(QString("non-finite q at t = %1 s").arg(a.firstNonFiniteT)));
   QVERIFY(a.edits > 0);
   if (preset.controller.wrench == Wrench::Identity) {
@@ -231,10 +307,13 @@ void TestSoak::presets() {
   QVERIFY2(a.violations == 0,
            qPrintable(QString("relative error %1 m > %2 m at t = %3 s (flags 0x%4)")
                           .arg(a.worstErr).arg(kTol).arg(a.worstT).arg(a.worstFlags, 0, 16)));
+  QVERIFY2(a.limitViolations == 0,
+           qPrintable(QString("%1 past its limit by %2 rad at t = %3 s with the supervisor on")
+                          .arg(QString::fromStdString(a.worstJoint)).arg(a.worstExcess).arg(a.worstExcessT)));
   // Flat memory: the recorder is capped, nothing else may grow with the run length.
   QVERIFY2(rss1 - rss0 < 16 * 1024, qPrintable(QString("VmRSS grew by %1 kB").arg(rss1 - rss0)));
   // Same seed, same trajectory, bit for bit.
-  const SoakResult b = soak(preset, seconds, 12345);
+  const SoakResult b = soak(preset, seconds, seed);
   QCOMPARE(b.hash, a.hash);
   QCOMPARE(b.steps, a.steps);
 }
