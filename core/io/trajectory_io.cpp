@@ -796,10 +796,15 @@ std::string describeViolations(const std::vector<LimitViolation>& v, size_t max_
   };
   for (size_t i = 0; i < v.size() && i < max_listed; ++i) s += line(v[i]);
   if (v.size() > max_listed) {
+    // The worst of each kind, in its own unit (a ratio to the limit means nothing for a
+    // position limit at or near zero).
     s += "  ... and " + std::to_string(v.size() - max_listed) + " more; the largest:\n";
-    s += line(*std::max_element(v.begin(), v.end(), [](const auto& a, const auto& b) {
-      return a.excess / a.limit < b.excess / b.limit;
-    }));
+    for (const char* kind : {"position", "velocity"}) {
+      const LimitViolation* worst = nullptr;
+      for (const auto& x : v)
+        if (x.kind == kind && (!worst || x.excess > worst->excess)) worst = &x;
+      if (worst) s += line(*worst);
+    }
   }
   return s;
 }

@@ -291,6 +291,22 @@ class TestTrajectoryIo : public QObject {
     QCOMPARE(fv[0].point, 1);
   }
 
+  // The summary's "largest" entries: the worst of each kind in its own unit. A ratio to the
+  // limit used to rank a tiny excess over a near-zero negative limit first.
+  void describeNamesTheWorstOfEachKind() {
+    std::vector<LimitViolation> v;
+    for (int k = 0; k < 8; ++k)
+      v.push_back({k, 0.01 * k, "right_e1", "position", -0.05 - 0.01 * k, -0.05, 0.01 * k + 0.001});
+    v.push_back({9, 0.09, "left_e1", "velocity", 3.9, 1.5, 2.4});
+    v.push_back({10, 0.10, "left_e1", "velocity", 1.6, 1.5, 0.1});
+    const std::string d = describeViolations(v, 2);
+    QVERIFY2(has(d, "10 limit violations at 10 points") && has(d, "... and 8 more; the largest:"), d.c_str());
+    const std::string tail = d.substr(d.find("the largest:"));
+    QVERIFY2(has(tail, "point 7 (t = 0.070 s): right_e1 position") && has(tail, "by 0.0710 rad"), tail.c_str());
+    QVERIFY2(has(tail, "point 9 (t = 0.090 s): left_e1 velocity") && has(tail, "by 2.4000 rad/s"), tail.c_str());
+    QVERIFY2(!has(tail, "point 0 "), tail.c_str());
+  }
+
   void atomicWrites() {
     TempDir dir;
     const Trajectory tr = smooth(lwr, "lwr4plus", 5, 0.01);
