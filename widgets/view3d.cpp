@@ -570,6 +570,8 @@ void View3D::paintHud(QPainter& p) {
         off += s.arms[a].model.dof();
       }
       if (!crit.isEmpty()) lines << tr("in the threshold zone: %1").arg(crit.join(", "));
+      if (const std::string d = describeDegraded(r.degraded); !d.empty())
+        lines << tr("degraded: %1").arg(QString::fromStdString(d));
     } else {
       lines << tr("t = %1 s").arg(sim->t(), 0, 'f', 2);
     }

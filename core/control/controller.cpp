@@ -90,6 +90,17 @@ Controller::Controller(const Scene& scene, const double* q_init) {
   detect_order_.fill(0);
 }
 
+std::string describeDegraded(unsigned f) {
+  static const std::pair<unsigned, const char*> kWords[] = {
+      {kSingular, "singular"},  {kDamped, "damped"},         {kScaled, "scaled"},
+      {kSupervisorRaised, "raised"}, {kInfeasible, "infeasible"}, {kNonFinite, "non-finite"},
+      {kFaultClipped, "fault-clipped"}, {kOverspeed, "over-speed"}};
+  std::string s;
+  for (const auto& [bit, word] : kWords)
+    if (f & bit) s += (s.empty() ? "" : " ") + std::string(word);
+  return s;
+}
+
 void Controller::setScene(const Scene& scene) {
   if (static_cast<int>(scene.arms.size()) != arms_ || scene.dof() != n_)
     throw Error("controller: a live edit cannot change the arms");
@@ -693,6 +704,14 @@ void Controller::step(const ControlInput& in, StepReport& out) {
     out.dq.setZero(n_);
     out.degraded |= kNonFinite;
   }
+  // Pinv and DLS leave the rates unbounded (the repulsive velocity (5.9) of a joint far past
+  // its limit can ask for tens of rad/s): the robot could not follow, and the Euler step
+  // (2.27) then errs by about |dq|^2 dt even on a task the equations hold exactly.
+  for (int i = 0; i < n_; ++i)
+    if (out.dq(i) < out.lower(i) - 1e-9 || out.dq(i) > out.upper(i) + 1e-9) {
+      out.degraded |= kOverspeed;
+      break;
+    }
 }
 
 }  // namespace dal

@@ -26,6 +26,7 @@ enum Degraded : unsigned {
   kInfeasible = 1u << 4,        ///< bounds could not all be met; command clipped
   kNonFinite = 1u << 5,         ///< non-finite input or result; zero velocity commanded
   kFaultClipped = 1u << 6,      ///< a faulty joint could not give the commanded velocity
+  kOverspeed = 1u << 7,         ///< a commanded rate exceeds its bound (only SNS bounds them)
 };
 
 struct LevelReport {
@@ -37,6 +38,9 @@ struct LevelReport {
   double s = 1;            ///< SNS scale factor of this level
   VecN contribution;       ///< this level's share of dq
 };
+
+/// The flags of StepReport::degraded as words ("damped scaled ..."), empty when none.
+std::string describeDegraded(unsigned flags);
 
 struct ArmReport {
   int n = 0;
