@@ -301,8 +301,19 @@ FaultPanel::FaultPanel(Document* doc, SimRunner* runner, QWidget* parent)
     if (w == Document::Everything) rebuild();
     refreshStatus();
   });
-  connect(runner_, &SimRunner::stepped, this, &FaultPanel::refreshStatus);
+  // The [active] marks follow the run on the 10 Hz panel tick, and only while the list can
+  // be seen: a widget changing on every step makes Qt repaint the scene view's area of the
+  // backing store and re-upload it on every frame.
+  connect(runner_, &SimRunner::stepped, this, [this] { dirty_ = true; });
+  connect(runner_, &SimRunner::panelsDue, this, [this] {
+    if (dirty_ && isVisible()) refreshStatus();
+  });
   rebuild();
+}
+
+void FaultPanel::showEvent(QShowEvent* e) {
+  QWidget::showEvent(e);
+  if (dirty_) refreshStatus();
 }
 
 void FaultPanel::rebuild() {
@@ -313,6 +324,7 @@ void FaultPanel::rebuild() {
 }
 
 void FaultPanel::refreshStatus() {
+  dirty_ = false;
   const Scene& s = doc_->scene();
   const Simulation* sim = runner_->sim();
   const double t = sim ? sim->t() : 0;
@@ -345,9 +357,9 @@ void FaultPanel::inject() {
 // ---------------------------------------------------------------- LevelBars
 LevelBars::LevelBars(SimRunner* runner, QWidget* parent) : QWidget(parent), runner_(runner) {
   setMinimumHeight(120);
+  setAttribute(Qt::WA_OpaquePaintEvent);  // paints every pixel: the dock behind needs no repaint
   setToolTip(tr("Each level's share of dq per joint (StepReport level contributions): the successive "
                 "projection sums them (3.26, 4.15)"));
-  connect(runner_, &SimRunner::stepped, this, qOverload<>(&LevelBars::update));
 }
 
 void LevelBars::paintEvent(QPaintEvent*) {
@@ -467,16 +479,23 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
     slider_->setValue(0);
     doc_->edit(s, Document::Arms, tr("Self-motion start"));
   });
-  // 5 Hz: the table and the ghosts follow the running arms without costing every frame.
-  timer_.setInterval(200);
-  connect(&timer_, &QTimer::timeout, this, [this] {
-    if (isVisible()) refresh();
+  // On the 10 Hz panel tick, only when the state changed and the panel is visible: the bars,
+  // the table and the ghosts follow the running arms without repainting the dock every frame.
+  connect(runner_, &SimRunner::stepped, this, [this] { dirty_ = true; });
+  connect(runner_, &SimRunner::panelsDue, this, [this] {
+    if (dirty_ && isVisible()) refresh();
   });
-  timer_.start();
   connect(runner_, &SimRunner::sceneRebuilt, this, [this] { refresh(); });
 }
 
+void NullSpacePanel::showEvent(QShowEvent* e) {
+  QWidget::showEvent(e);
+  if (dirty_) refresh();
+}
+
 void NullSpacePanel::refresh() {
+  dirty_ = false;
+  bars_->update();
   const Simulation* sim = runner_->sim();
   if (!sim) return;
   const StepReport& r = sim->report();
@@ -545,7 +564,7 @@ void NullSpacePanel::updateSelfMotion() {
     if (dim == 0) dim = selfMotion(s, q, rel, 0, 0.0).null_dim;
     motion_label_->setText(tr("dim null(J_R) = %1: move the slider to slide the arms through it").arg(dim));
   }
-  direction_->setRange(1, std::max(1, dim));
+  if (direction_->maximum() != std::max(1, dim)) direction_->setRange(1, std::max(1, dim));  // setRange relayouts
   apply_->setEnabled(preview.has_value());
   view_->setGhosts(std::move(ghosts), std::move(preview));
 }

@@ -85,9 +85,14 @@ class FaultPanel : public QWidget {
   QDoubleSpinBox *reduction_, *time_;
   QCheckBox* now_;
   QListWidget* list_;
+  bool dirty_ = false;  ///< stepped since the list was last refreshed
+
+ protected:
+  void showEvent(QShowEvent* e) override;
 };
 
 /// Stacked bars of each level's joint-velocity contribution (StepReport::level[k]).
+/// Repainted by NullSpacePanel::refresh, at the panel's rate, not on every step.
 class LevelBars : public QWidget {
   Q_OBJECT
  public:
@@ -108,7 +113,7 @@ class NullSpacePanel : public QWidget {
  public:
   NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view, QWidget* parent = nullptr);
   QSlider* slider() { return slider_; }
-  /// Recomputes the table, the ghosts and the slider configuration now.
+  /// Recomputes the bars, the table, the ghosts and the slider configuration now.
   void refresh();
   /// Joint configuration the slider shows (empty when none).
   const VecN& previewQ() const { return preview_q_; }
@@ -127,9 +132,12 @@ class NullSpacePanel : public QWidget {
   QLabel* motion_label_;
   QCheckBox* ghosts_;
   QPushButton* apply_;
-  QTimer timer_;
+  bool dirty_ = true;  ///< the state changed since the last refresh
   VecN preview_q_;
   double preview_err_ = 0;
+
+ protected:
+  void showEvent(QShowEvent* e) override;
 };
 
 /// Lesson text of the scene (resources/lessons/<lesson or name>.md).

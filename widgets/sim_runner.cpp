@@ -11,6 +11,14 @@ SimRunner::SimRunner(Document* doc, QObject* parent) : QObject(parent), doc_(doc
   timer_.setInterval(10);
   connect(&timer_, &QTimer::timeout, this, &SimRunner::tick);
   timer_.start();
+  connect(this, &SimRunner::stepped, this, [this] { panels_stale_ = true; });
+  panel_timer_.setInterval(kPanelIntervalMs);
+  connect(&panel_timer_, &QTimer::timeout, this, [this] {
+    if (!panels_stale_) return;
+    panels_stale_ = false;
+    emit panelsDue();
+  });
+  panel_timer_.start();
   clock_.start();
   rebuild();
 }

@@ -28,6 +28,8 @@ class SimRunner : public QObject {
   void setMaxStepsPerTick(int n) { max_steps_ = n; }
   /// Samples kept for the plots and the timeline.
   static constexpr size_t kRecordLimit = 40000;
+  /// Period of panelsDue() (10 Hz).
+  static constexpr int kPanelIntervalMs = 100;
 
   /// Scrubbing: index into sim()->samples() shown instead of the live state (-1 = live).
   int scrubIndex() const { return scrub_; }
@@ -53,6 +55,9 @@ class SimRunner : public QObject {
 
  signals:
   void stepped();          ///< the state advanced (or was reset)
+  /// At most every kPanelIntervalMs while the state advances: dock panels refresh on this
+  /// one tick, so their repaints share one frame instead of landing on separate ones.
+  void panelsDue();
   void playingChanged(bool);
   void speedChanged(double);
   void sceneRebuilt();     ///< new Simulation (reset or new scene)
@@ -67,6 +72,8 @@ class SimRunner : public QObject {
   Document* doc_;
   std::unique_ptr<Simulation> sim_;
   QTimer timer_;
+  QTimer panel_timer_;
+  bool panels_stale_ = false;  ///< stepped since the last panelsDue()
   QElapsedTimer clock_;
   double acc_ = 0;       ///< simulated seconds owed
   double speed_ = 1;
