@@ -56,6 +56,11 @@ PlotChart::PlotChart(SimRunner* runner, Document* doc, PlotQuantity q, QWidget* 
   cursor_->attachAxis(ay_);
   setChart(c);
   setRenderHint(QPainter::Antialiasing, false);
+  // The chart repaints when refresh() or setQuantity() says so. With the default mode each
+  // scene's item pass ends in QGraphicsView::dispatchPendingUpdateRequests, which repaints
+  // and composes the whole GL-composited window at once: two charts cost two extra window
+  // compositions (~15 ms each under llvmpipe) on every refresh.
+  setViewportUpdateMode(QGraphicsView::NoViewportUpdate);
   setMinimumHeight(160);
   setQuantity(q);
 }
@@ -69,6 +74,7 @@ void PlotChart::setQuantity(PlotQuantity q) {
   }
   series_.clear();
   setToolTip(plotName(q));
+  viewport()->update();
 }
 
 std::vector<PlotChart::Curve> PlotChart::curves() const {
@@ -166,6 +172,7 @@ void PlotChart::refresh(double t_cursor) {
   if (S.empty()) {
     for (QLineSeries* s : series_) s->clear();
     cursor_->clear();
+    viewport()->update();
     return;
   }
   const double t0 = S.front().t, t1 = std::max(S.back().t, t0 + 1e-6);
@@ -173,9 +180,9 @@ void PlotChart::refresh(double t_cursor) {
   const int cols = std::max(50, static_cast<int>(chart()->plotArea().width()) / 2);
   const size_t N = S.size();
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  QList<QPointF> pts;
+  std::vector<QList<QPointF>> all(cs.size());
   for (size_t k = 0; k < cs.size(); ++k) {
-    pts.clear();
+    QList<QPointF>& pts = all[k];
     if (cs[k].dashed && q_ != PlotQuantity::JointVelocities) {
       const double v = cs[k].value(S.front());
       pts << QPointF(t0, v) << QPointF(t1, v);
@@ -200,14 +207,20 @@ void PlotChart::refresh(double t_cursor) {
         lo = std::min(lo, p.y());
         hi = std::max(hi, p.y());
       }
-    series_[k]->replace(pts);
   }
   if (!std::isfinite(lo)) lo = 0, hi = 1;
   if (hi - lo < 1e-12) hi = lo + std::max(1e-9, std::abs(lo) * 0.1), lo -= (hi - lo);
   const double pad = 0.05 * (hi - lo);
+  // Empty the series before the axes move: a range change re-maps (and re-strokes, for the
+  // hit shape) every point of every attached series, so moving the axes first with the
+  // old points in place costs a second full geometry pass (measured 9 ms vs 3 ms a chart).
+  for (QLineSeries* ls : series_) ls->clear();
+  cursor_->clear();
   ax_->setRange(t0, t1);
   ay_->setRange(lo - pad, hi + pad);
+  for (size_t k = 0; k < cs.size(); ++k) series_[k]->replace(all[k]);
   cursor_->replace(QList<QPointF>{{t_cursor, lo - pad}, {t_cursor, hi + pad}});
+  viewport()->update();
 }
 
 QString PlotChart::csv() const {
@@ -255,7 +268,7 @@ PlotsPanel::PlotsPanel(Document* doc, SimRunner* runner, QWidget* parent)
   timeline_->setRange(0, 0);
   timeline_->setToolTip(tr("Timeline: drag back to show the recorded state at that time; to the end to go live"));
   time_label_ = new QLabel(tr("live"), this);
-  time_label_->setMinimumWidth(110);
+  fitTimeLabel();
   trow->addWidget(timeline_, 1);
   trow->addWidget(time_label_);
   lay->addLayout(trow);
@@ -269,6 +282,10 @@ PlotsPanel::PlotsPanel(Document* doc, SimRunner* runner, QWidget* parent)
     refresh();
   });
   connect(runner_, &SimRunner::stepped, this, [this] { dirty_ = true; });
+  // 10 Hz, on the runner's panel tick shared with the other docks (one costly frame, not several).
+  connect(runner_, &SimRunner::panelsDue, this, [this] {
+    if (dirty_ && isVisible()) refresh();
+  });
   connect(runner_, &SimRunner::sceneRebuilt, this, [this] {
     for (auto* c : charts_) c->setQuantity(c->quantity());
     dirty_ = true;
@@ -278,11 +295,24 @@ PlotsPanel::PlotsPanel(Document* doc, SimRunner* runner, QWidget* parent)
       for (auto* c : charts_) c->setQuantity(c->quantity());
     dirty_ = true;
   });
-  timer_.setInterval(100);  // ~10 Hz
-  connect(&timer_, &QTimer::timeout, this, [this] {
-    if (dirty_ && isVisible()) refresh();
-  });
-  timer_.start();
+}
+
+void PlotsPanel::fitTimeLabel() {
+  // A fixed size keeps the 10 Hz text change from re-laying out the dock and the main
+  // window (Qt then repaints the dock separators and re-uploads most of the window).
+  const QFontMetrics fm(time_label_->font());
+  const QString widest = tr("t = %1 s (recorded)").arg(88888.888, 0, 'f', 3);
+  time_label_->setFixedSize(std::max(110, fm.horizontalAdvance(widest) + 8), time_label_->sizeHint().height());
+}
+
+void PlotsPanel::changeEvent(QEvent* e) {
+  QWidget::changeEvent(e);
+  if (e->type() == QEvent::FontChange) fitTimeLabel();
+}
+
+void PlotsPanel::showEvent(QShowEvent* e) {
+  QWidget::showEvent(e);
+  if (dirty_) refresh();
 }
 
 void PlotsPanel::refresh() {

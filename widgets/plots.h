@@ -1,8 +1,9 @@
 #pragma once
 // Plots of the recorded samples on a shared timeline (Qt Charts). Two chart slots show any
-// of the quantities; series are decimated to about one min/max pair per pixel column and
-// refreshed at ~10 Hz, not every frame (Qt Charts costs, design notes). The timeline
-// slider scrubs: the scene view then draws the recorded state at that time.
+// of the quantities; series are decimated to a min/max pair per two pixel columns (about a
+// point per column) and refreshed at 10 Hz (SimRunner::panelsDue), not every frame (Qt Charts
+// costs, design notes). The timeline slider scrubs: the scene view then draws the recorded
+// state at that time.
 #include <QComboBox>
 #include <QLabel>
 #include <QSlider>
@@ -69,9 +70,15 @@ class PlotsPanel : public QWidget {
   QComboBox* pick_[2];
   QSlider* timeline_;
   QLabel* time_label_;
-  QTimer timer_;
   bool dirty_ = true;
   double refresh_ms_ = 0;
+
+ protected:
+  void showEvent(QShowEvent* e) override;
+  void changeEvent(QEvent* e) override;
+
+ private:
+  void fitTimeLabel();
 };
 
 }  // namespace dal
