@@ -6,7 +6,6 @@
 #include <QCommandLineParser>
 #include <QFileInfo>
 #include <QMessageBox>
-#include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
 
@@ -16,9 +15,8 @@ namespace dal {
 
 int runGui(int argc, char** argv) {
   QApplication::setHighDpiScaleFactorRoundingPolicy(Qt::HighDpiScaleFactorRoundingPolicy::PassThrough);
-  QSurfaceFormat fmt;
-  fmt.setSamples(4);  // multisampled QOpenGLWidget: smooth lines with QPainter
-  QSurfaceFormat::setDefaultFormat(fmt);
+  // No multisampling in the default format: Qt would compose the whole window through a 4x
+  // surface on every frame. The scene view asks for its own samples (viewSamples()).
   QApplication app(argc, argv);
   QApplication::setApplicationName("DualArmLab");
   QApplication::setOrganizationName("DualArmLab");

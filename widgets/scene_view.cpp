@@ -3,8 +3,12 @@
 #include <QContextMenuEvent>
 #include <QMenu>
 #include <QMouseEvent>
+#include <QOffscreenSurface>
+#include <QOpenGLContext>
+#include <QOpenGLFunctions>
 #include <QPainter>
 #include <QPainterPath>
+#include <QSurfaceFormat>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -28,12 +32,33 @@ QColor mix(const QColor& a, const QColor& b, double t) {
 double deg(double rad) { return rad * 180.0 / M_PI; }
 }  // namespace
 
+int viewSamples() {
+  static const int samples = [] {
+    QOffscreenSurface surface;
+    surface.create();
+    QOpenGLContext ctx;
+    if (!ctx.create() || !ctx.makeCurrent(&surface)) return 4;
+    const QByteArray gl = reinterpret_cast<const char*>(ctx.functions()->glGetString(GL_RENDERER));
+    ctx.doneCurrent();
+    const bool software = gl.contains("llvmpipe") || gl.contains("softpipe") || gl.contains("Software Rasterizer");
+    return software ? 0 : 4;
+  }();
+  return samples;
+}
+
 SceneView::SceneView(Document* doc, SimRunner* runner, QWidget* parent)
     : QOpenGLWidget(parent), doc_(doc), runner_(runner) {
   setMouseTracking(true);
   setContextMenuPolicy(Qt::PreventContextMenu);  // right drag pans; menu on a right click
   setFocusPolicy(Qt::StrongFocus);
   setMinimumSize(320, 240);
+  // Multisampling (smooth QPainter lines) on this widget's framebuffer only. Asked for in the
+  // default surface format, it also made the window's own surface 4x multisampled, and Qt
+  // composes the whole window through that surface on every frame (Xvfb + llvmpipe: frame
+  // median 98 ms against 34 ms with the samples here, 21 ms with none).
+  QSurfaceFormat fmt = format();
+  fmt.setSamples(viewSamples());
+  setFormat(fmt);
   setToolTip(tr("Left drag: target, obstacles, bases, waypoints. Middle/right drag: pan. Wheel: zoom."));
   connect(runner_, &SimRunner::stepped, this, qOverload<>(&SceneView::update));
   connect(runner_, &SimRunner::scrubChanged, this, qOverload<>(&SceneView::update));

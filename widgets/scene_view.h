@@ -26,6 +26,11 @@ struct Overlays {
   bool hud = true;           ///< text read-out
 };
 
+/// Multisamples for a GL view's own framebuffer (QOpenGLWidget::setFormat; the window's
+/// surface stays single-sampled): 4, or none on a software rasterizer (llvmpipe, softpipe),
+/// where they quadruple the fill. Asks the GL implementation once.
+int viewSamples();
+
 class SceneView : public QOpenGLWidget {
   Q_OBJECT
  public:
