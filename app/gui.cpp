@@ -14,6 +14,7 @@
 namespace dal {
 
 int runGui(int argc, char** argv) {
+  reuseLargeAllocations();  // window-sized copies on every composed frame (see scene_view.h)
   QApplication::setHighDpiScaleFactorRoundingPolicy(Qt::HighDpiScaleFactorRoundingPolicy::PassThrough);
   // No multisampling in the default format: Qt would compose the whole window through a 4x
   // surface on every frame. The scene view asks for its own samples (viewSamples()).

@@ -12,6 +12,9 @@
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "core/control/path.h"
 
@@ -31,6 +34,13 @@ QColor mix(const QColor& a, const QColor& b, double t) {
 }
 double deg(double rad) { return rad * 180.0 / M_PI; }
 }  // namespace
+
+void reuseLargeAllocations() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // the most glibc allows: up to a 4K window's image
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);  // and do not hand the freed copies back at once
+#endif
+}
 
 int viewSamples() {
   static const int samples = [] {

@@ -26,6 +26,13 @@ struct Overlays {
   bool hud = true;           ///< text read-out
 };
 
+/// Keeps multi-megabyte allocations in the heap (glibc; call once, before QApplication).
+/// With a QOpenGLWidget in it, Qt 6.4 composes the window through GL and, on every frame in
+/// which other widgets repainted, copies the window-sized backing store twice (QImage::detach
+/// and the texture upload). glibc serves such copies with fresh mmaps, so each one faults in
+/// every page again: 45 ms of a 60 ms frame under Xvfb on these machines, 2 ms once reused.
+void reuseLargeAllocations();
+
 /// Multisamples for a GL view's own framebuffer (QOpenGLWidget::setFormat; the window's
 /// surface stays single-sampled): 4, or none on a software rasterizer (llvmpipe, softpipe),
 /// where they quadruple the fill. Asks the GL implementation once.
