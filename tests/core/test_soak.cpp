@@ -51,7 +51,9 @@
 //  - supervised() asserts it where "a feasible path exists": the preset's own path (the
 //    thesis's, which the supervised case keeps inside the limits), the supervisor forced on
 //    and the joint-limit task enabled below the absolute task throughout, with random
-//    obstacle moves, fault injections and clears.
+//    obstacle moves and hand-back toggles. No faults: locked joints stall the path, and the
+//    error they leave (seen 0.24 m after 5 s of four locked joints) is recovered like a
+//    jump once they clear, which is (a) again (seen: Baxter w0 0.175 rad past).
 #include <QtTest>
 
 #include <cmath>
@@ -144,7 +146,7 @@ uint32_t presetSeed(const std::string& name) {
 
 /// Stress: the whole edit stream. Supervised: the supervisor on and the joint-limit task
 /// enabled right below the absolute task throughout, the preset's own path (no target
-/// drags, no task toggles), with obstacle moves and fault injections and clears.
+/// drags, no task toggles, no faults), with obstacle moves and hand-back toggles.
 enum class Stream { Stress, Supervised };
 
 SoakResult soak(const Scene& preset, double seconds, uint32_t seed, Stream stream = Stream::Stress) {
@@ -165,8 +167,8 @@ SoakResult soak(const Scene& preset, double seconds, uint32_t seed, Stream strea
   for (int k = 0; k < steps; ++k) {
     if (k > 0 && k % every == 0) {
       Scene s = sim.scene();
-      static constexpr int kSupervisedEdits[] = {1, 5, 6};
-      const int what = stream == Stream::Stress ? static_cast<int>(rng() % 7) : kSupervisedEdits[rng() % 3];
+      static constexpr int kSupervisedEdits[] = {1, 7};
+      const int what = stream == Stream::Stress ? static_cast<int>(rng() % 7) : kSupervisedEdits[rng() % 2];
       try {
         switch (what) {
           case 0: {  // target drag, as the GUI makes it: over the next 0.5 s to a point
@@ -211,6 +213,11 @@ SoakResult soak(const Scene& preset, double seconds, uint32_t seed, Stream strea
             res.lastEdit = "fault";
             break;
           }
+          case 7:  // hand-back toggle (supervised stream only)
+            s.controller.hand_back = !s.controller.hand_back;
+            sim.setScene(s);
+            res.lastEdit = "hand back";
+            break;
           default:
             sim.clearFaults();
             res.lastEdit = "clear faults";
