@@ -1,13 +1,21 @@
-// Frame-time benchmark of the scene view (prints figures, asserts nothing): a 1280x800 main
-// window with every overlay on, the simulation running, ~300 frames. Reports the paint time
-// inside paintGL and the whole repaint (paint + GL composition), median / p95 / worst.
+// Frame-time benchmark of the main window (prints figures, asserts nothing): 1280x800 with
+// every dock and every overlay on, the GUI's own process setup. Two measurements:
+//  - driven: 300 frames back to back, each 1/60 s of simulated time and one repaint. A frame
+//    lasts from one new scene image on screen to the next (QOpenGLWidget::frameSwapped after
+//    paintGL), so it holds the simulation, the QPainter scene, dock repaints (panels, plots)
+//    and Qt's GL composition of the whole window; frames with dock repaints are also shown
+//    on their own. DAL_BENCH_VERBOSE=1 names the widgets repainted in each frame.
+//  - live: the simulation playing on its own timers for 5 s, as in the GUI: the frame
+//    interval a user sees, and the simulated time against the wall time (the fixed dt does
+//    not follow the frame rate).
 // Run: xvfb-run -a -s "-screen 0 1280x800x24" widgets_bench_frames [scene.json] [frames]
 #include <QApplication>
 #include <QDockWidget>
 #include <QElapsedTimer>
-#include <QSurfaceFormat>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <sys/resource.h>
 
 #include "widgets/main_window.h"
 
@@ -18,45 +26,129 @@ void report(const char* what, std::vector<double> v) {
   if (v.empty()) return;
   std::sort(v.begin(), v.end());
   const auto at = [&](double f) { return v[std::min(v.size() - 1, static_cast<size_t>(f * v.size()))]; };
-  std::printf("%-28s median %6.2f ms   p95 %6.2f ms   worst %6.2f ms   (%zu frames)\n", what, at(0.5), at(0.95),
+  std::printf("%-30s median %6.2f ms   p95 %6.2f ms   worst %6.2f ms   (%zu frames)\n", what, at(0.5), at(0.95),
               v.back(), v.size());
 }
 
-// Drives `frames` frames: one 60 Hz frame of simulated time, update(), then the event loop
-// until paintGL has run; the wall time of the whole iteration is the frame time.
-void run(QApplication& app, MainWindow& w, int frames, const char* label) {
+// CPU time of the whole process (every thread), ms: unlike wall time, it hardly depends on
+// what else the machine runs.
+double cpuMs() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
+}
+
+// Notes whether any widget other than the scene view got a paint event (a dock repaint).
+struct DockPaints : QObject {
+  QWidget* view;
+  bool seen = false;
+  const bool verbose = qEnvironmentVariableIsSet("DAL_BENCH_VERBOSE");  // names the repainted widgets
+  explicit DockPaints(QWidget* v) : view(v) {}
+  bool eventFilter(QObject* o, QEvent* e) override {
+    if (e->type() == QEvent::Paint && o != view) {
+      seen = true;
+      if (verbose) std::printf("    paint %s %s\n", o->metaObject()->className(), qPrintable(o->objectName()));
+    }
+    return false;
+  }
+};
+
+// A frame ends when the window that holds a new scene-view image is on screen: the first
+// frameSwapped after paintGL (compositions without a new scene image, dock-only repaints,
+// only lengthen the interval to the next frame).
+struct FrameClock {
+  QElapsedTimer clock;
+  bool painted = false;
+  std::vector<double> swaps;  ///< ms on the clock of each frame's swap
+  QMetaObject::Connection drawn, shown;
+  explicit FrameClock(SceneView* v) {
+    clock.start();
+    drawn = QObject::connect(v, &SceneView::frameDrawn, v, [this](double) { painted = true; });
+    shown = QObject::connect(v, &QOpenGLWidget::frameSwapped, v, [this] {
+      if (!painted) return;
+      painted = false;
+      swaps.push_back(clock.nsecsElapsed() * 1e-6);
+    });
+  }
+  std::vector<double> intervals() const {
+    std::vector<double> d;
+    for (size_t i = 1; i < swaps.size(); ++i) d.push_back(swaps[i] - swaps[i - 1]);
+    return d;
+  }
+  ~FrameClock() {
+    QObject::disconnect(drawn);
+    QObject::disconnect(shown);
+  }
+  double now() const { return clock.nsecsElapsed() * 1e-6; }
+};
+
+void driven(QApplication& app, MainWindow& w, int frames, const char* label) {
   SimRunner* r = w.runner();
+  r->setPlaying(false);
   r->reset();
   const int steps_per_frame = std::max(1, static_cast<int>(std::lround(1.0 / 60 / r->sim()->scene().dt)));
   for (int i = 0; i < 20; ++i) app.processEvents();
   w.nullSpace()->refresh();
   w.view()->clearFrameTimes();
-  std::vector<double> sim, total;
-  QElapsedTimer t;
+  FrameClock fc(w.view());
+  DockPaints docks(w.view());
+  app.installEventFilter(&docks);
+  std::vector<double> sim, frame, plain, with_docks;
+  const double cpu0 = cpuMs();
+  fc.swaps.push_back(fc.now());
   for (int f = 0; f < frames; ++f) {
-    t.start();
+    const double t0 = fc.now();
     for (int k = 0; k < steps_per_frame; ++k) r->sim()->step();
-    sim.push_back(t.nsecsElapsed() * 1e-6);
+    sim.push_back(fc.now() - t0);
+    const size_t n = fc.swaps.size();
     emit r->stepped();
-    const size_t before = w.view()->frameTimes().size();
     w.view()->update();
-    while (w.view()->frameTimes().size() == before) app.processEvents(QEventLoop::AllEvents, 5);
-    total.push_back(t.nsecsElapsed() * 1e-6);
+    QElapsedTimer guard;  // should nothing repaint
+    guard.start();
+    while (fc.swaps.size() == n && guard.elapsed() < 2000) app.processEvents(QEventLoop::WaitForMoreEvents, 20);
+    frame.push_back(fc.swaps.back() - fc.swaps[n - 1]);
+    (docks.seen ? with_docks : plain).push_back(frame.back());
+    if (docks.verbose) std::printf("  frame %d: %.2f ms\n", f, frame.back());
+    docks.seen = false;
   }
-  std::printf("%s: view %dx%d in a %dx%d window, all overlays on, %s\n", label, w.view()->width(), w.view()->height(),
-              w.width(), w.height(), qPrintable(QString::fromStdString(r->sim()->scene().name)));
-  report("  paintGL (QPainter)", w.view()->frameTimes());
+  const double cpu = (cpuMs() - cpu0) / frames;
+  app.removeEventFilter(&docks);
+  std::printf("%s: view %dx%d (%d samples) in a %dx%d window, all overlays on, %s\n", label, w.view()->width(),
+              w.view()->height(), viewSamples(), w.width(), w.height(),
+              qPrintable(QString::fromStdString(r->sim()->scene().name)));
+  report("  paintGL (QPainter, CPU)", w.view()->frameTimes());
   report("  simulation (1/60 s)", sim);
-  report("  frame (sim+paint+compose)", total);
+  report("  frame (swap to swap)", frame);
+  report("    without dock repaints", plain);
+  report("    with dock repaints", with_docks);
+  std::printf("  CPU per frame, all threads of this process (llvmpipe's too, not Xvfb's): %.2f ms\n", cpu);
+}
+
+void live(QApplication& app, MainWindow& w, double seconds) {
+  SimRunner* r = w.runner();
+  r->reset();
+  for (int i = 0; i < 20; ++i) app.processEvents();
+  FrameClock fc(w.view());
+  const double t0 = r->sim()->t();
+  const int s0 = r->sim()->steps();
+  QElapsedTimer wall;
+  wall.start();
+  r->setPlaying(true);
+  while (wall.elapsed() < seconds * 1000) app.processEvents(QEventLoop::WaitForMoreEvents, 20);
+  r->setPlaying(false);
+  const std::vector<double> intervals = fc.intervals();
+  const double elapsed = wall.nsecsElapsed() * 1e-9;
+  const Simulation* sim = r->sim();
+  std::printf("live, playing %.1f s: %zu frames (%.1f per second)\n", elapsed, intervals.size() + 1,
+              (intervals.size() + 1) / elapsed);
+  report("  frame interval", intervals);
+  std::printf("  simulated %.3f s in %.3f s wall (speed %gx): %d steps of the fixed dt = %g s\n", sim->t() - t0,
+              elapsed, r->speed(), sim->steps() - s0, sim->scene().dt);
 }
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (qEnvironmentVariableIsSet("DAL_BENCH_SWAP0")) {
-    QSurfaceFormat f;
-    f.setSwapInterval(0);
-    QSurfaceFormat::setDefaultFormat(f);
-  }
+  reuseLargeAllocations();  // as the GUI does (app/gui.cpp)
   QApplication app(argc, argv);
   QCoreApplication::setOrganizationName("DualArmLabBench");
   const QString scene = argc > 1 ? argv[1] : MainWindow::scenesDir() + "/sandbox.json";
@@ -65,10 +157,12 @@ int main(int argc, char** argv) {
   w.resize(1280, 800);
   w.show();
   if (!w.openFile(scene)) return 1;
-  Overlays all;  // every overlay on (the defaults), ghosts included
+  w.show3D(false);  // the planar view is the one with the overlays
+  Overlays all;     // every overlay on (the defaults), ghosts included
   w.view()->setOverlays(all);
-  run(app, w, frames, "main window with docks");
-  // Plots refresh cost (every 100 ms in the GUI).
+  driven(app, w, frames, "main window with docks");
+  live(app, w, 5);
+  // Plots refresh cost (on the 10 Hz panel tick in the GUI).
   std::vector<double> plots;
   for (int i = 0; i < 30; ++i) {
     w.plots()->refresh();
@@ -77,6 +171,6 @@ int main(int argc, char** argv) {
   report("  plots refresh (2 charts)", plots);
   for (QDockWidget* d : w.findChildren<QDockWidget*>()) d->hide();
   for (int i = 0; i < 20; ++i) app.processEvents();
-  run(app, w, frames, "scene view alone");
+  driven(app, w, frames, "scene view alone");
   return 0;
 }

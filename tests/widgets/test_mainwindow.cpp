@@ -2,9 +2,11 @@
 // simulation, panel switches reach the controller, undo restores, files round-trip, bad files
 // are refused with a dialog naming the file, and the framebuffer is not blank.
 #include <QDir>
+#include <QElapsedTimer>
 #include <QMessageBox>
 #include <QSet>
 #include <QTemporaryDir>
+#include <QThread>
 #include <QtTest>
 
 #include "core/io/scene_io.h"
@@ -26,6 +28,16 @@ Vec3 masterEe(MainWindow& w) {
   const Simulation* sim = w.runner()->sim();
   return sim->controller().chain(sim->scene().master).ee.translation();
 }
+
+// Counts the paint events a widget receives.
+struct PaintCounter : QObject {
+  int* count;
+  PaintCounter(QWidget* w, int* n) : count(n) { w->installEventFilter(this); }
+  bool eventFilter(QObject*, QEvent* e) override {
+    if (e->type() == QEvent::Paint) ++*count;
+    return false;
+  }
+};
 
 // Shows the window and opens a scene; QVERIFY-friendly.
 bool openWindow(MainWindow& w, const QString& file) {
@@ -262,6 +274,60 @@ class TestMainWindow : public QObject {
     QVERIFY(scrub != w.view()->grabFramebuffer());  // the recorded arms are drawn elsewhere
     QTest::keyClick(w.view(), Qt::Key_R);
     QCOMPARE(w.runner()->sim()->steps(), 0);
+  }
+
+  // Docks follow the run on the 10 Hz panel tick, not on every step: a dock repainting with
+  // every frame makes Qt repaint and re-upload the window around the GL view each frame.
+  void docksRefreshAtPanelRate() {
+    MainWindow w;
+    QVERIFY(openWindow(w, kScene));
+    auto* bars = w.nullSpace()->findChild<LevelBars*>();
+    QVERIFY(bars);
+    int bar_paints = 0;
+    PaintCounter counter(bars, &bar_paints);
+    w.view()->clearFrameTimes();
+    QElapsedTimer clock;
+    clock.start();
+    const int steps = 40;
+    for (int i = 0; i < steps; ++i) {
+      w.runner()->stepOnce();
+      QTest::qWait(5);
+    }
+    const double ticks = clock.elapsed() / double(SimRunner::kPanelIntervalMs);
+    QVERIFY2(bar_paints <= ticks + 2, qPrintable(QString("%1 bar repaints in %2 panel ticks").arg(bar_paints).arg(ticks)));
+    QVERIFY(static_cast<int>(w.view()->frameTimes().size()) > bar_paints);
+    // ...and they catch up within a tick.
+    const int n = static_cast<int>(w.runner()->sim()->samples().size());
+    QTRY_COMPARE(w.plots()->timeline()->maximum(), n);
+    QTRY_VERIFY(w.nullSpace()->findChild<QTableWidget*>()->rowCount() > 0);
+  }
+
+  // The simulation steps at the scene's dt against the wall clock, whatever the frame rate:
+  // with every frame made 30 ms slower it still covers the wall time, in whole steps.
+  void simulationIgnoresFrameRate() {
+    MainWindow w;
+    QVERIFY(openWindow(w, kScene));
+    connect(w.view(), &SceneView::frameDrawn, &w, [](double) { QThread::msleep(30); });
+    const Simulation* sim = w.runner()->sim();
+    QElapsedTimer wall;
+    wall.start();
+    w.runner()->setPlaying(true);
+    QTest::qWait(1000);
+    w.runner()->setPlaying(false);
+    const double elapsed = wall.elapsed() * 1e-3;
+    QVERIFY2(sim->t() > 0.75 * elapsed && sim->t() < elapsed + 0.02,
+             qPrintable(QString("simulated %1 s in %2 s").arg(sim->t()).arg(elapsed)));
+    QCOMPARE(sim->t(), sim->steps() * sim->scene().dt);
+    QVERIFY(w.view()->frameTimes().size() < 0.9 * elapsed / 0.030 + 5);  // the frames were slow
+  }
+
+  // The window grab (--screenshot, README) holds the GL scene, not just its background.
+  void windowGrabShowsTheScene() {
+    MainWindow w;
+    QVERIFY(openWindow(w, kScene));
+    for (int i = 0; i < 5; ++i) w.runner()->stepOnce();
+    const QImage img = w.view()->grab().toImage();
+    QVERIFY2(distinctColours(img) > 60, qPrintable(QString("only %1 colours").arg(distinctColours(img))));
   }
 
   void exportsWriteFiles() {
