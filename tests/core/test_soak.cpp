@@ -51,7 +51,10 @@
 //  - supervised() asserts it where "a feasible path exists": the preset's own path (the
 //    thesis's, which the supervised case keeps inside the limits), the supervisor forced on
 //    and the joint-limit task enabled below the absolute task throughout, with random
-//    obstacle moves and hand-back toggles. No faults: locked joints stall the path, and the
+//    obstacle moves (the spatial presets have none: an hour of their looped path). No
+//    hand-back toggles: that extension frees w0's slot once it leaves its zone, so (b)
+//    lets w1 pass its limit in Baxter Case III itself (0.026 rad; its lesson says so).
+//    No faults: locked joints stall the path, and the
 //    error they leave (seen 0.24 m after 5 s of four locked joints) is recovered like a
 //    jump once they clear, which is (a) again (seen: Baxter w0 0.175 rad past).
 #include <QtTest>
@@ -146,7 +149,7 @@ uint32_t presetSeed(const std::string& name) {
 
 /// Stress: the whole edit stream. Supervised: the supervisor on and the joint-limit task
 /// enabled right below the absolute task throughout, the preset's own path (no target
-/// drags, no task toggles, no faults), with obstacle moves and hand-back toggles.
+/// drags, no task toggles, no faults), with obstacle moves.
 enum class Stream { Stress, Supervised };
 
 SoakResult soak(const Scene& preset, double seconds, uint32_t seed, Stream stream = Stream::Stress) {
@@ -167,8 +170,7 @@ SoakResult soak(const Scene& preset, double seconds, uint32_t seed, Stream strea
   for (int k = 0; k < steps; ++k) {
     if (k > 0 && k % every == 0) {
       Scene s = sim.scene();
-      static constexpr int kSupervisedEdits[] = {1, 7};
-      const int what = stream == Stream::Stress ? static_cast<int>(rng() % 7) : kSupervisedEdits[rng() % 2];
+      const int what = stream == Stream::Stress ? static_cast<int>(rng() % 7) : 1;
       try {
         switch (what) {
           case 0: {  // target drag, as the GUI makes it: over the next 0.5 s to a point
@@ -213,11 +215,6 @@ SoakResult soak(const Scene& preset, double seconds, uint32_t seed, Stream strea
             res.lastEdit = "fault";
             break;
           }
-          case 7:  // hand-back toggle (supervised stream only)
-            s.controller.hand_back = !s.controller.hand_back;
-            sim.setScene(s);
-            res.lastEdit = "hand back";
-            break;
           default:
             sim.clearFaults();
             res.lastEdit = "clear faults";
