@@ -8,6 +8,7 @@
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QFontMetrics>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -75,7 +76,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   auto* dNull = dock(tr("Null space"), null_, Qt::RightDockWidgetArea);
   auto* dLesson = dock(tr("Lesson"), lesson_, Qt::RightDockWidgetArea);
   auto* dPlots = dock(tr("Plots"), plots_, Qt::BottomDockWidgetArea);
-  auto* dReplay = dock(tr("Replay"), replay_, Qt::RightDockWidgetArea);
+  auto* dReplay = dock(tr("Replay"), replay_, Qt::RightDockWidgetArea, true);  // scrolls: fits 800 px
   tabifyDockWidget(dCtl, dFault);
   dCtl->raise();
   tabifyDockWidget(dNull, dLesson);
@@ -85,6 +86,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   resizeDocks({dPlots}, {240}, Qt::Vertical);
 
   frame_label_ = new QLabel(this);
+  fitFrameLabel();
   status_label_ = new QLabel(this);
   statusBar()->addWidget(status_label_, 1);
   statusBar()->addPermanentWidget(frame_label_);
@@ -214,6 +216,14 @@ bool MainWindow::exportPlot(int i, const QString& path) {
   return c->grab().save(path);
 }
 
+void MainWindow::fitFrameLabel() {
+  // Fixed size: a label whose text changes re-lays out the status bar and the window, which
+  // repaints the dock separators and re-uploads that band of the GL-composited window.
+  const QFontMetrics fm(QApplication::font());
+  const QString widest = tr("paint %1 ms | plots %2 ms").arg(888.8, 0, 'f', 1).arg(888.8, 0, 'f', 1);
+  frame_label_->setFixedSize(fm.horizontalAdvance(widest) + 8, fm.height() + 2);
+}
+
 void MainWindow::show3D(bool on) {
   central_->setCurrentWidget(on ? static_cast<QWidget*>(view3d_) : static_cast<QWidget*>(view_));
   if (view3d_action_) {
@@ -243,6 +253,7 @@ void MainWindow::setUiScale(double s) {
   QFont f = QApplication::font();
   f.setPointSizeF(base_font_pt_ * ui_scale_);
   QApplication::setFont(f);
+  fitFrameLabel();
   view_->setFontScale(ui_scale_);
   view3d_->setFontScale(ui_scale_);
 }

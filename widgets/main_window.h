@@ -85,6 +85,7 @@ class MainWindow : public QMainWindow {
   void updatePresetsMenu();
   void updateTitle();
   bool confirmDiscard();
+  void fitFrameLabel();
 
   Document* doc_;
   SimRunner* runner_;

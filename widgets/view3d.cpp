@@ -2,6 +2,7 @@
 
 #include <QMouseEvent>
 #include <QPainter>
+#include <QSurfaceFormat>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -113,6 +114,9 @@ void drawLabel(QPainter& p, const QFont& f, const QPointF& baseline, const QStri
 
 View3D::View3D(Document* doc, SimRunner* runner, QWidget* parent)
     : QOpenGLWidget(parent), doc_(doc), runner_(runner) {
+  QSurfaceFormat fmt = format();
+  fmt.setSamples(viewSamples());  // as the 2D view: multisampled unless software GL
+  setFormat(fmt);
   setMinimumSize(320, 240);
   setFocusPolicy(Qt::StrongFocus);
   setToolTip(tr("3D view. Left drag on the red target: move it on the task plane (grey square). "
