@@ -364,6 +364,12 @@ void TestSoak::supervised_data() {
     if (!jl || jl->joints.empty()) continue;
     jl->enabled = true;
     if (!jlBelowAbsolute(s)) continue;  // the arrangement (5.16) is written for
+    // A preset that exists to show a limit being passed (joint_limits_case_III_recursive:
+    // the strict form gives the thesis's Case III violation) has no feasible path.
+    const bool showsViolation = std::any_of(s.expectations.begin(), s.expectations.end(), [](const Expectation& e) {
+      return e.metric.rfind("max_joint_limit_violation", 0) == 0 && e.min && *e.min > 0;
+    });
+    if (showsViolation) continue;
     QTest::newRow(fs::path(f).stem().string().c_str()) << QString::fromStdString(f);
   }
 }
