@@ -350,10 +350,8 @@ void View3D::drawGrid(double z) {
   drawLines({Vec3(0, 0, z), Vec3(0, 0, z + 0.2)}, QColor(40, 70, 200), GL_LINES);
 }
 
-void View3D::drawChain(const RobotModel& m, const Pose& base, const double* q, const QColor& link,
+void View3D::drawChain(const RobotModel& m, const Pose& base, const ChainData& d, const QColor& link,
                        const std::vector<QColor>& joint_colours) {
-  ChainData d;
-  forwardKinematics(m, base, q, d);
   double reach = 0;
   for (const DHRow& r : m.dh) reach += std::abs(r.a) + std::abs(r.d);
   const double r = std::clamp(0.035 * reach, 0.012, 0.045);
@@ -439,8 +437,8 @@ void View3D::drawLive() {
       }
       if (ov.sns && sat) jc[j] = kLimit;
     }
-    drawChain(m, s.arms[a].base, q.data() + off, kArm[a], jc);
     forwardKinematics(m, s.arms[a].base, q.data() + off, ch[a]);
+    drawChain(m, s.arms[a].base, ch[a], kArm[a], jc);
     off += m.dof();
   }
   if (s.dualArm()) drawCylinder(ch[0].ee.translation(), ch[1].ee.translation(), 0.012, kObject);  // the grasp
@@ -533,7 +531,9 @@ void View3D::drawReplay() {
       const double v = pt.q[off + j];
       if (!js.continuous && (v <= js.lower + 1e-9 || v >= js.upper - 1e-9)) jc[j] = kLimit;
     }
-    drawChain(m, Pose::Identity(), pt.q.data() + off, kArm[a % 2], jc);
+    ChainData d;
+    forwardKinematics(m, Pose::Identity(), pt.q.data() + off, d);
+    drawChain(m, Pose::Identity(), d, kArm[a % 2], jc);
     off += m.dof();
     if (a < rs.ee_path.size()) drawLines(rs.ee_path[a], kArm[a % 2].lighter(130), GL_LINE_STRIP);
   }

@@ -87,7 +87,8 @@ class View3D : public QOpenGLWidget, protected QOpenGLFunctions {
   void drawCylinder(const Vec3& a, const Vec3& b, double r, const QColor& col);
   void drawEllipsoid(const Vec3& c, const Vec3& axes, const Mat3& dirs, const QColor& col);
   void drawLines(const std::vector<Vec3>& pts, const QColor& col, GLenum mode);
-  void drawChain(const RobotModel& m, const Pose& base, const double* q, const QColor& link,
+  /// `d`: the chain's frames from forwardKinematics (the caller keeps them for the object).
+  void drawChain(const RobotModel& m, const Pose& base, const ChainData& d, const QColor& link,
                  const std::vector<QColor>& joint_colours);
   void drawGrid(double z);
   void drawLive();

@@ -307,13 +307,18 @@ class TestSoak : public QObject {
   void supervised();
 };
 
-void TestSoak::presets_data() {
-  QTest::addColumn<QString>("file");
+/// Every scenes/*.json, sorted.
+std::vector<std::string> presetFiles() {
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(DAL_SCENES_DIR))
     if (e.path().extension() == ".json") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
-  for (const auto& f : files) QTest::newRow(fs::path(f).stem().string().c_str()) << QString::fromStdString(f);
+  return files;
+}
+
+void TestSoak::presets_data() {
+  QTest::addColumn<QString>("file");
+  for (const auto& f : presetFiles()) QTest::newRow(fs::path(f).stem().string().c_str()) << QString::fromStdString(f);
 }
 
 void TestSoak::presets() {
@@ -352,11 +357,7 @@ void TestSoak::presets() {
 
 void TestSoak::supervised_data() {
   QTest::addColumn<QString>("file");
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(DAL_SCENES_DIR))
-    if (e.path().extension() == ".json") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
-  for (const auto& f : files) {
+  for (const auto& f : presetFiles()) {
     Scene s = loadScene(f).scene;
     TaskSpec* jl = nullptr;
     for (TaskSpec& t : s.tasks)
