@@ -7,6 +7,7 @@
 #include <QSet>
 #include <QTemporaryDir>
 #include <QThread>
+#include <QSignalSpy>
 #include <QtTest>
 
 #include "core/io/scene_io.h"
@@ -286,15 +287,17 @@ class TestMainWindow : public QObject {
     int bar_paints = 0;
     PaintCounter counter(bars, &bar_paints);
     w.view()->clearFrameTimes();
-    QElapsedTimer clock;
-    clock.start();
+    // Count the ticks the runner really emitted (a wall-clock estimate is load-dependent).
+    QSignalSpy ticks(w.runner(), &SimRunner::panelsDue);
     const int steps = 40;
     for (int i = 0; i < steps; ++i) {
       w.runner()->stepOnce();
       QTest::qWait(5);
     }
-    const double ticks = clock.elapsed() / double(SimRunner::kPanelIntervalMs);
-    QVERIFY2(bar_paints <= ticks + 2, qPrintable(QString("%1 bar repaints in %2 panel ticks").arg(bar_paints).arg(ticks)));
+    // One repaint per tick, plus an expose or layout pass of the freshly shown dock.
+    QVERIFY2(bar_paints <= ticks.count() + 2,
+             qPrintable(QString("%1 bar repaints in %2 panel ticks").arg(bar_paints).arg(ticks.count())));
+    QVERIFY(ticks.count() < steps);
     QVERIFY(static_cast<int>(w.view()->frameTimes().size()) > bar_paints);
     // ...and they catch up within a tick.
     const int n = static_cast<int>(w.runner()->sim()->samples().size());
