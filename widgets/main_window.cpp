@@ -186,10 +186,14 @@ bool MainWindow::exportScene(const QString& path) {
 }
 
 QImage MainWindow::grabWindowImage() {
+  // QWidget::grab paints the widgets only; the scene view is a GL window of its own, so its
+  // frame is laid over the place it occupies.
   QImage img = grab().toImage();
-  if (is3D()) {
+  GlHost* v = is3D() ? static_cast<GlHost*>(view3d_) : static_cast<GlHost*>(view_);
+  const QImage frame = v->grabFramebuffer();
+  if (!frame.isNull()) {
     QPainter p(&img);
-    p.drawImage(QRect(view3d_->mapTo(this, QPoint(0, 0)), view3d_->size()), view3d_->grabFramebuffer());
+    p.drawImage(QRect(v->mapTo(this, QPoint(0, 0)), v->size()), frame);
   }
   return img;
 }

@@ -57,18 +57,12 @@ int viewSamples() {
 }
 
 SceneView::SceneView(Document* doc, SimRunner* runner, QWidget* parent)
-    : QOpenGLWidget(parent), doc_(doc), runner_(runner) {
+    : GlHost(parent), doc_(doc), runner_(runner) {
   setMouseTracking(true);
   setContextMenuPolicy(Qt::PreventContextMenu);  // right drag pans; menu on a right click
   setFocusPolicy(Qt::StrongFocus);
   setMinimumSize(320, 240);
-  // Multisampling (smooth QPainter lines) on this widget's framebuffer only. Asked for in the
-  // default surface format, it also made the window's own surface 4x multisampled, and Qt
-  // composes the whole window through that surface on every frame (Xvfb + llvmpipe: frame
-  // median 98 ms against 34 ms with the samples here, 21 ms with none).
-  QSurfaceFormat fmt = format();
-  fmt.setSamples(viewSamples());
-  setFormat(fmt);
+  setSamples(viewSamples());  // smooth QPainter lines, unless the GL is software
   setToolTip(tr("Left drag: target, obstacles, bases, waypoints. Middle/right drag: pan. Wheel: zoom."));
   connect(runner_, &SimRunner::stepped, this, qOverload<>(&SceneView::update));
   connect(runner_, &SimRunner::scrubChanged, this, qOverload<>(&SceneView::update));
@@ -148,12 +142,10 @@ Vec3 SceneView::targetPoint() const {
   return p;
 }
 
-void SceneView::initializeGL() {}
-
 void SceneView::paintGL() {
   frame_clock_.start();
   if (!fitted_) fitScene();
-  QPainter p(this);
+  QPainter p(paintDevice());
   paintScene(p);
   p.end();
   const double ms = frame_clock_.nsecsElapsed() * 1e-6;
@@ -746,7 +738,7 @@ void SceneView::keyPressEvent(QKeyEvent* e) {
     deleteSelected();
     return;
   }
-  QOpenGLWidget::keyPressEvent(e);
+  GlHost::keyPressEvent(e);
 }
 
 }  // namespace dal

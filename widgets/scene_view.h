@@ -1,15 +1,15 @@
 #pragma once
-// The scene view: a QOpenGLWidget painted with QPainter (it owns only GL state, as in Qt's
-// hellogl2; geometry comes from the Scene and every number from the Simulation's report).
+// The scene view: an OpenGL surface (GlHost) painted with QPainter; geometry comes from the
+// Scene and every number from the Simulation's report.
 // Pan: middle or right drag. Zoom: wheel, about the cursor. Left drag moves the target,
 // obstacles, bases and waypoints through the Document (one undo step per drag).
 #include <QElapsedTimer>
-#include <QOpenGLWidget>
 #include <optional>
 #include <vector>
 
 #include "core/sim/simulation.h"
 #include "widgets/document.h"
+#include "widgets/gl_host.h"
 #include "widgets/sim_runner.h"
 
 namespace dal {
@@ -27,18 +27,16 @@ struct Overlays {
 };
 
 /// Keeps multi-megabyte allocations in the heap (glibc; call once, before QApplication).
-/// With a QOpenGLWidget in it, Qt 6.4 composes the window through GL and, on every frame in
-/// which other widgets repainted, copies the window-sized backing store twice (QImage::detach
-/// and the texture upload). glibc serves such copies with fresh mmaps, so each one faults in
-/// every page again: 45 ms of a 60 ms frame under Xvfb on these machines, 2 ms once reused.
+/// Window-sized images (dock repaints, grabs, the 3D view's read-out) are otherwise served
+/// with fresh mmaps, each one faulting in every page again: with a QOpenGLWidget composing
+/// the window this was 45 ms of a 60 ms frame under Xvfb, 2 ms once reused.
 void reuseLargeAllocations();
 
-/// Multisamples for a GL view's own framebuffer (QOpenGLWidget::setFormat; the window's
-/// surface stays single-sampled): 4, or none on a software rasterizer (llvmpipe, softpipe),
-/// where they quadruple the fill. Asks the GL implementation once.
+/// Multisamples for a GL view's surface: 4, or none on a software rasterizer (llvmpipe,
+/// softpipe), where they quadruple the fill. Asks the GL implementation once.
 int viewSamples();
 
-class SceneView : public QOpenGLWidget {
+class SceneView : public GlHost {
   Q_OBJECT
  public:
   SceneView(Document* doc, SimRunner* runner, QWidget* parent = nullptr);
@@ -74,7 +72,6 @@ class SceneView : public QOpenGLWidget {
   void status(const QString& text);
 
  protected:
-  void initializeGL() override;
   void paintGL() override;
   void mousePressEvent(QMouseEvent* e) override;
   void mouseMoveEvent(QMouseEvent* e) override;

@@ -113,10 +113,8 @@ void drawLabel(QPainter& p, const QFont& f, const QPointF& baseline, const QStri
 }  // namespace
 
 View3D::View3D(Document* doc, SimRunner* runner, QWidget* parent)
-    : QOpenGLWidget(parent), doc_(doc), runner_(runner) {
-  QSurfaceFormat fmt = format();
-  fmt.setSamples(viewSamples());  // as the 2D view: multisampled unless software GL
-  setFormat(fmt);
+    : GlHost(parent), doc_(doc), runner_(runner) {
+  setSamples(viewSamples());  // as the 2D view: multisampled unless software GL
   setMinimumSize(320, 240);
   setFocusPolicy(Qt::StrongFocus);
   setToolTip(tr("3D view. Left drag on the red target: move it on the task plane (grey square). "
@@ -372,7 +370,7 @@ void View3D::paintGL() {
   if (!fitted_) fitScene();
   // Raw GL inside begin/endNativePainting, so QPainter's GL engine restores its own state
   // before the read-out is painted over the shaded scene.
-  QPainter p(this);
+  QPainter p(paintDevice());
   p.beginNativePainting();
   glClearColor(kBg.redF(), kBg.greenF(), kBg.blueF(), 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);

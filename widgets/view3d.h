@@ -10,7 +10,6 @@
 #include <QOpenGLBuffer>
 #include <QOpenGLFunctions>
 #include <QOpenGLShaderProgram>
-#include <QOpenGLWidget>
 #include <memory>
 #include <vector>
 
@@ -29,7 +28,7 @@ struct ReplayState {
   int index = 0;                            ///< point shown
 };
 
-class View3D : public QOpenGLWidget, protected QOpenGLFunctions {
+class View3D : public GlHost, protected QOpenGLFunctions {
   Q_OBJECT
  public:
   View3D(Document* doc, SimRunner* runner, QWidget* parent = nullptr);

@@ -1,4 +1,4 @@
-# Widget suites: real windows with a QOpenGLWidget, so they run under Xvfb (Qt 6.4's
+# Widget suites: real windows with GL scene views, so they run under Xvfb (Qt 6.4's
 # offscreen platform cannot create GL contexts).
 set(CMAKE_AUTOMOC ON)
 find_program(DAL_XVFB_RUN xvfb-run)
@@ -24,3 +24,4 @@ target_link_libraries(widgets_bench_frames PRIVATE dal_widgets)
 target_compile_definitions(widgets_bench_frames PRIVATE DAL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
 dal_add_widget_test(test_recovery)
 dal_add_widget_test(test_view3d)
+dal_add_widget_test(test_gl_host)

@@ -1,9 +1,9 @@
 // Frame-time benchmark of the main window (prints figures, asserts nothing): 1280x800 with
 // every dock and every overlay on, the GUI's own process setup. Two measurements:
 //  - driven: 300 frames back to back, each 1/60 s of simulated time and one repaint. A frame
-//    lasts from one new scene image on screen to the next (QOpenGLWidget::frameSwapped after
+//    lasts from one new scene image on screen to the next (GlHost::frameSwapped after
 //    paintGL), so it holds the simulation, the QPainter scene, dock repaints (panels, plots)
-//    and Qt's GL composition of the whole window; frames with dock repaints are also shown
+//    and the window's raster flush; frames with dock repaints are also shown
 //    on their own. DAL_BENCH_VERBOSE=1 names the widgets repainted in each frame.
 //  - live: the simulation playing on its own timers for 5 s, as in the GUI: the frame
 //    interval a user sees, and the simulated time against the wall time (the fixed dt does
@@ -64,7 +64,7 @@ struct FrameClock {
   explicit FrameClock(SceneView* v) {
     clock.start();
     drawn = QObject::connect(v, &SceneView::frameDrawn, v, [this](double) { painted = true; });
-    shown = QObject::connect(v, &QOpenGLWidget::frameSwapped, v, [this] {
+    shown = QObject::connect(v, &GlHost::frameSwapped, v, [this] {
       if (!painted) return;
       painted = false;
       swaps.push_back(clock.nsecsElapsed() * 1e-6);

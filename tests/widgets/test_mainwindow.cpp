@@ -329,7 +329,8 @@ class TestMainWindow : public QObject {
     MainWindow w;
     QVERIFY(openWindow(w, kScene));
     for (int i = 0; i < 5; ++i) w.runner()->stepOnce();
-    const QImage img = w.view()->grab().toImage();
+    const QImage win = w.grabWindowImage();
+    const QImage img = win.copy(QRect(w.view()->mapTo(&w, QPoint(0, 0)), w.view()->size()));
     QVERIFY2(distinctColours(img) > 60, qPrintable(QString("only %1 colours").arg(distinctColours(img))));
   }
 
