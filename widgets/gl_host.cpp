@@ -66,6 +66,14 @@ class GlHost::Surface : public QWindow {
   void doneCurrent() {
     if (ctx_) ctx_->doneCurrent();
   }
+  /// One frame at the next pass of the event loop, however often it is asked for. Not
+  /// QWindow::requestUpdate: on xcb without a compositor's frame sync that waits a 5 ms
+  /// timer first, which beat against the simulation's 10 ms tick into uneven frames.
+  void schedule() {
+    if (scheduled_) return;
+    scheduled_ = true;
+    QCoreApplication::postEvent(this, new QEvent(QEvent::UpdateRequest), Qt::LowEventPriority);
+  }
   QOpenGLContext* context() const { return ctx_.get(); }
   bool isValid() const { return ctx_ && initialised_; }
 
@@ -120,6 +128,7 @@ class GlHost::Surface : public QWindow {
   // The container fills the host, so window and widget coordinates agree.
   void forward(QEvent* e) { QCoreApplication::sendEvent(host_, e); }
   void render() {
+    scheduled_ = false;
     if (!isExposed() || !makeCurrent()) return;
     const qreal dpr = devicePixelRatio();
     const QSize px = size() * dpr;
@@ -137,6 +146,7 @@ class GlHost::Surface : public QWindow {
   std::unique_ptr<QOffscreenSurface> offscreen_;
   bool initialised_ = false;
   bool failed_ = false;
+  bool scheduled_ = false;
   QSize last_px_;
   QTimer tip_;
   QPoint tip_pos_;
@@ -152,7 +162,7 @@ GlHost::GlHost(QWidget* parent) : QWidget(parent), surface_(new Surface(this)) {
 
 GlHost::~GlHost() { surface_->release(); }
 
-void GlHost::update() { surface_->requestUpdate(); }
+void GlHost::update() { surface_->schedule(); }
 
 void GlHost::setCursor(const QCursor& c) { surface_->setCursor(c); }
 

@@ -62,14 +62,18 @@ void SimRunner::setPlaying(bool on) {
   playing_ = on;
   if (on) {
     setScrubIndex(-1);
-    clock_.restart();
+    last_ns_ = clock_.nsecsElapsed();
     acc_ = 0;
   }
   emit playingChanged(on);
 }
 
 void SimRunner::tick() {
-  const double wall = clock_.restart() * 1e-3;
+  // Nanoseconds on one running clock: QElapsedTimer::restart() returns whole milliseconds,
+  // and dropping the fraction on every 10 ms tick ran the simulation 5 % slower than the wall.
+  const qint64 now = clock_.nsecsElapsed();
+  const double wall = (now - last_ns_) * 1e-9;
+  last_ns_ = now;
   if (!playing_ || !sim_) return;
   const double dt = sim_->scene().dt;
   acc_ += std::min(wall, 0.1) * speed_;

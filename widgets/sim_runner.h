@@ -75,6 +75,7 @@ class SimRunner : public QObject {
   QTimer panel_timer_;
   bool panels_stale_ = false;  ///< stepped since the last panelsDue()
   QElapsedTimer clock_;
+  qint64 last_ns_ = 0;   ///< clock_ reading at the last tick
   double acc_ = 0;       ///< simulated seconds owed
   double speed_ = 1;
   bool playing_ = false;
