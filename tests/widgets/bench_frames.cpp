@@ -119,6 +119,10 @@ void driven(QApplication& app, MainWindow& w, int frames, const char* label) {
   report("  paintGL (QPainter, CPU)", w.view()->frameTimes());
   report("  simulation (1/60 s)", sim);
   report("  frame (swap to swap)", frame);
+  // The first frame after the reset also builds what later frames reuse (llvmpipe compiles
+  // QPainter's shaders, the glyphs are rasterised): shown apart from the steady state.
+  std::printf("    first frame after the reset      %6.2f ms\n", frame.front());
+  report("    the others", std::vector<double>(frame.begin() + 1, frame.end()));
   report("    without dock repaints", plain);
   report("    with dock repaints", with_docks);
   std::printf("  CPU per frame, all threads of this process (llvmpipe's too, not Xvfb's): %.2f ms\n", cpu);
