@@ -33,6 +33,20 @@
 // the grasp drift by millimetres by design (its description); the soak measured 2.9 mm
 // there, and prints the figure instead.
 //
+// Integration step: the bound also needs a small enough dt. The planar presets' arms have no
+// velocity bound, so kOverspeed never fires there and the same Euler error reaches the
+// check. The top level gives J_R dq = K_R e exactly, so e_{k+1} = (1 - K_R dt) e_k + r_k,
+// r_k ~ dt^2 dq^T (d2 x_R / dq2) dq / 2 the step's second-order residual; over a fast
+// retreat the residuals add up to a peak proportional to dt |dq|^2. At dt = 10 ms
+// joint_limits_case_III and _III_recursive erred 1.24 and 1.38 mm in an hour run (8 steps
+// each, flags clear): the joint-limit task came on right below the relative task alone while
+// B1 was 0.14-0.15 rad past its limit, so it was repelled at 20 (q_T - q) ~ -7 rad/s, |dq|
+// 4.5-5.2 rad/s. Replayed, the two events peak at 1.24/1.38, 0.59/0.66, 0.23/0.26,
+// 0.11/0.13 mm at 10, 5, 2, 1 ms. The thesis fixes no sampling time for 5.2.2, so the four
+// joint_limits_case_* presets (one series, same arms) run at 2 ms; an hour of each then
+// peaks at 0.57-0.60 mm, all of it an error still decaying at the end of the settling time.
+// eulerStep() replays both events at the preset's dt and at 10 ms.
+//
 // Joint-limit bound: 1e-3 rad past a critical joint's limit (Tables 5.1, 5.4, 5.6), for a
 // joint that was inside its limits when the check began (a joint caught outside, because
 // the supervisor was just switched on, has no way to have stayed in), while the supervisor
@@ -305,6 +319,8 @@ class TestSoak : public QObject {
   void presets();
   void supervised_data();
   void supervised();
+  void eulerStep_data();
+  void eulerStep();
 };
 
 /// Every scenes/*.json, sorted.
@@ -392,6 +408,64 @@ void TestSoak::supervised() {
   QVERIFY2(a.limitViolations == 0,
            qPrintable(QString("%1 past its limit by %2 rad at t = %3 s with the supervisor on")
                           .arg(QString::fromStdString(a.worstJoint)).arg(a.worstExcess).arg(a.worstExcessT)));
+}
+
+// The two hour-run events of the header (Integration step), from the state the stream had
+// reached: B1 past its limit, the joint-limit task enabled right below the relative task,
+// the absolute task off, no supervisor.
+void TestSoak::eulerStep_data() {
+  QTest::addColumn<QString>("file");
+  QTest::addColumn<QList<double>>("q");
+  const QString dir = QStringLiteral(DAL_SCENES_DIR) + "/";
+  QTest::newRow("joint_limits_case_III t 1506.50")
+      << dir + "joint_limits_case_III.json"
+      << QList<double>{3.6287012002087584, -1.5873409817680679, -1.1237534996969778,
+                       3.2874571778582675, 2.8683348641318172,  -3.8481853232463727};
+  QTest::newRow("joint_limits_case_III_recursive t 1970.50")
+      << dir + "joint_limits_case_III_recursive.json"
+      << QList<double>{3.8677230175490238, -1.242705474928484, -1.6947021512296958,
+                       3.2799517662784736, 2.2248454425265956, -3.1844818174142255};
+}
+
+void TestSoak::eulerStep() {
+  QFETCH(QString, file);
+  QFETCH(QList<double>, q);
+  Scene s = loadScene(file.toStdString()).scene;
+  qsizetype i = 0;
+  for (ArmSpec& a : s.arms)
+    for (double& v : a.q0) v = q[i++];
+  for (TaskSpec& t : s.tasks) {
+    if (t.type == TaskType::Relative) t.priority = 1;
+    if (t.type == TaskType::Absolute) t.enabled = false;
+    if (t.type == TaskType::JointLimits) {
+      t.priority = 2;
+      t.enabled = true;
+    }
+  }
+  s.controller.supervisor = false;
+  // Peak grasp error over 1 s; every step must be one the soak checks (exact, flags clear).
+  int flagged = 0;
+  auto peak = [&](double dt, double& dq0) {
+    Scene x = s;
+    x.dt = dt;
+    Simulation sim(x);
+    double e = 0;
+    for (long k = 0; k < std::lround(1.0 / dt); ++k) {
+      sim.step();
+      const StepReport& r = sim.report();
+      if (k == 0) dq0 = r.dq.norm();
+      if (r.degraded != 0) ++flagged;
+      e = std::max(e, r.rel_pos_error);
+    }
+    return e;
+  };
+  double dq0 = 0, dq10 = 0;
+  const double e = peak(s.dt, dq0), e10 = peak(0.01, dq10);
+  QCOMPARE(flagged, 0);
+  qInfo("%s: |dq| %.2f rad/s at the first step; peak grasp error %.3g m at dt %g, %.3g m at 10 ms",
+        QTest::currentDataTag(), dq0, e, s.dt, e10);
+  QVERIFY2(e10 > kTol, "the replay no longer shows the 10 ms failure: revisit the header");
+  QVERIFY2(e <= kTol, qPrintable(QString("peak grasp error %1 m > %2 m at dt %3").arg(e).arg(kTol).arg(s.dt)));
 }
 
 // The hour-long run takes minutes per preset: lift QtTest's 5-minute watchdog unless the
