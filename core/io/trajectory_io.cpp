@@ -1,5 +1,6 @@
 #include "core/io/trajectory_io.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "core/io/atomic_file.h"
 
@@ -309,6 +311,39 @@ std::string toRosYaml(const Trajectory& tr, const std::vector<RobotModel>& arms)
   return out;
 }
 
+namespace {
+// Walks the YAML events and builds nothing: lets the parser run without storing documents.
+struct YamlEventSink : YAML::EventHandler {
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// yaml-cpp 0.7's LoadAll never ends when a complete top-level node is followed by ','
+// ('"x",' or '{a: 1},': found by fuzz_trajectory, 2.3 GB after 28 s): the parser reports
+// an empty document again and again without consuming the comma. Every document after the
+// first needs a '---' or '...' line, so a text has at most markers + 1 documents; the
+// events are counted first, up to that bound, without storing anything.
+void checkDocumentCount(const std::string& text, const std::string& source) {
+  size_t markers = 0;
+  for (size_t i = 0; i + 2 < text.size(); ++i)
+    if ((i == 0 || text[i - 1] == '\n') && (text.compare(i, 3, "---") == 0 || text.compare(i, 3, "...") == 0)) ++markers;
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  YamlEventSink sink;
+  size_t docs = 0;
+  while (parser.HandleNextDocument(sink))
+    if (++docs > markers + 1)
+      throw Error(source + ": invalid YAML: text after the end of a document (a ',' after a top-level value?)");
+}
+}  // namespace
+
 Trajectory parseRosYaml(const std::string& text, const std::string& source) {
   // yaml-cpp 0.7 (Debian 12) loops forever on some malformed input (found by
   // fuzz_trajectory: a line starting with ',' before a flow indicator; a tag '!' in a flow
@@ -356,6 +391,7 @@ Trajectory parseRosYaml(const std::string& text, const std::string& source) {
   }
   std::vector<YAML::Node> docs;
   try {
+    checkDocumentCount(text, source);
     docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw Error(source + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);

@@ -1,4 +1,5 @@
 // Inputs the fuzzers found (tests/fuzz), kept as regression tests.
+#include <QElapsedTimer>
 #include <QtTest>
 
 #include "core/io/robot_io.h"
@@ -18,6 +19,46 @@ class TestFuzzRegressions : public QObject {
     const RobotModel back = parseRobotModel(robotModelToJson(m), "again");
     QVERIFY(back.mount.matrix() == m.mount.matrix());
     QVERIFY(back == m);
+  }
+
+  // fuzz_trajectory (5-minute run): a complete top-level node followed by ',' sent
+  // yaml-cpp's LoadAll into an endless stream of empty documents (2.3 GB after 28 s).
+  void yamlTextAfterADocumentIsRefused_data() {
+    QTest::addColumn<QByteArray>("text");
+    QTest::newRow("quoted scalar, comma") << QByteArray("\"\",");
+    QTest::newRow("flow mapping, comma") << QByteArray("{joint_names: [a], points: []},");
+    QTest::newRow("flow sequence, comma, after a document") << QByteArray("---\njoint_names: [a]\n---\n[1], 2");
+    // The input as the fuzzer found it (its first byte chose the ROS YAML importer).
+    QTest::newRow("fuzzer input")
+        << QByteArray::fromBase64("AS0tLQpoZWFkZW8gLTAuMTTOLjA5ODA0NjU0MzEyOTU0MTgsIDAuMDQyNTgyMDcxMzYsIC0wLjE0ODQ5ODg3NDQ5"
+                                  "MDA2NjgsICMwLjA5ODA0NjUAAAAANDMxKjk1NDE4LCAwLjAyMzMyqzQKICAgICJxMSIsCiAgICAicTIiLAog"
+                                  "ICAgInEzIgogIF0sCiAgImxpbWl0cyI6IFsKICAgIHsKICAgICAgImNvaiw=")
+               .mid(1);
+  }
+  void yamlTextAfterADocumentIsRefused() {
+    QFETCH(QByteArray, text);
+    QElapsedTimer clock;
+    clock.start();
+    try {
+      parseRosYaml(text.toStdString(), "fuzz.yaml");
+      QFAIL("expected an error");
+    } catch (const Error& e) {
+      QVERIFY2(QString(e.what()).startsWith("fuzz.yaml"), e.what());
+      QVERIFY2(QString(e.what()).contains("invalid YAML"), e.what());
+    }
+    QVERIFY(clock.elapsed() < 5000);  // not a timing claim: the old code never returned
+  }
+  // Several documents, each after its '---' line, still load (one per arm, as exported).
+  void yamlDocumentsAfterMarkersStillLoad() {
+    const std::string two =
+        "---\njoint_names: [a]\npoints:\n- positions: [0.1]\n  time_from_start: {secs: 0, nsecs: 0}\n"
+        "- positions: [0.2]\n  time_from_start: {secs: 1, nsecs: 0}\n"
+        "---\njoint_names: [b]\npoints:\n- positions: [0.3]\n  time_from_start: {secs: 0, nsecs: 0}\n"
+        "- positions: [0.4]\n  time_from_start: {secs: 1, nsecs: 0}\n";
+    const Trajectory tr = parseRosYaml(two, "two.yaml");
+    QCOMPARE(tr.joint_names.size(), size_t(2));
+    QCOMPARE(tr.points.size(), size_t(2));
+    QCOMPARE(tr.points[1].q[1], 0.4);
   }
 
   void yamlInputsThatHangYamlCppAreRefused_data() {
