@@ -40,6 +40,14 @@ case "${1:-}" in
     install_missing
     build_release
     ctest --preset release
+    # Root reads any file, so the unreadable-file cases skip above; run them as nobody when
+    # that user can reach the build (not under a private home directory).
+    if [ "$(id -u)" -eq 0 ] && command -v runuser >/dev/null && id nobody >/dev/null 2>&1 &&
+       runuser -u nobody -- test -x build/release/tests/core_test_bad_input; then
+      runuser -u nobody -- build/release/tests/core_test_bad_input \
+        catalogue:scene_no_permission catalogue:robot_no_permission catalogue:traj_no_permission
+      runuser -u nobody -- build/release/tests/core_test_scene_io unreadableFile
+    fi
     if [ "${DAL_SKIP_ASAN:-0}" != 1 ]; then
       # One clang build serves both: the unit and scene tests under AddressSanitizer +
       # UndefinedBehaviorSanitizer, and the libFuzzer targets of the file importers.
