@@ -94,8 +94,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(runner_, &SimRunner::editRefused, this, [this](const QString& why) {
     statusBar()->showMessage(tr("Edit refused: %1").arg(why), 6000);
   });
-  // Status: smoothed paint time, refreshed at 2 Hz (a label changing every frame would make
-  // the GL compositor re-upload the window's raster parts every frame).
+  // Status: smoothed paint time, refreshed at 2 Hz (a label changing every frame would
+  // repaint and flush the status bar on every frame).
   auto* status_timer = new QTimer(this);
   connect(status_timer, &QTimer::timeout, this, [this] {
     const auto& ft = is3D() ? view3d_->frameTimes() : view_->frameTimes();
@@ -222,7 +222,7 @@ bool MainWindow::exportPlot(int i, const QString& path) {
 
 void MainWindow::fitFrameLabel() {
   // Fixed size: a label whose text changes re-lays out the status bar and the window, which
-  // repaints the dock separators and re-uploads that band of the GL-composited window.
+  // repaints the dock separators too.
   const QFontMetrics fm(QApplication::font());
   const QString widest = tr("paint %1 ms | plots %2 ms").arg(888.8, 0, 'f', 1).arg(888.8, 0, 'f', 1);
   frame_label_->setFixedSize(fm.horizontalAdvance(widest) + 8, fm.height() + 2);

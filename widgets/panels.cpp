@@ -302,8 +302,7 @@ FaultPanel::FaultPanel(Document* doc, SimRunner* runner, QWidget* parent)
     refreshStatus();
   });
   // The [active] marks follow the run on the 10 Hz panel tick, and only while the list can
-  // be seen: a widget changing on every step makes Qt repaint the scene view's area of the
-  // backing store and re-upload it on every frame.
+  // be seen: a widget changing on every step would repaint its dock on every frame.
   connect(runner_, &SimRunner::stepped, this, [this] { dirty_ = true; });
   connect(runner_, &SimRunner::panelsDue, this, [this] {
     if (dirty_ && isVisible()) refreshStatus();

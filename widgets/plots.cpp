@@ -58,8 +58,7 @@ PlotChart::PlotChart(SimRunner* runner, Document* doc, PlotQuantity q, QWidget* 
   setRenderHint(QPainter::Antialiasing, false);
   // The chart repaints when refresh() or setQuantity() says so. With the default mode each
   // scene's item pass ends in QGraphicsView::dispatchPendingUpdateRequests, which repaints
-  // and composes the whole GL-composited window at once: two charts cost two extra window
-  // compositions (~15 ms each under llvmpipe) on every refresh.
+  // at once: two charts would cost two extra window repaints and flushes on every refresh.
   setViewportUpdateMode(QGraphicsView::NoViewportUpdate);
   setMinimumHeight(160);
   setQuantity(q);
@@ -299,7 +298,7 @@ PlotsPanel::PlotsPanel(Document* doc, SimRunner* runner, QWidget* parent)
 
 void PlotsPanel::fitTimeLabel() {
   // A fixed size keeps the 10 Hz text change from re-laying out the dock and the main
-  // window (Qt then repaints the dock separators and re-uploads most of the window).
+  // window (Qt then repaints the dock separators and most of the window).
   const QFontMetrics fm(time_label_->font());
   const QString widest = tr("t = %1 s (recorded)").arg(88888.888, 0, 'f', 3);
   time_label_->setFixedSize(std::max(110, fm.horizontalAdvance(widest) + 8), time_label_->sizeHint().height());

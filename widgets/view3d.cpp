@@ -482,8 +482,8 @@ void View3D::drawLive() {
 
   // Translucent layers last: manipulability ellipsoids (3.18, 4.7) and the task plane.
   glEnable(GL_BLEND);
-  // Colour blends; the framebuffer's alpha stays 1, or the window compositor would show
-  // the widget as see-through where the translucent layers are.
+  // Colour blends; the framebuffer's alpha stays 1, or a grab (an RGBA framebuffer) would
+  // come out see-through where the translucent layers are.
   glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
   glDepthMask(GL_FALSE);
   if (r && ov.ellipses) {
