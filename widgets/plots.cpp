@@ -281,8 +281,8 @@ PlotsPanel::PlotsPanel(Document* doc, SimRunner* runner, QWidget* parent)
     refresh();
   });
   connect(runner_, &SimRunner::stepped, this, [this] { dirty_ = true; });
-  // 10 Hz, on the runner's panel tick shared with the other docks (one costly frame, not several).
-  connect(runner_, &SimRunner::panelsDue, this, [this] {
+  // 10 Hz, on the runner's plot tick (between two panel ticks).
+  connect(runner_, &SimRunner::plotsDue, this, [this] {
     if (dirty_ && isVisible()) refresh();
   });
   connect(runner_, &SimRunner::sceneRebuilt, this, [this] {

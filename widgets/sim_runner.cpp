@@ -11,12 +11,19 @@ SimRunner::SimRunner(Document* doc, QObject* parent) : QObject(parent), doc_(doc
   timer_.setInterval(10);
   connect(&timer_, &QTimer::timeout, this, &SimRunner::tick);
   timer_.start();
-  connect(this, &SimRunner::stepped, this, [this] { panels_stale_ = true; });
-  panel_timer_.setInterval(kPanelIntervalMs);
+  connect(this, &SimRunner::stepped, this, [this] { panels_stale_ = plots_stale_ = true; });
+  // Two ticks half a period apart, so the panels' and the plots' repaints land in different
+  // frames: each adds its own cost only (the scene views are GL windows of their own).
+  panel_timer_.setInterval(kPanelIntervalMs / 2);
   connect(&panel_timer_, &QTimer::timeout, this, [this] {
-    if (!panels_stale_) return;
-    panels_stale_ = false;
-    emit panelsDue();
+    plots_phase_ = !plots_phase_;
+    bool& stale = plots_phase_ ? plots_stale_ : panels_stale_;
+    if (!stale) return;
+    stale = false;
+    if (plots_phase_)
+      emit plotsDue();
+    else
+      emit panelsDue();
   });
   panel_timer_.start();
   clock_.start();

@@ -55,9 +55,11 @@ class SimRunner : public QObject {
 
  signals:
   void stepped();          ///< the state advanced (or was reset)
-  /// At most every kPanelIntervalMs while the state advances: dock panels refresh on this
-  /// one tick, so their repaints share one frame instead of landing on separate ones.
+  /// At most every kPanelIntervalMs while the state advances: the dock panels refresh on
+  /// this tick, so they repaint together, once per period, whatever the step rate.
   void panelsDue();
+  /// The same for the plots, half a period after panelsDue().
+  void plotsDue();
   void playingChanged(bool);
   void speedChanged(double);
   void sceneRebuilt();     ///< new Simulation (reset or new scene)
@@ -74,6 +76,8 @@ class SimRunner : public QObject {
   QTimer timer_;
   QTimer panel_timer_;
   bool panels_stale_ = false;  ///< stepped since the last panelsDue()
+  bool plots_stale_ = false;   ///< stepped since the last plotsDue()
+  bool plots_phase_ = false;   ///< the panel timer's last tick was the plots' one
   QElapsedTimer clock_;
   qint64 last_ns_ = 0;   ///< clock_ reading at the last tick
   double acc_ = 0;       ///< simulated seconds owed

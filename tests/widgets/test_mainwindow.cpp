@@ -289,6 +289,9 @@ class TestMainWindow : public QObject {
     w.view()->clearFrameTimes();
     // Count the ticks the runner really emitted (a wall-clock estimate is load-dependent).
     QSignalSpy ticks(w.runner(), &SimRunner::panelsDue);
+    QSignalSpy plot_ticks(w.runner(), &SimRunner::plotsDue);
+    int chart_paints = 0;
+    PaintCounter chart_counter(w.plots()->chart(0)->viewport(), &chart_paints);
     const int steps = 40;
     for (int i = 0; i < steps; ++i) {
       w.runner()->stepOnce();
@@ -298,6 +301,11 @@ class TestMainWindow : public QObject {
     QVERIFY2(bar_paints <= ticks.count() + 2,
              qPrintable(QString("%1 bar repaints in %2 panel ticks").arg(bar_paints).arg(ticks.count())));
     QVERIFY(ticks.count() < steps);
+    // The plots on their own tick, half a period later: as often, not in the same frames.
+    QVERIFY2(chart_paints <= plot_ticks.count() + 2,
+             qPrintable(QString("%1 chart repaints in %2 plot ticks").arg(chart_paints).arg(plot_ticks.count())));
+    QVERIFY(std::abs(plot_ticks.count() - ticks.count()) <= 1);
+    qInfo("%d bar repaints in %d panel ticks, %d chart repaints in %d plot ticks", bar_paints, int(ticks.count()), chart_paints, int(plot_ticks.count()));
     QVERIFY(static_cast<int>(w.view()->frameTimes().size()) > bar_paints);
     // ...and they catch up within a tick.
     const int n = static_cast<int>(w.runner()->sim()->samples().size());
