@@ -12,6 +12,7 @@
 #include <QToolTip>
 #include <QWindow>
 #include <QVBoxLayout>
+#include <algorithm>
 
 namespace dal {
 
@@ -35,9 +36,10 @@ class GlHost::Surface : public QWindow {
       QCoreApplication::sendEvent(host_, &help);
     });
   }
-  /// Makes the context current on this window if it exists, else on an offscreen surface,
-  /// and runs the host's initializeGL the first time. False when no GL context can be had.
-  bool makeCurrent() {
+  /// Makes the context current on this window if it exists, else (unless `window_only`) on
+  /// an offscreen surface, and runs the host's initializeGL the first time. False when no GL
+  /// context can be had.
+  bool makeCurrent(bool window_only = false) {
     if (!ctx_ && !failed_) {
       ctx_ = std::make_unique<QOpenGLContext>();
       ctx_->setFormat(requestedFormat());
@@ -49,7 +51,7 @@ class GlHost::Surface : public QWindow {
     }
     if (!ctx_) return false;
     bool ok = handle() && ctx_->makeCurrent(this);
-    if (!ok) {
+    if (!ok && !window_only) {
       if (!offscreen_) {
         offscreen_ = std::make_unique<QOffscreenSurface>();
         offscreen_->setFormat(ctx_->format());
@@ -129,7 +131,7 @@ class GlHost::Surface : public QWindow {
   void forward(QEvent* e) { QCoreApplication::sendEvent(host_, e); }
   void render() {
     scheduled_ = false;
-    if (!isExposed() || !makeCurrent()) return;
+    if (!isExposed() || !makeCurrent(true)) return;  // a frame for the window, or none
     const qreal dpr = devicePixelRatio();
     const QSize px = size() * dpr;
     if (px != last_px_) {
@@ -193,7 +195,12 @@ QImage GlHost::grabFramebuffer() {
   if (!surface_->makeCurrent()) return {};
   const qreal dpr = devicePixelRatioF();
   const QSize px = size() * dpr;
-  QOpenGLFramebufferObject fbo(px, QOpenGLFramebufferObject::CombinedDepthStencil);
+  // As many samples as the window has, so the grab is as smooth as the screen (toImage()
+  // resolves them).
+  QOpenGLFramebufferObjectFormat fmt;
+  fmt.setAttachment(QOpenGLFramebufferObject::CombinedDepthStencil);
+  fmt.setSamples(std::max(0, context()->format().samples()));
+  QOpenGLFramebufferObject fbo(px, fmt);
   if (!fbo.isValid() || !fbo.bind()) return {};
   paintInto(px, dpr);
   QImage img = fbo.toImage();

@@ -34,8 +34,9 @@ class GlHost : public QWidget {
   /// Multisamples of the surface (before it is first shown).
   void setSamples(int samples);
 
-  /// Renders one frame now into an offscreen framebuffer of the view's size (device
-  /// pixels) and returns it, shown or not; a null image only when there is no GL at all.
+  /// Renders one frame now into an offscreen framebuffer of the view's size (device pixels,
+  /// the surface's multisamples) and returns it, shown or not; a null image when there is
+  /// no GL or no framebuffer of that size.
   QImage grabFramebuffer();
   /// True once the view has a GL context and ran initializeGL.
   bool isValid() const;
@@ -46,7 +47,7 @@ class GlHost : public QWidget {
   QWindow* surface() const;
 
  signals:
-  /// A frame reached the screen (after paintGL and the buffer swap).
+  /// A frame was handed to the screen (after paintGL, once the buffers are swapped).
   void frameSwapped();
 
  protected:

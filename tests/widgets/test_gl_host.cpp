@@ -114,6 +114,7 @@ class TestGlHost : public QObject {
     QTest::mouseMove(s, QPoint(12, v->height() - 12));
     QTRY_VERIFY_WITH_TIMEOUT(QToolTip::isVisible(), 3000);
     QCOMPARE(QToolTip::text(), v->toolTip());
+    QToolTip::hideText();
   }
 
   // A view grabbed before it was ever on screen (switched to and grabbed at once) still
