@@ -41,12 +41,14 @@ case "${1:-}" in
     build_release
     ctest --preset release
     # Root reads any file, so the unreadable-file cases skip above; run them as nobody when
-    # that user can reach the build (not under a private home directory).
+    # that user can reach the tree by its absolute paths, as the tests do (not, say, under
+    # a private /root), with a temporary directory of its own.
     if [ "$(id -u)" -eq 0 ] && command -v runuser >/dev/null && id nobody >/dev/null 2>&1 &&
-       runuser -u nobody -- test -x build/release/tests/core_test_bad_input; then
-      runuser -u nobody -- build/release/tests/core_test_bad_input \
+       runuser -u nobody -- test -r "$PWD/tests/data/scene_good.json" &&
+       runuser -u nobody -- test -x "$PWD/build/release/tests/core_test_bad_input"; then
+      runuser -u nobody -- env TMPDIR=/tmp "$PWD/build/release/tests/core_test_bad_input" \
         catalogue:scene_no_permission catalogue:robot_no_permission catalogue:traj_no_permission
-      runuser -u nobody -- build/release/tests/core_test_scene_io unreadableFile
+      runuser -u nobody -- env TMPDIR=/tmp "$PWD/build/release/tests/core_test_scene_io" unreadableFile
     fi
     if [ "${DAL_SKIP_ASAN:-0}" != 1 ]; then
       # One clang build serves both: the unit and scene tests under AddressSanitizer +
