@@ -351,7 +351,7 @@ Trajectory parseRosYaml(const std::string& text, const std::string& source) {
   // aliases, lines starting with ','; they are refused before yaml-cpp sees the text.
   {
     size_t line = 1;
-    bool line_start = true, token_start = true;
+    bool line_start = true, token_start = true, comment = false;
     char quote = 0;
     for (size_t i = 0; i < text.size(); ++i) {
       const char c = text[i];
@@ -359,6 +359,7 @@ Trajectory parseRosYaml(const std::string& text, const std::string& source) {
       if (c == '\n') {
         ++line;
         line_start = token_start = true;
+        comment = false;
         quote = 0;
         continue;
       }
@@ -367,6 +368,8 @@ Trajectory parseRosYaml(const std::string& text, const std::string& source) {
         std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned char>(c));
         throw Error(at + "control character " + hex + " is not allowed");
       }
+      // In a comment too: yaml-cpp takes a NUL for the end of the text and would drop the rest.
+      if (comment) continue;
       if (quote) {
         if (c == quote) quote = 0;
         continue;
@@ -375,8 +378,8 @@ Trajectory parseRosYaml(const std::string& text, const std::string& source) {
         token_start = true;
         continue;
       }
-      if (c == '#' && token_start) {  // comment: skip to the end of the line
-        while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+      if (c == '#' && token_start) {  // comment: to the end of the line
+        comment = true;
         continue;
       }
       if (line_start && c == ',')

@@ -25,18 +25,23 @@ class TestFuzzRegressions : public QObject {
   // yaml-cpp's LoadAll into an endless stream of empty documents (2.3 GB after 28 s).
   void yamlTextAfterADocumentIsRefused_data() {
     QTest::addColumn<QByteArray>("text");
-    QTest::newRow("quoted scalar, comma") << QByteArray("\"\",");
-    QTest::newRow("flow mapping, comma") << QByteArray("{joint_names: [a], points: []},");
-    QTest::newRow("flow sequence, comma, after a document") << QByteArray("---\njoint_names: [a]\n---\n[1], 2");
-    // The input as the fuzzer found it (its first byte chose the ROS YAML importer).
+    QTest::addColumn<QString>("problem");
+    QTest::newRow("quoted scalar, comma") << QByteArray("\"\",") << "invalid YAML";
+    QTest::newRow("flow mapping, comma") << QByteArray("{joint_names: [a], points: []},") << "invalid YAML";
+    QTest::newRow("flow sequence, comma, after a document")
+        << QByteArray("---\njoint_names: [a]\n---\n[1], 2") << "invalid YAML";
+    // The input as the fuzzer found it (its first byte chose the ROS YAML importer). It also
+    // has NUL bytes in a comment, which are refused first now.
     QTest::newRow("fuzzer input")
         << QByteArray::fromBase64("AS0tLQpoZWFkZW8gLTAuMTTOLjA5ODA0NjU0MzEyOTU0MTgsIDAuMDQyNTgyMDcxMzYsIC0wLjE0ODQ5ODg3NDQ5"
                                   "MDA2NjgsICMwLjA5ODA0NjUAAAAANDMxKjk1NDE4LCAwLjAyMzMyqzQKICAgICJxMSIsCiAgICAicTIiLAog"
                                   "ICAgInEzIgogIF0sCiAgImxpbWl0cyI6IFsKICAgIHsKICAgICAgImNvaiw=")
-               .mid(1);
+               .mid(1)
+        << "control character 0x00";
   }
   void yamlTextAfterADocumentIsRefused() {
     QFETCH(QByteArray, text);
+    QFETCH(QString, problem);
     QElapsedTimer clock;
     clock.start();
     try {
@@ -44,7 +49,7 @@ class TestFuzzRegressions : public QObject {
       QFAIL("expected an error");
     } catch (const Error& e) {
       QVERIFY2(QString(e.what()).startsWith("fuzz.yaml"), e.what());
-      QVERIFY2(QString(e.what()).contains("invalid YAML"), e.what());
+      QVERIFY2(QString(e.what()).contains(problem), e.what());
     }
     QVERIFY(clock.elapsed() < 5000);  // not a timing claim: the old code never returned
   }
@@ -67,6 +72,8 @@ class TestFuzzRegressions : public QObject {
     QTest::newRow("line starting with a comma") << QByteArray("  ,x [0]") << "starting with ','";
     QTest::newRow("tag in a flow mapping") << QByteArray("!-ar,#0,:{0secs:r_a,2") << "tags";
     QTest::newRow("NUL byte") << QByteArray("a: [0,\0 1]", 10) << "control character 0x00";
+    // yaml-cpp ends the text at a NUL: in a comment it silently dropped what followed.
+    QTest::newRow("NUL byte in a comment") << QByteArray("# x\0\njoint_names: [a]", 21) << "control character 0x00";
   }
   void yamlInputsThatHangYamlCppAreRefused() {
     QFETCH(QByteArray, text);
