@@ -14,10 +14,10 @@
 namespace dal {
 
 int runGui(int argc, char** argv) {
-  reuseLargeAllocations();  // window-sized copies on every composed frame (see scene_view.h)
+  reuseLargeAllocations();  // window-sized images (dock repaints, grabs; see scene_view.h)
   QApplication::setHighDpiScaleFactorRoundingPolicy(Qt::HighDpiScaleFactorRoundingPolicy::PassThrough);
-  // No multisampling in the default format: Qt would compose the whole window through a 4x
-  // surface on every frame. The scene view asks for its own samples (viewSamples()).
+  // No multisampling in the default format: the scene views ask for their own samples
+  // (viewSamples()), none on software GL.
   QApplication app(argc, argv);
   QApplication::setApplicationName("DualArmLab");
   QApplication::setOrganizationName("DualArmLab");

@@ -34,8 +34,8 @@ class MainWindow : public QMainWindow {
 
   /// Scene view to PNG (or SVG by the extension; the 3D view writes PNG only).
   bool exportScene(const QString& path);
-  /// The whole window as an image. QWidget::grab re-renders the 3D view without the text it
-  /// paints over the GL scene, so the showing GL view's own framebuffer is laid over it.
+  /// The whole window as an image: QWidget::grab paints the widgets only, so a frame of the
+  /// showing GL view (GlHost::grabFramebuffer) is laid over the place it occupies.
   QImage grabWindowImage();
   /// Plot `i` (0 or 1) to PNG / SVG, or its data to CSV (by the extension).
   bool exportPlot(int i, const QString& path);

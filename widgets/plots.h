@@ -1,7 +1,7 @@
 #pragma once
 // Plots of the recorded samples on a shared timeline (Qt Charts). Two chart slots show any
 // of the quantities; series are decimated to a min/max pair per two pixel columns (about a
-// point per column) and refreshed at 10 Hz (SimRunner::panelsDue), not every frame (Qt Charts
+// point per column) and refreshed at 10 Hz (SimRunner::plotsDue), not every frame (Qt Charts
 // costs, design notes). The timeline slider scrubs: the scene view then draws the recorded
 // state at that time.
 #include <QComboBox>

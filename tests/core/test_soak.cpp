@@ -434,6 +434,7 @@ void TestSoak::eulerStep() {
   qsizetype i = 0;
   for (ArmSpec& a : s.arms)
     for (double& v : a.q0) v = q[i++];
+  QCOMPARE(i, q.size());
   for (TaskSpec& t : s.tasks) {
     if (t.type == TaskType::Relative) t.priority = 1;
     if (t.type == TaskType::Absolute) t.enabled = false;

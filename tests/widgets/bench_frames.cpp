@@ -53,9 +53,9 @@ struct DockPaints : QObject {
   }
 };
 
-// A frame ends when the window that holds a new scene-view image is on screen: the first
-// frameSwapped after paintGL (compositions without a new scene image, dock-only repaints,
-// only lengthen the interval to the next frame).
+// A frame ends when a new scene-view image is swapped to the screen: the first frameSwapped
+// after paintGL (a grab paints without swapping; dock-only repaints only lengthen the
+// interval to the next frame).
 struct FrameClock {
   QElapsedTimer clock;
   bool painted = false;
@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
   w.view()->setOverlays(all);
   driven(app, w, frames, "main window with docks");
   live(app, w, 5);
-  // Plots refresh cost (on the 10 Hz panel tick in the GUI).
+  // Plots refresh cost (on the 10 Hz plot tick in the GUI).
   std::vector<double> plots;
   for (int i = 0; i < 30; ++i) {
     w.plots()->refresh();

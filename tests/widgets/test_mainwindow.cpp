@@ -277,8 +277,8 @@ class TestMainWindow : public QObject {
     QCOMPARE(w.runner()->sim()->steps(), 0);
   }
 
-  // Docks follow the run on the 10 Hz panel tick, not on every step: a dock repainting with
-  // every frame makes Qt repaint and re-upload the window around the GL view each frame.
+  // Docks follow the run on the 10 Hz panel and plot ticks, not on every step: a dock
+  // repainting with every frame would add its repaint and flush to every frame.
   void docksRefreshAtPanelRate() {
     MainWindow w;
     QVERIFY(openWindow(w, kScene));
