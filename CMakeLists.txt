@@ -42,7 +42,7 @@ add_subdirectory(core)
 
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Svg Test)
 if(DAL_BUILD_GUI)
-  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Charts)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL Charts)
 endif()
 # Always: dal_figures (headless figures) lives here; dal_widgets only with DAL_BUILD_GUI.
 add_subdirectory(widgets)
