@@ -7,6 +7,18 @@
 
 using namespace dal;
 
+namespace {
+// The message parseRosYaml refuses `text` with (empty if it is accepted).
+QString yamlRefusal(const QByteArray& text) {
+  try {
+    parseRosYaml(text.toStdString(), "fuzz.yaml");
+  } catch (const Error& e) {
+    return QString::fromUtf8(e.what());
+  }
+  return {};
+}
+}  // namespace
+
 class TestFuzzRegressions : public QObject {
   Q_OBJECT
  private slots:
@@ -44,13 +56,9 @@ class TestFuzzRegressions : public QObject {
     QFETCH(QString, problem);
     QElapsedTimer clock;
     clock.start();
-    try {
-      parseRosYaml(text.toStdString(), "fuzz.yaml");
-      QFAIL("expected an error");
-    } catch (const Error& e) {
-      QVERIFY2(QString(e.what()).startsWith("fuzz.yaml"), e.what());
-      QVERIFY2(QString(e.what()).contains(problem), e.what());
-    }
+    const QString why = yamlRefusal(text);
+    QVERIFY2(why.startsWith("fuzz.yaml"), qPrintable(why));
+    QVERIFY2(why.contains(problem), qPrintable(why));
     QVERIFY(clock.elapsed() < 5000);  // not a timing claim: the old code never returned
   }
   // Several documents, each after its '---' line, still load (one per arm, as exported).
@@ -78,13 +86,9 @@ class TestFuzzRegressions : public QObject {
   void yamlInputsThatHangYamlCppAreRefused() {
     QFETCH(QByteArray, text);
     QFETCH(QString, problem);
-    try {
-      parseRosYaml(text.toStdString(), "fuzz.yaml");
-      QFAIL("expected an error");
-    } catch (const Error& e) {
-      QVERIFY2(QString(e.what()).contains("fuzz.yaml:1:"), e.what());
-      QVERIFY2(QString(e.what()).contains(problem), e.what());
-    }
+    const QString why = yamlRefusal(text);
+    QVERIFY2(why.contains("fuzz.yaml:1:"), qPrintable(why));
+    QVERIFY2(why.contains(problem), qPrintable(why));
   }
 };
 

@@ -3,26 +3,19 @@
 // reaches the view: a drag moves the target in one undo step, the wheel zooms, keyboard
 // focus and the window's shortcuts stay with the widgets, the view's tooltip shows on hover.
 #include <QScreen>
-#include <QSet>
 #include <QSignalSpy>
 #include <QToolTip>
 #include <QtTest>
 
 #include "widgets/main_window.h"
+#include "widget_test_util.h"
 
 using namespace dal;
+using dal::test::distinctColours;
+using dal::test::openWindow;
 
 namespace {
 const QString kScene = DAL_TEST_DATA_DIR "/gui/gui_dual.json";
-
-bool openWindow(MainWindow& w, const QString& file) {
-  w.resize(1280, 800);
-  w.show();
-  if (!QTest::qWaitForWindowExposed(&w)) return false;
-  w.activateWindow();
-  if (!QTest::qWaitForWindowActive(&w)) return false;
-  return w.openFile(file);
-}
 
 // Waits until the view has put `n` new frames on the screen.
 bool waitFrames(GlHost* v, int n) {
@@ -35,12 +28,6 @@ bool waitFrames(GlHost* v, int n) {
   return swapped.count() >= n;
 }
 
-int distinctColours(const QImage& img) {
-  QSet<QRgb> c;
-  for (int y = 0; y < img.height(); y += 2)
-    for (int x = 0; x < img.width(); x += 2) c.insert(img.pixel(x, y));
-  return c.size();
-}
 }  // namespace
 
 class TestGlHost : public QObject {

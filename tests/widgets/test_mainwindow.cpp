@@ -4,7 +4,6 @@
 #include <QDir>
 #include <QElapsedTimer>
 #include <QMessageBox>
-#include <QSet>
 #include <QTemporaryDir>
 #include <QThread>
 #include <QSignalSpy>
@@ -12,23 +11,15 @@
 
 #include "core/io/scene_io.h"
 #include "widgets/main_window.h"
+#include "widget_test_util.h"
 
 using namespace dal;
+using dal::test::distinctColours;
+using dal::test::masterEe;
+using dal::test::openWindow;
 
 namespace {
 const QString kScene = DAL_TEST_DATA_DIR "/gui/gui_dual.json";
-
-int distinctColours(const QImage& img) {
-  QSet<QRgb> c;
-  for (int y = 0; y < img.height(); y += 2)
-    for (int x = 0; x < img.width(); x += 2) c.insert(img.pixel(x, y));
-  return c.size();
-}
-
-Vec3 masterEe(MainWindow& w) {
-  const Simulation* sim = w.runner()->sim();
-  return sim->controller().chain(sim->scene().master).ee.translation();
-}
 
 // Counts the paint events a widget receives.
 struct PaintCounter : QObject {
@@ -40,15 +31,6 @@ struct PaintCounter : QObject {
   }
 };
 
-// Shows the window and opens a scene; QVERIFY-friendly.
-bool openWindow(MainWindow& w, const QString& file) {
-  w.resize(1280, 800);
-  w.show();
-  if (!QTest::qWaitForWindowExposed(&w)) return false;
-  w.activateWindow();
-  if (!QTest::qWaitForWindowActive(&w)) return false;  // shortcuts need an active window
-  return w.openFile(file);
-}
 }  // namespace
 
 class TestMainWindow : public QObject {

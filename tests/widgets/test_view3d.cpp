@@ -4,7 +4,6 @@
 // exported file replays on the robot it was made for (and is refused by another robot).
 #include <QDir>
 #include <QFile>
-#include <QSet>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -13,30 +12,15 @@
 #include "core/io/trajectory_io.h"
 #include "core/sim/robot_export.h"
 #include "widgets/main_window.h"
+#include "widget_test_util.h"
 
 using namespace dal;
+using dal::test::distinctColours;
+using dal::test::masterEe;
+using dal::test::openWindow;
 
 namespace {
 QString preset(const char* name) { return MainWindow::scenesDir() + "/" + name + ".json"; }
-
-int distinctColours(const QImage& img) {
-  QSet<QRgb> c;
-  for (int y = 0; y < img.height(); y += 2)
-    for (int x = 0; x < img.width(); x += 2) c.insert(img.pixel(x, y));
-  return c.size();
-}
-
-bool openWindow(MainWindow& w, const QString& file) {
-  w.resize(1280, 800);
-  w.show();
-  if (!QTest::qWaitForWindowExposed(&w)) return false;
-  return w.openFile(file);
-}
-
-Vec3 masterEe(MainWindow& w) {
-  const Simulation* sim = w.runner()->sim();
-  return sim->controller().chain(sim->scene().master).ee.translation();
-}
 
 /// Case III of the Baxter circle, shortened, with every joint's velocity bound overridden to
 /// `vel` rad/s (the pseudo-inverse does not respect bounds, so a low one is crossed).

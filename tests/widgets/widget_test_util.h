@@ -1,0 +1,35 @@
+#pragma once
+// Helpers shared by the widget suites (all run under Xvfb).
+#include <QSet>
+#include <QtTest>
+
+#include "widgets/main_window.h"
+
+namespace dal::test {
+
+/// Colours in an image, sampled every other pixel: a blank or background-only frame has few.
+inline int distinctColours(const QImage& img) {
+  QSet<QRgb> c;
+  for (int y = 0; y < img.height(); y += 2)
+    for (int x = 0; x < img.width(); x += 2) c.insert(img.pixel(x, y));
+  return c.size();
+}
+
+/// Shows the window at 1280x800, waits until it is exposed and active (shortcuts need an
+/// active window), then opens `file`; QVERIFY-friendly.
+inline bool openWindow(MainWindow& w, const QString& file) {
+  w.resize(1280, 800);
+  w.show();
+  if (!QTest::qWaitForWindowExposed(&w)) return false;
+  w.activateWindow();
+  if (!QTest::qWaitForWindowActive(&w)) return false;
+  return w.openFile(file);
+}
+
+/// The master arm's end-effector position in the running simulation.
+inline Vec3 masterEe(MainWindow& w) {
+  const Simulation* sim = w.runner()->sim();
+  return sim->controller().chain(sim->scene().master).ee.translation();
+}
+
+}  // namespace dal::test
