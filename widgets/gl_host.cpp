@@ -155,11 +155,11 @@ class GlHost::Surface : public QWindow {
 };
 
 GlHost::GlHost(QWidget* parent) : QWidget(parent), surface_(new Surface(this)) {
-  container_ = QWidget::createWindowContainer(surface_, this);
-  container_->setFocusPolicy(Qt::NoFocus);
+  QWidget* container = QWidget::createWindowContainer(surface_, this);
+  container->setFocusPolicy(Qt::NoFocus);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  layout->addWidget(container_);
+  layout->addWidget(container);
 }
 
 GlHost::~GlHost() { surface_->release(); }

@@ -1,15 +1,15 @@
 #pragma once
 // Base of the two scene views: a QWidget whose pixels come from a native OpenGL window of
-// its own embedded with QWidget::createWindowContainer. Why not a QOpenGLWidget: with one in it, Qt 6.4 composes
-// the whole top-level window through GL on every frame (Xvfb + llvmpipe: 12-20 ms for a bare
-// 1280x800 window, most of a frame's CPU), while a native GL child window renders and swaps
-// on its own and leaves the docks to the raster backing store.
+// its own, embedded with QWidget::createWindowContainer. Why not a QOpenGLWidget: with one
+// in it, Qt 6.4 composes the whole top-level window through GL on every frame (Xvfb +
+// llvmpipe: 12-20 ms for a bare 1280x800 window, most of a frame's CPU), while a native GL
+// child window renders and swaps on its own and leaves the docks to the raster backing store.
 //
 // The host keeps the widget interface the GUI and the tests use: input on the surface is
 // forwarded to the host's event handlers (a click focuses the host, hovering shows its
-// tooltip), keyboard focus stays with the host (the surface
-// never takes it, so the window's shortcuts keep working), update() schedules a frame of the
-// surface, and grabFramebuffer() renders one frame into an offscreen framebuffer.
+// tooltip), keyboard focus stays with the host (the surface never takes it, so the window's
+// shortcuts keep working), update() schedules a frame of the surface, and grabFramebuffer()
+// renders one frame into an offscreen framebuffer.
 #include <QImage>
 #include <QWidget>
 #include <memory>
@@ -63,7 +63,6 @@ class GlHost : public QWidget {
   void paintInto(const QSize& device_px, qreal dpr);
 
   Surface* surface_;
-  QWidget* container_;
   std::unique_ptr<QOpenGLPaintDevice> device_;
 };
 
