@@ -7,6 +7,7 @@
 #include <QOpenGLPaintDevice>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
+#include <QOpenGLFunctions>
 #include <QStyle>
 #include <QTimer>
 #include <QToolTip>
@@ -154,7 +155,22 @@ class GlHost::Surface : public QWindow {
   QPoint tip_pos_;
 };
 
+int viewSamples() {
+  static const int samples = [] {
+    QOffscreenSurface surface;
+    surface.create();
+    QOpenGLContext ctx;
+    if (!ctx.create() || !ctx.makeCurrent(&surface)) return 4;
+    const QByteArray gl = reinterpret_cast<const char*>(ctx.functions()->glGetString(GL_RENDERER));
+    ctx.doneCurrent();
+    const bool software = gl.contains("llvmpipe") || gl.contains("softpipe") || gl.contains("Software Rasterizer");
+    return software ? 0 : 4;
+  }();
+  return samples;
+}
+
 GlHost::GlHost(QWidget* parent) : QWidget(parent), surface_(new Surface(this)) {
+  setSamples(viewSamples());  // smooth QPainter lines, unless the GL is software
   QWidget* container = QWidget::createWindowContainer(surface_, this);
   container->setFocusPolicy(Qt::NoFocus);
   auto* layout = new QVBoxLayout(this);

@@ -20,6 +20,10 @@ class QOpenGLPaintDevice;
 
 namespace dal {
 
+/// Multisamples for a GL view's surface (the GlHost default): 4, or none on a software
+/// rasterizer (llvmpipe, softpipe), where they quadruple the fill. Asks the GL once.
+int viewSamples();
+
 class GlHost : public QWidget {
   Q_OBJECT
  public:
@@ -31,7 +35,7 @@ class GlHost : public QWidget {
   void update();
   /// Pointer shape over the view (hides QWidget::setCursor for the same reason).
   void setCursor(const QCursor& c);
-  /// Multisamples of the surface (before it is first shown).
+  /// Multisamples of the surface (before it is first shown; default viewSamples()).
   void setSamples(int samples);
 
   /// Renders one frame now into an offscreen framebuffer of the view's size (device pixels,

@@ -3,12 +3,8 @@
 #include <QContextMenuEvent>
 #include <QMenu>
 #include <QMouseEvent>
-#include <QOffscreenSurface>
-#include <QOpenGLContext>
-#include <QOpenGLFunctions>
 #include <QPainter>
 #include <QPainterPath>
-#include <QSurfaceFormat>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -42,27 +38,12 @@ void reuseLargeAllocations() {
 #endif
 }
 
-int viewSamples() {
-  static const int samples = [] {
-    QOffscreenSurface surface;
-    surface.create();
-    QOpenGLContext ctx;
-    if (!ctx.create() || !ctx.makeCurrent(&surface)) return 4;
-    const QByteArray gl = reinterpret_cast<const char*>(ctx.functions()->glGetString(GL_RENDERER));
-    ctx.doneCurrent();
-    const bool software = gl.contains("llvmpipe") || gl.contains("softpipe") || gl.contains("Software Rasterizer");
-    return software ? 0 : 4;
-  }();
-  return samples;
-}
-
 SceneView::SceneView(Document* doc, SimRunner* runner, QWidget* parent)
     : GlHost(parent), doc_(doc), runner_(runner) {
   setMouseTracking(true);
   setContextMenuPolicy(Qt::PreventContextMenu);  // right drag pans; menu on a right click
   setFocusPolicy(Qt::StrongFocus);
   setMinimumSize(320, 240);
-  setSamples(viewSamples());  // smooth QPainter lines, unless the GL is software
   setToolTip(tr("Left drag: target, obstacles, bases, waypoints. Middle/right drag: pan. Wheel: zoom."));
   connect(runner_, &SimRunner::stepped, this, qOverload<>(&SceneView::update));
   connect(runner_, &SimRunner::scrubChanged, this, qOverload<>(&SceneView::update));

@@ -32,9 +32,6 @@ struct Overlays {
 /// the window this was 45 ms of a 60 ms frame under Xvfb, 2 ms once reused.
 void reuseLargeAllocations();
 
-/// Multisamples for a GL view's surface: 4, or none on a software rasterizer (llvmpipe,
-/// softpipe), where they quadruple the fill. Asks the GL implementation once.
-int viewSamples();
 
 class SceneView : public GlHost {
   Q_OBJECT

@@ -2,7 +2,6 @@
 
 #include <QMouseEvent>
 #include <QPainter>
-#include <QSurfaceFormat>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -114,7 +113,6 @@ void drawLabel(QPainter& p, const QFont& f, const QPointF& baseline, const QStri
 
 View3D::View3D(Document* doc, SimRunner* runner, QWidget* parent)
     : GlHost(parent), doc_(doc), runner_(runner) {
-  setSamples(viewSamples());  // as the 2D view: multisampled unless software GL
   setMinimumSize(320, 240);
   setFocusPolicy(Qt::StrongFocus);
   setToolTip(tr("3D view. Left drag on the red target: move it on the task plane (grey square). "
