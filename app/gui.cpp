@@ -30,7 +30,8 @@ int runGui(int argc, char** argv) {
   QCommandLineOption frames("frames", "Frames to run before the screenshot (default 90).", "N", "90");
   QCommandLineOption size("size", "Window size WxH (default 1280x800).", "WxH", "1280x800");
   QCommandLineOption play("play", "Start playing at once.");
-  cl.addOptions({shot, frames, size, play});
+  QCommandLineOption present("presentation", "Start in presentation mode (F5).");
+  cl.addOptions({shot, frames, size, play, present});
   cl.process(app);
 
   MainWindow w;
@@ -44,6 +45,7 @@ int runGui(int argc, char** argv) {
   w.show();
   if (!scene.isEmpty()) w.openFile(scene);
   if (!cl.isSet(shot)) w.offerRecovery();  // after a crash, offer the unsaved scene back
+  if (cl.isSet(present)) w.setPresentation(true);
 
   if (cl.isSet(shot)) {
     const QString file = cl.value(shot);

@@ -1,6 +1,15 @@
 #include "widgets/main_window.h"
 
+#include <QAbstractSpinBox>
+#include <memory>
 #include <QAction>
+#include <QActionGroup>
+#include <QComboBox>
+#include <QKeyEvent>
+#include <QLineEdit>
+#include <QPlainTextEdit>
+#include <QScrollBar>
+#include <QTextEdit>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QCoreApplication>
@@ -14,6 +23,7 @@
 #include <QMessageBox>
 #include <QPainter>
 #include <QSaveFile>
+#include <QScreen>
 #include <QScrollArea>
 #include <QSettings>
 #include <QStackedWidget>
@@ -27,6 +37,57 @@
 #include "core/io/scene_io.h"
 
 namespace dal {
+
+namespace {
+
+/// A text field the user is typing in: there Space, S, R, [ and ] are characters.
+bool editingText(const QWidget* w) {
+  if (const auto* e = qobject_cast<const QLineEdit*>(w))
+    return !e->isReadOnly() && !qobject_cast<const QAbstractSpinBox*>(e->parentWidget());
+  if (const auto* e = qobject_cast<const QTextEdit*>(w)) return !e->isReadOnly();
+  if (const auto* e = qobject_cast<const QPlainTextEdit*>(w)) return !e->isReadOnly();
+  return false;
+}
+
+/// A control a wheel turn would change: only when it has the focus (a wheel turn while
+/// scrolling a dock switched Redundancy from "Per arm" to "Coupled" under the pointer).
+QWidget* wheelControl(QObject* o) {
+  for (auto* w = qobject_cast<QWidget*>(o); w; w = w->parentWidget()) {
+    if (qobject_cast<QComboBox*>(w) || qobject_cast<QAbstractSpinBox*>(w) || qobject_cast<QAbstractSlider*>(w))
+      return qobject_cast<QScrollBar*>(w) ? nullptr : w;
+    if (w->isWindow()) break;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+bool MainWindow::eventFilter(QObject* o, QEvent* e) {
+  if (e->type() == QEvent::Wheel) {
+    QWidget* c = wheelControl(o);
+    if (c && c->window() == this && !c->hasFocus()) {
+      // Hand the turn to the scroll area around the control (the dock scrolls), not to it.
+      for (QWidget* p = c->parentWidget(); p; p = p->parentWidget())
+        if (auto* sa = qobject_cast<QAbstractScrollArea*>(p)) {
+          QCoreApplication::sendEvent(sa->verticalScrollBar(), e);
+          break;
+        }
+      return true;
+    }
+  } else if (e->type() == QEvent::ShortcutOverride) {
+    // The simulation keys work whichever control has the focus: a control that claims the
+    // key (a combo box, a spin box, a table) is not asked, unless the user is typing text.
+    auto* ke = static_cast<QKeyEvent*>(e);
+    QWidget* w = qobject_cast<QWidget*>(o);
+    static const int keys[] = {Qt::Key_Space, Qt::Key_S, Qt::Key_R, Qt::Key_BracketLeft, Qt::Key_BracketRight};
+    if (w && w->window() == this && (ke->modifiers() & ~Qt::KeypadModifier) == Qt::NoModifier &&
+        std::find(std::begin(keys), std::end(keys), ke->key()) != std::end(keys) && !editingText(w)) {
+      e->ignore();
+      return true;
+    }
+  }
+  return QMainWindow::eventFilter(o, e);
+}
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   doc_ = new Document(this);
@@ -47,7 +108,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setCentralWidget(central_);
   connect(view_, &SceneView::frameDrawn, this, &MainWindow::frameDrawn);
   connect(view3d_, &View3D::frameDrawn, this, &MainWindow::frameDrawn);
-  base_font_pt_ = QApplication::font().pointSizeF() > 0 ? QApplication::font().pointSizeF() : 9;
+  base_font_ = QApplication::font();
+  base_font_pt_ = base_font_.pointSizeF() > 0 ? base_font_.pointSizeF() : 9;
 
   auto dock = [this](const QString& title, QWidget* w, Qt::DockWidgetArea area, bool scroll = false) {
     auto* d = new QDockWidget(title, this);
@@ -69,6 +131,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   null_ = new NullSpacePanel(doc_, runner_, view_);
   plots_ = new PlotsPanel(doc_, runner_);
   lesson_ = new LessonPanel(doc_);
+  joints_ = new JointTablePanel(doc_, runner_);
   replay_ = new ReplayPanel(view3d_);
   auto* dTasks = dock(tr("Task stack"), tasks_, Qt::LeftDockWidgetArea);
   auto* dCtl = dock(tr("Controller"), controller_, Qt::LeftDockWidgetArea, true);
@@ -77,6 +140,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   auto* dLesson = dock(tr("Lesson"), lesson_, Qt::RightDockWidgetArea);
   auto* dPlots = dock(tr("Plots"), plots_, Qt::BottomDockWidgetArea);
   auto* dReplay = dock(tr("Replay"), replay_, Qt::RightDockWidgetArea, true);  // scrolls: fits 800 px
+  auto* dJoints = dock(tr("Joints"), joints_, Qt::BottomDockWidgetArea);
+  tabifyDockWidget(dPlots, dJoints);
+  dPlots->raise();
   tabifyDockWidget(dCtl, dFault);
   dCtl->raise();
   tabifyDockWidget(dNull, dLesson);
@@ -119,6 +185,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(replay_, &ReplayPanel::stopped, this, [this] { show3D(doc_->scene().space() == Space::Spatial); });
   connect(doc_->undoStack(), &QUndoStack::cleanChanged, this, &MainWindow::updateTitle);
   buildMenus();
+  qApp->installEventFilter(this);
   QSettings st;
   restoreGeometry(st.value("window/geometry").toByteArray());
   updateTitle();
@@ -254,12 +321,77 @@ ExportDialog* MainWindow::openExportDialog(bool exec) {
 
 void MainWindow::setUiScale(double s) {
   ui_scale_ = std::clamp(s, 0.6, 3.0);
-  QFont f = QApplication::font();
-  f.setPointSizeF(base_font_pt_ * ui_scale_);
+  // Scale 1 is the font the window started with, exactly (a point size set on a font given
+  // in pixels is not the same font, and the docks came back a few pixels off).
+  QFont f = base_font_;
+  if (ui_scale_ != 1) f.setPointSizeF(base_font_pt_ * ui_scale_);
   QApplication::setFont(f);
   fitFrameLabel();
   view_->setFontScale(ui_scale_);
   view3d_->setFontScale(ui_scale_);
+  plots_->setFontScale(ui_scale_);
+}
+
+void MainWindow::setPresentation(bool on) {
+  if (on == presenting_) return;
+  presenting_ = on;
+  if (present_action_) {
+    const QSignalBlocker b(present_action_);
+    present_action_->setChecked(on);
+  }
+  if (on) {
+    saved_state_ = saveState();
+    saved_geometry_ = saveGeometry();
+    saved_rect_ = geometry();
+    saved_window_state_ = windowState();
+    saved_scale_ = ui_scale_;
+    saved_status_visible_ = statusBar()->isVisible();
+    for (QDockWidget* d : findChildren<QDockWidget*>()) {
+      if (!present_docks_.contains(d->objectName())) {
+        d->hide();
+        continue;
+      }
+      // A kept dock floats over the bottom right of the screen, out of the scene's way.
+      d->setFloating(true);
+      d->show();
+    }
+    statusBar()->hide();
+    showFullScreen();
+    setUiScale(ui_scale_ * presentationScale());
+    const QRect scr = screen() ? screen()->geometry() : geometry();
+    int y = scr.bottom();
+    for (QDockWidget* d : findChildren<QDockWidget*>())
+      if (d->isFloating() && d->isVisible()) {
+        const QSize sz(scr.width() * 2 / 5, scr.height() / 3);
+        y -= sz.height();
+        d->setGeometry(QRect(QPoint(scr.right() - sz.width(), y), sz));
+      }
+  } else {
+    setUiScale(saved_scale_);
+    statusBar()->setVisible(saved_status_visible_);
+    setWindowState(saved_window_state_);
+    restoreGeometry(saved_geometry_);
+    restoreState(saved_state_);
+    // The window server confirms the old size after leaving full screen some time after Qt
+    // asks for it, and docks restored in between come back a few pixels off: check again
+    // until the window and the docks are as they were (a few ticks; then it gives up).
+    auto tries = std::make_shared<int>(0);
+    auto* settle = new QTimer(this);
+    settle->setInterval(30);
+    connect(settle, &QTimer::timeout, this, [this, settle, tries] {
+      const bool normal = !(saved_window_state_ & (Qt::WindowMaximized | Qt::WindowFullScreen));
+      if (presenting_ || ++*tries > 30) {
+        settle->deleteLater();
+      } else if (normal && geometry() != saved_rect_) {
+        setGeometry(saved_rect_);
+      } else if (saveState() != saved_state_) {
+        restoreState(saved_state_);
+      } else {
+        settle->deleteLater();
+      }
+    });
+    settle->start();
+  }
 }
 
 void MainWindow::buildMenus() {
@@ -360,6 +492,21 @@ void MainWindow::buildMenus() {
   slower->setToolTip(tr("Halve the simulation speed, down to 0.1x ([)"));
   faster->setToolTip(tr("Double the simulation speed, up to 10x (])"));
   for (QAction* a : {step, reset, slower, faster}) a->setShortcutContext(Qt::ApplicationShortcut);
+  // At sim.duration: stop (finished; Play starts again), loop, or run on past it.
+  sim->addSeparator();
+  auto* ends = new QActionGroup(this);
+  const std::pair<QString, SimRunner::EndMode> modes[] = {{tr("Stop at the duration"), SimRunner::EndMode::Stop},
+                                                          {tr("Loop at the duration"), SimRunner::EndMode::Loop},
+                                                          {tr("Run on past the duration"), SimRunner::EndMode::Continue}};
+  for (const auto& [name, mode] : modes) {
+    QAction* a = sim->addAction(name);
+    a->setCheckable(true);
+    a->setChecked(mode == runner_->endMode());
+    a->setObjectName(QStringLiteral("endMode%1").arg(static_cast<int>(mode)));
+    ends->addAction(a);
+    connect(a, &QAction::triggered, this, [this, m = mode] { runner_->setEndMode(m); });
+  }
+  sim->setToolTipsVisible(true);
   tb->addAction(play_action_);
   tb->addAction(step);
   tb->addAction(reset);
@@ -408,6 +555,31 @@ void MainWindow::buildMenus() {
   view->addAction(tr("Larger text"), QKeySequence::ZoomIn, this, [this] { setUiScale(ui_scale_ * 1.15); });
   view->addAction(tr("Smaller text"), QKeySequence::ZoomOut, this, [this] { setUiScale(ui_scale_ / 1.15); });
   view->addAction(tr("Normal text"), QKeySequence(Qt::CTRL | Qt::Key_0), this, [this] { setUiScale(1); });
+  present_action_ = view->addAction(tr("&Presentation mode"));
+  present_action_->setCheckable(true);
+  present_action_->setShortcut(Qt::Key_F5);
+  present_action_->setShortcutContext(Qt::ApplicationShortcut);
+  present_action_->setToolTip(tr("Full screen for a projector: the scene view, larger text, the chosen docks "
+                                 "floating; F5 or Esc leaves it and restores the layout"));
+  connect(present_action_, &QAction::toggled, this, &MainWindow::setPresentation);
+  auto* leave = new QAction(this);
+  leave->setShortcut(Qt::Key_Escape);
+  leave->setShortcutContext(Qt::WindowShortcut);
+  connect(leave, &QAction::triggered, this, [this] { setPresentation(false); });
+  addAction(leave);
+  QMenu* keep = view->addMenu(tr("Presentation keeps"));
+  connect(keep, &QMenu::aboutToShow, this, [this, keep] {
+    keep->clear();
+    for (QDockWidget* d : findChildren<QDockWidget*>()) {
+      QAction* a = keep->addAction(d->windowTitle());
+      a->setCheckable(true);
+      a->setChecked(present_docks_.contains(d->objectName()));
+      connect(a, &QAction::toggled, this, [this, n = d->objectName()](bool on) {
+        present_docks_.removeAll(n);
+        if (on) present_docks_ << n;
+      });
+    }
+  });
   view->addSeparator();
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
 }

@@ -5,6 +5,7 @@
 
 #include "widgets/document.h"
 #include "widgets/export_dialog.h"
+#include "widgets/joint_table.h"
 #include "widgets/panels.h"
 #include "widgets/plots.h"
 #include "widgets/replay_panel.h"
@@ -56,6 +57,7 @@ class MainWindow : public QMainWindow {
   FaultPanel* faults() { return faults_; }
   NullSpacePanel* nullSpace() { return null_; }
   PlotsPanel* plots() { return plots_; }
+  JointTablePanel* jointTable() { return joints_; }
   LessonPanel* lesson() { return lesson_; }
 
   /// Crash recovery: while the scene has unsaved edits it is written every few seconds to
@@ -71,12 +73,26 @@ class MainWindow : public QMainWindow {
   void setUiScale(double s);
   double uiScale() const { return ui_scale_; }
 
+  /// Presentation mode (F5): the window goes full screen, the scene view takes it, the
+  /// docks chosen under View > Presentation keeps float beside it (the others are hidden),
+  /// text everywhere (scene labels, docks, plots, legends) scales by presentationScale();
+  /// leaving restores the window, the docks and the text scale exactly as they were.
+  void setPresentation(bool on);
+  bool presentation() const { return presenting_; }
+  static constexpr double presentationScale() { return 1.6; }
+  /// The docks kept in presentation mode (by object name; default: Plots).
+  QStringList presentationDocks() const { return present_docks_; }
+  void setPresentationDocks(const QStringList& names) { present_docks_ = names; }
+
  signals:
   /// A frame of whichever view is showing was drawn (screenshot mode counts these).
   void frameDrawn(double ms);
 
  protected:
   void closeEvent(QCloseEvent* e) override;
+  /// Wheel turns reach a combo box, spin box or slider only when it has the focus; the
+  /// simulation keys work with any control focused except a text field being typed in.
+  bool eventFilter(QObject* o, QEvent* e) override;
 
  private:
   void buildMenus();
@@ -99,12 +115,23 @@ class MainWindow : public QMainWindow {
   FaultPanel* faults_;
   NullSpacePanel* null_;
   PlotsPanel* plots_;
+  JointTablePanel* joints_;
   LessonPanel* lesson_;
+  // Presentation mode: what leaving it restores.
+  bool presenting_ = false;
+  QByteArray saved_state_, saved_geometry_;
+  QRect saved_rect_;
+  Qt::WindowStates saved_window_state_;
+  double saved_scale_ = 1;
+  bool saved_status_visible_ = true;
+  QStringList present_docks_{QStringLiteral("Plots")};
+  QAction* present_action_ = nullptr;
   QMenu *recent_menu_ = nullptr, *presets_menu_ = nullptr;
   QLabel *frame_label_, *status_label_;
   QAction* play_action_ = nullptr;
   double ui_scale_ = 1;
   double base_font_pt_ = 9;
+  QFont base_font_;
 };
 
 }  // namespace dal

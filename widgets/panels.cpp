@@ -173,6 +173,9 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   redundancy_->setToolTip(tr("How the supervisor counts remaining redundancy: per arm dr = rank P_X (5.15) or coupled"));
   fault_gain_off_ = new QCheckBox(tr("k_q off after a fault"), this);
   fault_gain_off_->setToolTip(tr("Switch the fault-tolerance gain off once a fault is active (section 6.4)"));
+  solver_->setObjectName("solver");
+  hierarchy_->setObjectName("hierarchy");
+  redundancy_->setObjectName("redundancy");
   f->addRow(tr("Solver"), solver_);
   f->addRow(tr("Damping k"), damping_);
   f->addRow(tr("Rank tolerance"), rank_tol_);
@@ -441,7 +444,12 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
   lay->addWidget(levels_, 2);
   redundancy_ = new QLabel(this);
   redundancy_->setWordWrap(true);
-  redundancy_->setToolTip(tr("dr = rank P_X of each arm (5.15) and the coupled redundancy n - rank[J_R; J_A]"));
+  redundancy_tip_ = tr("dr = rank P_X of each arm (5.15): the redundancy of the arm's own absolute task; "
+                       "coupled dr = n - rank[J_R; J_A]: what the relative and absolute tasks leave together");
+  redundancy_->setToolTip(redundancy_tip_);
+  // Room for the longest text (per-arm line, coupled dr, the note when they differ), so a
+  // changing text does not re-lay out the dock (and repaint the bars) at every tick.
+  redundancy_->setMinimumHeight(redundancy_->fontMetrics().lineSpacing() * 5);
   lay->addWidget(redundancy_);
   auto* row = new QHBoxLayout;
   direction_ = new QSpinBox(this);
@@ -506,12 +514,31 @@ void NullSpacePanel::refresh() {
     for (const TaskSpec& t : s.tasks)
       if (L.tasks & (1u << static_cast<int>(t.type))) names << taskName(t.type);
     names.removeDuplicates();
-    const QString cells[5] = {QString("%1: %2").arg(L.priority).arg(names.join(", ")), QString::number(L.rows),
+    // A joint-space level (obstacle gradient 5.6, joint limits 5.9) adds a joint velocity,
+    // not task rows: say so instead of a bare 0 next to a k_a that is not 0.
+    const bool obstacle = L.tasks & (1u << static_cast<int>(TaskType::Obstacle));
+    QString rows = QString::number(L.rows);
+    if (L.rows == 0) rows = obstacle ? tr("0 (joint space, k_a = %1)").arg(r.k_a, 0, 'g', 3) : tr("0 (joint space)");
+    const QString cells[5] = {QString("%1: %2").arg(L.priority).arg(names.join(", ")), rows,
                               QString::number(L.rank), QString::number(L.null_rank), QString::number(L.s, 'f', 3)};
+    const QString tips[5] = {
+        tr("Priority and the tasks of this level"),
+        L.rows ? tr("Task rows of the level's Jacobian")
+               : obstacle ? tr("The obstacle objective adds the joint velocity k_a J_p^T n (5.6) at this level: no task "
+                               "rows. k_a = (1 - d/d_T) k falls to 0 at d_T and is %1 now").arg(r.k_a, 0, 'g', 3)
+                          : tr("A joint-space objective (joint limits 5.9-5.11, manipulability): a joint velocity, no task rows"),
+        tr("Rank of the level's Jacobian after the levels above (3.14)"),
+        s.controller.hierarchy == Hierarchy::Successive
+            ? tr("Rank of the product of the projectors down to this level (3.26). In the successive form this "
+                 "product is not a projector: it can pass more directions than the levels together leave "
+                 "free, so it may exceed the coupled dr below")
+            : tr("Rank of the augmented projector down to this level (recursive form): the redundancy left"),
+        tr("SNS task scale factor of this level (3.21): 1 = met in full")};
     for (int c = 0; c < 5; ++c) {
       auto* it = levels_->item(k, c);
       if (!it) levels_->setItem(k, c, it = new QTableWidgetItem);
       it->setText(cells[c]);
+      it->setToolTip(tips[c]);
     }
   }
   QStringList red;
@@ -519,7 +546,22 @@ void NullSpacePanel::refresh() {
     red << tr("%1: n = %2, task rows %3, dr = %4").arg(QString::fromStdString(s.arms[a].name))
                .arg(r.arm[a].n).arg(r.arm[a].task_rows).arg(r.arm[a].dr);
   if (r.arms == 2) red << tr("coupled dr = %1").arg(r.dr_coupled);
-  redundancy_->setText(sim->steps() ? red.join("; ") : tr("Step the simulation to fill the table."));
+  QString text = red.join("; ");
+  // The successive null rank and the coupled dr count different things; say so where both show.
+  int abs_null = -1;
+  for (int k = 0; k < r.levels; ++k)
+    if (r.level[k].tasks & (1u << static_cast<int>(TaskType::Absolute))) abs_null = r.level[k].null_rank;
+  QString why;
+  if (r.arms == 2 && abs_null >= 0 && abs_null != r.dr_coupled) {
+    text += tr("\nnull rank %1 vs coupled dr %2: the successive product of projectors is not a projector "
+               "(hover for why)").arg(abs_null).arg(r.dr_coupled);
+    why = tr("The null rank column is the rank of the product of the projectors (successive form, 3.26), which "
+             "is not a projector and passes more directions than the tasks leave free together; coupled dr = "
+             "n - rank[J_R; J_A] is what the relative and absolute tasks leave together. The recursive form's "
+             "null rank equals it.");
+  }
+  redundancy_->setToolTip(why.isEmpty() ? redundancy_tip_ : redundancy_tip_ + "\n\n" + why);
+  redundancy_->setText(sim->steps() ? text : tr("Step the simulation to fill the table."));
   updateSelfMotion();
 }
 

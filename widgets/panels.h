@@ -127,6 +127,7 @@ class NullSpacePanel : public QWidget {
   LevelBars* bars_;
   QTableWidget* levels_;
   QLabel* redundancy_;
+  QString redundancy_tip_;
   QSpinBox* direction_;
   QSlider* slider_;
   QLabel* motion_label_;

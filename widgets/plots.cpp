@@ -2,6 +2,8 @@
 
 #include <QElapsedTimer>
 #include <QHBoxLayout>
+#include <QMouseEvent>
+#include <QWheelEvent>
 #include <QVBoxLayout>
 #include <QtCharts/QChart>
 #include <QtCharts/QLegendMarker>
@@ -10,30 +12,10 @@
 
 namespace dal {
 
-QString plotName(PlotQuantity q) {
-  switch (q) {
-    case PlotQuantity::RelativeError: return QObject::tr("Relative error |e_R| (4.10)");
-    case PlotQuantity::PathError: return QObject::tr("Path error |p_d - p_e|");
-    case PlotQuantity::JointPositions: return QObject::tr("Joint positions and limits");
-    case PlotQuantity::JointVelocities: return QObject::tr("Joint velocities and bounds");
-    case PlotQuantity::MinDistance: return QObject::tr("Min obstacle distance (5.4)");
-    case PlotQuantity::Scale: return QObject::tr("SNS scale factor s (3.21)");
-    case PlotQuantity::RelManip: return QObject::tr("Relative manipulability r_i (6.2)");
-    case PlotQuantity::Manipulability: return QObject::tr("Manipulability (3.18)");
-  }
-  return {};
-}
-
 namespace {
 const QColor kJointColors[] = {QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44), QColor(214, 39, 40),
                                QColor(148, 103, 189), QColor(140, 86, 75), QColor(227, 119, 194), QColor(127, 127, 127),
                                QColor(188, 189, 34), QColor(23, 190, 207)};
-QString jointLabel(const Scene& s, int i) {
-  for (size_t a = 0, off = 0; a < s.arms.size(); off += s.arms[a].model.dof(), ++a)
-    if (i < static_cast<int>(off) + s.arms[a].model.dof())
-      return QString::fromStdString(s.arms[a].name) + QString::number(i - static_cast<int>(off) + 1);
-  return QString::number(i + 1);
-}
 }  // namespace
 
 PlotChart::PlotChart(SimRunner* runner, Document* doc, PlotQuantity q, QWidget* parent)
@@ -41,7 +23,6 @@ PlotChart::PlotChart(SimRunner* runner, Document* doc, PlotQuantity q, QWidget* 
   auto* c = new QChart;
   c->setMargins(QMargins(4, 4, 4, 4));
   c->legend()->setAlignment(Qt::AlignRight);
-  c->legend()->setFont(QFont(font().family(), 7));
   ax_ = new QValueAxis;
   ay_ = new QValueAxis;
   ax_->setTitleText(tr("t [s]"));
@@ -51,10 +32,23 @@ PlotChart::PlotChart(SimRunner* runner, Document* doc, PlotQuantity q, QWidget* 
   c->addAxis(ay_, Qt::AlignLeft);
   cursor_ = new QLineSeries;
   cursor_->setPen(QPen(QColor(200, 30, 60), 1.5));
-  c->addSeries(cursor_);
-  cursor_->attachAxis(ax_);
-  cursor_->attachAxis(ay_);
+  pin_line_ = new QLineSeries;
+  pin_line_->setPen(QPen(QColor(30, 30, 30), 1.2, Qt::DotLine));
+  for (QLineSeries* l : {cursor_, pin_line_}) {
+    c->addSeries(l);
+    l->attachAxis(ax_);
+    l->attachAxis(ay_);
+  }
   setChart(c);
+  setMouseTracking(true);
+  viewport()->setMouseTracking(true);
+  setFocusPolicy(Qt::ClickFocus);
+  readout_ = new QLabel(this);
+  readout_->setAttribute(Qt::WA_TransparentForMouseEvents);
+  readout_->setStyleSheet("QLabel { background: rgba(255,255,255,225); border: 1px solid #999; padding: 2px; }");
+  readout_->setWordWrap(true);
+  readout_->hide();
+  setFontScale(1);
   setRenderHint(QPainter::Antialiasing, false);
   // The chart repaints when refresh() or setQuantity() says so. With the default mode each
   // scene's item pass ends in QGraphicsView::dispatchPendingUpdateRequests, which repaints
@@ -62,6 +56,25 @@ PlotChart::PlotChart(SimRunner* runner, Document* doc, PlotQuantity q, QWidget* 
   setViewportUpdateMode(QGraphicsView::NoViewportUpdate);
   setMinimumHeight(160);
   setQuantity(q);
+}
+
+void PlotChart::setFontScale(double s) {
+  font_scale_ = s;
+  QChart* c = chart();
+  if (!c) return;
+  const QString fam = font().family();
+  c->legend()->setFont(QFont(fam, std::max(5, static_cast<int>(std::lround(7 * s)))));
+  QFont title(fam, static_cast<int>(std::lround(9 * s)));
+  title.setBold(true);
+  c->setTitleFont(title);
+  for (QAbstractAxis* a : c->axes()) {
+    a->setLabelsFont(QFont(fam, static_cast<int>(std::lround(7 * s))));
+    a->setTitleFont(QFont(fam, static_cast<int>(std::lround(8 * s))));
+  }
+  QFont rf = readout_ ? readout_->font() : font();
+  rf.setPointSizeF(8 * s);
+  if (readout_) readout_->setFont(rf);
+  viewport()->update();
 }
 
 void PlotChart::setQuantity(PlotQuantity q) {
@@ -72,66 +85,11 @@ void PlotChart::setQuantity(PlotQuantity q) {
     delete s;
   }
   series_.clear();
-  setToolTip(plotName(q));
+  const QuantityInfo& info = quantityInfo(q);
+  setToolTip(QString("%1\n%2%3\nHover: time and values; click: pin a time").arg(
+      info.title, info.equation, info.unit.isEmpty() ? QString() : tr(" [%1]").arg(info.unit)));
+  pin(std::numeric_limits<double>::quiet_NaN());
   viewport()->update();
-}
-
-std::vector<PlotChart::Curve> PlotChart::curves() const {
-  std::vector<Curve> out;
-  const Scene& s = doc_->scene();
-  const int n = s.dof();
-  switch (q_) {
-    case PlotQuantity::RelativeError:
-      out.push_back({tr("position [m]"), [](const Sample& x) { return x.rel_pos_error; }});
-      out.push_back({tr("orientation [rad]"), [](const Sample& x) { return x.rel_ori_error; }});
-      break;
-    case PlotQuantity::PathError:
-      out.push_back({tr("path [m]"), [](const Sample& x) { return x.path_error; }});
-      break;
-    case PlotQuantity::JointPositions: {
-      const TaskSpec* jl = s.findTask(TaskType::JointLimits);
-      for (int i = 0; i < n; ++i) out.push_back({jointLabel(s, i), [i](const Sample& x) { return x.q(i); }});
-      // Limits of the joint-limit task's critical joints (q_L, Tables 5.1, 5.4, 5.6).
-      if (jl)
-        for (const CriticalJoint& c : jl->joints) {
-          const QString l = QString::fromStdString(s.arms[c.arm].name) + QString::number(c.joint + 1);
-          const double lo = c.limit_lower, hi = c.limit_upper;
-          const int col = (c.arm ? s.arms[0].model.dof() : 0) + c.joint;
-          out.push_back({l + tr(" q_L-"), [lo](const Sample&) { return lo; }, true, col});
-          out.push_back({l + tr(" q_L+"), [hi](const Sample&) { return hi; }, true, col});
-        }
-      break;
-    }
-    case PlotQuantity::JointVelocities:
-      for (int i = 0; i < n; ++i) out.push_back({jointLabel(s, i), [i](const Sample& x) { return x.dq(i); }});
-      for (int i = 0; i < n; ++i) {
-        out.push_back({jointLabel(s, i) + tr(" bound"), [i](const Sample& x) { return x.upper(i); }, true, i});
-        out.push_back({jointLabel(s, i) + tr(" -bound"), [i](const Sample& x) { return x.lower(i); }, true, i});
-      }
-      break;
-    case PlotQuantity::MinDistance:
-      out.push_back({tr("d [m]"), [](const Sample& x) {
-                       return std::isfinite(x.min_distance) ? x.min_distance : std::numeric_limits<double>::quiet_NaN();
-                     }});
-      if (const TaskSpec* ob = s.findTask(TaskType::Obstacle)) {
-        const double dT = ob->threshold;
-        out.push_back({tr("d_T"), [dT](const Sample&) { return dT; }, true});
-      }
-      break;
-    case PlotQuantity::Scale:
-      out.push_back({tr("s"), [](const Sample& x) { return x.s; }});
-      break;
-    case PlotQuantity::RelManip:
-      for (int i = 0; i < n; ++i)
-        out.push_back({jointLabel(s, i), [i](const Sample& x) { return x.r.size() > i ? x.r(i) : 0.0; }});
-      break;
-    case PlotQuantity::Manipulability:
-      out.push_back({QString::fromStdString(s.arms[0].name), [](const Sample& x) { return x.manipulability_A; }});
-      if (s.dualArm())
-        out.push_back({QString::fromStdString(s.arms[1].name), [](const Sample& x) { return x.manipulability_B; }});
-      break;
-  }
-  return out;
 }
 
 int PlotChart::pointCount() const {
@@ -144,7 +102,7 @@ void PlotChart::refresh(double t_cursor) {
   const Simulation* sim = runner_->sim();
   if (!sim) return;
   const auto& S = sim->samples();
-  const std::vector<Curve> cs = curves();
+  const std::vector<PlotSeries> cs = quantityInfo(q_).series(doc_->scene());
   // (Re)create the series when the set of curves changed.
   if (cs.size() != series_.size()) {
     setQuantity(q_);
@@ -152,21 +110,32 @@ void PlotChart::refresh(double t_cursor) {
       auto* ls = new QLineSeries;
       ls->setName(cs[k].name);
       const int col = cs[k].color >= 0 ? cs[k].color : static_cast<int>(k);
-      QPen pen(kJointColors[col % 10], cs[k].dashed ? 1 : 1.5);
-      if (cs[k].dashed) pen.setStyle(Qt::DashLine);
+      // Traces solid and wide; reference lines (limits, bounds, d_T) thin, dashed, lighter.
+      QColor pc = kJointColors[col % 10];
+      if (cs[k].reference) pc.setAlpha(150);
+      QPen pen(pc, cs[k].reference ? 1 : 2);
+      if (cs[k].reference) pen.setStyle(Qt::DashLine);
       ls->setPen(pen);
       chart()->addSeries(ls);
       ls->attachAxis(ax_);
       ls->attachAxis(ay_);
       series_.push_back(ls);
     }
-    // Bound and limit lines stay out of the legend.
+    // Reference lines stay out of the legend (the title says what the dashes are); a long
+    // legend (Baxter's 14 joints) goes below the plot, where it wraps instead of being cut.
+    int traces = 0;
     const auto markers = chart()->legend()->markers();
     for (QLegendMarker* m : markers) {
-      m->setVisible(m->series() != cursor_);
+      m->setVisible(m->series() != cursor_ && m->series() != pin_line_);
       for (size_t k = 0; k < cs.size(); ++k)
-        if (m->series() == series_[k] && cs[k].dashed) m->setVisible(false);
+        if (m->series() == series_[k]) {
+          if (cs[k].reference) m->setVisible(false);
+          else ++traces;
+        }
     }
+    chart()->legend()->setAlignment(traces > 8 ? Qt::AlignBottom : Qt::AlignRight);
+    const QString ref = quantityInfo(q_).reference;
+    chart()->setTitle(ref.isEmpty() ? plotName(q_) : QString("%1 (%2)").arg(plotName(q_), ref));
   }
   if (S.empty()) {
     for (QLineSeries* s : series_) s->clear();
@@ -182,7 +151,7 @@ void PlotChart::refresh(double t_cursor) {
   std::vector<QList<QPointF>> all(cs.size());
   for (size_t k = 0; k < cs.size(); ++k) {
     QList<QPointF>& pts = all[k];
-    if (cs[k].dashed && q_ != PlotQuantity::JointVelocities) {
+    if (cs[k].reference && q_ != PlotQuantity::JointVelocities) {
       const double v = cs[k].value(S.front());
       pts << QPointF(t0, v) << QPointF(t1, v);
     } else if (N <= static_cast<size_t>(2 * cols)) {
@@ -215,23 +184,120 @@ void PlotChart::refresh(double t_cursor) {
   // old points in place costs a second full geometry pass (measured 9 ms vs 3 ms a chart).
   for (QLineSeries* ls : series_) ls->clear();
   cursor_->clear();
+  pin_line_->clear();
   ax_->setRange(t0, t1);
   ay_->setRange(lo - pad, hi + pad);
-  for (size_t k = 0; k < cs.size(); ++k) series_[k]->replace(all[k]);
+  for (size_t k = 0; k < cs.size(); ++k) {
+    series_[k]->replace(all[k]);
+    series_[k]->setPointsVisible(N < 3);  // a run of one step is a point, not an empty chart
+  }
   cursor_->replace(QList<QPointF>{{t_cursor, lo - pad}, {t_cursor, hi + pad}});
+  if (std::isfinite(pin_t_)) pin_line_->replace(QList<QPointF>{{pin_t_, lo - pad}, {pin_t_, hi + pad}});
+  if (readout_->isVisible()) showReadout(std::isfinite(hover_t_) ? hover_t_ : pin_t_);
+  viewport()->update();
+}
+
+QString PlotChart::readoutAt(double t) const {
+  const Simulation* sim = runner_->sim();
+  if (!sim || !std::isfinite(t)) return {};
+  const auto& S = sim->samples();
+  const int i = sampleNear(S, t);
+  if (i < 0) return {};
+  const Sample& x = S[i];
+  const std::vector<PlotSeries> cs = quantityInfo(q_).series(doc_->scene());
+  QStringList parts;
+  for (const PlotSeries& c : cs)
+    if (!c.reference || q_ == PlotQuantity::JointVelocities || q_ == PlotQuantity::MinDistance)
+      parts << QString("%1 = %2").arg(c.name, QString::number(c.value(x), 'g', 5));
+  const QString head = std::isfinite(pin_t_) && std::abs(t - pin_t_) < 1e-12 ? tr("pinned t = %1 s") : tr("t = %1 s");
+  return head.arg(x.t, 0, 'f', 3) + ": " + parts.join(", ");
+}
+
+QString PlotChart::readout() const { return readout_->isVisible() ? readout_->text() : QString(); }
+
+void PlotChart::showReadout(double t) {
+  const QString text = readoutAt(t);
+  if (text.isEmpty()) {
+    readout_->hide();
+    return;
+  }
+  readout_->setText(text);
+  const QRectF area = chart()->plotArea();
+  readout_->setFixedWidth(std::max(120, static_cast<int>(area.width()) - 8));
+  readout_->adjustSize();
+  readout_->move(static_cast<int>(area.left()) + 4, static_cast<int>(area.top()) + 2);
+  readout_->show();
+  readout_->raise();
+}
+
+double PlotChart::timeAt(const QPointF& pos) const {
+  const QPointF scene = mapToScene(pos.toPoint());
+  return chart()->mapToValue(chart()->mapFromScene(scene), cursor_).x();
+}
+
+void PlotChart::mouseMoveEvent(QMouseEvent* e) {
+  if (chart()->plotArea().contains(e->position())) {
+    hover_t_ = timeAt(e->position());
+    showReadout(hover_t_);
+  } else {
+    hover_t_ = std::numeric_limits<double>::quiet_NaN();
+    showReadout(pin_t_);
+  }
+  QChartView::mouseMoveEvent(e);
+}
+
+void PlotChart::mousePressEvent(QMouseEvent* e) {
+  if (e->button() == Qt::LeftButton && chart()->plotArea().contains(e->position())) {
+    const double t = timeAt(e->position());
+    // A click near the pin (4 px) removes it; elsewhere it pins the time clicked.
+    const double px = chart()->plotArea().width() / std::max(1e-9, ax_->max() - ax_->min());
+    pin(std::isfinite(pin_t_) && std::abs(t - pin_t_) * px < 4 ? std::numeric_limits<double>::quiet_NaN() : t);
+    e->accept();
+    return;
+  }
+  QChartView::mousePressEvent(e);
+}
+
+void PlotChart::leaveEvent(QEvent* e) {
+  hover_t_ = std::numeric_limits<double>::quiet_NaN();
+  showReadout(pin_t_);
+  QChartView::leaveEvent(e);
+}
+
+void PlotChart::keyPressEvent(QKeyEvent* e) {
+  if (e->key() == Qt::Key_Escape && std::isfinite(pin_t_)) {
+    pin(std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
+  QChartView::keyPressEvent(e);
+}
+
+// The charts do not zoom or scroll: a wheel turn over a plot scrolls the dock around it.
+void PlotChart::wheelEvent(QWheelEvent* e) { e->ignore(); }
+
+void PlotChart::pin(double t) {
+  const Simulation* sim = runner_->sim();
+  pin_t_ = std::numeric_limits<double>::quiet_NaN();
+  if (sim && std::isfinite(t)) {
+    const int i = sampleNear(sim->samples(), t);
+    if (i >= 0) pin_t_ = sim->samples()[i].t;
+  }
+  pin_line_->clear();
+  if (std::isfinite(pin_t_)) pin_line_->replace(QList<QPointF>{{pin_t_, ay_->min()}, {pin_t_, ay_->max()}});
+  showReadout(std::isfinite(hover_t_) ? hover_t_ : pin_t_);
   viewport()->update();
 }
 
 QString PlotChart::csv() const {
   const Simulation* sim = runner_->sim();
-  const std::vector<Curve> cs = curves();
+  const std::vector<PlotSeries> cs = quantityInfo(q_).series(doc_->scene());
   QString out = "t";
-  for (const Curve& c : cs) out += "," + QString(c.name).replace(',', ';');
+  for (const PlotSeries& c : cs) out += "," + QString(c.name).replace(',', ';');
   out += "\n";
   if (!sim) return out;
   for (const Sample& x : sim->samples()) {
     out += QString::number(x.t, 'g', 17);
-    for (const Curve& c : cs) out += "," + QString::number(c.value(x), 'g', 17);
+    for (const PlotSeries& c : cs) out += "," + QString::number(c.value(x), 'g', 17);
     out += "\n";
   }
   return out;
@@ -240,12 +306,14 @@ QString PlotChart::csv() const {
 PlotsPanel::PlotsPanel(Document* doc, SimRunner* runner, QWidget* parent)
     : QWidget(parent), doc_(doc), runner_(runner) {
   auto* lay = new QVBoxLayout(this);
-  const PlotQuantity init[2] = {PlotQuantity::RelativeError, PlotQuantity::JointPositions};
+  const std::array<PlotQuantity, 2> init = defaultPlots(doc_->scene());
   auto* row = new QHBoxLayout;
   for (int i = 0; i < 2; ++i) {
     pick_[i] = new QComboBox(this);
-    for (int k = 0; k <= static_cast<int>(PlotQuantity::Manipulability); ++k)
+    for (int k = 0; k < kPlotQuantities; ++k) {
       pick_[i]->addItem(plotName(static_cast<PlotQuantity>(k)));
+      pick_[i]->setItemData(k, quantityInfo(static_cast<PlotQuantity>(k)).equation, Qt::ToolTipRole);
+    }
     pick_[i]->setCurrentIndex(static_cast<int>(init[i]));
     pick_[i]->setToolTip(tr("Quantity shown in this chart (every value is a recorded Sample)"));
     row->addWidget(pick_[i]);
@@ -290,10 +358,25 @@ PlotsPanel::PlotsPanel(Document* doc, SimRunner* runner, QWidget* parent)
     dirty_ = true;
   });
   connect(doc_, &Document::changed, this, [this](Document::Changes w) {
-    if (w & (Document::Tasks | Document::Everything))
+    if (w == Document::Everything) {
+      // A new scene starts from its own plots (no obstacle distance in a scene without
+      // obstacles, no grasp error for one arm), not the previous scene's picks and pins.
+      const std::array<PlotQuantity, 2> q = defaultPlots(doc_->scene());
+      for (int i = 0; i < 2; ++i) setQuantity(i, q[i]);
+    } else if (w & Document::Tasks) {
       for (auto* c : charts_) c->setQuantity(c->quantity());
+    }
     dirty_ = true;
   });
+}
+
+void PlotsPanel::setQuantity(int i, PlotQuantity q) {
+  if (pick_[i]->currentIndex() != static_cast<int>(q)) {
+    pick_[i]->setCurrentIndex(static_cast<int>(q));  // the combo's signal sets the chart
+  } else {
+    charts_[i]->setQuantity(q);
+    dirty_ = true;
+  }
 }
 
 void PlotsPanel::fitTimeLabel() {

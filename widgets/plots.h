@@ -1,27 +1,26 @@
 #pragma once
 // Plots of the recorded samples on a shared timeline (Qt Charts). Two chart slots show any
-// of the quantities; series are decimated to a min/max pair per two pixel columns (about a
+// quantity of the catalogue (widgets/quantities.h); the whole run is kept, series are decimated to a min/max pair per two pixel columns (about a
 // point per column) and refreshed at 10 Hz (SimRunner::plotsDue), not every frame (Qt Charts
 // costs, design notes). The timeline slider scrubs: the scene view then draws the recorded
-// state at that time.
+// state at that time. Hovering a chart reads the exact sample under the pointer (time and
+// each series' value); a click pins that time (a second click on the pin, or Esc, unpins).
 #include <QComboBox>
+#include <limits>
 #include <QLabel>
 #include <QSlider>
 #include <QTimer>
 #include <QWidget>
 #include <QtCharts/QChartView>
+#include <array>
 #include <QtCharts/QLineSeries>
 #include <QtCharts/QValueAxis>
 
 #include "widgets/document.h"
+#include "widgets/quantities.h"
 #include "widgets/sim_runner.h"
 
 namespace dal {
-
-enum class PlotQuantity {
-  RelativeError, PathError, JointPositions, JointVelocities, MinDistance, Scale, RelManip, Manipulability
-};
-QString plotName(PlotQuantity q);
 
 /// One chart slot.
 class PlotChart : public QChartView {
@@ -35,21 +34,37 @@ class PlotChart : public QChartView {
   /// The plotted data as CSV: t followed by one column per series (undecimated).
   QString csv() const;
   int pointCount() const;
+  /// The read-out shown over the chart: the hovered (or pinned) sample's time and each
+  /// series' exact value; empty when the pointer is away and nothing is pinned.
+  QString readout() const;
+  /// Title, axis, legend and read-out text at `s` times their normal size (projectors).
+  void setFontScale(double s);
+  /// Pins the sample nearest to t (NaN unpins).
+  void pin(double t);
+  double pinnedTime() const { return pin_t_; }
+  /// The read-out for the sample nearest to t (what hovering at t shows).
+  QString readoutAt(double t) const;
+
+ protected:
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void mousePressEvent(QMouseEvent* e) override;
+  void leaveEvent(QEvent* e) override;
+  void keyPressEvent(QKeyEvent* e) override;
+  void wheelEvent(QWheelEvent* e) override;
 
  private:
-  struct Curve {
-    QString name;
-    std::function<double(const Sample&)> value;
-    bool dashed = false;
-    int color = -1;  ///< palette index (-1: the curve's own index)
-  };
-  std::vector<Curve> curves() const;
+  void showReadout(double t);
+  double timeAt(const QPointF& pos) const;
   SimRunner* runner_;
   Document* doc_;
   PlotQuantity q_;
   QValueAxis *ax_, *ay_;
-  QLineSeries* cursor_;
+  QLineSeries *cursor_, *pin_line_;
   std::vector<QLineSeries*> series_;
+  QLabel* readout_ = nullptr;
+  double pin_t_ = std::numeric_limits<double>::quiet_NaN();
+  double hover_t_ = std::numeric_limits<double>::quiet_NaN();
+  double font_scale_ = 1;
 };
 
 class PlotsPanel : public QWidget {
@@ -57,7 +72,15 @@ class PlotsPanel : public QWidget {
  public:
   PlotsPanel(Document* doc, SimRunner* runner, QWidget* parent = nullptr);
   PlotChart* chart(int i) { return charts_[i]; }
+  QComboBox* picker(int i) { return pick_[i]; }
+  void setFontScale(double s) {
+    for (auto* c : charts_) c->setFontScale(s);
+  }
+  /// Shows quantity q in chart i (as picking it in the combo box does).
+  void setQuantity(int i, PlotQuantity q);
   QSlider* timeline() { return timeline_; }
+  /// "t = 1.234 s live" or "t = 1.234 s (recorded)".
+  QLabel* timeLabel() { return time_label_; }
   /// Refreshes both charts now.
   void refresh();
   /// Milliseconds the last refresh took.

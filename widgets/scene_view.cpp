@@ -13,6 +13,7 @@
 #endif
 
 #include "core/control/path.h"
+#include "widgets/readout.h"
 
 namespace dal {
 
@@ -47,7 +48,10 @@ SceneView::SceneView(Document* doc, SimRunner* runner, QWidget* parent)
   setToolTip(tr("Left drag: target, obstacles, bases, waypoints. Middle/right drag: pan. Wheel: zoom."));
   connect(runner_, &SimRunner::stepped, this, qOverload<>(&SceneView::update));
   connect(runner_, &SimRunner::scrubChanged, this, qOverload<>(&SceneView::update));
+  connect(runner_, &SimRunner::playingChanged, this, qOverload<>(&SceneView::update));
+  connect(runner_, &SimRunner::finishedChanged, this, qOverload<>(&SceneView::update));
   connect(runner_, &SimRunner::sceneRebuilt, this, [this] {
+    obstacle_edit_step_ = -1;
     ghosts_.clear();
     preview_.reset();
   });
@@ -56,6 +60,7 @@ SceneView::SceneView(Document* doc, SimRunner* runner, QWidget* parent)
       sel_obstacle_ = -1;
       fitted_ = false;
     }
+    if ((w & Document::Obstacles) && runner_->sim()) obstacle_edit_step_ = runner_->sim()->steps();
     update();
   });
 }
@@ -206,6 +211,13 @@ void SceneView::drawGrid(QPainter& p) {
   p.drawText(b0 + QPointF(0, -5), QString::number(bar_m, 'g', 3) + " m");
 }
 
+QString SceneView::readoutText() const { return readoutLines(doc_->scene(), *runner_).join('\n'); }
+
+bool SceneView::showsLiveContacts() const {
+  const Simulation* sim = runner_->sim();
+  return sim && runner_->scrubIndex() < 0 && sim->steps() > obstacle_edit_step_;
+}
+
 void SceneView::drawPath(QPainter& p, const StepReport* r) {
   const Scene& s = doc_->scene();
   const int k = doc_->absoluteTask();
@@ -303,6 +315,10 @@ void SceneView::drawObstacles(QPainter& p, const StepReport* r) {
     }
   }
   if (!ov_.obstacle) return;
+  // The closest pair and the contacts belong to the live state after a step: not while
+  // scrubbing (the read-out gives the recorded distance) and not after an obstacle edit
+  // until the next step (an undone move left the old contact ring behind).
+  if (!showsLiveContacts()) return;
   // Closest link-obstacle pair (from the report when the obstacle task ran, else the world).
   const ObstacleDistance& cd = (r && r->closest.valid) ? r->closest : w.closest();
   if (cd.valid) {
@@ -519,27 +535,8 @@ void SceneView::drawRBars(QPainter& p, const std::array<ChainData, 2>& ch, const
     }
 }
 
-void SceneView::drawHud(QPainter& p, const StepReport* r, const Sample* scrub) {
-  const Simulation* sim = runner_->sim();
-  QStringList lines;
-  if (scrub) {
-    lines << tr("t = %1 s (recorded, scrubbing)").arg(scrub->t, 0, 'f', 3);
-    lines << tr("e_R = %1 m   path error = %2 m").arg(scrub->rel_pos_error, 0, 'e', 2).arg(scrub->path_error, 0, 'e', 2);
-  } else {
-    lines << tr("t = %1 s   %2   x%3").arg(sim->t(), 0, 'f', 3).arg(runner_->playing() ? tr("running") : tr("paused")).arg(runner_->speed());
-    if (r) {
-      lines << tr("e_R = %1 m, %2 rad   path error = %3 m")
-                   .arg(r->rel_pos_error, 0, 'e', 2).arg(r->rel_ori_error, 0, 'e', 2).arg(r->path_error, 0, 'e', 2);
-      QString deg;
-      if (r->degraded & kSingular) deg += tr(" singular");
-      if (r->degraded & kDamped) deg += tr(" damped");
-      if (r->degraded & kScaled) deg += tr(" scaled");
-      if (r->degraded & kSupervisorRaised) deg += tr(" raised");
-      if (r->degraded & kInfeasible) deg += tr(" infeasible");
-      if (r->degraded & kNonFinite) deg += tr(" non-finite");
-      if (!deg.isEmpty()) lines << tr("degraded:%1").arg(deg);
-    }
-  }
+void SceneView::drawHud(QPainter& p, const StepReport* r, const Sample*) {
+  const QStringList lines = readoutLines(doc_->scene(), *runner_);
   p.setFont(labelFont(9));
   const QFontMetrics fm(p.font());
   const int lh = fm.height();

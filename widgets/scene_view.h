@@ -60,6 +60,10 @@ class SceneView : public GlHost {
   const std::vector<double>& frameTimes() const { return frame_ms_; }
   void clearFrameTimes() { frame_ms_.clear(); }
 
+  /// The read-out the view draws (top left), one line per row.
+  QString readoutText() const;
+  /// Whether the closest-pair line and contact rings are drawn now (live and fresh).
+  bool showsLiveContacts() const;
   int selectedObstacle() const { return sel_obstacle_; }
   void deleteSelected();
   void addObstacleAt(const Vec3& p);
@@ -111,6 +115,7 @@ class SceneView : public GlHost {
   QPointF last_mouse_, right_press_;
   Vec3 grab_offset_ = Vec3::Zero();
   int sel_obstacle_ = -1;
+  int obstacle_edit_step_ = -1;  ///< sim steps at the last obstacle edit (contacts stale until a step)
   // Self-motion ghosts
   std::vector<VecN> ghosts_;
   std::optional<VecN> preview_;

@@ -37,13 +37,17 @@ void SimRunner::rebuild() {
   scrub_ = -1;
   try {
     sim_ = std::make_unique<Simulation>(doc_->scene());
-    sim_->setRecordLimit(kRecordLimit);
+    // The whole run to its duration, so a long scene (110 s at 2 ms) can be read to its end.
+    const Scene& s = doc_->scene();
+    const double steps = s.dt > 0 ? std::ceil(s.duration / s.dt) + 2 : 0;
+    sim_->setRecordLimit(std::max<size_t>(kRecordLimit, steps < 5e6 ? static_cast<size_t>(steps) : 0));
   } catch (const std::exception& e) {
     sim_.reset();
     error_ = QString::fromStdString(e.what());
     emit editRefused(error_);
   }
   acc_ = 0;
+  setFinished(false);
   emit sceneRebuilt();
   emit stepped();
 }
@@ -64,8 +68,24 @@ void SimRunner::onDocChanged(Document::Changes what) {
   emit stepped();
 }
 
+void SimRunner::setFinished(bool on) {
+  if (on == finished_) return;
+  finished_ = on;
+  emit finishedChanged(on);
+}
+
+int SimRunner::stepsToEnd() const {
+  if (!sim_) return 0;
+  // As many steps as the headless run takes (Simulation::run), counted, not summed from dt.
+  const Scene& s = sim_->scene();
+  const long total = std::lround(s.duration / s.dt);
+  return static_cast<int>(std::max(0L, total - static_cast<long>(sim_->steps())));
+}
+
 void SimRunner::setPlaying(bool on) {
   if (on == playing_) return;
+  // Play on a finished run (or one stepped to its end) starts it again, unless it runs on.
+  if (on && sim_ && end_mode_ != EndMode::Continue && (finished_ || stepsToEnd() == 0)) rebuild();
   playing_ = on;
   if (on) {
     setScrubIndex(-1);
@@ -92,7 +112,24 @@ void SimRunner::tick() {
   } else {
     acc_ -= n * dt;
   }
+  bool end = false;
+  if (end_mode_ != EndMode::Continue && n >= stepsToEnd()) {
+    n = stepsToEnd();
+    end = true;
+  }
   for (int k = 0; k < n; ++k) sim_->step();
+  if (end && end_mode_ == EndMode::Loop) {
+    rebuild();  // emits stepped; playing goes on from t = 0
+    return;
+  }
+  if (end) {
+    playing_ = false;
+    acc_ = 0;
+    emit stepped();
+    setFinished(true);
+    emit playingChanged(false);
+    return;
+  }
   emit stepped();
 }
 
@@ -100,6 +137,7 @@ void SimRunner::stepOnce() {
   if (!sim_) return;
   setPlaying(false);
   setScrubIndex(-1);
+  setFinished(false);  // an explicit step goes on past the duration
   sim_->step();
   emit stepped();
 }

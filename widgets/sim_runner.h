@@ -23,10 +23,18 @@ class SimRunner : public QObject {
   Simulation* sim() { return sim_.get(); }
   const Simulation* sim() const { return sim_.get(); }
   bool playing() const { return playing_; }
+  /// What playing does at the scene's duration: stop there (the run is "finished" and Play
+  /// starts it again from t = 0), loop back to t = 0, or run on past it.
+  enum class EndMode { Stop, Loop, Continue };
+  EndMode endMode() const { return end_mode_; }
+  void setEndMode(EndMode m) { end_mode_ = m; }
+  /// Played to sim.duration and stopped there (cleared by reset, a new scene or a step).
+  bool finished() const { return finished_; }
   double speed() const { return speed_; }
   /// Most steps one tick may run (keeps the GUI responsive).
   void setMaxStepsPerTick(int n) { max_steps_ = n; }
-  /// Samples kept for the plots and the timeline.
+  /// Samples kept for the plots and the timeline at least; a run to its duration is always
+  /// kept whole (only running on past it with EndMode::Continue trims the oldest).
   static constexpr size_t kRecordLimit = 40000;
   /// Period of panelsDue() (10 Hz).
   static constexpr int kPanelIntervalMs = 100;
@@ -61,6 +69,7 @@ class SimRunner : public QObject {
   /// The same for the plots, half a period after panelsDue().
   void plotsDue();
   void playingChanged(bool);
+  void finishedChanged(bool);  ///< played to the duration (true) or left that state
   void speedChanged(double);
   void sceneRebuilt();     ///< new Simulation (reset or new scene)
   void scrubChanged(int);
@@ -70,6 +79,9 @@ class SimRunner : public QObject {
   void onDocChanged(Document::Changes what);
   void tick();
   void rebuild();
+  void setFinished(bool on);
+  /// Steps left before t reaches the scene's duration (0 when there).
+  int stepsToEnd() const;
 
   Document* doc_;
   std::unique_ptr<Simulation> sim_;
@@ -83,6 +95,8 @@ class SimRunner : public QObject {
   double acc_ = 0;       ///< simulated seconds owed
   double speed_ = 1;
   bool playing_ = false;
+  bool finished_ = false;
+  EndMode end_mode_ = EndMode::Stop;
   int max_steps_ = 400;
   int scrub_ = -1;
   QString error_;

@@ -8,6 +8,7 @@
 
 #include "core/control/path.h"
 #include "core/kinematics/chain.h"
+#include "widgets/readout.h"
 
 namespace dal {
 
@@ -119,6 +120,8 @@ View3D::View3D(Document* doc, SimRunner* runner, QWidget* parent)
                 "Left drag elsewhere: orbit. Right or middle drag: pan. Wheel: zoom. F: fit."));
   connect(runner_, &SimRunner::stepped, this, qOverload<>(&View3D::update));
   connect(runner_, &SimRunner::scrubChanged, this, qOverload<>(&View3D::update));
+  connect(runner_, &SimRunner::playingChanged, this, qOverload<>(&View3D::update));
+  connect(runner_, &SimRunner::finishedChanged, this, qOverload<>(&View3D::update));
   connect(doc_, &Document::changed, this, [this](Document::Changes w) {
     if (w == Document::Everything) fitted_ = false;
     update();
@@ -536,12 +539,8 @@ void View3D::drawReplay() {
   if (ee.size() == 2) drawCylinder(ee[0], ee[1], 0.012, kObject);  // the grasp, as in the live view
 }
 
-void View3D::paintHud(QPainter& p) {
+QStringList View3D::hudLines() const {
   const Overlays& ov = ov_ ? *ov_ : default_ov_;
-  QFont f = font();
-  f.setPointSizeF(9 * font_scale_);
-  p.setFont(f);
-  const QFontMetrics fm(f);
   QStringList lines;
   if (!gl_ready_) lines << tr("OpenGL shaders are unavailable: the 3D view cannot draw.");
   if (replay_) {
@@ -553,29 +552,19 @@ void View3D::paintHud(QPainter& p) {
   } else if (const Simulation* sim = runner_->sim(); sim && ov.hud) {
     const Scene& s = doc_->scene();
     lines << QString::fromStdString(s.title.empty() ? s.name : s.title);
-    if (sim->steps() > 0 && runner_->scrubIndex() < 0) {
-      const StepReport& r = sim->report();
-      lines << tr("t = %1 s   grasp error %2 mm   path error %3 mm   s = %4")
-                   .arg(sim->t(), 0, 'f', 2)
-                   .arg(1000 * r.rel_pos_error, 0, 'g', 3)
-                   .arg(1000 * r.path_error, 0, 'g', 3)
-                   .arg(r.s, 0, 'f', 3);
-      QStringList crit;
-      int off = 0;
-      for (size_t a = 0; a < s.arms.size(); ++a) {
-        for (int j = 0; j < s.arms[a].model.dof(); ++j)
-          if (r.critical[off + j] || r.raised[off + j])
-            crit << QString("%1%2").arg(QString::fromStdString(s.arms[a].model.joints[j].name),
-                                        r.raised[off + j] ? tr(" (raised)") : QString());
-        off += s.arms[a].model.dof();
-      }
-      if (!crit.isEmpty()) lines << tr("in the threshold zone: %1").arg(crit.join(", "));
-      if (const std::string d = describeDegraded(r.degraded); !d.empty())
-        lines << tr("degraded: %1").arg(QString::fromStdString(d));
-    } else {
-      lines << tr("t = %1 s").arg(sim->t(), 0, 'f', 2);
-    }
+    lines << readoutLines(s, *runner_);  // the same lines as the 2D view, following the timeline
   }
+  return lines;
+}
+
+QString View3D::readoutText() const { return hudLines().join('\n'); }
+
+void View3D::paintHud(QPainter& p) {
+  QFont f = font();
+  f.setPointSizeF(9 * font_scale_);
+  p.setFont(f);
+  const QFontMetrics fm(f);
+  const QStringList lines = hudLines();
   int y = 8 + fm.ascent();
   for (const QString& l : lines) {
     drawLabel(p, f, QPointF(10, y), l, QColor(30, 30, 35));

@@ -7,6 +7,7 @@
 // view only places meshes where core says the frames are.
 #include <QElapsedTimer>
 #include <QMatrix4x4>
+#include <QStringList>
 #include <QOpenGLBuffer>
 #include <QOpenGLFunctions>
 #include <QOpenGLShaderProgram>
@@ -44,6 +45,8 @@ class View3D : public GlHost, protected QOpenGLFunctions {
 
   /// Looks at the whole scene (arms, path, target) from the front-left, slightly above.
   void fitScene();
+  /// The read-out drawn top left (the same lines as the 2D view's, after the scene title).
+  QString readoutText() const;
   // Camera (orbit about `centre`): yaw about world z, pitch above the horizon, distance.
   double yaw() const { return yaw_; }
   double pitch() const { return pitch_; }
@@ -93,6 +96,7 @@ class View3D : public GlHost, protected QOpenGLFunctions {
   void drawLive();
   void drawReplay();
   void paintHud(QPainter& p);
+  QStringList hudLines() const;
   /// Floor height and a bounding sphere of what is shown.
   void sceneBounds(double& floor_z, Vec3& centre, double& radius) const;
 

@@ -25,3 +25,4 @@ target_compile_definitions(widgets_bench_frames PRIVATE DAL_TEST_DATA_DIR="${CMA
 dal_add_widget_test(test_recovery)
 dal_add_widget_test(test_view3d)
 dal_add_widget_test(test_gl_host)
+dal_add_widget_test(test_classroom)

@@ -1,5 +1,5 @@
 // Frame-time benchmark of the main window (prints figures, asserts nothing): 1280x800 with
-// every dock and every overlay on, the GUI's own process setup. Two measurements:
+// every dock and every overlay on (the joint table beside the plots), the GUI's own process setup. Two measurements:
 //  - driven: 300 frames back to back, each 1/60 s of simulated time and one repaint. A frame
 //    lasts from one new scene image on screen to the next (GlHost::frameSwapped after
 //    paintGL), so it holds the simulation, the QPainter scene, dock repaints (panels, plots)
@@ -164,7 +164,14 @@ int main(int argc, char** argv) {
   w.show3D(false);  // the planar view is the one with the overlays
   Overlays all;     // every overlay on (the defaults), ghosts included
   w.view()->setOverlays(all);
-  driven(app, w, frames, "main window with docks");
+  // The joint table beside the plots (it is a tab behind them by default), so both repaint.
+  QDockWidget *plots_dock = nullptr, *joints_dock = nullptr;
+  for (QDockWidget* d : w.findChildren<QDockWidget*>()) {
+    if (d->objectName() == "Plots") plots_dock = d;
+    if (d->objectName() == "Joints") joints_dock = d;
+  }
+  if (plots_dock && joints_dock) w.splitDockWidget(plots_dock, joints_dock, Qt::Horizontal);
+  driven(app, w, frames, "main window with docks (plots and joint table side by side)");
   live(app, w, 5);
   // Plots refresh cost (on the 10 Hz plot tick in the GUI).
   std::vector<double> plots;

@@ -1,0 +1,23 @@
+#pragma once
+// The views' text read-out, written once so the 2D and 3D overlays say the same thing in the
+// same units (mm for errors and distances) and follow the timeline: while scrubbing every
+// line is the recorded sample under the cursor; otherwise the live report, with the run's
+// state (running, paused, finished at the scene's duration).
+#include <QString>
+#include <QStringList>
+
+#include "widgets/sim_runner.h"
+
+namespace dal {
+
+/// The recorded sample the timeline shows, or null when live.
+const Sample* scrubbedSample(const SimRunner& runner);
+
+/// "running", "paused", "finished at T = 6 s (Play starts again)", "recorded (scrubbing)".
+QString runStateText(const SimRunner& runner);
+
+/// The read-out lines: time and run state, grasp and path error, s, the joints in their
+/// threshold zones, the obstacle distance and contacts, degraded flags.
+QStringList readoutLines(const Scene& s, const SimRunner& runner);
+
+}  // namespace dal
