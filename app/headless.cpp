@@ -273,12 +273,13 @@ std::string expectationLine(const ExpectationResult& e, const Metrics& m) {
     int k = 0;
     for (const auto& [name, v] : m) {
       if (name.rfind("max_q_", 0) == 0 || name.rfind("min_q_", 0) == 0 ||
-          name.rfind("final_q_", 0) == 0 || name.rfind("max_abs_dq_", 0) == 0)
+          name.rfind("final_q_", 0) == 0 || name.rfind("max_abs_dq_", 0) == 0 ||
+          name.rfind("max_null_diag_critical_", 0) == 0)
         continue;  // per-joint families are listed by their pattern below
       known += (k++ ? ", " : "") + name;
     }
     return "FAIL " + e.e.metric + ": unknown metric (known: " + known +
-           ", and per joint max_q_<arm><j>, min_q_, final_q_, max_abs_dq_, final_r_)";
+           ", and per joint max_q_<arm><j>, min_q_, final_q_, max_abs_dq_, final_r_, max_null_diag_critical_)";
   }
   return std::string(e.passed ? "PASS " : "FAIL ") + e.e.metric + " = " + fmt(e.value) + " (" +
          bound + ")";

@@ -164,8 +164,16 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   wrench_ = new QComboBox(this);
   wrench_->addItems({tr("Exact psi"), tr("Identity")});
   wrench_->setToolTip(tr("Wrench term psi of the relative Jacobian (4.8), or its identity approximation"));
-  supervisor_ = new QCheckBox(tr("Supervisor"), this);
-  supervisor_->setToolTip(tr("Raise critical joints to the absolute level while redundancy lasts (5.16-5.17)"));
+  supervisor_ = new QCheckBox(tr("Supervisor"), this);  // tooltip names the reading (rebuild)
+  budget_ = new QComboBox(this);
+  budget_->addItems({tr("Instant (5.17 as printed)"), tr("Sticky (until hand-back)")});
+  budget_->setToolTip(tr("Which critical joints count against rank P_X (5.17). Instant: the joints "
+                         "critical now, as printed. Sticky: a joint keeps its place from its first "
+                         "critical step until hand-back frees it"));
+  limit_form_ = new QComboBox(this);
+  limit_form_->addItems({tr("Rows: C + B P_AB (printed)"), tr("Columns: P_AB B + C (text)")});
+  limit_form_->setToolTip(tr("How B and C of (5.16) change P_AB for a raised joint: its row, as the "
+                             "equation is printed, or its column, as the text says"));
   hand_back_ = new QCheckBox(tr("Hand back priority"), this);
   hand_back_->setToolTip(tr("Extension: a joint no longer critical returns to its level (time-variant B/C, 5.17)"));
   redundancy_ = new QComboBox(this);
@@ -179,6 +187,8 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   f->addRow(tr("Hierarchy"), hierarchy_);
   f->addRow(tr("Wrench"), wrench_);
   f->addRow(supervisor_);
+  f->addRow(tr("Budget"), budget_);
+  f->addRow(tr("(5.16) form"), limit_form_);
   f->addRow(hand_back_);
   f->addRow(tr("Redundancy"), redundancy_);
   f->addRow(fault_gain_off_);
@@ -195,6 +205,8 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   connect(hierarchy_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change hierarchy")); });
   connect(wrench_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change wrench")); });
   connect(redundancy_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change redundancy")); });
+  connect(budget_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change supervisor budget")); });
+  connect(limit_form_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change (5.16) form")); });
   connect(damping_, &QDoubleSpinBox::valueChanged, this, [this] { commit(tr("Change damping")); });
   connect(rank_tol_, &QDoubleSpinBox::valueChanged, this, [this] { commit(tr("Change rank tolerance")); });
   connect(supervisor_, &QCheckBox::toggled, this, [this] { commit(tr("Toggle supervisor")); });
@@ -218,6 +230,17 @@ void ControllerPanel::rebuild() {
   supervisor_->setChecked(c.supervisor);
   hand_back_->setChecked(c.hand_back);
   redundancy_->setCurrentIndex(static_cast<int>(c.redundancy));
+  budget_->setCurrentIndex(static_cast<int>(c.budget));
+  limit_form_->setCurrentIndex(static_cast<int>(c.limit_form));
+  supervisor_->setToolTip(
+      tr("Raise the critical joint that finds no redundancy left to the absolute level (5.16-5.17). "
+         "Reading in use: %1 budget (%2), %3 form (%4)%5")
+          .arg(c.budget == Budget::Instant ? tr("instant") : tr("sticky"),
+               c.budget == Budget::Instant ? tr("the joints critical now count against rank P_X, as printed")
+                                           : tr("a joint keeps its place once critical, until hand-back"),
+               c.limit_form == LimitForm::Rows ? tr("rows") : tr("columns"),
+               c.limit_form == LimitForm::Rows ? tr("C + B P_AB, as printed") : tr("P_AB B + C, as the text says"),
+               c.hand_back ? tr(", hand-back on") : QString()));
   fault_gain_off_->setChecked(c.fault_gain_off);
   for (int a = 0; a < 2; ++a) {
     const bool has = a < static_cast<int>(s.arms.size());
@@ -243,6 +266,8 @@ void ControllerPanel::commit(const QString& what) {
   c.supervisor = supervisor_->isChecked();
   c.hand_back = hand_back_->isChecked();
   c.redundancy = static_cast<Redundancy>(redundancy_->currentIndex());
+  c.budget = static_cast<Budget>(budget_->currentIndex());
+  c.limit_form = static_cast<LimitForm>(limit_form_->currentIndex());
   c.fault_gain_off = fault_gain_off_->isChecked();
   for (size_t a = 0; a < s.arms.size() && a < 2; ++a) s.arms[a].orientation_specified = orient_[a]->currentIndex() == 1;
   if (s == doc_->scene()) return;

@@ -49,13 +49,15 @@ class ControllerPanel : public QWidget {
  public:
   ControllerPanel(Document* doc, QWidget* parent = nullptr);
   QCheckBox* supervisor() { return supervisor_; }
+  QComboBox* budget() { return budget_; }
+  QComboBox* limitForm() { return limit_form_; }
   QComboBox* solver() { return solver_; }
 
  private:
   void rebuild();
   void commit(const QString& what);
   Document* doc_;
-  QComboBox *solver_, *hierarchy_, *wrench_, *redundancy_;
+  QComboBox *solver_, *hierarchy_, *wrench_, *redundancy_, *budget_, *limit_form_;
   QDoubleSpinBox *damping_, *rank_tol_;
   QCheckBox *supervisor_, *hand_back_, *fault_gain_off_;
   QComboBox* orient_[2];

@@ -62,7 +62,27 @@ int inverse(const ControllerSpec& c, const MatTN& J, MatNT& Jinv, bool* damped =
   if (damped) *damped = true;
   return rank;
 }
+
 }  // namespace
+
+// (5.16)-(5.17): the matrix the joint-limit velocities pass through below the absolute
+// level. P_X is that level's projector, I_free the identity on the joints SNS leaves free.
+// Joints raised by rule (5.14, whole non-redundant arms: P_IB, P_IA) take I's column; for
+// the joints the supervisor raises, B zeroes their part of P_X and C puts I's in its place,
+// on rows as printed (C + B P_X) or on columns as the text says (P_X B + C). For the block
+// of a whole arm the two coincide; for one joint of a redundant arm they do not.
+void supervisedProjector(const MatN& P_X, const MatN& I_free, const std::array<bool, kMaxDof>& by_rule,
+                         const std::array<bool, kMaxDof>& by_supervisor, LimitForm form, MatN& M) {
+  M = P_X;
+  const int n = static_cast<int>(P_X.rows());
+  for (int i = 0; i < n; ++i)
+    if (by_rule[i]) M.col(i) = I_free.col(i);
+  for (int i = 0; i < n; ++i) {
+    if (!by_supervisor[i] || by_rule[i]) continue;
+    if (form == LimitForm::Rows) M.row(i) = I_free.row(i);
+    else M.col(i) = I_free.col(i);
+  }
+}
 
 Controller::Controller(const Scene& scene, const double* q_init) {
   scene_ = scene;
@@ -298,16 +318,20 @@ void Controller::buildLevels(const ControlInput& in, StepReport& out) {
             const int i = (cj.arm ? nA_ : 0) + cj.joint;
             const double q = in.q[i];
             const double a_lo = q - cj.limit_lower, a_hi = cj.limit_upper - q;
-            double w = 0, qT = q;
+            double w = 0, qT = q, alpha = a_lo, beta = 0;
             if (a_lo <= a_hi) {
-              w = activation(a_lo, cj.threshold_lower - cj.limit_lower);
+              beta = cj.threshold_lower - cj.limit_lower;
               qT = cj.threshold_lower;
             } else {
-              w = activation(a_hi, cj.limit_upper - cj.threshold_upper);
+              alpha = a_hi;
+              beta = cj.limit_upper - cj.threshold_upper;
               qT = cj.threshold_upper;
             }
+            w = activation(alpha, beta);
             out.w(i) = w;
-            out.critical[i] = w > 0;
+            // Critical by the definition (alpha < beta, 5.2.1), not by w > 0: just inside
+            // the threshold (5.11) rounds to exactly 0 in double precision.
+            out.critical[i] = alpha < beta;
             const double v = cj.h * w * (qT - q);
             out.dq_limits(i) += v;
             lv.v_jl(i) += v;
@@ -377,6 +401,7 @@ void Controller::updateSupervisor(StepReport& out) {
   // Which critical joints may pass the absolute level at its own priority (identity
   // column) instead of through its null space (5.14, 5.16, 5.17).
   limit_raised_.fill(false);
+  raised_now_.fill(false);
   if (jl_level_ < 0) return;
   const TaskSpec* jl = scene_.findTask(TaskType::JointLimits);
   const LimitRule rule = jl ? jl->rule : LimitRule::Auto;
@@ -399,19 +424,18 @@ void Controller::updateSupervisor(StepReport& out) {
     for (int i = 0; i < n_; ++i) out.raised[i] = limit_raised_[i] && out.critical[i];
     return;
   }
-  // Record the order in which joints become critical (Fig. 5.21).
+  // Detection order of critical joints (Fig. 5.21): the last detected is the one raised.
+  // Instant (5.17 as printed): n_X counts the joints critical now, so a joint's place
+  // ends with its critical episode. Sticky: the place is kept until hand-back frees it.
   for (int i = 0; i < n_; ++i) {
     if (out.critical[i] && detect_order_[i] == 0) detect_order_[i] = ++detect_counter_;
-    if (!out.critical[i] && ctl.hand_back && detect_order_[i] != 0) {
-      detect_order_[i] = 0;  // extension: a joint no longer critical hands back its priority
-      raised_[i] = false;
-    }
+    if (out.critical[i] || detect_order_[i] == 0) continue;
+    if (ctl.budget == Budget::Instant || ctl.hand_back) detect_order_[i] = 0;
+    if (ctl.hand_back) raised_[i] = false;  // extension: priority handed back as well
   }
   // Budget of redundancy: rank(P_X) per arm (thesis), or what the levels leave (coupled).
   std::array<int, 2> budget{out.arm[0].dr, arms_ > 1 ? out.arm[1].dr : 0};
   int coupled = out.dr_coupled;
-  // Joints already projected keep their place; newly critical ones are raised when the
-  // arm has more critical joints than redundant motions.
   std::array<int, kMaxDof> order{};
   int cnt = 0;
   for (int i = 0; i < n_; ++i)
@@ -426,22 +450,16 @@ void Controller::updateSupervisor(StepReport& out) {
     // step in detection order, so it returns to the null space when redundancy frees up.
     if (raised_[i] && !ctl.hand_back) continue;
     raised_[i] = false;
-    bool fits;
-    if (ctl.redundancy == Redundancy::PerArm) fits = budget[a] > 0;
-    else fits = coupled > 0;
-    if (fits) {
-      if (ctl.redundancy == Redundancy::PerArm) --budget[a];
-      else --coupled;
-    } else {
-      raised_[i] = true;
-    }
+    int& left = ctl.redundancy == Redundancy::PerArm ? budget[a] : coupled;
+    if (left > 0) --left;
+    else raised_[i] = true;
   }
   for (int i = 0; i < n_; ++i) {
-    if (raised_[i]) limit_raised_[i] = true;
-    out.raised[i] = limit_raised_[i] && out.critical[i];
-  }
-  for (int i = 0; i < n_; ++i)
+    // B and C act on the critical joints' entries only (5.16).
+    raised_now_[i] = raised_[i] && !limit_raised_[i] && out.critical[i];
+    out.raised[i] = (limit_raised_[i] || raised_[i]) && out.critical[i];
     if (raised_[i] && out.critical[i]) out.degraded |= kSupervisorRaised;
+  }
 }
 
 void Controller::solve(int upto, const std::array<bool, kMaxDof>& free, const VecN& dqN,
@@ -508,13 +526,12 @@ void Controller::solve(int upto, const std::array<bool, kMaxDof>& free, const Ve
       if (lv.jl) {
         VecN vjl = W * (s[k] * lv.v_jl);
         if (k == jl_level_ && abs_level_ >= 0 && k == abs_level_ + 1) {
-          // (C + P B) columns (5.16): raised joints skip the absolute level's projector.
-          MatN M = (ctl.hierarchy == Hierarchy::Successive) ? P_abs : P;
-          const MatN& Praised = (ctl.hierarchy == Hierarchy::Successive) ? W : P_before;
-          for (int i = 0; i < n_; ++i)
-            if (limit_raised_[i]) M.col(i) = Praised.col(i);
-          const MatN& outer = (ctl.hierarchy == Hierarchy::Successive) ? Pcum_before : MatN::Identity(n_, n_);
-          c.noalias() += outer * (M * vjl);
+          // P_R (C + B P_AB) v (5.16): the levels above the absolute one still bound the
+          // result (P_R, successive; the projector before the absolute level, recursive).
+          const bool succ = ctl.hierarchy == Hierarchy::Successive;
+          MatN M;
+          supervisedProjector(succ ? P_abs : P, W, limit_raised_, raised_now_, ctl.limit_form, M);
+          c.noalias() += (succ ? Pcum_before : P_before) * (M * vjl);
         } else {
           c.noalias() += Pcum * vjl;
         }
@@ -586,6 +603,8 @@ void Controller::step(const ControlInput& in, StepReport& out) {
     MatNT Jp;
     const int rk = pinv(Jt, scene_.controller.rank_tolerance, Jp);
     ar.dr = na - rk;
+    ar.P_diag.resize(na);
+    for (int j = 0; j < na; ++j) ar.P_diag(j) = 1.0 - Jp.row(j).dot(Jt.col(j));
     ar.manipulability = manipulability(Jt);
     relativeManipulability(Jt, ar.r);
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxDof> Jpos = chain_[a].J.topRows<3>();

@@ -46,6 +46,9 @@ struct ArmReport {
   int n = 0;
   int task_rows = 0;          ///< specified rows of the arm's absolute task
   int dr = 0;                 ///< rank(P_X): the arm's own degree of redundancy (5.15)
+  /// Diagonal of P_X = I - J_X^+ J_X: how much of the arm's self-motion joint j has; a
+  /// critical joint whose entry is ~0 cannot be moved by the redundancy dr counts (5.17).
+  VecN P_diag;
   double manipulability = 0;  ///< (3.18) of the arm's task rows
   VecN r;                     ///< relative manipulability per joint (6.2)
   Vec3 ellipse_axes = Vec3::Zero();   ///< velocity ellipse of the position rows
@@ -153,7 +156,14 @@ class Controller {
   int L_ = 0;
   std::array<TaskLevel, kMaxLevels> lv_{};
   int abs_level_ = -1, jl_level_ = -1;
-  std::array<bool, kMaxDof> limit_raised_{};  ///< columns using the identity rule
+  std::array<bool, kMaxDof> limit_raised_{};  ///< columns using the identity rule (5.14)
+  std::array<bool, kMaxDof> raised_now_{};    ///< raised by the supervisor this step (5.17)
 };
+
+/// The combination of (5.16): M = P_X with the identity (I_free) put in place of the
+/// columns of the joints raised by rule (5.14), and of the rows (LimitForm::Rows, C + B P_X
+/// as printed) or columns (P_X B + C) of the joints the supervisor raised (5.17).
+void supervisedProjector(const MatN& P_X, const MatN& I_free, const std::array<bool, kMaxDof>& by_rule,
+                         const std::array<bool, kMaxDof>& by_supervisor, LimitForm form, MatN& M);
 
 }  // namespace dal

@@ -50,6 +50,10 @@ constexpr Spelling<Wrench> kWrenches[] = {{"exact", Wrench::Exact},
                                           {"identity", Wrench::Identity}};
 constexpr Spelling<Redundancy> kRedundancies[] = {{"per_arm", Redundancy::PerArm},
                                                   {"coupled", Redundancy::Coupled}};
+constexpr Spelling<Budget> kBudgets[] = {{"instant", Budget::Instant},
+                                         {"sticky", Budget::Sticky}};
+constexpr Spelling<LimitForm> kLimitForms[] = {{"rows", LimitForm::Rows},
+                                               {"columns", LimitForm::Columns}};
 constexpr Spelling<FaultSpec::Kind> kFaultKinds[] = {{"pljtf", FaultSpec::Kind::PLJTF},
                                                      {"locked", FaultSpec::Kind::Locked}};
 
@@ -501,6 +505,8 @@ ControllerSpec readController(Ctx& c, const json& j) {
   readBool(c, o, "supervisor", s.supervisor);
   readBool(c, o, "hand_back", s.hand_back);
   readEnum(c, o, "redundancy", s.redundancy, kRedundancies);
+  readEnum(c, o, "budget", s.budget, kBudgets);
+  readEnum(c, o, "supervisor_form", s.limit_form, kLimitForms);
   readBool(c, o, "fault_gain_off", s.fault_gain_off);
   readBool(c, o, "fault_column_always", s.fault_column_always);
   o.finish();
@@ -863,6 +869,8 @@ ojson writeScene(const Scene& s) {
                      {"supervisor", c.supervisor},
                      {"hand_back", c.hand_back},
                      {"redundancy", wordOf(kRedundancies, c.redundancy)},
+                     {"budget", wordOf(kBudgets, c.budget)},
+                     {"supervisor_form", wordOf(kLimitForms, c.limit_form)},
                      {"fault_gain_off", c.fault_gain_off},
                      {"fault_column_always", c.fault_column_always}};
   if (!s.faults.empty()) {

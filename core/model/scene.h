@@ -143,6 +143,16 @@ enum class Solver { Pinv, DLS, SNS };
 enum class Hierarchy { Successive, Recursive };
 enum class Wrench { Exact, Identity };
 enum class Redundancy { PerArm, Coupled };
+/// Who holds a slot of rank(P_X) when the supervisor counts n_X against it (5.17).
+enum class Budget {
+  Instant,  ///< as printed: the joints critical at this instant
+  Sticky    ///< a joint keeps its slot from its first critical step until hand-back
+};
+/// How B and C of (5.16) act on P_AB for the joints the supervisor raises.
+enum class LimitForm {
+  Rows,    ///< C + B P_AB as printed: B zeroes the raised joints' rows
+  Columns  ///< P_AB B + C, as the text describes ("modify the column"): their columns
+};
 
 struct ControllerSpec {
   Solver solver = Solver::Pinv;
@@ -153,6 +163,8 @@ struct ControllerSpec {
   bool supervisor = false;       ///< (5.16-5.17)
   bool hand_back = false;        ///< extension: a joint no longer critical hands back priority
   Redundancy redundancy = Redundancy::PerArm;  ///< how the supervisor counts dr
+  Budget budget = Budget::Instant;             ///< which joints count as n_X (5.17)
+  LimitForm limit_form = LimitForm::Rows;      ///< B, C on rows or columns (5.16)
   bool fault_gain_off = true;    ///< k_q -> 0 once a fault is active (section 6.4)
   bool fault_column_always = false;  ///< zero a faulty joint's column at once (else when hit)
   bool operator==(const ControllerSpec&) const = default;

@@ -271,6 +271,9 @@ void Simulation::record() {
         maxInto(acc_, "max_velocity_bound_excess", vex);
       }
       raised |= s.raised[i];
+      // (P_X)_jj while the joint is critical: the self-motion its avoidance can use (5.17).
+      if (r.critical[i] && j < r.arm[a].P_diag.size())
+        maxInto(acc_, "max_null_diag_critical_" + lab, r.arm[a].P_diag(j));
     }
   }
   if (raised) acc_["raised_steps"] += 1;

@@ -17,6 +17,7 @@ endfunction()
 
 dal_add_widget_test(test_mainwindow)
 dal_add_widget_test(test_document)
+dal_add_widget_test(test_supervisor_controls)
 
 # Frame-time benchmark (prints figures, asserts none): 1280x800, every overlay on.
 add_executable(widgets_bench_frames bench_frames.cpp)
