@@ -65,9 +65,10 @@
 //  - supervised() asserts it where "a feasible path exists": the preset's own path (the
 //    thesis's, which the supervised case keeps inside the limits), the supervisor forced on
 //    and the joint-limit task enabled below the absolute task throughout, with random
-//    obstacle moves (the spatial presets have none: an hour of their looped path). No
-//    hand-back toggles: that extension frees w0's slot once it leaves its zone, so (b)
-//    lets w1 pass its limit in Baxter Case III itself (0.026 rad; its lesson says so).
+//    obstacle moves (the spatial presets have none: an hour of their looped path). The
+//    budget is the sticky one and there are no hand-back toggles: the instant reading of
+//    (5.17) and hand-back both free w0's place once it leaves its zone, so (b) lets w1
+//    pass its limit in Baxter Case III itself (0.026 rad; its lesson says so).
 //    No faults: locked joints stall the path, and the
 //    error they leave (seen 0.24 m after 5 s of four locked joints) is recovered like a
 //    jump once they clear, which is (a) again (seen: Baxter w0 0.175 rad past).
@@ -395,6 +396,7 @@ void TestSoak::supervised() {
   QFETCH(QString, file);
   Scene preset = loadScene(file.toStdString()).scene;
   preset.controller.supervisor = true;
+  preset.controller.budget = Budget::Sticky;  // see the header: instant frees places like hand-back
   for (TaskSpec& t : preset.tasks)
     if (t.type == TaskType::JointLimits) t.enabled = true;
   const double seconds = soakSeconds();
