@@ -39,6 +39,8 @@ const char* const kUsage =
     "  dualarm-lab --headless SCENE [--duration S] [--out DIR] [--figures DIR]\n"
     "              [--set PATH=VALUE]... [--sweep PATH=v1,v2,...]... [--sweep-metric NAME]\n"
     "              [--quiet]\n"
+    "  dualarm-lab --headless SCENE (--compare PATH=VALUE... | --comparison LABEL|N)\n"
+    "              [--out DIR] [--figures DIR] [--set PATH=VALUE]... [--duration S]\n"
     "  dualarm-lab --headless SCENE --export FORMAT --out FILE [--rate HZ] [--force]\n"
     "              [--robot NAME] [--set PATH=VALUE]... [--duration S]\n"
     "  dualarm-lab --headless --replay FILE --robot NAME [--max-drift M]\n"
@@ -54,6 +56,15 @@ const char* const kUsage =
     "--sweep-metric (default final_r_*: the final r_i of every joint; NAME* selects all\n"
     "metrics with that prefix) against the first swept value, one line per value of the\n"
     "second.\n"
+    "\n"
+    "--compare runs the scene (A) and a variant of it (B: the same scene with the\n"
+    "--compare overrides, same paths as --set, applied after --set) and prints both runs'\n"
+    "expectations and a table of A, B and B - A. --comparison picks one of the scene's own\n"
+    "suggested comparisons (its \"comparisons\" list: a label, overrides and B's own\n"
+    "expectations) by label or number; further --compare values are added to it. --out DIR\n"
+    "receives DIR/a and DIR/b (trajectory.csv, summary.json) and DIR/comparison.json (both\n"
+    "metrics and B - A); --figures DIR the paired figures compare_*.png/.svg. Each run is\n"
+    "checked against its own expectations: exit 0 when both pass, 1 when one fails.\n"
     "\n"
     "--export runs the scene and writes the joint trajectory of the real robot (robot-file\n"
     "arms directly, hardware-configured planar arms through their hardware map), resampled\n"
@@ -110,11 +121,16 @@ SceneSource readSceneSource(const std::string& path) {
   return src;
 }
 
-LoadResult buildScene(const SceneSource& src, const Options& o,
-                      const std::vector<std::pair<std::string, std::string>>& extra) {
+nlohmann::json sceneJsonWithSets(const SceneSource& src, const Options& o) {
   nlohmann::json j = src.json;
   for (const auto& [p, v] : o.sets) applyOverride(j, p, v);
   if (o.duration) applyOverride(j, "sim.duration", *o.duration);
+  return j;
+}
+
+LoadResult buildScene(const SceneSource& src, const Options& o,
+                      const std::vector<std::pair<std::string, std::string>>& extra) {
+  nlohmann::json j = sceneJsonWithSets(src, o);
   for (const auto& [p, v] : extra) applyOverride(j, p, v);
   return parseSceneJson(j, src.path);
 }
@@ -187,6 +203,8 @@ Options parseArgs(const std::vector<std::string>& a) {
     } else if (s == "--out") takeValue(a, i, o.out);
     else if (s == "--figures") takeValue(a, i, o.figures);
     else if (s == "--set") o.sets.push_back(splitAssign(s, (takeValue(a, i, v), v)));
+    else if (s == "--compare") o.compares.push_back(splitAssign(s, (takeValue(a, i, v), v)));
+    else if (s == "--comparison") takeValue(a, i, o.comparison);
     else if (s == "--sweep") {
       takeValue(a, i, v);
       auto [p, list] = splitAssign(s, v);
@@ -214,46 +232,33 @@ Options parseArgs(const std::vector<std::string>& a) {
   return o;
 }
 
-/// Progress on a terminal only, and only once a run has taken more than a second.
-class Progress {
- public:
-  Progress(bool enabled, double total, const char* unit = "s")
-      : on_(enabled && isatty(STDERR_FILENO)), total_(total), unit_(unit) {}
-  ~Progress() { done(); }
-  void operator()(double t) {
-    if (!on_) return;
-    const double el = std::chrono::duration<double>(Clock::now() - start_).count();
-    if (el < 1.0) return;
-    std::fprintf(stderr, "\r  %g / %g %s (%3.0f %%)", t, total_, unit_, 100.0 * t / total_);
-    std::fflush(stderr);
-    shown_ = true;
-  }
-  void done() {
-    if (shown_) std::fprintf(stderr, "\r%60s\r", "");
-    shown_ = false;
-  }
-
- private:
-  using Clock = std::chrono::steady_clock;
-  bool on_;
-  double total_;
-  const char* unit_;
-  Clock::time_point start_ = Clock::now();
-  bool shown_ = false;
-};
-
 std::string fmt(double v) {
   char b[48];
   std::snprintf(b, sizeof b, "%.6g", v);
   return b;
 }
 
-struct RunResult {
-  Metrics metrics;
-  std::vector<ExpectationResult> expectations;
-  bool passed = true;
-  std::string error;  // non-empty: the run failed
-};
+}  // namespace
+
+// Shared with app/compare.cpp (declared in headless_cli.h).
+namespace cli {
+
+Progress::Progress(bool enabled, double total, const char* unit)
+    : on_(enabled && isatty(STDERR_FILENO)), total_(total), unit_(unit) {}
+
+void Progress::operator()(double t) {
+  if (!on_) return;
+  const double el = std::chrono::duration<double>(Clock::now() - start_).count();
+  if (el < 1.0) return;
+  std::fprintf(stderr, "\r  %g / %g %s (%3.0f %%)", t, total_, unit_, 100.0 * t / total_);
+  std::fflush(stderr);
+  shown_ = true;
+}
+
+void Progress::done() {
+  if (shown_) std::fprintf(stderr, "\r%60s\r", "");
+  shown_ = false;
+}
 
 RunResult evaluate(const Scene& sc, const Simulation& sim) {
   RunResult r;
@@ -334,6 +339,10 @@ ojson summaryJson(const Scene& sc, const std::string& source, const Options& o,
   j["metrics"] = mm;
   return j;
 }
+
+}  // namespace cli
+
+namespace {
 
 int runScene(const Options& o) {
   const SceneSource src = readSceneSource(o.scene);
@@ -617,6 +626,7 @@ int runHeadless(const std::vector<std::string>& args) {
     if (!o.replay.empty()) return cli::runReplay(o);
     if (o.scene.empty()) throw Error("no scene file given (see --help)");
     if (!o.export_format.empty()) return cli::runExport(o);
+    if (!o.compares.empty() || !o.comparison.empty()) return cli::runCompare(o);
     if (!o.sweeps.empty()) return runSweep(o);
     return runScene(o);
   } catch (const std::exception& e) {

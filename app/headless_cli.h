@@ -1,5 +1,6 @@
 #pragma once
 // Internal to the headless runner (app/headless*.cpp): parsed options and shared helpers.
+#include <chrono>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "core/io/scene_io.h"
+#include "core/sim/simulation.h"
 
 namespace dal::cli {
 
@@ -21,6 +23,8 @@ struct Options {
   std::optional<std::string> duration;  ///< seconds, as typed (applied as sim.duration)
   std::string out, figures;
   std::vector<std::pair<std::string, std::string>> sets;
+  std::vector<std::pair<std::string, std::string>> compares;  ///< --compare: run B's overrides
+  std::string comparison;  ///< --comparison: one of the scene's comparisons, by label or number
   std::vector<Sweep> sweeps;
   std::string sweep_metric;
   std::string export_format;
@@ -38,6 +42,8 @@ struct SceneSource {
 
 /// Reads the file; JSON syntax errors are reported as parseScene words them.
 SceneSource readSceneSource(const std::string& path);
+/// The scene's JSON after --set and --duration (what --compare's variant starts from).
+nlohmann::json sceneJsonWithSets(const SceneSource& src, const Options& o);
 /// Applies --set, --duration and `extra` (sweep values) in that order, then parses, so
 /// every error names the same JSON path the file uses.
 LoadResult buildScene(const SceneSource& src, const Options& o,
@@ -49,7 +55,43 @@ void ensureDir(const std::string& dir, const std::string& option);
 /// Non-finite numbers become null.
 nlohmann::ordered_json jsonNumber(double v);
 
+/// Progress on a terminal only, and only once a run has taken more than a second.
+class Progress {
+ public:
+  Progress(bool enabled, double total, const char* unit = "s");
+  ~Progress() { done(); }
+  void operator()(double t);
+  void done();
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  bool on_;
+  double total_;
+  const char* unit_;
+  Clock::time_point start_ = Clock::now();
+  bool shown_ = false;
+};
+
+/// A finished run checked against its scene's expectations.
+struct RunResult {
+  Metrics metrics;
+  std::vector<ExpectationResult> expectations;
+  bool passed = true;
+  std::string error;  // non-empty: the run failed
+};
+
+RunResult evaluate(const Scene& sc, const Simulation& sim);
+/// "PASS max_path_error = 0.01 (max 0.1)", or the FAIL line naming the known metrics.
+std::string expectationLine(const ExpectationResult& e, const Metrics& m);
+/// summary.json of one run; `o.sets` and `o.duration` are listed as its overrides.
+nlohmann::ordered_json summaryJson(const Scene& sc, const std::string& source, const Options& o,
+                                   const std::vector<std::string>& warnings, const RunResult& r);
+/// A QGuiApplication on the offscreen platform (figures need fonts, never a display).
+void ensureGui();
+
 int runExport(const Options& o);
+/// --compare / --comparison (app/compare.cpp).
+int runCompare(const Options& o);
 int runReplay(const Options& o);
 
 extern const char* const kUsage;

@@ -523,6 +523,42 @@ FaultSpec readFault(Ctx& c, const json& j, size_t i) {
   return f;
 }
 
+std::vector<Expectation> readExpectations(Ctx& c, const json& v, const std::string& path) {
+  std::vector<Expectation> out;
+  Obj ex(c, v, path);
+  for (auto it = v.begin(); it != v.end(); ++it) {
+    if (it->is_null()) continue;
+    Expectation e;
+    e.metric = it.key();
+    Obj b(c, *it, ex.at(it.key()));
+    ex.opt(it.key());
+    if (const json* x = b.opt("min")) e.min = readDouble(c, *x, b.at("min"));
+    if (const json* x = b.opt("max")) e.max = readDouble(c, *x, b.at("max"));
+    b.finish();
+    out.push_back(e);
+  }
+  ex.finish();
+  return out;
+}
+
+Comparison readComparison(Ctx& c, const json& j, size_t i) {
+  Obj o(c, j, idx("comparisons", i));
+  Comparison k;
+  k.label = readString(c, o.req("label"), o.at("label"));
+  const json& set = readArray(c, o.req("set"), o.at("set"));
+  for (size_t m = 0; m < set.size(); ++m) {
+    const std::string at = idx(o.at("set"), m);
+    const std::string a = readString(c, set[m], at);
+    const size_t eq = a.find('=');
+    if (eq == std::string::npos || eq == 0) c.fail(at, ": \"" + a + "\" is not PATH=VALUE");
+    k.set.push_back({a.substr(0, eq), a.substr(eq + 1)});
+  }
+  if (const json* v = o.opt("expectations"))
+    k.expectations = readExpectations(c, *v, o.at("expectations"));
+  o.finish();
+  return k;
+}
+
 Scene readScene(Ctx& c, const json& j) {
   if (!j.is_object()) c.fail("", " must be a JSON object, got " + typeOf(j));
   Obj o(c, j, "");
@@ -575,20 +611,10 @@ Scene readScene(Ctx& c, const json& j) {
     readDouble(c, sim, "duration", s.duration);
     sim.finish();
   }
-  if (const json* v = o.opt("expectations")) {
-    Obj ex(c, *v, "expectations");
-    for (auto it = v->begin(); it != v->end(); ++it) {
-      if (it->is_null()) continue;
-      Expectation e;
-      e.metric = it.key();
-      Obj b(c, *it, ex.at(it.key()));
-      ex.opt(it.key());
-      if (const json* x = b.opt("min")) e.min = readDouble(c, *x, b.at("min"));
-      if (const json* x = b.opt("max")) e.max = readDouble(c, *x, b.at("max"));
-      b.finish();
-      s.expectations.push_back(e);
-    }
-    ex.finish();
+  if (const json* v = o.opt("expectations")) s.expectations = readExpectations(c, *v, "expectations");
+  if (const json* v = o.opt("comparisons")) {
+    for (size_t i = 0; i < readArray(c, *v, "comparisons").size(); ++i)
+      s.comparisons.push_back(readComparison(c, (*v)[i], i));
   }
   o.finish();
 
@@ -596,6 +622,17 @@ Scene readScene(Ctx& c, const json& j) {
     validate(s);
   } catch (const Error& e) {
     throw Error(c.source + ": " + e.what());
+  }
+  // A comparison must make a valid scene: found when the file is read, not when a student
+  // asks for it. The variants carry no comparisons, so this does not recurse.
+  for (size_t i = 0; i < s.comparisons.size(); ++i) {
+    try {
+      parseVariant(j, s.comparisons[i], c.source, idx("comparisons", i) + ".set");
+    } catch (const Error& e) {
+      std::string what = e.what();
+      if (what.rfind(c.source + ": ", 0) == 0) what = what.substr(c.source.size() + 2);
+      c.fail(idx("comparisons", i), " (\"" + s.comparisons[i].label + "\"): " + what);
+    }
   }
   return s;
 }
@@ -805,6 +842,17 @@ ojson writeTask(const TaskSpec& t, Space space) {
   return j;
 }
 
+ojson writeExpectations(const std::vector<Expectation>& ex) {
+  ojson o = ojson::object();
+  for (const Expectation& e : ex) {
+    ojson b = ojson::object();
+    if (e.min) b["min"] = *e.min;
+    if (e.max) b["max"] = *e.max;
+    o[e.metric] = b;
+  }
+  return o;
+}
+
 ojson writeScene(const Scene& s) {
   const Space space = s.space();
   ojson j = ojson::object();
@@ -879,15 +927,19 @@ ojson writeScene(const Scene& s) {
     j["faults"] = faults;
   }
   j["sim"] = {{"dt", s.dt}, {"duration", s.duration}};
-  if (!s.expectations.empty()) {
-    ojson ex = ojson::object();
-    for (const Expectation& e : s.expectations) {
-      ojson b = ojson::object();
-      if (e.min) b["min"] = *e.min;
-      if (e.max) b["max"] = *e.max;
-      ex[e.metric] = b;
+  if (!s.expectations.empty()) j["expectations"] = writeExpectations(s.expectations);
+  if (!s.comparisons.empty()) {
+    ojson cs = ojson::array();
+    for (const Comparison& k : s.comparisons) {
+      ojson o = ojson::object();
+      o["label"] = k.label;
+      ojson set = ojson::array();
+      for (const auto& [path, value] : k.set) set.push_back(path + "=" + value);
+      o["set"] = set;
+      if (k.expectations) o["expectations"] = writeExpectations(*k.expectations);
+      cs.push_back(o);
     }
-    j["expectations"] = ex;
+    j["comparisons"] = cs;
   }
   return j;
 }
@@ -901,9 +953,9 @@ struct Step {
   size_t index = 0;
 };
 
-std::vector<Step> parseOverridePath(const std::string& path) {
+std::vector<Step> parseOverridePath(const std::string& path, const std::string& option) {
   const auto bad = [&](const std::string& why) -> Error {
-    return Error("--set " + path + ": malformed path (" + why +
+    return Error(option + " " + path + ": malformed path (" + why +
                  "; expected e.g. controller.damping or tasks[2].gain)");
   };
   std::vector<Step> steps;
@@ -1062,8 +1114,9 @@ void saveScene(const Scene& s, const std::string& path) {
   writeFileAtomic(path, sceneToJson(s));
 }
 
-void applyOverride(nlohmann::json& sceneJson, const std::string& path, const std::string& value) {
-  const std::vector<Step> steps = parseOverridePath(path);
+void applyOverride(nlohmann::json& sceneJson, const std::string& path, const std::string& value,
+                   const std::string& option) {
+  const std::vector<Step> steps = parseOverridePath(path, option);
   json v = json::parse(value, nullptr, /*allow_exceptions=*/false);
   if (v.is_discarded()) v = value;
 
@@ -1075,10 +1128,10 @@ void applyOverride(nlohmann::json& sceneJson, const std::string& path, const std
     const bool last = k + 1 == steps.size();
     if (s.is_index) {
       if (!cur->is_array())
-        throw Error("--set " + path + ": " + at + " is " + std::string(cur->type_name()) +
+        throw Error(option + " " + path + ": " + at + " is " + std::string(cur->type_name()) +
                     ", not an array");
       if (s.index >= cur->size())
-        throw Error("--set " + path + ": " + idx(at, s.index) + " does not exist (" + at +
+        throw Error(option + " " + path + ": " + idx(at, s.index) + " does not exist (" + at +
                     " has " + std::to_string(cur->size()) + " entries)");
       at = idx(at, s.index);
       cur = &(*cur)[s.index];
@@ -1086,11 +1139,11 @@ void applyOverride(nlohmann::json& sceneJson, const std::string& path, const std
       // Absent or null objects on the way are created: "object.radius=0.1" on "object": null.
       if (cur->is_null()) *cur = json::object();
       if (!cur->is_object())
-        throw Error("--set " + path + ": " + (at.empty() ? "the scene" : at) + " is " +
+        throw Error(option + " " + path + ": " + (at.empty() ? "the scene" : at) + " is " +
                     std::string(cur->type_name()) + ", not an object");
       at = member(at, s.key);
       if (!last && !cur->contains(s.key) && steps[k + 1].is_index)
-        throw Error("--set " + path + ": " + at + " does not exist");
+        throw Error(option + " " + path + ": " + at + " does not exist");
       cur = &(*cur)[s.key];
     }
   }
@@ -1106,8 +1159,33 @@ void applyOverride(nlohmann::json& sceneJson, const std::string& path, const std
   }
   for (const Finding& f : findings)
     if (isPrefixPath(f.path, at) || isPrefixPath(at, f.path))
-      throw Error("--set " + path + ": " + f.path + f.problem.substr(0, f.problem.find(" (ignored)")));
+      throw Error(option + " " + path + ": " + f.path + f.problem.substr(0, f.problem.find(" (ignored)")));
   sceneJson = std::move(updated);
+}
+
+LoadResult parseVariant(const nlohmann::json& sceneJson, const Comparison& k,
+                        const std::string& source_name, const std::string& option) {
+  json j = sceneJson;
+  // A variant is one run: the suggestions belong to the scene it came from.
+  if (j.is_object()) j.erase("comparisons");
+  for (const auto& [path, value] : k.set) applyOverride(j, path, value, option);
+  LoadResult r = parseSceneJson(j, source_name);
+  if (k.expectations) r.scene.expectations = *k.expectations;
+  return r;
+}
+
+Scene variantOf(const Scene& s, const Comparison& k, const std::string& source_name) {
+  return parseVariant(json::parse(sceneToJson(s)), k, source_name).scene;
+}
+
+std::string overridesLabel(const std::vector<std::pair<std::string, std::string>>& set) {
+  std::string out;
+  for (const auto& [path, value] : set) {
+    // Expectations say what a run should do, not what it does: they name no run.
+    if (path == "expectations" || path.rfind("expectations.", 0) == 0) continue;
+    out += (out.empty() ? "" : ", ") + path + "=" + value;
+  }
+  return out;
 }
 
 }  // namespace dal

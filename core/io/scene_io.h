@@ -53,6 +53,22 @@ void saveScene(const Scene& s, const std::string& path);
 /// are created; array indices must exist. Throws dal::Error naming the path when it is
 /// malformed, runs through a non-object or past an array's end, or names a key the
 /// scene format does not know (or does not use at that place).
-void applyOverride(nlohmann::json& sceneJson, const std::string& path, const std::string& value);
+/// `option` starts every message ("--set tasks[9].gain: ...", "--compare ...").
+void applyOverride(nlohmann::json& sceneJson, const std::string& path, const std::string& value,
+                   const std::string& option = "--set");
+
+/// A comparison's variant of a scene (issue 15): `sceneJson` (the scene's file, after any
+/// --set) with the comparison's overrides applied as applyOverride applies them, parsed,
+/// then the comparison's own expectations, if it has any, in place of the scene's. The
+/// variant has no comparisons of its own. Throws dal::Error as applyOverride and
+/// parseSceneJson do, messages starting with `option`.
+LoadResult parseVariant(const nlohmann::json& sceneJson, const Comparison& comparison,
+                        const std::string& source_name, const std::string& option = "--compare");
+/// The same from a scene in memory (the GUI's, edits included), through sceneToJson.
+Scene variantOf(const Scene& scene, const Comparison& comparison, const std::string& source_name);
+
+/// "tasks[2].enabled=false, controller.wrench=identity": the overrides that change the run
+/// (expectation overrides are left out), for legends and summaries.
+std::string overridesLabel(const std::vector<std::pair<std::string, std::string>>& set);
 
 }  // namespace dal

@@ -260,6 +260,25 @@ void validateTask(const TaskSpec& t, const Scene& s, size_t i) {
   }
 }
 
+void validateExpectations(const std::vector<Expectation>& ex, const std::string& at) {
+  std::set<std::string> metrics;
+  for (size_t i = 0; i < ex.size(); ++i) {
+    const Expectation& e = ex[i];
+    const std::string w = at + "." + e.metric;
+    if (e.metric.empty()) fail(idx(at, i), ": metric name is empty");
+    // Summary keys are identifiers; a '.' or '[' would make the path above ambiguous.
+    for (char ch : e.metric)
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'))
+        fail(w, ": metric names use letters, digits and _ only");
+    if (!metrics.insert(e.metric).second) fail(w, ": metric listed twice");
+    if (!e.min && !e.max) fail(w, ": needs \"min\", \"max\" or both");
+    if (e.min) requireFinite(*e.min, w + ".min");
+    if (e.max) requireFinite(*e.max, w + ".max");
+    if (e.min && e.max && *e.min > *e.max)
+      fail(w, ": min " + num(*e.min) + " > max " + num(*e.max));
+  }
+}
+
 }  // namespace
 
 void applyJointOverrides(RobotModel& m, const std::vector<JointOverride>& overrides) {
@@ -347,21 +366,15 @@ void validate(const Scene& s) {
     fail("sim", ": duration / dt = " + num(s.duration / s.dt) + " steps, at most " +
                     num(kMaxSteps) + " are allowed");
 
-  std::set<std::string> metrics;
-  for (size_t i = 0; i < s.expectations.size(); ++i) {
-    const Expectation& e = s.expectations[i];
-    const std::string w = "expectations." + e.metric;
-    if (e.metric.empty()) fail(idx("expectations", i), ": metric name is empty");
-    // Summary keys are identifiers; a '.' or '[' would make the path above ambiguous.
-    for (char ch : e.metric)
-      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'))
-        fail(w, ": metric names use letters, digits and _ only");
-    if (!metrics.insert(e.metric).second) fail(w, ": metric listed twice");
-    if (!e.min && !e.max) fail(w, ": needs \"min\", \"max\" or both");
-    if (e.min) requireFinite(*e.min, w + ".min");
-    if (e.max) requireFinite(*e.max, w + ".max");
-    if (e.min && e.max && *e.min > *e.max)
-      fail(w, ": min " + num(*e.min) + " > max " + num(*e.max));
+  validateExpectations(s.expectations, "expectations");
+  std::set<std::string> labels;
+  for (size_t i = 0; i < s.comparisons.size(); ++i) {
+    const Comparison& c = s.comparisons[i];
+    const std::string w = idx("comparisons", i);
+    if (c.label.empty()) fail(w + ".label", " must not be empty");
+    if (!labels.insert(c.label).second) fail(w + ".label", ": \"" + c.label + "\" is used twice");
+    if (c.set.empty()) fail(w + ".set", ": a comparison needs at least one PATH=VALUE");
+    if (c.expectations) validateExpectations(*c.expectations, w + ".expectations");
   }
 }
 

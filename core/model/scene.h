@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/model/robot_model.h"
@@ -174,6 +175,17 @@ struct Expectation {
   bool operator==(const Expectation&) const = default;
 };
 
+/// A second run of the same scene that a lesson suggests (issue 15): the scene with
+/// `set` applied as `--set PATH=VALUE` applies it, and, when given, its own expectations
+/// in place of the scene's (a variant is often expected to do worse: contacts without
+/// the obstacle task, drift with psi = I).
+struct Comparison {
+  std::string label;                                     ///< e.g. "obstacle task off"
+  std::vector<std::pair<std::string, std::string>> set;  ///< (path, value as typed)
+  std::optional<std::vector<Expectation>> expectations;
+  bool operator==(const Comparison&) const = default;
+};
+
 struct Scene {
   std::string name, title, description;
   std::vector<std::string> notes;  ///< choices made where the thesis is silent, and why
@@ -187,6 +199,7 @@ struct Scene {
   std::vector<FaultSpec> faults;
   double dt = 0.001, duration = 1.0;  ///< s
   std::vector<Expectation> expectations;
+  std::vector<Comparison> comparisons;  ///< suggested side-by-side runs, in lesson order
 
   Space space() const { return arms.empty() ? Space::Planar : arms[0].model.space(); }
   int dof() const {

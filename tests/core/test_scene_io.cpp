@@ -372,6 +372,75 @@ class TestSceneIo : public QObject {
     QVERIFY(r.warnings[0].find("schema: missing") != std::string::npos);
   }
 
+  // A scene's suggested comparisons (issue 15): read, written, applied, and checked at load.
+  void comparisons() {
+    json j = goodJson();
+    j["comparisons"] = json::parse(R"([
+      {"label": "obstacle task off", "set": ["tasks[2].enabled=false", "controller.solver=pinv"],
+       "expectations": {"contacts": {"min": 1}}},
+      {"label": "fault later", "set": ["faults[0].time=6"]}])");
+    const Scene s = parseSceneJson(j, "mem.json").scene;
+    QCOMPARE(s.comparisons.size(), size_t(2));
+    const Comparison& off = s.comparisons[0];
+    QCOMPARE(off.label, std::string("obstacle task off"));
+    QCOMPARE(off.set.size(), size_t(2));
+    QCOMPARE(off.set[1].first, std::string("controller.solver"));
+    QCOMPARE(off.set[1].second, std::string("pinv"));
+    QVERIFY(off.expectations && off.expectations->size() == 1);
+    QVERIFY(!s.comparisons[1].expectations);
+    QCOMPARE(overridesLabel(off.set), std::string("tasks[2].enabled=false, controller.solver=pinv"));
+    QCOMPARE(overridesLabel({{"expectations.contacts.min", "1"}, {"sim.dt", "0.002"}}),
+             std::string("sim.dt=0.002"));
+
+    const Scene b = variantOf(s, off, "mem.json");
+    QVERIFY(!b.tasks[2].enabled);
+    QVERIFY(b.controller.solver == Solver::Pinv);
+    QVERIFY(b.comparisons.empty());
+    QCOMPARE(b.expectations.size(), size_t(1));
+    QCOMPARE(b.expectations[0].metric, std::string("contacts"));
+    // Nothing else changes.
+    Scene back = b;
+    back.tasks[2].enabled = s.tasks[2].enabled;
+    back.controller.solver = s.controller.solver;
+    back.expectations = s.expectations;
+    back.comparisons = s.comparisons;
+    QVERIFY2(back == s, firstDifference(back, s).c_str());
+    const Scene later = variantOf(s, s.comparisons[1], "mem.json");
+    QCOMPARE(later.faults[0].time, 6.0);
+    QVERIFY(later.expectations == s.expectations);  // none given: the scene's own
+
+    const Scene again = parseScene(sceneToJson(s), "written").scene;
+    QVERIFY(again == s);
+  }
+
+  void badComparisonsNameThePath_data() {
+    QTest::addColumn<QString>("comparisons");
+    QTest::addColumn<QString>("expected");
+    QTest::newRow("no such task") << R"([{"label": "x", "set": ["tasks[9].enabled=false"]}])"
+                                  << "comparisons[0] (\"x\"): comparisons[0].set tasks[9].enabled: tasks[9] does not exist";
+    QTest::newRow("bad value") << R"([{"label": "x", "set": ["tasks[0].gain=1"]}, {"label": "y", "set": ["controller.solver=fastest"]}])"
+                               << "comparisons[1] (\"y\"): controller.solver";
+    QTest::newRow("unknown key") << R"([{"label": "x", "set": ["controller.dampng=1"]}])"
+                                 << "controller.dampng: unknown key";
+    QTest::newRow("not PATH=VALUE") << R"([{"label": "x", "set": ["tasks[0].gain"]}])"
+                                    << "comparisons[0].set[0]: \"tasks[0].gain\" is not PATH=VALUE";
+    QTest::newRow("no label") << R"([{"set": ["tasks[0].gain=1"]}])" << "comparisons[0].label: required";
+    QTest::newRow("empty set") << R"([{"label": "x", "set": []}])" << "comparisons[0].set: a comparison needs";
+    QTest::newRow("twice") << R"([{"label": "x", "set": ["tasks[0].gain=1"]}, {"label": "x", "set": ["tasks[0].gain=2"]}])"
+                           << "comparisons[1].label: \"x\" is used twice";
+    QTest::newRow("bad expectation") << R"([{"label": "x", "set": ["tasks[0].gain=1"], "expectations": {"contacts": {}}}])"
+                                     << "comparisons[0].expectations.contacts: needs";
+  }
+  void badComparisonsNameThePath() {
+    QFETCH(QString, comparisons);
+    QFETCH(QString, expected);
+    json j = goodJson();
+    j["comparisons"] = json::parse(comparisons.toStdString());
+    const std::string msg = errorOf([&] { parseSceneJson(j, "mem.json"); });
+    QVERIFY2(msg.rfind("mem.json: ", 0) == 0, msg.c_str());
+    QVERIFY2(msg.find(expected.toStdString()) != std::string::npos, msg.c_str());
+  }
+
   void roundTrip_data() {
     QTest::addColumn<QString>("file");
     QTest::newRow("scene_good") << QString::fromStdString(kGood);

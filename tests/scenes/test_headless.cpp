@@ -244,6 +244,124 @@ class TestHeadless : public QObject {
     QVERIFY(bad.err.contains("faults[3]"));
   }
 
+  void compareRunsEqualSeparateRunsBitForBit() {
+    // B (three times the path speed) against A (the scene): each trajectory is the one a
+    // run of its own gives, and comparison.json's differences are B - A of those runs.
+    QTemporaryDir d, a, b;
+    const QString speed = "tasks[1].path.speed=0.3";
+    // B is held to 2 mm of path error, which the faster path exceeds (A keeps 0.5 mm).
+    const QString tight = "expectations.max_path_error.max=0.002";
+    const Result r = run({"--headless", kScene, "--out", d.path(), "--compare", speed, "--compare", tight});
+    QCOMPARE(run({"--headless", kScene, "--out", a.path(), "--quiet"}).code, 0);
+    const int codeB = run({"--headless", kScene, "--out", b.path(), "--quiet", "--set", speed, "--set", tight}).code;
+    QCOMPARE(codeB, 1);
+    QVERIFY2(r.code == 1, qPrintable(r.out + r.err));
+    const QByteArray ta = readAll(d.filePath("a/trajectory.csv"));
+    QVERIFY(ta.size() > 1000);
+    QCOMPARE(ta, readAll(a.filePath("trajectory.csv")));
+    QCOMPARE(readAll(d.filePath("b/trajectory.csv")), readAll(b.filePath("trajectory.csv")));
+    QVERIFY(ta != readAll(d.filePath("b/trajectory.csv")));
+
+    const QJsonObject sa = readJson(a.filePath("summary.json"));
+    const QJsonObject sb = readJson(b.filePath("summary.json"));
+    const QJsonObject c = readJson(d.filePath("comparison.json"));
+    QVERIFY(!c["passed"].toBool());
+    QVERIFY(c["a"].toObject()["passed"].toBool());
+    QVERIFY(!c["b"].toObject()["passed"].toBool());
+    QVERIFY(c["b"].toObject()["failed_expectations"].toArray().contains(QJsonValue("max_path_error")));
+    QVERIFY(c["b"].toObject()["overrides"].toArray().contains(QJsonValue(speed)));
+    // The label names the run by what changes it, not by its expectations.
+    QCOMPARE(c["b"].toObject()["label"].toString(), "B: " + speed);
+    const QJsonObject m = c["metrics"].toObject();
+    for (const char* k : {"max_path_error", "min_task_scaling", "max_relative_position_error",
+                          "mean_path_error", "steps"}) {
+      const QJsonObject x = m[k].toObject();
+      const double va = sa["metrics"].toObject()[k].toDouble(), vb = sb["metrics"].toObject()[k].toDouble();
+      QCOMPARE(x["a"].toDouble(), va);
+      QCOMPARE(x["b"].toDouble(), vb);
+      QCOMPARE(x["b_minus_a"].toDouble(), vb - va);
+    }
+    QVERIFY(m["max_path_error"].toObject()["b_minus_a"].toDouble() > 0.003);  // 0.5 mm -> 4.3 mm
+    // The per-run summaries are the separate runs' (but for the wall time).
+    const QJsonObject da = readJson(d.filePath("a/summary.json"));
+    QCOMPARE(da["max_path_error"].toDouble(), sa["max_path_error"].toDouble());
+    QCOMPARE(readJson(d.filePath("b/summary.json"))["max_path_error"].toDouble(),
+             sb["max_path_error"].toDouble());
+    // Stdout: each run's expectations, then A, B and B - A.
+    QVERIFY2(r.out.contains("B FAIL max_path_error"), qPrintable(r.out));
+    QVERIFY(r.out.contains("B - A"));
+    QVERIFY(r.out.contains("compare: A passed, B FAILED"));
+  }
+
+  void compareExits0WhenBothPass() {
+    QTemporaryDir d;
+    const Result r = run({"--headless", kScene, "--quiet", "--out", d.path(), "--compare",
+                          "faults[0].reduction=0.8", "--compare", "tasks[0].gain=25"});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    const QJsonObject c = readJson(d.filePath("comparison.json"));
+    QVERIFY(c["passed"].toBool());
+    QCOMPARE(int(c["b"].toObject()["overrides"].toArray().size()), 2);
+    // --set applies to both runs, --compare to B alone; --duration too.
+    const Result s = run({"--headless", kScene, "--quiet", "--out", d.path(), "--duration", "1",
+                          "--set", "tasks[1].path.speed=0.12", "--compare", "tasks[0].gain=25"});
+    QVERIFY2(s.code == 0, qPrintable(s.err));
+    QCOMPARE(readJson(d.filePath("a/summary.json"))["steps"].toInt(), 200);
+    QCOMPARE(readJson(d.filePath("b/summary.json"))["steps"].toInt(), 200);
+    const QJsonArray ob = readJson(d.filePath("b/summary.json"))["overrides"].toArray();
+    QVERIFY(ob.contains(QJsonValue("tasks[1].path.speed=0.12")) && ob.contains(QJsonValue("tasks[0].gain=25")));
+    QVERIFY(!readJson(d.filePath("a/summary.json"))["overrides"].toArray().contains(QJsonValue("tasks[0].gain=25")));
+  }
+
+  void compareBadInputExits2NamingIt() {
+    QTemporaryDir d;
+    Result r = run({"--headless", kScene, "--out", d.path(), "--compare", "tasks[1].gian=2"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("--compare tasks[1].gian"), qPrintable(r.err));
+    QVERIFY(!QFile::exists(d.filePath("comparison.json")));
+    QVERIFY(!QFile::exists(d.filePath("a/trajectory.csv")));
+    r = run({"--headless", kScene, "--out", d.path(), "--compare", "faults[4].time=1"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("faults[4]"), qPrintable(r.err));
+    r = run({"--headless", kScene, "--compare", "controller.solver=fastest"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("controller.solver"), qPrintable(r.err));
+    r = run({"--headless", kScene, "--compare", "novalue"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("PATH=VALUE"), qPrintable(r.err));
+    r = run({"--headless", kScene, "--comparison", "obstacle task off"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("suggests no comparisons"), qPrintable(r.err));
+    r = run({"--headless", kScene, "--compare", "tasks[0].gain=25", "--sweep", "tasks[1].gain=1,2",
+             "--out", d.path()});
+    QCOMPARE(r.code, 2);
+    QVERIFY(r.err.contains("--sweep"));
+    QVERIFY(!QFile::exists(d.filePath("sweep.csv")));
+  }
+
+  void compareFiguresArePairedPngAndSvg() {
+    QTemporaryDir d;
+    const QString figs = d.filePath("figs");
+    const Result r = run({"--headless", kScene, "--quiet", "--figures", figs, "--duration", "1",
+                          "--compare", "tasks[2].enabled=false"});
+    QVERIFY2(r.code == 0 || r.code == 1, qPrintable(r.err));
+    for (const char* stem : {"compare_configuration", "compare_errors", "compare_joint_positions",
+                             "compare_joint_velocities", "compare_relative_manipulability",
+                             "compare_scale_factor"}) {
+      const QString png = figs + "/" + stem + ".png";
+      QImage img(png);
+      QVERIFY2(!img.isNull(), qPrintable(png));
+      QSet<QRgb> colours;
+      for (int y = 0; y < img.height() && colours.size() < 10; y += 7)
+        for (int x = 0; x < img.width(); x += 7) colours.insert(img.pixel(x, y));
+      QVERIFY2(colours.size() > 2, qPrintable(png + " is blank"));
+      const QByteArray svg = readAll(figs + "/" + stem + ".svg");
+      QVERIFY2(svg.contains("</svg>"), stem);
+      // The legend names both runs.
+      QVERIFY2(svg.contains("A: sim.duration=1"), stem);
+      QVERIFY2(svg.contains("B: tasks[2].enabled=false"), stem);
+    }
+  }
+
   void exportAndReplayBaxter() {
     QTemporaryDir d;
     const QString csv = d.filePath("baxter.csv");

@@ -49,4 +49,24 @@ struct SweepFigure {
 /// at the swept values. Throws dal::Error naming the file when it cannot be written.
 void renderSweepFigure(const SweepFigure& figure, const std::string& stem);
 
+/// One run of a paired figure: its scene, its samples, and the legend text naming it.
+struct FigureRun {
+  const Scene* scene = nullptr;
+  const std::vector<Sample>* samples = nullptr;
+  std::string label;  ///< e.g. "B: obstacle task off (tasks[2].enabled=false)"
+};
+
+/// Paired figures of two runs of one scene (issue 15), both traces in every panel, the
+/// colour per joint (or quantity) and the line style per run (A solid, B dashed), each
+/// legend naming the runs. Writes <dir>/compare_<name>.png and .svg:
+///   compare_configuration   the two runs' configuration figures side by side (Fig. 5.4 a/b)
+///   compare_errors          relative position/orientation error (4.10), path error and,
+///                           with obstacles, the minimum distance against d_T (5.4-5.6)
+///   compare_joint_positions, compare_joint_velocities, compare_relative_manipulability,
+///   compare_scale_factor    as renderRunFigures, both runs per panel
+/// Joints are paired by index; a joint only one run has is drawn for that run alone.
+/// Returns the stems written; throws dal::Error as renderRunFigures does.
+std::vector<std::string> renderCompareFigures(const FigureRun& a, const FigureRun& b,
+                                              const std::string& dir);
+
 }  // namespace dal

@@ -1,0 +1,219 @@
+// Headless comparison (issue 15): the scene (run A) and a variant of it (run B, the same
+// scene with --compare overrides or one of the scene's own comparisons), each checked
+// against its own expectations, written side by side with the differences B - A.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/headless_cli.h"
+#include "core/io/atomic_file.h"
+#include "core/io/scene_io.h"
+#include "core/sim/simulation.h"
+#include "widgets/figures/figures.h"
+
+namespace dal::cli {
+
+namespace {
+
+using ojson = nlohmann::ordered_json;
+
+std::string fmt(double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+struct CompareRun {
+  std::string tag;    ///< "A" or "B"
+  std::string label;  ///< legend text naming the run by its overrides
+  LoadResult loaded;
+  std::unique_ptr<Simulation> sim;
+  RunResult result;
+  std::string error;
+};
+
+/// The scene's comparison named by its label or its number (1-based), or an error listing
+/// them all.
+const Comparison& findComparison(const Scene& sc, const std::string& scene, const std::string& key) {
+  char* end = nullptr;
+  const long n = std::strtol(key.c_str(), &end, 10);
+  for (size_t i = 0; i < sc.comparisons.size(); ++i)
+    if (sc.comparisons[i].label == key || (end && *end == '\0' && n == long(i + 1)))
+      return sc.comparisons[i];
+  std::string known;
+  for (size_t i = 0; i < sc.comparisons.size(); ++i)
+    known += (i ? ", " : "") + std::to_string(i + 1) + " \"" + sc.comparisons[i].label + "\"";
+  throw Error("--comparison " + key + ": " + scene +
+              (sc.comparisons.empty() ? " suggests no comparisons (use --compare PATH=VALUE)"
+                                      : " has no such comparison (it has " + known + ")"));
+}
+
+void runOne(CompareRun& r) {
+  try {
+    r.sim = std::make_unique<Simulation>(r.loaded.scene);
+    r.sim->run();
+    r.result = evaluate(r.loaded.scene, *r.sim);
+  } catch (const std::exception& e) {
+    r.error = "run " + r.tag + " (" + r.label + ") failed at t = " +
+              fmt(r.sim ? r.sim->t() : 0.0) + " s: " + e.what();
+  }
+}
+
+/// The headline metrics of the summary, then whatever either run's expectations name.
+std::vector<std::string> tableMetrics(const CompareRun& a, const CompareRun& b) {
+  std::vector<std::string> out = {"max_relative_position_error", "max_relative_orientation_error",
+                                  "max_path_error", "mean_path_error", "final_path_error"};
+  if (!a.loaded.scene.obstacles.empty() || !b.loaded.scene.obstacles.empty())
+    out.push_back("min_obstacle_distance");
+  for (const char* k : {"joint_limit_violations", "max_joint_limit_violation",
+                        "velocity_bound_violations", "min_task_scaling", "contacts"})
+    out.push_back(k);
+  for (const CompareRun* r : {&a, &b})
+    for (const ExpectationResult& e : r->result.expectations)
+      if (std::find(out.begin(), out.end(), e.e.metric) == out.end()) out.push_back(e.e.metric);
+  return out;
+}
+
+double metricOr(const Metrics& m, const std::string& k) {
+  const auto it = m.find(k);
+  return it == m.end() ? std::nan("") : it->second;
+}
+
+ojson comparisonJson(const std::string& source, const CompareRun& a, const CompareRun& b,
+                     const std::vector<std::vector<std::string>>& overrides) {
+  ojson j;
+  j["scene"] = a.loaded.scene.name;
+  j["source"] = source;
+  j["passed"] = a.result.passed && b.result.passed;
+  const CompareRun* runs[2] = {&a, &b};
+  for (int k = 0; k < 2; ++k) {
+    const CompareRun& r = *runs[k];
+    ojson x;
+    x["label"] = r.label;
+    x["overrides"] = overrides[k];
+    x["passed"] = r.result.passed;
+    ojson failed = ojson::array();
+    for (const ExpectationResult& e : r.result.expectations)
+      if (!(e.known && e.passed)) failed.push_back(e.e.metric);
+    x["failed_expectations"] = failed;
+    x["trajectory"] = std::string(k == 0 ? "a" : "b") + "/trajectory.csv";
+    x["summary"] = std::string(k == 0 ? "a" : "b") + "/summary.json";
+    j[k == 0 ? "a" : "b"] = x;
+  }
+  // Every metric either run has, with B - A where both are finite.
+  std::set<std::string> names;
+  for (const CompareRun* r : runs)
+    for (const auto& [k, v] : r->result.metrics) names.insert(k);
+  ojson m = ojson::object();
+  for (const std::string& k : names) {
+    const double va = metricOr(a.result.metrics, k), vb = metricOr(b.result.metrics, k);
+    m[k] = {{"a", jsonNumber(va)}, {"b", jsonNumber(vb)}, {"b_minus_a", jsonNumber(vb - va)}};
+  }
+  j["metrics"] = m;
+  return j;
+}
+
+}  // namespace
+
+int runCompare(const Options& o) {
+  if (!o.sweeps.empty()) throw Error("--compare and --sweep cannot be combined (run one or the other)");
+  if (!o.export_format.empty()) throw Error("--compare and --export cannot be combined");
+  const SceneSource src = readSceneSource(o.scene);
+  const nlohmann::json jsonA = sceneJsonWithSets(src, o);
+
+  CompareRun a, b;
+  a.tag = "A";
+  b.tag = "B";
+  a.loaded = parseSceneJson(jsonA, o.scene);
+  Comparison k;
+  std::string option = "--compare";
+  if (!o.comparison.empty()) {
+    k = findComparison(a.loaded.scene, o.scene, o.comparison);
+    option = "--comparison \"" + k.label + "\":";
+  }
+  k.set.insert(k.set.end(), o.compares.begin(), o.compares.end());
+  b.loaded = parseVariant(jsonA, k, o.scene, option);
+
+  // Legends name each run by what was changed: A by its --set (if any), B by its label and
+  // its overrides.
+  std::vector<std::pair<std::string, std::string>> setsA = o.sets;
+  if (o.duration) setsA.push_back({"sim.duration", *o.duration});
+  const std::string overA = overridesLabel(setsA), overB = overridesLabel(k.set);
+  a.label = "A: " + (overA.empty() ? a.loaded.scene.name + " as in the file" : overA);
+  b.label = "B: " + (k.label.empty() || k.label == overB ? overB
+                                                         : k.label + (overB.empty() ? "" : " (" + overB + ")"));
+  if (overB.empty() && k.label.empty()) b.label = "B: expectations changed only";
+
+  if (!o.quiet)
+    for (const CompareRun* r : {&a, &b})
+      for (const auto& w : r->loaded.warnings) std::fprintf(stderr, "warning: %s: %s\n", r->tag.c_str(), w.c_str());
+  if (!o.out.empty()) {
+    ensureDir(o.out + "/a", "--out");
+    ensureDir(o.out + "/b", "--out");
+  }
+  if (!o.figures.empty()) ensureDir(o.figures, "--figures");
+
+  {
+    // The runs are independent and deterministic: A on a second thread, B here.
+    std::thread other([&] { runOne(a); });
+    runOne(b);
+    other.join();
+  }
+  for (const CompareRun* r : {&a, &b})
+    if (!r->error.empty()) throw Error(o.scene + ": " + r->error);
+
+  if (!o.out.empty()) {
+    Options oa = o, ob = o;
+    ob.sets.insert(ob.sets.end(), k.set.begin(), k.set.end());
+    std::vector<std::vector<std::string>> listed(2);
+    for (int i = 0; i < 2; ++i) {
+      const CompareRun& r = i == 0 ? a : b;
+      const Options& ro = i == 0 ? oa : ob;
+      const std::string dir = o.out + (i == 0 ? "/a" : "/b");
+      ojson summary = summaryJson(r.loaded.scene, o.scene, ro, r.loaded.warnings, r.result);
+      summary["label"] = r.label;
+      for (const auto& v : summary["overrides"]) listed[i].push_back(v.get<std::string>());
+      writeFileAtomic(dir + "/trajectory.csv", trajectoryCsv(r.loaded.scene, r.sim->samples()));
+      writeFileAtomic(dir + "/summary.json", summary.dump(2) + "\n");
+    }
+    writeFileAtomic(o.out + "/comparison.json", comparisonJson(o.scene, a, b, listed).dump(2) + "\n");
+  }
+  if (!o.figures.empty()) {
+    ensureGui();
+    const FigureRun fa{&a.loaded.scene, &a.sim->samples(), a.label};
+    const FigureRun fb{&b.loaded.scene, &b.sim->samples(), b.label};
+    const auto stems = renderCompareFigures(fa, fb, o.figures);
+    if (!o.quiet)
+      std::fprintf(stderr, "figures: %zu written to %s (%s ...)\n", stems.size(), o.figures.c_str(),
+                   stems.empty() ? "" : stems.front().c_str());
+  }
+  if (!o.quiet) {
+    for (const CompareRun* r : {&a, &b}) {
+      int passed = 0;
+      for (const auto& e : r->result.expectations) passed += e.known && e.passed;
+      std::printf("%s: %s (%d/%zu expectations, %d steps of %g s)\n", r->label.c_str(),
+                  r->result.passed ? "passed" : "FAILED", passed, r->result.expectations.size(),
+                  r->sim->steps(), r->loaded.scene.dt);
+      for (const auto& e : r->result.expectations)
+        std::printf("  %s %s\n", r->tag.c_str(), expectationLine(e, r->result.metrics).c_str());
+    }
+    std::printf("%-32s %14s %14s %14s\n", "metric", "A", "B", "B - A");
+    for (const std::string& m : tableMetrics(a, b)) {
+      const double va = metricOr(a.result.metrics, m), vb = metricOr(b.result.metrics, m);
+      auto cell = [](double v) { return std::isfinite(v) ? fmt(v) : std::string("-"); };
+      std::printf("%-32s %14s %14s %14s\n", m.c_str(), cell(va).c_str(), cell(vb).c_str(),
+                  cell(vb - va).c_str());
+    }
+    std::printf("compare: A %s, B %s\n", a.result.passed ? "passed" : "FAILED",
+                b.result.passed ? "passed" : "FAILED");
+  }
+  return a.result.passed && b.result.passed ? 0 : 1;
+}
+
+}  // namespace dal::cli
