@@ -37,4 +37,19 @@ foreach(scene ${DAL_PRESETS})
   add_test(NAME scene_${sname}
            COMMAND dualarm-lab --headless ${scene} --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/scene_runs/${sname})
   set_tests_properties(scene_${sname} PROPERTIES LABELS scenes ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+  # Each comparison the scene suggests (issue 15) is a test too: the scene and its variant
+  # each meet their own expectations (--comparison N exits 0).
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${scene})
+  file(READ ${scene} stext)
+  string(JSON ncmp ERROR_VARIABLE nerr LENGTH "${stext}" comparisons)
+  if(NOT nerr AND ncmp GREATER 0)
+    math(EXPR last "${ncmp} - 1")
+    foreach(k RANGE ${last})
+      math(EXPR num "${k} + 1")
+      add_test(NAME scene_${sname}_vs_${num}
+               COMMAND dualarm-lab --headless ${scene} --quiet --comparison ${num}
+                       --out ${CMAKE_CURRENT_BINARY_DIR}/scene_runs/${sname}_vs_${num})
+      set_tests_properties(scene_${sname}_vs_${num} PROPERTIES LABELS scenes ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+    endforeach()
+  endif()
 endforeach()
