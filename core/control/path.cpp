@@ -14,7 +14,9 @@ void evaluatePath(const Path& path, double t, Vec3& p, Vec3& v) {
       const Vec3 d = path.to - path.from;
       const double L = d.norm();
       const double tau = t - path.start_time;
-      if (L <= 0 || path.speed <= 0 || tau <= 0) {
+      // The motion starts at start_time: there p = from and v is already the line's
+      // velocity (the right derivative), so the first control step commands it.
+      if (L <= 0 || path.speed <= 0 || tau < 0) {
         p = path.from;
         return;
       }
@@ -48,7 +50,9 @@ void evaluatePath(const Path& path, double t, Vec3& p, Vec3& v) {
         p.setZero();
         return;
       }
-      if (t <= T.front()) {
+      // Segments are half-open [T[k-1], T[k]): at the first waypoint time the path already
+      // moves with the first segment's velocity.
+      if (t < T.front()) {
         p = P.front();
         return;
       }
