@@ -68,8 +68,12 @@ std::vector<RobotExport> robotExports(const Simulation& sim) {
     times.push_back(s.t);
     q.push_back(s.q);
   }
-  times.push_back(sim.t());
-  q.push_back(sim.q());
+  // After run() the last sample is the state at T; a simulation stopped between steps has
+  // integrated one step past its last sample.
+  if (sim.t() > times.back() + 0.5 * sc.dt) {
+    times.push_back(sim.t());
+    q.push_back(sim.q());
+  }
   const size_t N = times.size();
   std::vector<VecN> dq(N);
   for (size_t k = 0; k + 1 < N; ++k) dq[k] = (q[k + 1] - q[k]) / (times[k + 1] - times[k]);
@@ -171,13 +175,91 @@ const RobotExport& pickRobotExport(const std::vector<RobotExport>& ex, const std
   throw Error("robot " + name + ": the scene drives no such robot (it drives " + joinNames(robots) + ")");
 }
 
-PreparedExport prepareExport(const RobotExport& e, double rate_hz, const std::string& scene) {
+PreparedExport prepareExport(const RobotExport& e, double rate_hz, const std::string& scene,
+                             const std::vector<TaskLimit>& task_limits) {
   PreparedExport p;
   p.traj = resample(e.traj, rate_hz);
   p.traj.scene = scene;
   p.models = e.models;
   p.violations = checkLimits(p.traj, p.models, 0.01);
+  p.task_limits = checkTaskLimits(p.traj, task_limits);
   return p;
+}
+
+std::vector<TaskLimit> sceneTaskLimits(const Scene& sc) {
+  std::vector<TaskLimit> out;
+  const TaskSpec* jl = sc.findTask(TaskType::JointLimits);
+  if (!jl) return out;
+  for (const CriticalJoint& c : jl->joints) {
+    if (c.arm < 0 || c.arm >= static_cast<int>(sc.arms.size())) continue;
+    const RobotModel& m = sc.arms[c.arm].model;
+    if (c.joint < 0 || c.joint >= m.dof()) continue;
+    TaskLimit t;
+    t.scene_joint = sc.arms[c.arm].name + std::to_string(c.joint + 1);
+    t.lower = c.limit_lower;
+    t.upper = c.limit_upper;
+    t.joint = m.joints[c.joint].name;
+    if (m.hardware) {
+      // The robot's joint is sign * q + offset of the planar one (hardware.h).
+      const HardwareMap& h = *m.hardware;
+      const RobotModel full = loadRobotModel(h.robot);
+      const int k = h.joint_map[c.joint];
+      if (k < 0 || k >= full.dof()) continue;
+      t.joint = full.joints[k].name;
+      const double a = h.sign[c.joint] * c.limit_lower + h.offset[c.joint];
+      const double b = h.sign[c.joint] * c.limit_upper + h.offset[c.joint];
+      t.lower = std::min(a, b);
+      t.upper = std::max(a, b);
+    }
+    out.push_back(t);
+  }
+  return out;
+}
+
+std::vector<TaskLimitCrossing> checkTaskLimits(const Trajectory& traj, const std::vector<TaskLimit>& limits) {
+  std::vector<TaskLimitCrossing> out;
+  for (const TaskLimit& l : limits) {
+    const auto it = std::find(traj.joint_names.begin(), traj.joint_names.end(), l.joint);
+    if (it == traj.joint_names.end()) continue;
+    const size_t j = static_cast<size_t>(it - traj.joint_names.begin());
+    TaskLimitCrossing c;
+    c.limit = l;
+    for (const TrajectoryPoint& p : traj.points) {
+      if (j >= p.q.size()) continue;
+      const double q = p.q[j];
+      const double ex = std::max(l.lower - q, q - l.upper);
+      if (!(ex > 1e-9)) continue;
+      if (c.points++ == 0) c.first_t = p.t;
+      c.last_t = p.t;
+      if (ex > c.worst_excess) {
+        c.worst_excess = ex;
+        c.worst_t = p.t;
+        c.worst_value = q;
+        c.upper = q > l.upper;
+      }
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::string describeTaskLimits(const std::vector<TaskLimitCrossing>& cs) {
+  if (cs.empty()) return "";
+  std::string out =
+      "task limits (the scene's joint-limit task, tighter than the robot's; reported, not refused):\n";
+  for (const TaskLimitCrossing& c : cs) {
+    out += "INFO task limit " + c.limit.joint + " (scene " + c.limit.scene_joint + ") [" + fmt(c.limit.lower, "%.4g") +
+           ", " + fmt(c.limit.upper, "%.4g") + "] rad: ";
+    if (c.points == 0) {
+      out += "kept\n";
+      continue;
+    }
+    out += "crossed, " + std::string(c.upper ? "above the upper" : "below the lower") + " limit by up to " +
+           fmt(c.worst_excess, "%.3g") + " rad (" + fmt(c.worst_value, "%.4g") + " at t = " + fmt(c.worst_t, "%.4g") +
+           " s), past it from t = " + fmt(c.first_t, "%.4g") + " to " + fmt(c.last_t, "%.4g") + " s (" +
+           std::to_string(c.points) + " points)\n";
+  }
+  return out;
 }
 
 std::vector<Pose> replayPoses(const TrajectoryPoint& p, const std::vector<RobotModel>& models) {

@@ -15,6 +15,36 @@ namespace dal {
 /// Baxter's replay CSV); anything else is one model id or model file.
 std::vector<RobotModel> modelsForRobot(const std::string& name);
 
+/// One critical joint of the scene's joint-limit task (Tables 5.1, 5.4, 5.6), named and
+/// valued as the real robot's joint (hardware maps applied). These are the scene's limits,
+/// usually tighter than the robot's: crossing them is reported, never refused.
+struct TaskLimit {
+  std::string joint;        ///< robot joint name, e.g. "left_w1"
+  std::string scene_joint;  ///< the scene's label, e.g. "A6"
+  double lower = 0, upper = 0;
+};
+
+/// The task limits of a scene's joint-limit task (empty without one).
+std::vector<TaskLimit> sceneTaskLimits(const Scene& sc);
+
+/// Where a trajectory goes past one task limit: how long, how far at worst, and when.
+struct TaskLimitCrossing {
+  TaskLimit limit;
+  int points = 0;             ///< points past the limit
+  double first_t = 0, last_t = 0;
+  double worst_t = 0, worst_value = 0, worst_excess = 0;
+  bool upper = true;          ///< the side of the worst excess
+};
+
+/// Task limits of the trajectory's joints (others are ignored), each with its crossing, or
+/// points = 0 when it stays inside.
+std::vector<TaskLimitCrossing> checkTaskLimits(const Trajectory& traj, const std::vector<TaskLimit>& limits);
+
+/// One line per task limit ("INFO task limit left_w1 (scene A6) [-inf, 0.75]: crossed by
+/// 0.0262 rad at t = ...", or "... kept"), headed by a line saying these are the scene's
+/// limits, not the robot's. Empty without task limits.
+std::string describeTaskLimits(const std::vector<TaskLimitCrossing>& c);
+
 /// One physical robot a run drives: its full joint trajectory at the simulation's dt and
 /// the models whose limits it must respect, in joint order.
 struct RobotExport {
@@ -43,8 +73,12 @@ struct PreparedExport {
   Trajectory traj;
   std::vector<RobotModel> models;
   std::vector<LimitViolation> violations;
+  std::vector<TaskLimitCrossing> task_limits;  ///< the scene's task limits on this robot
 };
-PreparedExport prepareExport(const RobotExport& e, double rate_hz, const std::string& scene);
+/// `task_limits` (sceneTaskLimits of the run's scene) are checked on the resampled
+/// trajectory and reported beside the robot's limits.
+PreparedExport prepareExport(const RobotExport& e, double rate_hz, const std::string& scene,
+                             const std::vector<TaskLimit>& task_limits = {});
 
 /// What replaying a trajectory on a robot would do, checked before anything moves.
 struct ReplayCheck {

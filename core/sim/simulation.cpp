@@ -87,6 +87,8 @@ void Simulation::reset() {
   acc_.clear();
   wall_s_ = 0;
   report_ = StepReport{};
+  evaluated_ = false;
+  fault_r_taken_ = false;
 }
 
 void Simulation::setScene(const Scene& scene) {
@@ -160,17 +162,16 @@ void Simulation::faultBounds(double t, VecN& lower, VecN& upper,
   }
 }
 
-void Simulation::step() {
+void Simulation::evaluate() {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = scene_.dof();
-  VecN lower, upper;
   std::array<bool, kMaxDof> faulty;
-  faultBounds(t_, lower, upper, faulty);
+  faultBounds(t_, lower_, upper_, faulty);
   ControlInput in;
   in.t = t_;
   in.q = q_.data();
-  in.lower = &lower;
-  in.upper = &upper;
+  in.lower = &lower_;
+  in.upper = &upper_;
   in.faulty = &faulty;
   in.world = world_.get();
   if (const TaskSpec* abs = scene_.findTask(TaskType::Absolute)) {
@@ -180,16 +181,26 @@ void Simulation::step() {
   }
   controller_->step(in, report_);
   // A faulty joint physically cannot exceed its reduced bound, whatever is commanded.
-  VecN dq_exec = report_.dq;
+  dq_exec_ = report_.dq;
   for (int i = 0; i < n; ++i)
     if (faulty[i]) {
-      dq_exec(i) = std::min(upper(i), std::max(lower(i), dq_exec(i)));
-      if (std::abs(dq_exec(i) - report_.dq(i)) > 1e-12) report_.degraded |= kFaultClipped;
+      dq_exec_(i) = std::min(upper_(i), std::max(lower_(i), dq_exec_(i)));
+      if (std::abs(dq_exec_(i) - report_.dq(i)) > 1e-12) report_.degraded |= kFaultClipped;
     }
   record();
-  q_ += dq_exec * scene_.dt;  // Euler (2.27)
+  evaluated_ = true;
+  wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void Simulation::step() {
+  // The state at t is evaluated (and recorded) once: by this step, or already by run()'s
+  // final sample when the simulation goes on after a run.
+  if (!evaluated_) evaluate();
+  const auto t0 = std::chrono::steady_clock::now();
+  q_ += dq_exec_ * scene_.dt;  // Euler (2.27)
   t_ = (steps_ + 1) * scene_.dt;  // no accumulated round-off in time
   ++steps_;
+  evaluated_ = false;
   std::array<ChainData, 2> ch;
   for (size_t a = 0; a < scene_.arms.size(); ++a)
     forwardKinematics(scene_.arms[a].model, scene_.arms[a].base,
@@ -231,6 +242,7 @@ void Simulation::record() {
   maxInto(acc_, "max_path_error", s.path_error);
   acc_["final_path_error"] = s.path_error;
   acc_["sum_path_error"] += s.path_error;
+  acc_["recorded"] += 1;
   minInto(acc_, "min_obstacle_distance", s.min_distance);
   minInto(acc_, "min_task_scaling", s.s);
   acc_["velocity_bound_violations"] += 0;
@@ -240,6 +252,15 @@ void Simulation::record() {
   acc_["raised_steps"] += 0;
   acc_["degraded_steps"] += s.degraded != 0 ? 1 : 0;
   bool raised = false;
+  // The first sample at or after the earliest fault's time holds r_i(q(t_f)): the
+  // configuration the fault meets, the x of Figures 6.3-6.4 (section 6.5.1).
+  bool at_fault = false;
+  if (!fault_r_taken_ && !faults_.empty()) {
+    double tf = kInf;
+    for (const FaultSpec& f : faults_) tf = std::min(tf, f.time);
+    at_fault = tf <= s.t + 1e-12;
+    fault_r_taken_ = at_fault;
+  }
   const TaskSpec* jl = scene_.findTask(TaskType::JointLimits);
   for (int a = 0, i = 0; a < static_cast<int>(scene_.arms.size()); ++a) {
     const RobotModel& m = scene_.arms[a].model;
@@ -249,6 +270,7 @@ void Simulation::record() {
       minInto(acc_, "min_q_" + lab, s.q(i));
       maxInto(acc_, "max_abs_dq_" + lab, std::abs(s.dq(i)));
       acc_["final_r_" + lab] = s.r(i);
+      if (at_fault) acc_["fault_r_" + lab] = s.r(i);
       acc_["final_q_" + lab] = s.q(i);
       // Limits: the model's, tightened by the joint-limit task's q_L (Tables 5.1, 5.4, 5.6).
       double lo = m.joints[j].continuous ? -kInf : m.joints[j].lower;
@@ -287,6 +309,13 @@ void Simulation::run(double duration, const std::function<void(double)>& progres
     step();
     if (progress && (k % every == 0 || k + 1 == total)) progress(t_);
   }
+  finish();
+}
+
+void Simulation::finish() {
+  // The state reached at T is part of the run: the last row and every final_ / max_ metric
+  // see q(T) (and the dq the controller would command there), not q(T - dt).
+  if (!evaluated_) evaluate();
 }
 
 Metrics Simulation::metrics() const {
@@ -294,7 +323,9 @@ Metrics Simulation::metrics() const {
   m["steps"] = steps_;
   m["dt"] = scene_.dt;
   m["contacts"] = world_->contactEvents() - contact_events_start_;
-  m["mean_path_error"] = steps_ ? acc_.count("sum_path_error") ? acc_.at("sum_path_error") / steps_ : 0 : 0;
+  const double recorded = acc_.count("recorded") ? acc_.at("recorded") : 0;
+  m["mean_path_error"] = recorded > 0 && acc_.count("sum_path_error") ? acc_.at("sum_path_error") / recorded : 0;
+  m.erase("recorded");
   m.erase("sum_path_error");
   m["wall_time_s"] = wall_s_;
   return m;

@@ -13,7 +13,8 @@
 
 namespace dal {
 
-/// One recorded step: q(t) and the dq commanded at t (the first row is the first step).
+/// One recorded instant: q(t) and the dq commanded at t (the first row is t = 0; after a
+/// run() the last row is t = T, whose dq is commanded but not integrated).
 struct Sample {
   double t = 0;
   VecN q, dq;
@@ -38,10 +39,15 @@ class Simulation {
   ~Simulation();
 
   void reset();
-  /// One fixed step of dt.
+  /// One fixed step of dt: evaluates (and records) the controller at t, then integrates.
   void step();
-  /// Runs until t >= duration (scene's duration unless given); progress(t) every ~1 %.
+  /// Runs until t >= duration (scene's duration unless given), then records the state
+  /// reached at T as the last sample; progress(t) every ~1 %.
   void run(double duration = -1, const std::function<void(double)>& progress = {});
+
+  /// Evaluates and records the state reached at t(), once (run() ends with it): the last
+  /// sample of a finished run. A later step() does not evaluate that instant again.
+  void finish();
 
   /// Live edits (GUI): tasks, gains, switches, obstacles, faults. Arms must not change.
   void setScene(const Scene& scene);
@@ -67,6 +73,7 @@ class Simulation {
   void faultBounds(double t, VecN& lower, VecN& upper, std::array<bool, kMaxDof>& faulty) const;
 
  private:
+  void evaluate();  ///< controller at t_, fault clip, record; sets evaluated_
   void record();
   Scene scene_;
   std::unique_ptr<Controller> controller_;
@@ -76,6 +83,9 @@ class Simulation {
   double t_ = 0;
   int steps_ = 0;
   StepReport report_;
+  VecN lower_, upper_, dq_exec_;  ///< bounds in force at t_ and the dq integrated from t_
+  bool evaluated_ = false;        ///< the state at t_ has been evaluated and recorded
+  bool fault_r_taken_ = false;    ///< fault_r_* (r_i at the first fault's instant) recorded
   std::vector<Sample> samples_;
   size_t record_limit_ = 0;
   double wall_s_ = 0;
