@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/io/atomic_file.h"
+#include "core/io/nesting.h"
 
 namespace dal {
 
@@ -314,6 +315,7 @@ RobotModel loadRobotModel(const std::string& idOrPath) {
     }
   }
   const std::string text = readFile(path);
+  checkJsonNesting(text, path);
   json j;
   try {
     j = json::parse(text);

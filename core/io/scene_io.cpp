@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "core/io/atomic_file.h"
+#include "core/io/nesting.h"
 #include "core/io/robot_io.h"
 
 namespace dal {
@@ -1001,6 +1002,7 @@ LoadResult parseSceneJson(const nlohmann::json& j, const std::string& source_nam
 
 nlohmann::json parseSceneText(const std::string& text, const std::string& source_name,
                               std::vector<std::string>* warnings) {
+  checkJsonNesting(text, source_name);
   json j;
   DuplicateKeyFinder duplicates;
   try {
@@ -1064,6 +1066,7 @@ void saveScene(const Scene& s, const std::string& path) {
 
 void applyOverride(nlohmann::json& sceneJson, const std::string& path, const std::string& value) {
   const std::vector<Step> steps = parseOverridePath(path);
+  checkJsonNesting(value, "--set " + path);
   json v = json::parse(value, nullptr, /*allow_exceptions=*/false);
   if (v.is_discarded()) v = value;
 

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/io/atomic_file.h"
+#include "core/io/nesting.h"
 
 namespace dal {
 
@@ -392,6 +393,7 @@ Trajectory parseRosYaml(const std::string& text, const std::string& source) {
       token_start = c == '[' || c == '{' || c == ',' || c == ':' || c == '-';
     }
   }
+  checkYamlNesting(text, source);
   std::vector<YAML::Node> docs;
   try {
     checkDocumentCount(text, source);
@@ -687,6 +689,7 @@ Trajectory parsePlainCsv(const std::string& text, const std::string& source, con
   setRateFromTimes(tr);
   if (!metadata_json.empty()) {
     const std::string where = source + ".json";
+    checkJsonNesting(metadata_json, where);
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(metadata_json);

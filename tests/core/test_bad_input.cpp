@@ -11,9 +11,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 
 #include "core/io/atomic_file.h"
+#include "core/io/nesting.h"
 #include "core/io/robot_io.h"
 #include "core/io/scene_io.h"
 #include "core/io/trajectory_io.h"
@@ -92,6 +94,7 @@ class TestBadInput : public QObject {
   void unknownRobotId();
   void reachability();
   void refusedLiveEditChangesNothing();
+  void nestingBoundEveryReader();
 };
 
 // Columns: which loader, the file name, its content (or a special: "@big" 100 MB sparse,
@@ -161,6 +164,12 @@ void TestBadInput::catalogue_data() {
   S("scene_big", "@big", "", "bytes");
   S("scene_directory", "@dir", "", "is a directory");
   S("scene_no_permission", "@noperm", "", "cannot read");
+  // Deep nesting (issue 13): 200 000 '[' segfaulted the headless mode (a copy of the
+  // document recursed); every reader now refuses more than kMaxNestingDepth levels.
+  const QByteArray deep = QByteArray(200000, '[') + QByteArray(200000, ']');
+  S("scene_nested_200k", deep, "line 1, column 201", "nested deeper than 200 levels");
+  S("scene_nested_objects", QByteArray("{\"a\":").repeated(150000) + "1" + QByteArray(150000, '}'),
+    "line 1, column 1001", "nested deeper than 200 levels");
 
   // ---- robot files
   const json r = robotGood();
@@ -192,6 +201,7 @@ void TestBadInput::catalogue_data() {
   R("robot_big", "@big", "", "bytes");
   R("robot_directory", "@dir", "", "is a directory");
   R("robot_no_permission", "@noperm", "", "cannot read");
+  R("robot_nested_200k", deep, "line 1, column 201", "nested deeper than 200 levels");
 
   // ---- trajectory files
   auto T = [&](const char* tag, const char* ext, const QByteArray& c, const char* place, const char* problem) {
@@ -239,6 +249,11 @@ void TestBadInput::catalogue_data() {
   T("traj_big", ".csv", "@big", "", "bytes");
   T("traj_directory", ".csv", "@dir", "", "is a directory");
   T("traj_no_permission", ".yaml", "@noperm", "", "cannot read");
+  T("traj_yaml_nested_flow", ".yaml", QByteArray(kYamlHead) + "  - positions: " + deep + "\n", "line 7",
+    "nested deeper than 200 levels");
+  T("traj_yaml_nested_block", ".yaml", QByteArray(kYamlHead) + "  - " + QByteArray("- ").repeated(200000) + "x\n",
+    "line 7", "nested deeper than 200 levels");
+  T("traj_csv_brackets", ".csv", "time,q1\n0," + deep + "\n", ":2", "not a number");
 }
 
 void TestBadInput::catalogue() {
@@ -338,6 +353,40 @@ void TestBadInput::refusedLiveEditChangesNothing() {
   for (int k = 0; k < 10; ++k) sim.step();
   QVERIFY(sim.q().allFinite());
   QCOMPARE(sim.steps(), 20);
+}
+
+// The bound itself (200 levels accepted, 201 refused, brackets in strings and comments
+// not counted), and the readers the file catalogue cannot reach: a plain CSV's metadata
+// JSON and a --set value.
+void TestBadInput::nestingBoundEveryReader() {
+  const auto nested = [](int n) { return std::string(n, '[') + std::string(n, ']'); };
+  checkJsonNesting(nested(kMaxNestingDepth), "ok.json");
+  checkJsonNesting("\"" + std::string(100000, '[') + "\"", "string.json");
+  checkYamlNesting("a: '" + std::string(100000, '[') + "' # " + std::string(1000, '{') + "\n", "ok.yaml");
+  checkYamlNesting("a: " + nested(kMaxNestingDepth - 1) + "\n", "ok.yaml");
+  auto message = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  QVERIFY(message([&] { checkJsonNesting(nested(kMaxNestingDepth + 1), "x.json"); }).find("x.json: line 1, column 201") == 0);
+  QVERIFY(!message([&] { checkYamlNesting("a: " + nested(kMaxNestingDepth), "x.yaml"); }).empty());
+
+  QTemporaryDir dir;
+  const std::string csv = dir.filePath("t.csv").toStdString();
+  std::ofstream(csv) << "time,q1\n0,0\n0.1,0.1\n";
+  std::ofstream(csv + ".json") << nested(200000);
+  const std::string m = message([&] { loadTrajectory(csv); });
+  qInfo("csv metadata -> %s", m.c_str());
+  QVERIFY2(m.find(csv + ".json: line 1, column 201: nested deeper") == 0, m.c_str());
+
+  json scene = sceneGood();
+  const std::string o = message([&] { applyOverride(scene, "sim.dt", nested(60000)); });
+  qInfo("--set -> %s", o.c_str());
+  QVERIFY2(o.find("--set sim.dt: line 1, column 201: nested deeper") == 0, o.c_str());
 }
 
 QTEST_APPLESS_MAIN(TestBadInput)

@@ -161,6 +161,7 @@ const std::vector<BadCase>& badCases() {
       {"infinity_literal", "(NaN and Infinity are not JSON numbers)"},
       {"negative_infinity_literal", "(NaN and Infinity are not JSON numbers)"},
       {"number_overflow", "not valid JSON: number overflow"},
+      {"nested_too_deep", "line 3, column 234: nested deeper than 200 levels"},
       {"not_json", "not valid JSON: parse error at line 1, column 2"},
       {"top_level_array", "the scene must be a JSON object, got array"},
       {"empty", "not valid JSON: parse error at line 1, column 1"},

@@ -2,7 +2,8 @@
 # Builds the libFuzzer targets with clang-14 (-fsanitize=fuzzer,address,undefined; dal_core
 # instrumented with fuzzer-no-link) and runs each for N seconds (default 60), seeded from
 # scenes/, resources/robots/, tests/data/ (scene fixtures) and tests/data/trajectories/ (if
-# present) plus exporter output written by make_trajectory_seeds. Seeds are copied into a
+# present) plus exporter output written by make_trajectory_seeds and deep-nesting seeds,
+# with the dictionaries json.dict / trajectory.dict. Seeds are copied into a
 # temporary corpus directory; nothing is written into the source tree.
 #
 #   tests/fuzz/run_fuzz.sh [seconds] [build dir]     (build dir default: build/rel-fuzz)
@@ -46,6 +47,20 @@ if [ -d "$SRC/tests/data/trajectories" ]; then
   done
 fi
 
+# Deep-structure seeds: nesting one level inside and one past the readers' bound (200),
+# and far past it (the 200 000-deep scene that once overflowed the stack, cut to fit max_len).
+rep() { local i; for ((i = 0; i < $1; i++)); do printf '%s' "$2"; done; }  # $2, $1 times
+deep() { rep "$1" "$2"; printf '%s' "$3"; rep "$1" "$4"; }
+for n in 200 201 10000; do
+  deep $n '[' '' ']' > "$WORK/scene/corpus/deep_array_$n.json"
+  deep $n '{"a":' '1' '}' > "$WORK/scene/corpus/deep_object_$n.json"
+  cp "$WORK/scene/corpus/deep_array_$n.json" "$WORK/robot/corpus/"
+  { printf '\x01joint_names: [q1]\npoints:\n  - positions: '; deep $n '[' '0' ']'; printf '\n'; } \
+    > "$WORK/trajectory/corpus/deep_flow_$n"
+  { printf '\x01joint_names: [q1]\npoints:\n  - '; deep $n '- ' 'x' ''; printf '\n'; } \
+    > "$WORK/trajectory/corpus/deep_block_$n"
+done
+
 # A fixed seed and run count make the short run in the test command repeatable: CI replays
 # the sequence that passed here (a slower machine stops early at max_total_time, on a
 # prefix of it). DAL_FUZZ_RUNS=-1 lifts the count for long runs.
@@ -64,6 +79,7 @@ for t in scene robot trajectory; do
     "$BUILD/tests/fuzz/fuzz_$t" -max_total_time="$SECONDS_PER_TARGET" -rss_limit_mb=4096 \
       -seed="${DAL_FUZZ_SEED:-1}" -runs="$(runs_for "$t")" \
       -timeout=20 -max_len=65536 -print_final_stats=1 -artifact_prefix="$dir/crashes/" \
+      -dict="$SRC/tests/fuzz/$(case $t in trajectory) echo trajectory ;; *) echo json ;; esac).dict" \
       "$dir/corpus" >"$dir/log.txt" 2>&1
   rc=$?
   set -e

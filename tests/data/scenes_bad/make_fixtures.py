@@ -140,6 +140,9 @@ with open("negative_infinity_literal.json", "w") as f:
     f.write(good.replace('"gain": 10', '"gain": -Infinity'))
 with open("number_overflow.json", "w") as f:
     f.write(good.replace('"gain": 10', '"gain": 1e999'))
+# Brackets nested one level past the readers' bound (kMaxNestingDepth = 200), in a note.
+with open("nested_too_deep.json", "w") as f:
+    f.write(good.replace('"name": "bad_fixture"', '"name": "bad_fixture", "notes": ' + "[" * 201 + "]" * 201, 1))
 with open("not_json.json", "w") as f:
     f.write("name: bad_fixture\narms:\n  - robot: planar\n")
 with open("top_level_array.json", "w") as f:
