@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 // Design choices (see design.md, "Known platform facts"):
@@ -244,6 +245,27 @@ b2PolygonShape boxShape(double hx, double hy) {
   return p;
 }
 
+/// Two planar arms share a plane of motion unless both are sub-chains of one physical robot
+/// (hardware maps of baxter_left and baxter_right: one torso frame) whose planes, parallel,
+/// lie further apart along their normal than the links are wide.
+bool shareAPlane(const RobotModel& a, const RobotModel& b) {
+  if (!a.hardware || !b.hardware) return true;
+  auto stem = [](const std::string& id) {
+    for (const char* s : {"_left", "_right"})
+      if (id.size() > std::strlen(s) && id.ends_with(s)) return id.substr(0, id.size() - std::strlen(s));
+    return id;
+  };
+  const HardwareMap &ha = *a.hardware, &hb = *b.hardware;
+  if (ha.robot == hb.robot || stem(ha.robot) != stem(hb.robot)) return true;
+  const Vec3 na = ha.plane.linear().col(2), nb = hb.plane.linear().col(2);
+  if (std::abs(na.dot(nb)) < 1 - 1e-9) return true;  // not parallel: they may cross
+  const double gap = std::abs(na.dot(ha.plane.translation() - hb.plane.translation()));
+  double width = 0;
+  for (double x : a.link_width) width = std::max(width, 0.5 * x);
+  for (double x : b.link_width) width = std::max(width, 0.5 * x);
+  return gap <= 2 * width;
+}
+
 void requirePositive(double v, double min, const std::string& what) {
   if (!std::isfinite(v) || v < min)
     throw Error(what + " must be a finite number >= " + std::to_string(min) + " (got " +
@@ -287,6 +309,10 @@ struct World::Impl {
   double object_angle = 0;
 
   bool synced = false;
+  // Links of arm A against links of arm B: off when the arms move in different planes.
+  bool arm_pairs = false;
+  std::array<uint8_t, kMaxArmDof * kMaxArmDof> arm_touching{}, arm_was_touching{};
+  std::array<Vec2, kMaxArmDof * kMaxArmDof> arm_point;
 
   int linkCount() const { return arms ? link_offset[arms - 1] + dof[arms - 1] : 0; }
 
@@ -441,6 +467,8 @@ World::World(const Scene& scene) : impl_(std::make_unique<Impl>()) {
     }
     offset += m.dof();
   }
+
+  w.arm_pairs = w.arms == 2 && shareAPlane(scene.arms[0].model, scene.arms[1].model);
 
   if (scene.object && w.arms > 0) {
     w.has_object = true;
@@ -608,6 +636,29 @@ void World::step(double dt) {
       }
     }
   }
+  // Links of the two arms: the same capsule distance as the obstacle task's, <= 0 touching.
+  // Kinematic bodies never make Box2D contacts with each other, so this is the only test.
+  w.arm_was_touching = w.arm_touching;
+  w.arm_touching.fill(0);
+  if (w.synced && w.arm_pairs) {
+    for (int i = 0; i < w.dof[0]; ++i)
+      for (int k = 0; k < w.dof[1]; ++k) {
+        const Impl::LinkRec &la = w.links[w.link_offset[0] + i], &lb = w.links[w.link_offset[1] + k];
+        Convex A, B;
+        A.v[0] = la.a;
+        A.v[1] = la.b;
+        A.n = (la.b - la.a).norm() > 1e-12 ? 2 : 1;
+        A.r = la.half_width;
+        B.v[0] = lb.a;
+        B.v[1] = lb.b;
+        B.n = (lb.b - lb.a).norm() > 1e-12 ? 2 : 1;
+        B.r = lb.half_width;
+        const PairDistance d = capsuleDistance(A, B, 0.5 * (lb.a + lb.b));
+        if (d.distance > 0) continue;
+        w.arm_touching[i * kMaxArmDof + k] = 1;
+        w.arm_point[i * kMaxArmDof + k] = 0.5 * ((d.pa - A.r * d.normal) + (d.pb + B.r * d.normal));
+      }
+  }
   // Report in pair order (arm, link, obstacle; then the object), whatever Box2D's list order.
   contact_count_ = 0;
   auto report = [&](int pair, Contact::Body a, int arm, int link, int obstacle) {
@@ -618,6 +669,7 @@ void World::step(double dt) {
     Contact& c = contacts_[contact_count_++];
     c.a = a;
     c.b = Contact::Body::Obstacle;
+    c.b_arm = -1;
     c.a_arm = arm;
     c.a_index = link;
     c.b_index = obstacle;
@@ -631,7 +683,25 @@ void World::step(double dt) {
   if (w.has_object)
     for (int j = 0; j < w.obstacle_count; ++j)
       report(kMaxLinks * kMaxObstacles + j, Contact::Body::Object, -1, -1, j);
+  for (int i = 0; i < w.dof[0] && w.arm_pairs; ++i)
+    for (int k = 0; k < w.dof[1]; ++k) {
+      const int pair = i * kMaxArmDof + k;
+      if (!w.arm_touching[pair]) continue;
+      const bool began = !w.arm_was_touching[pair];
+      if (began) ++contact_events_;
+      if (contact_count_ >= kMaxContacts) continue;
+      Contact& c = contacts_[contact_count_++];
+      c.a = c.b = Contact::Body::Link;
+      c.a_arm = 0;
+      c.a_index = i;
+      c.b_arm = 1;
+      c.b_index = k;
+      c.point = Vec3(w.arm_point[pair].x(), w.arm_point[pair].y(), 0.0);
+      c.began = began;
+    }
 }
+
+bool World::armsShareAPlane() const { return impl_->arm_pairs; }
 
 // |w_a| of (5.4) per arm: the minimum over links and obstacles of the surface distance, with
 // the closest point on the link's axis for the point Jacobian of (5.5).

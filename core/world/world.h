@@ -35,7 +35,8 @@ struct Contact {
   enum class Body { Link, Object, Obstacle };
   Body a = Body::Link, b = Body::Obstacle;
   int a_arm = -1, a_index = -1;  ///< arm and link index (Link), -1 otherwise
-  int b_index = -1;              ///< obstacle index (Obstacle), -1 for the object
+  int b_index = -1;              ///< obstacle index (Obstacle), link index of arm b_arm (Link), -1 for the object
+  int b_arm = -1;                ///< b == Link: the other arm (arm-arm contacts: a_arm 0, b_arm 1)
   Vec3 point = Vec3::Zero();
   bool began = false;            ///< first step of this contact
 };
@@ -63,12 +64,16 @@ class World {
   const ObstacleDistance& closestForArm(int arm) const;
 
   /// Touching pairs of a link or the held object with an obstacle (obstacle-obstacle pairs
-  /// are not reported), at most kMaxContacts per step, in (arm, link, obstacle) order.
+  /// are not reported), at most kMaxContacts per step, in (arm, link, obstacle) order, then
+  /// links of arm A touching links of arm B (A link, B link order). Arms that move in
+  /// different parallel planes (Baxter's two planar sub-chains, 0.518 m apart) never touch.
   int contactCount() const { return contact_count_; }
   /// Throws dal::Error for i outside 0..contactCount()-1.
   const Contact& contact(int i) const;
   /// Distinct contact events (a pair that begins touching) since construction.
   int contactEvents() const { return contact_events_; }
+  /// Whether links of the two arms are tested against each other (two arms in one plane).
+  bool armsShareAPlane() const;
 
   int obstacleCount() const;
   /// Current centre and angle (movable obstacles move when pushed).

@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "core/io/scene_io.h"
 #include "core/kinematics/chain.h"
 #include "core/model/scene.h"
 #include "core/world/world.h"
@@ -124,6 +125,7 @@ class TestWorld : public QObject {
   void heldObjectContacts();
   void badInput();
   void stepDoesNotAllocate();
+  void armsTouchingEachOther();
 };
 
 // (1a) For random arm poses and circle positions, each arm's closest distance equals
@@ -570,6 +572,50 @@ void TestWorld::stepDoesNotAllocate() {
   const long news = g_news.load() - before;
   QVERIFY(std::isfinite(sum));
   QCOMPARE(news, 0L);
+}
+
+// Issue 13: two arms on one base overlap from the first step, and the run reported 0
+// contacts (links were only tested against obstacles). Links of arm A touching links of arm
+// B are contacts now, named by both links; apart, they are not; and Baxter's two planar
+// sub-chains, drawn on top of each other but 0.518 m apart in their own planes, never touch.
+void TestWorld::armsTouchingEachOther() {
+  Scene s = twoArmScene();
+  s.arms[1].base = s.arms[0].base;  // same base, same pose: every link on its twin
+  World world(s);
+  Arms arms;
+  arms.set(s, {{{0.3, 0.2, 0.1}, {0.3, 0.2, 0.1}}});
+  world.syncArms(arms.chain.data(), 2);
+  world.step(0.01);
+  QVERIFY(world.armsShareAPlane());
+  QVERIFY(world.contactCount() >= 3);  // at least each link with its twin
+  bool twin = false;
+  for (int i = 0; i < world.contactCount(); ++i) {
+    const Contact& c = world.contact(i);
+    QVERIFY(c.a == Contact::Body::Link && c.b == Contact::Body::Link && c.a_arm == 0 && c.b_arm == 1);
+    twin |= c.a_index == 2 && c.b_index == 2;
+    QVERIFY(c.point.allFinite());
+  }
+  QVERIFY(twin);
+  const int events = world.contactEvents();
+  QCOMPARE(events, world.contactCount());  // all began this step
+  world.step(0.01);
+  QCOMPARE(world.contactEvents(), events);  // still touching: no new events
+
+  // Facing each other 1.5 m apart and stretched out: the tips are 1.5 - 2 * 0.9 < 0 apart
+  // along x, i.e. the third links overlap; folded up they are clear.
+  Scene f = twoArmScene();
+  World w2(f);
+  arms.set(f, {{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}});
+  w2.syncArms(arms.chain.data(), 2);
+  w2.step(0.01);
+  QVERIFY(w2.contactCount() > 0);
+  arms.set(f, {{{M_PI / 2, 0.0, 0.0}, {-M_PI / 2, 0.0, 0.0}}});
+  w2.syncArms(arms.chain.data(), 2);
+  w2.step(0.01);
+  QCOMPARE(w2.contactCount(), 0);
+
+  const Scene bax = loadScene(std::string(DAL_SCENES_DIR) + "/baxter_planar_box.json").scene;
+  QVERIFY(!World(bax).armsShareAPlane());
 }
 
 QTEST_APPLESS_MAIN(TestWorld)
