@@ -58,7 +58,7 @@ int runExport(const Options& o) {
     // Core names the choice "robot X: ..." or "...; choose one": add the option's words.
     throw Error(o.robot.empty() ? o.scene + ": " + e.what() + " with --robot" : "--" + std::string(e.what()));
   }
-  PreparedExport px = prepareExport(*pick, o.rate, sc.name);
+  PreparedExport px = prepareExport(*pick, o.rate, sc.name, sceneTaskLimits(sc));
   const Trajectory& traj = px.traj;
   const auto& violations = px.violations;
   if (!violations.empty() && !o.force) {
@@ -77,7 +77,10 @@ int runExport(const Options& o) {
     std::printf("%s: %s (%zu joints), %zu points at %g Hz over %s s -> %s%s\n", sc.name.c_str(),
                 traj.robot.c_str(), traj.joint_names.size(), traj.points.size(), o.rate,
                 fmt(traj.points.back().t).c_str(), o.out.c_str(),
-                violations.empty() ? ", within the limits" : ", FORCED over the limits");
+                violations.empty() ? ", within the robot's limits" : ", FORCED over the robot's limits");
+  // The scene's own (tighter) task limits: a student reading "within the robot's limits"
+  // beside a lesson saying a joint crosses its limit needs both, each named.
+  if (!o.quiet) std::fputs(describeTaskLimits(px.task_limits).c_str(), stdout);
   return 0;
 }
 
@@ -90,6 +93,11 @@ int runReplay(const Options& o) {
   const ReplayCheck c = checkReplay(traj, models);
   const double max_drift = o.max_drift.value_or(0);
   std::fputs(replayReport(o.replay, o.robot, traj, models, c, max_drift).c_str(), stdout);
+  // With a scene (--headless SCENE --replay FILE), its joint-limit task's limits too.
+  if (!o.scene.empty() && c.joints_match) {
+    const LoadResult lr = buildScene(readSceneSource(o.scene), o);
+    std::fputs(describeTaskLimits(checkTaskLimits(traj, sceneTaskLimits(lr.scene))).c_str(), stdout);
+  }
   return (max_drift > 0 ? c.passes(max_drift) : c.ok()) ? 0 : 1;
 }
 

@@ -147,6 +147,7 @@ void ExportDialog::onRunFinished() {
   bar_->setFormat(run_error_.isEmpty() ? tr("run complete") : tr("run failed"));
   if (run_error_.isEmpty()) {
     try {
+      sim_->finish();  // the state reached at T is the trajectory's last point
       exports_ = robotExports(*sim_);
     } catch (const std::exception& e) {
       run_error_ = tr("Nothing to export: %1").arg(e.what());
@@ -165,7 +166,7 @@ void ExportDialog::prepare() {
   const int i = robot_->currentIndex();
   if (done_ && run_error_.isEmpty() && i >= 0 && i < static_cast<int>(exports_.size())) {
     try {
-      prepared_ = prepareExport(exports_[i], rate_->value(), scene_.name);
+      prepared_ = prepareExport(exports_[i], rate_->value(), scene_.name, sceneTaskLimits(scene_));
     } catch (const std::exception& e) {
       run_error_ = tr("Cannot resample: %1").arg(e.what());
     }
@@ -200,8 +201,11 @@ void ExportDialog::updateButtons() {
     if (prepared_->violations.empty())
       text += tr("Within the robot's position and velocity limits (velocity tolerance 1 %).");
     else
-      text += tr("REFUSED unless forced: the trajectory leaves the limits: %1")
+      text += tr("REFUSED unless forced: the trajectory leaves the robot's limits: %1")
                   .arg(QString::fromStdString(describeViolations(prepared_->violations, 8)));
+    // The scene's joint-limit task limits are not the robot's: reported, never refused.
+    const std::string task = describeTaskLimits(prepared_->task_limits);
+    if (!task.empty()) text += "\n" + QString::fromStdString(task).trimmed();
   }
   if (!last_result_.isEmpty()) text += "\n\n" + last_result_;
   report_->setPlainText(text);
