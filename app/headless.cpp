@@ -26,6 +26,7 @@
 
 #include "app/headless_cli.h"
 #include "core/io/atomic_file.h"
+#include "core/io/nesting.h"
 #include "core/io/scene_io.h"
 #include "core/sim/simulation.h"
 #include "widgets/figures/figures.h"
@@ -41,7 +42,7 @@ const char* const kUsage =
     "              [--quiet]\n"
     "  dualarm-lab --headless SCENE --export FORMAT --out FILE [--rate HZ] [--force]\n"
     "              [--robot NAME] [--set PATH=VALUE]... [--duration S]\n"
-    "  dualarm-lab --headless --replay FILE --robot NAME [--max-drift M]\n"
+    "  dualarm-lab --headless [SCENE] --replay FILE --robot NAME [--max-drift M]\n"
     "  dualarm-lab --help\n"
     "\n"
     "Run a scene without a window. --out DIR receives trajectory.csv and summary.json;\n"
@@ -51,7 +52,8 @@ const char* const kUsage =
     "\n"
     "--sweep runs every combination of the listed values (several --sweep: the cartesian\n"
     "product) in parallel, writes DIR/sweep.csv, and with --figures a figure of\n"
-    "--sweep-metric (default final_r_*: the final r_i of every joint; NAME* selects all\n"
+    "--sweep-metric (default final_r_*: r_i of every joint at the end, t = T; fault_r_*:\n"
+    "r_i at the first fault's instant; NAME* selects all\n"
     "metrics with that prefix) against the first swept value, one line per value of the\n"
     "second.\n"
     "\n"
@@ -64,7 +66,9 @@ const char* const kUsage =
     "--replay loads a trajectory file (format from its extension) and checks it against a\n"
     "robot: baxter (both arms, 14 joints), lwr4plus, jaco2, or a robot model file; prints\n"
     "limits, velocities, end-effector path and, for two arms, the relative pose drift\n"
-    "(a failure above --max-drift metres when given).\n"
+    "(a failure above --max-drift metres when given). With a SCENE, also where the file\n"
+    "crosses the scene's joint-limit task limits (reported, not a failure); --export\n"
+    "reports them too.\n"
     "\n"
     "Exit status: 0 every expectation (or check) passed, 1 one failed, 2 bad input or a\n"
     "failed run (the reason is printed on stderr).\n";
@@ -104,6 +108,7 @@ SceneSource readSceneSource(const std::string& path) {
   SceneSource src;
   src.path = path;
   const std::string text = readFile(path, kMaxSceneBytes);
+  checkJsonNesting(text, path);  // before the parse: copying a deep document overflows the stack
   src.json = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   // parseScene words JSON syntax errors well (line, column, NaN hints): let it report.
   if (src.json.is_discarded()) parseScene(text, path);
@@ -278,7 +283,7 @@ std::string expectationLine(const ExpectationResult& e, const Metrics& m) {
       known += (k++ ? ", " : "") + name;
     }
     return "FAIL " + e.e.metric + ": unknown metric (known: " + known +
-           ", and per joint max_q_<arm><j>, min_q_, final_q_, max_abs_dq_, final_r_)";
+           ", and per joint max_q_<arm><j>, min_q_, final_q_, max_abs_dq_, final_r_, fault_r_)";
   }
   return std::string(e.passed ? "PASS " : "FAIL ") + e.e.metric + " = " + fmt(e.value) + " (" +
          bound + ")";
@@ -396,7 +401,7 @@ std::vector<std::string> metricColumns(const std::vector<RunResult>& runs,
   std::vector<std::string> extra = selected;
   for (const RunResult& r : runs)
     for (const auto& [k, v] : r.metrics)
-      if (k.rfind("final_r_", 0) == 0) extra.push_back(k);
+      if (k.rfind("final_r_", 0) == 0 || k.rfind("fault_r_", 0) == 0) extra.push_back(k);
   for (const std::string& k : extra)
     if (std::find(cols.begin(), cols.end(), k) == cols.end()) cols.push_back(k);
   return cols;
@@ -460,7 +465,10 @@ int runSweep(const Options& o) {
     Simulation probe(combos.front().scene);
     probe.step();
     const Metrics pm = probe.metrics();
-    if (selectMetrics(metricSel, pm).empty() && metricSel.rfind("max_joint_limit_violation_", 0) != 0) {
+    // Metrics that only appear once something happens (a violation, a fault) are taken
+    // on trust here; an empty selection then shows up as a figure with no panels.
+    const bool later = metricSel.rfind("max_joint_limit_violation_", 0) == 0 || metricSel.rfind("fault_r_", 0) == 0;
+    if (selectMetrics(metricSel, pm).empty() && !later) {
       std::string known;
       for (const auto& [k, v] : pm) known += (known.empty() ? "" : ", ") + k;
       throw Error("--sweep-metric " + metricSel + ": no such metric (known: " + known + ")");

@@ -160,7 +160,8 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   hierarchy_ = new QComboBox(this);
   hierarchy_->addItems({tr("Successive (thesis)"), tr("Recursive (augmented)")});
   hierarchy_->setToolTip(tr("Successive projection of the thesis (3.26, 4.15, 5.12) or the strict "
-                            "recursive form with augmented projectors (Siciliano-Slotine)"));
+                            "recursive form with augmented projectors: each lower task through N([J_R; J_A 0]) "
+                            "of all tasks above, the Siciliano-Slotine form, not the thesis's (it has no strict form)"));
   wrench_ = new QComboBox(this);
   wrench_->addItems({tr("Exact psi"), tr("Identity")});
   wrench_->setToolTip(tr("Wrench term psi of the relative Jacobian (4.8), or its identity approximation"));

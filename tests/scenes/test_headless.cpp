@@ -7,9 +7,12 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
+#include <QRegularExpression>
 #include <QSet>
 #include <QTemporaryDir>
 #include <QtTest>
+
+#include <cmath>
 
 namespace {
 
@@ -103,18 +106,45 @@ class TestHeadless : public QObject {
       QCOMPARE(o["value"].toDouble(), s["metrics"].toObject()[o["metric"].toString()].toDouble());
     }
 
-    // CSV: a header plus one row per step, starting at t = 0, ending one dt before the end.
+    // CSV: a header plus one row per instant, from t = 0 to the end state at t = T.
     const QStringList lines = csvLines(dir.filePath("trajectory.csv"));
-    QCOMPARE(int(lines.size()), s["steps"].toInt() + 1);
+    QCOMPARE(int(lines.size()), s["steps"].toInt() + 2);
     QVERIFY(lines[0].startsWith("t,q_A1,"));
     QCOMPARE(lines[1].section(',', 0, 0).toDouble(), 0.0);
-    QCOMPARE(lines.last().section(',', 0, 0).toDouble(), 2.995);
+    QCOMPARE(lines.last().section(',', 0, 0).toDouble(), 3.0);
+    // final_q_* is the state at T (the last row), not the one a step before it.
+    const QStringList head = lines[0].split(',');
+    const QStringList last = lines.last().split(',');
+    for (const char* j : {"A1", "A2", "A3", "B1", "B2", "B3"})
+      QCOMPARE(last[head.indexOf(QString("q_") + j)].toDouble(),
+               s["metrics"].toObject()[QString("final_q_") + j].toDouble());
     // The largest path error in the CSV is the summary's.
     const int col = lines[0].split(',').indexOf("path_error");
     QVERIFY(col > 0);
     double mx = 0;
     for (int i = 1; i < lines.size(); ++i) mx = std::max(mx, lines[i].split(',')[col].toDouble());
     QCOMPARE(mx, s["max_path_error"].toDouble());
+  }
+
+  // Issue 13: the path moves from its start time on, so the first control step of the
+  // section 3.2.4 example commands the path velocity and SNS gives (3.24),
+  // dq = [-1, 1.2, 1, -3.9] rad/s, printed to one decimal. Before, the first row was 0.
+  void firstRowOfSnsExampleReproduces324() {
+    QTemporaryDir dir;
+    const Result r = run({"--headless", QStringLiteral(DAL_SCENES_DIR) + "/sns_example.json", "--out",
+                          dir.path(), "--quiet"});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    const QStringList lines = csvLines(dir.filePath("trajectory.csv"));
+    QVERIFY(lines.size() > 2);
+    const QStringList head = lines[0].split(',');
+    const QStringList row = lines[1].split(',');
+    QCOMPARE(row[0].toDouble(), 0.0);
+    const double expected[4] = {-1, 1.2, 1, -3.9};
+    for (int j = 0; j < 4; ++j) {
+      const double dq = row[head.indexOf(QString("dq_A%1").arg(j + 1))].toDouble();
+      QVERIFY2(std::abs(dq - expected[j]) <= 0.05 + 1e-12,
+               qPrintable(QString("dq_A%1 = %2, (3.24) gives %3").arg(j + 1).arg(dq).arg(expected[j])));
+    }
   }
 
   void runsAreDeterministic() {
@@ -265,6 +295,34 @@ class TestHeadless : public QObject {
     r = run({"--headless", "--replay", d.filePath("none.csv"), "--robot", "baxter"});
     QCOMPARE(r.code, 2);
     QVERIFY(r.err.contains("none.csv"));
+  }
+
+  // Issue 13: Baxter Case II's lesson says w1 crosses its limit while its export said
+  // "within the limits". Both are true of different limits; export and replay now name
+  // both: the robot's (a violation refuses, not here) and the scene's task limits (w1, the
+  // scene's A6, crossed by about 0.026 rad; w0, A5, kept).
+  void exportAndReplayReportTaskLimits() {
+    QTemporaryDir d;
+    const QString scene = QStringLiteral(DAL_SCENES_DIR) + "/baxter_circle_case_II.json";
+    const QString csv = d.filePath("case_II.csv");
+    Result r = run({"--headless", scene, "--export", "baxter-csv", "--out", csv});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    QVERIFY2(r.out.contains("within the robot's limits"), qPrintable(r.out));
+    QVERIFY2(r.out.contains("task limits (the scene's joint-limit task"), qPrintable(r.out));
+    QVERIFY2(r.out.contains("INFO task limit left_w0 (scene A5) [") && r.out.contains("rad: kept"), qPrintable(r.out));
+    const QRegularExpression w1("INFO task limit left_w1 \\(scene A6\\) \\[[^]]*, 0\\.75\\] rad: crossed, above the "
+                                "upper limit by up to (0\\.0[0-9]+) rad");
+    const QRegularExpressionMatch m = w1.match(r.out);
+    QVERIFY2(m.hasMatch(), qPrintable(r.out));
+    QVERIFY2(std::abs(m.captured(1).toDouble() - 0.026) < 0.002, qPrintable(m.captured(1)));
+    // Replay with the scene: the robot's check as before, plus the same task-limit lines.
+    r = run({"--headless", scene, "--replay", csv, "--robot", "baxter"});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    QVERIFY(r.out.contains("PASS limits"));
+    QVERIFY2(w1.match(r.out).hasMatch(), qPrintable(r.out));
+    // Without a scene the replay knows no task limits and says nothing of them.
+    r = run({"--headless", "--replay", csv, "--robot", "baxter"});
+    QVERIFY(!r.out.contains("task limit"));
   }
 
   void exportRefusesAndValidates() {
