@@ -49,6 +49,12 @@ std::string trim(std::string_view s) {
 }
 
 /// Strict number: the whole field must be a number (no trailing text).
+/// A field as an error message quotes it: long ones are cut (a 400 kB field once filled
+/// the message).
+std::string shown(const std::string& field) {
+  return field.size() <= 40 ? field : field.substr(0, 40) + "... (" + std::to_string(field.size()) + " characters)";
+}
+
 bool parseNumber(const std::string& field, double& out) {
   std::string f = trim(field);
   if (f.starts_with("+")) f.erase(0, 1);
@@ -242,7 +248,7 @@ Trajectory parseBaxterCsv(const std::string& text, const std::string& source) {
       if (!parseNumber(f[c], v[c]))
         throw Error(at + ": column " + std::to_string(c + 1) + " (" + expected[c] + ") is not a number: '" + f[c] + "'");
       if (!std::isfinite(v[c]))
-        throw Error(at + ": column " + std::to_string(c + 1) + " (" + expected[c] + ") is not a finite number: '" + f[c] + "'");
+        throw Error(at + ": column " + std::to_string(c + 1) + " (" + expected[c] + ") is not a finite number: '" + shown(f[c]) + "'");
     }
     for (size_t c : {size_t(8), size_t(16)})
       if (v[c] < 0 || v[c] > 100)
@@ -445,7 +451,7 @@ Trajectory parseRosYaml(const std::string& text, const std::string& source) {
             double x;
             if (!n[i].IsScalar() || !parseNumber(n[i].Scalar(), x) || !std::isfinite(x))
               throw Error(at + ": " + key + "[" + std::to_string(i) + "] (" + tr.joint_names[first + i] +
-                          ") is not a finite number: '" + (n[i].IsScalar() ? n[i].Scalar() : "?") + "'");
+                          ") is not a finite number: '" + (n[i].IsScalar() ? shown(n[i].Scalar()) : "?") + "'");
             v.push_back(x);
           }
           return v;
@@ -566,7 +572,7 @@ Trajectory parseKrl(const std::string& text, const std::string& source) {
       const int i = static_cast<int>(it - std::begin(kKrlAxis));
       if (have[i]) throw Error(at + ": axis " + axis + " given twice");
       if (!parseNumber(value, deg[i]) || !std::isfinite(deg[i]))
-        throw Error(at + ": axis " + axis + " value is not a finite number: '" + value + "'");
+        throw Error(at + ": axis " + axis + " value is not a finite number: '" + shown(value) + "'");
       have[i] = true;
     }
     for (int i = 0; i < 7; ++i)
@@ -675,7 +681,7 @@ Trajectory parsePlainCsv(const std::string& text, const std::string& source, con
     std::vector<double> v(f.size());
     for (size_t c = 0; c < f.size(); ++c)
       if (!parseNumber(f[c], v[c]) || !std::isfinite(v[c]))
-        throw Error(at + ": column " + std::to_string(c + 1) + " (" + header[c] + ") is not a finite number: '" + f[c] + "'");
+        throw Error(at + ": column " + std::to_string(c + 1) + " (" + header[c] + ") is not a finite number: '" + shown(f[c]) + "'");
     requireAfter(tr, v[0], at);
     TrajectoryPoint p;
     p.t = v[0];

@@ -253,7 +253,7 @@ void TestBadInput::catalogue_data() {
     "nested deeper than 200 levels");
   T("traj_yaml_nested_block", ".yaml", QByteArray(kYamlHead) + "  - " + QByteArray("- ").repeated(200000) + "x\n",
     "line 7", "nested deeper than 200 levels");
-  T("traj_csv_brackets", ".csv", "time,q1\n0," + deep + "\n", ":2", "not a number");
+  T("traj_csv_brackets", ".csv", "time,q1\n0," + deep + "\n", ":2", "is not a finite number: '[[[[");
 }
 
 void TestBadInput::catalogue() {

@@ -789,10 +789,12 @@ class TestSceneIo : public QObject {
   void deeplyNestedJson() {
     const int depth = 200000;
     const std::string text = std::string(depth, '[') + std::string(depth, ']');
-    QCOMPARE(QString::fromStdString(errorOf([&] { parseScene(text, "deep.json"); })),
-             QString("deep.json: the scene must be a JSON object, got array"));
+    // Refused before parsing (issue 13: 200 000 levels overflowed the stack in the headless
+    // mode's copy of the document), naming where level 201 opens.
+    QCOMPARE(QString::fromStdString(errorOf([&] { parseScene(text, "deep.json"); })).section(" (", 0, 0),
+             QString("deep.json: line 1, column 201: nested deeper than 200 levels"));
     const std::string in_arms = R"({"name": "x", "arms": )" + text + "}";
-    QVERIFY(errorOf([&] { parseScene(in_arms, "deep.json"); }).find("deep.json: arms[0]") == 0);
+    QVERIFY(errorOf([&] { parseScene(in_arms, "deep.json"); }).find("deep.json: line 1, column 222: nested") == 0);
   }
 };
 

@@ -485,7 +485,12 @@ void TestWorld::heldObjectContacts() {
   arms.set(s, {{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}});  // end-effectors at x = 0.9 and 0.6
   world.syncArms(arms.chain.data(), 2);
   world.step(1e-3);
-  QCOMPARE(world.contactCount(), 1);
+  // The third links overlap too (A's spans x 0.7..0.9, B's 0.6..0.8): arm-arm contacts,
+  // reported after the obstacle ones.
+  int with_obstacles = 0;
+  for (int i = 0; i < world.contactCount(); ++i) with_obstacles += world.contact(i).b == Contact::Body::Obstacle;
+  QCOMPARE(with_obstacles, 1);
+  QVERIFY(world.contactCount() > 1 && world.contact(world.contactCount() - 1).b == Contact::Body::Link);
   const Contact& c = world.contact(0);
   QVERIFY(c.a == Contact::Body::Object && c.a_arm == -1 && c.a_index == -1);
   QVERIFY(c.b == Contact::Body::Obstacle && c.b_index == 0 && c.began);
