@@ -33,6 +33,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(box2d REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)
+# URDF import: urdfdom parses, Assimp reads mesh visuals (Debian liburdfdom-dev, libassimp-dev).
+find_package(urdfdom REQUIRED)
+find_package(assimp REQUIRED)
 
 set(DAL_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(DAL_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/scenes)

@@ -3,6 +3,9 @@ file(GLOB_RECURSE DAL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_library(dal_core STATIC ${DAL_CORE_SOURCES})
 target_include_directories(dal_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dal_core PUBLIC Eigen3::Eigen box2d::box2d nlohmann_json::nlohmann_json yaml-cpp)
+# urdfdom's config gives plain variables (its libraries plus console_bridge's).
+target_include_directories(dal_core PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(dal_core PRIVATE ${urdfdom_LIBRARIES} assimp::assimp)
 target_compile_definitions(dal_core PUBLIC
   DAL_SCENES_DIR="${DAL_SCENES_DIR}" DAL_ROBOTS_DIR="${DAL_ROBOTS_DIR}")
 set_target_properties(dal_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -349,7 +349,7 @@ void View3D::drawGrid(double z) {
 void View3D::drawChain(const RobotModel& m, const Pose& base, const ChainData& d, const QColor& link,
                        const std::vector<QColor>& joint_colours) {
   double reach = 0;
-  for (const DHRow& r : m.dh) reach += std::abs(r.a) + std::abs(r.d);
+  for (int i = 0; i < m.dof(); ++i) reach += m.linkOffset(i).lpNorm<1>();
   const double r = std::clamp(0.035 * reach, 0.012, 0.045);
   drawCylinder(base.translation(), d.frames[0].translation(), 1.2 * r, link.darker(140));  // mount
   for (int i = 0; i < d.n; ++i) drawCylinder(d.frames[i].translation(), d.frames[i + 1].translation(), r, link);

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "core/io/robot_io.h"
+#include "core/io/urdf_io.h"
 
 namespace dal {
 
@@ -25,7 +26,8 @@ struct Group {
   std::vector<size_t> arms;  ///< indices into the caller's arms, in joint order
 };
 
-std::string robotOf(const HardwareMap& h) {
+std::string robotOf(const HardwareMap& h, const RobotModel& full) {
+  if (isUrdfPath(h.robot)) return full.id;  // the URDF's robot name, not its path
   if (h.arm_prefix.empty()) return h.robot;
   std::string side = h.arm_prefix;
   if (side.ends_with("_")) side.pop_back();
@@ -37,7 +39,8 @@ std::string robotOf(const HardwareMap& h) {
 
 std::vector<Trajectory> hardwareTrajectories(const std::vector<double>& times,
                                              const std::vector<PlanarArmHistory>& arms,
-                                             const std::string& scene) {
+                                             const std::string& scene,
+                                             std::vector<std::vector<size_t>>* arms_of) {
   std::vector<Group> groups;
   std::vector<RobotModel> full(arms.size());
   for (size_t a = 0; a < arms.size(); ++a) {
@@ -45,7 +48,7 @@ std::vector<Trajectory> hardwareTrajectories(const std::vector<double>& times,
     const std::string where = "arm " + std::to_string(a) + " ('" + m.id + "')";
     if (!m.hardware) throw Error(where + ": no hardware map, it stands for no real robot");
     const HardwareMap& h = *m.hardware;
-    full[a] = loadRobotModel(h.robot);
+    full[a] = hardwareRobotModel(h);
     if (static_cast<int>(h.fixed.size()) != full[a].dof())
       throw Error(where + ": hardware.fixed has " + std::to_string(h.fixed.size()) +
                   " values, robot '" + h.robot + "' has " + std::to_string(full[a].dof()) +
@@ -66,7 +69,7 @@ std::vector<Trajectory> hardwareTrajectories(const std::vector<double>& times,
                     std::to_string(arms[a].dq[k].size()) + " values, the arm has " +
                     std::to_string(m.dof()));
     }
-    const std::string robot = robotOf(h);
+    const std::string robot = robotOf(h, full[a]);
     auto g = std::find_if(groups.begin(), groups.end(), [&](const Group& x) {
       return !h.arm_prefix.empty() && x.robot == robot;
     });
@@ -114,6 +117,7 @@ std::vector<Trajectory> hardwareTrajectories(const std::vector<double>& times,
       if (span > 0) tr.rate_hz = (times.size() - 1) / span;
     }
     out.push_back(std::move(tr));
+    if (arms_of) arms_of->push_back(g.arms);
   }
   return out;
 }

@@ -28,9 +28,12 @@ struct PlanarArmHistory {
 /// without a prefix are robots of their own (planar LWR + planar Jaco -> two trajectories,
 /// in the order of `arms`). Joint names come from the full robot model files.
 /// Velocities: sign[i] * dq[i] on mapped joints, 0 on fixed ones (left empty without dq).
-/// Throws dal::Error on size mismatches, naming the arm and the row.
+/// A URDF robot (hardware.robot a .urdf path) is named by the URDF's robot name.
+/// Throws dal::Error on size mismatches, naming the arm and the row. arms_of, if given,
+/// receives for each trajectory the indices into `arms` it was made from.
 std::vector<Trajectory> hardwareTrajectories(const std::vector<double>& times,
                                              const std::vector<PlanarArmHistory>& arms,
-                                             const std::string& scene = "");
+                                             const std::string& scene = "",
+                                             std::vector<std::vector<size_t>>* arms_of = nullptr);
 
 }  // namespace dal

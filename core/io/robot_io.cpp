@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/io/atomic_file.h"
+#include "core/io/urdf_io.h"
 
 namespace dal {
 
@@ -138,9 +139,11 @@ json frameToJson(const Pose& T) {
 }
 
 HardwareMap parseHardware(const json& v, const At& at, int dof) {
-  checkKeys(v, at, {"robot", "arm_prefix", "joint_map", "sign", "offset", "fixed", "plane"});
+  checkKeys(v, at, {"robot", "base_link", "tip_link", "arm_prefix", "joint_map", "sign", "offset", "fixed", "plane"});
   HardwareMap h;
   h.robot = text(v, at, "robot");
+  h.base_link = text(v, at, "base_link", std::string());
+  h.tip_link = text(v, at, "tip_link", std::string());
   h.arm_prefix = text(v, at, "arm_prefix", std::string());
   h.note = text(v, at, "note", std::string());
   if (!v.contains("fixed")) (at / "fixed").fail("missing (the full robot's joint values)");
@@ -198,7 +201,7 @@ RobotModel parseRobotModel(const json& j, const std::string& where) {
   std::set<std::string> names;
   for (size_t i = 0; i < js.size(); ++i) {
     const At a = aj / i;
-    checkKeys(js[i], a, {"name", "dh", "lower", "upper", "velocity", "continuous"});
+    checkKeys(js[i], a, {"name", "dh", "link", "lower", "upper", "velocity", "continuous"});
     JointSpec s;
     s.name = text(js[i], a, "name");
     if (s.name.empty()) (a / "name").fail("empty");
@@ -224,6 +227,15 @@ RobotModel parseRobotModel(const json& j, const std::string& where) {
     if (r.sign != 1.0 && r.sign != -1.0) (ad / "sign").fail("must be +1 or -1");
     if (m.planar && (r.alpha != 0 || r.d != 0))
       ad.fail("a planar model needs alpha = 0 and d = 0 (all axes parallel to z)");
+    // A general (URDF) joint: theta from dh, then the fixed link transform (RobotModel::link).
+    if (js[i].contains("link")) {
+      if (m.planar) (a / "link").fail("a planar model has DH rows only");
+      if (r.a != 0 || r.alpha != 0 || r.d != 0) (a / "link").fail("give dh a, alpha, d or a link transform, not both");
+      if (i != m.link.size()) (a / "link").fail("every joint or none has a link transform");
+      m.link.push_back(parseFrame(js[i]["link"], a / "link"));
+    } else if (!m.link.empty()) {
+      a.fail("missing link: every joint or none has a link transform");
+    }
     m.dh.push_back(r);
     m.joints.push_back(s);
   }
@@ -264,6 +276,7 @@ json robotModelToJson(const RobotModel& m) {
     o["name"] = s.name;
     o["dh"] = {{"a", r.a}, {"alpha", r.alpha}, {"d", r.d}, {"theta_offset", r.theta_offset},
                {"sign", r.sign}};
+    if (!m.link.empty()) o["link"] = frameToJson(m.link[i]);
     // JSON has no infinity: an absent limit means unbounded.
     if (std::isfinite(s.lower)) o["lower"] = s.lower;
     if (std::isfinite(s.upper)) o["upper"] = s.upper;
@@ -282,6 +295,8 @@ json robotModelToJson(const RobotModel& m) {
     j["hardware"] = {{"robot", h.robot}, {"arm_prefix", h.arm_prefix}, {"joint_map", h.joint_map},
                      {"sign", h.sign},   {"offset", h.offset},         {"fixed", h.fixed},
                      {"plane", frameToJson(h.plane)}, {"note", h.note}};
+    if (!h.base_link.empty()) j["hardware"]["base_link"] = h.base_link;
+    if (!h.tip_link.empty()) j["hardware"]["tip_link"] = h.tip_link;
   }
   return j;
 }
@@ -301,6 +316,7 @@ std::vector<std::string> knownRobots() {
 }
 
 RobotModel loadRobotModel(const std::string& idOrPath) {
+  if (isUrdfPath(idOrPath)) return importUrdf(idOrPath);
   const bool byPath = idOrPath.find('/') != std::string::npos ||
                       (idOrPath.size() > 5 && idOrPath.ends_with(".json"));
   std::string path = idOrPath;

@@ -13,7 +13,7 @@ RobotModel parseRobotModel(const nlohmann::json& j, const std::string& where);
 nlohmann::json robotModelToJson(const RobotModel& m);
 
 /// Loads by id ("lwr4plus" -> <robots dir>/lwr4plus.json) or by path (contains '/' or
-/// ends in .json). Throws dal::Error for an unknown id, listing the known ones.
+/// ends in .json); a path ending in .urdf is imported (core/io/urdf_io.h, default chain). Throws dal::Error for an unknown id, listing the known ones.
 RobotModel loadRobotModel(const std::string& idOrPath);
 
 /// Ids of the model files in the robots directory.

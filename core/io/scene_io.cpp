@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <set>
@@ -12,6 +13,8 @@
 
 #include "core/io/atomic_file.h"
 #include "core/io/robot_io.h"
+#include "core/io/urdf_io.h"
+#include "core/kinematics/planar_subchain.h"
 
 namespace dal {
 
@@ -235,7 +238,7 @@ Mat3 rotationFromRpy(const Vec3& rpy) {
 }
 
 bool looksLikePath(const std::string& robot) {
-  return robot.find('/') != std::string::npos ||
+  return robot.find('/') != std::string::npos || isUrdfPath(robot) ||
          (robot.size() > 5 && robot.compare(robot.size() - 5, 5, ".json") == 0);
 }
 
@@ -253,6 +256,65 @@ std::vector<JointOverride> readJointOverrides(Ctx& c, const json& v, const std::
     out.push_back(jo);
   }
   return out;
+}
+
+// A URDF arm: the chain ("chain": {"base", "tip"}) and optionally a planar sub-chain
+// ("planar": {"joints": [URDF joint names], "hold": {name: rad}}) with its hardware map.
+void readUrdfArm(Ctx& c, Obj& o, const std::string& where, ArmSpec& a) {
+  if (const json* v = o.opt("chain")) {
+    Obj ch(c, *v, o.at("chain"));
+    readString(c, ch, "base", a.urdf_base);
+    readString(c, ch, "tip", a.urdf_tip);
+    ch.finish();
+  }
+  const std::string file = std::filesystem::absolute(where).lexically_normal().string();
+  RobotModel full;
+  try {
+    full = importUrdf(file, {a.urdf_base, a.urdf_tip});
+  } catch (const Error& e) {
+    c.fail(o.at("robot"), ": " + std::string(e.what()));
+  }
+  const json* pv = o.opt("planar");
+  if (!pv) {
+    a.model = full;
+    return;
+  }
+  Obj pl(c, *pv, o.at("planar"));
+  auto jointIndex = [&](const std::string& name, const std::string& path) {
+    for (int k = 0; k < full.dof(); ++k)
+      if (full.joints[k].name == name) return k;
+    std::string list;
+    for (const auto& jt : full.joints) list += (list.empty() ? "" : ", ") + jt.name;
+    c.fail(path, ": \"" + name + "\" is not a joint of the chain (" + list + ")");
+  };
+  std::vector<int> S;
+  const json& js = readArray(c, pl.req("joints"), pl.at("joints"));
+  for (size_t k = 0; k < js.size(); ++k) {
+    const std::string name = readString(c, js[k], idx(pl.at("joints"), k));
+    S.push_back(jointIndex(name, idx(pl.at("joints"), k)));
+    a.planar_joints.push_back(name);
+  }
+  std::vector<double> hold = defaultHold(full);
+  if (const json* hv = pl.opt("hold")) {
+    if (!hv->is_object()) c.fail(pl.at("hold"), " must be an object {joint name: rad}, got " + typeOf(*hv));
+    for (auto it = hv->begin(); it != hv->end(); ++it) {
+      const std::string path = member(pl.at("hold"), it.key());
+      const double q = readDouble(c, it.value(), path);
+      hold[jointIndex(it.key(), path)] = q;
+      a.planar_hold.push_back({it.key(), q});
+    }
+  }
+  pl.finish();
+  try {
+    a.model = planarSubchain(full, S, hold, file).model;
+  } catch (const Error& e) {
+    c.fail(o.at("planar"), ": " + std::string(e.what()));
+  }
+  HardwareMap& h = *a.model.hardware;
+  h.base_link = a.urdf_base;
+  h.tip_link = a.urdf_tip;
+  // Two chains of a multi-arm URDF (Baxter) are arms of one robot: its export has both.
+  if (!a.urdf_tip.empty() && summarizeUrdf(file).arm_tips.size() > 1) h.arm_prefix = a.urdf_tip;
 }
 
 ArmSpec readArm(Ctx& c, const json& j, size_t i) {
@@ -290,10 +352,16 @@ ArmSpec readArm(Ctx& c, const json& j, size_t i) {
     // Relative robot file paths are relative to the scene file, not the working directory.
     std::string where = a.robot;
     if (looksLikePath(where) && where[0] != '/' && !c.dir.empty()) where = c.dir + "/" + where;
-    try {
-      a.model = loadRobotModel(where);
-    } catch (const Error& e) {
-      c.fail(o.at("robot"), ": " + std::string(e.what()));
+    if (isUrdfPath(where)) {
+      readUrdfArm(c, o, where, a);
+    } else {
+      if (o.opt("chain") || o.opt("planar"))
+        c.fail(o.at(o.opt("chain") ? "chain" : "planar"), ": only a URDF robot (robot \"....urdf\") has a chain or a planar sub-chain");
+      try {
+        a.model = loadRobotModel(where);
+      } catch (const Error& e) {
+        c.fail(o.at("robot"), ": " + std::string(e.what()));
+      }
     }
     if (o.opt("links"))
       c.fail(o.at("links"), ": only an inline planar arm (robot \"planar\") has links; \"" +
@@ -703,6 +771,20 @@ ojson writeArm(const ArmSpec& a) {
       if (std::isfinite(s.velocity)) o.velocity = s.velocity;
       joints.push_back(o);
     }
+  }
+  if (!a.urdf_base.empty() || !a.urdf_tip.empty()) {
+    ojson ch = ojson::object();
+    if (!a.urdf_base.empty()) ch["base"] = a.urdf_base;
+    if (!a.urdf_tip.empty()) ch["tip"] = a.urdf_tip;
+    j["chain"] = ch;
+  }
+  if (!a.planar_joints.empty()) {
+    ojson pl = ojson::object();
+    pl["joints"] = a.planar_joints;
+    ojson hold = ojson::object();
+    for (const auto& [name, q] : a.planar_hold) hold[name] = q;
+    if (!hold.empty()) pl["hold"] = hold;
+    j["planar"] = pl;
   }
   j["base"] = writeBase(a);
   j["q0"] = numbers(a.q0);

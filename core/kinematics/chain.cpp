@@ -15,11 +15,21 @@ Pose dhTransform(const DHRow& r, double q) {
   return T;
 }
 
+Pose jointTransform(const RobotModel& m, int i, double q) {
+  const DHRow& r = m.dh[i];
+  if (m.link.empty()) return dhTransform(r, q);
+  // A URDF joint: the rotation about the (aligned) axis, then the fixed link transform.
+  const double th = r.sign * q + r.theta_offset, ct = std::cos(th), st = std::sin(th);
+  Pose T = Pose::Identity();
+  T.linear() << ct, -st, 0, st, ct, 0, 0, 0, 1;
+  return T * m.link[i];
+}
+
 void forwardKinematics(const RobotModel& m, const Pose& base, const double* q, ChainData& d) {
   d.n = m.dof();
   d.frames[0] = base * m.mount;
   for (int i = 0; i < d.n; ++i) {
-    d.frames[i + 1] = d.frames[i] * dhTransform(m.dh[i], q[i]);
+    d.frames[i + 1] = d.frames[i] * jointTransform(m, i, q[i]);
     d.sign[i] = m.dh[i].sign;
   }
   d.ee = d.frames[d.n] * m.tool;

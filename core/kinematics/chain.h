@@ -17,7 +17,8 @@ struct ChainData {
   Jac6 J;                      ///< 6 x n geometric Jacobian at ee, world frame: [v; omega]
 };
 
-/// Forward kinematics of every joint frame: T_0 = base * mount, T_{i+1} = T_i * DH_i(q_i).
+/// Forward kinematics of every joint frame: T_0 = base * mount, T_{i+1} = T_i * DH_i(q_i)
+/// (or Rz(theta_i) * link_i for general joints, see jointTransform).
 void forwardKinematics(const RobotModel& m, const Pose& base, const double* q, ChainData& d);
 
 /// Geometric Jacobian at the end-effector from the frames of forwardKinematics:
@@ -40,5 +41,9 @@ inline double planarAngle(const Pose& T) { return std::atan2(T.linear()(1, 0), T
 
 /// One DH transform Rz(theta) Tz(d) Tx(a) Rx(alpha).
 Pose dhTransform(const DHRow& r, double q);
+
+/// Frame i -> frame i+1 of a model: its DH transform, or Rz(theta) * link[i] for a general
+/// (URDF) joint.
+Pose jointTransform(const RobotModel& m, int i, double q);
 
 }  // namespace dal

@@ -23,6 +23,18 @@ RobotModel RobotModel::planarChain(const std::vector<double>& lengths) {
   return m;
 }
 
+Vec3 RobotModel::linkOffset(int i) const {
+  if (!link.empty()) return link[i].translation();
+  const DHRow& r = dh[i];
+  return Vec3(r.a, 0, r.d);  // |Tz(d) Tx(a)| = hypot(a, d)
+}
+
+double RobotModel::reach() const {
+  double r = mount.translation().norm() + tool.translation().norm();
+  for (int i = 0; i < dof(); ++i) r += linkOffset(i).norm();
+  return r;
+}
+
 void validate(const RobotModel& m, const std::string& where) {
   if (m.dh.empty()) throw Error(where + ": the chain has no joints");
   if (m.dof() > kMaxArmDof)
@@ -45,6 +57,22 @@ void validate(const RobotModel& m, const std::string& where) {
                   std::to_string(j.upper));
     if (!(j.velocity > 0)) throw Error(w + ".velocity must be > 0");
   }
+  if (!m.link.empty()) {
+    if (m.link.size() != m.dh.size())
+      throw Error(where + ": " + std::to_string(m.link.size()) + " link transforms for " +
+                  std::to_string(m.dh.size()) + " joints");
+    if (m.planar) throw Error(where + ": a planar model has DH rows, not link transforms");
+    for (size_t i = 0; i < m.link.size(); ++i) {
+      const std::string w = where + ".joints[" + std::to_string(i) + "]";
+      if (!m.link[i].matrix().allFinite()) throw Error(w + ": link transform is not finite");
+      const DHRow& r = m.dh[i];
+      if (r.a != 0 || r.alpha != 0 || r.d != 0)
+        throw Error(w + ": a joint with a link transform has no DH a, alpha or d");
+    }
+  }
+  for (const Visual& v : m.visuals)
+    if (v.body < 0 || v.body > m.dof() || !v.pose.matrix().allFinite() || !v.size.allFinite())
+      throw Error(where + ": a visual is attached to no body or is not finite");
   if (!m.mount.matrix().allFinite() || !m.tool.matrix().allFinite())
     throw Error(where + ": mount or tool transform is not finite");
 }

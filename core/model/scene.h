@@ -21,12 +21,18 @@ struct JointOverride {
 
 struct ArmSpec {
   std::string name = "A";
-  std::string robot = "planar";  ///< model id in resources/robots or "planar" (inline links)
+  std::string robot = "planar";  ///< model id in resources/robots, a model or URDF file, or "planar" (inline links)
   RobotModel model;              ///< resolved model (inline links or loaded file + overrides)
   /// Robot-file arms only: the overrides as the scene wrote them (entry i = joint i), so a
   /// saved scene names the robot instead of inlining it; `model` has them applied. Planar
   /// arms keep their links and limits in `model` and leave this empty.
   std::vector<JointOverride> joint_overrides;
+  /// URDF arms (robot = a .urdf path): the chain's links as the scene named them (empty:
+  /// the importer's defaults) and, for a planar sub-chain, its joints (URDF names) and the
+  /// values the scene holds other joints at (the rest at defaultHold).
+  std::string urdf_base, urdf_tip;
+  std::vector<std::string> planar_joints;
+  std::vector<std::pair<std::string, double>> planar_hold;
   Pose base = Pose::Identity();  ///< world -> arm base
   /// Roll, pitch, yaw the base rotation was built from (R = Rz(yaw) Ry(pitch) Rx(roll);
   /// planar: yaw = theta). Lets a saved file repeat the angles exactly; ignored by the
@@ -37,7 +43,8 @@ struct ArmSpec {
   bool operator==(const ArmSpec& o) const {
     return name == o.name && robot == o.robot && base.matrix() == o.base.matrix() &&
            q0 == o.q0 && orientation_specified == o.orientation_specified && model == o.model &&
-           joint_overrides == o.joint_overrides;
+           joint_overrides == o.joint_overrides && urdf_base == o.urdf_base && urdf_tip == o.urdf_tip &&
+           planar_joints == o.planar_joints && planar_hold == o.planar_hold;
   }
 };
 

@@ -7,6 +7,7 @@
 
 #include "core/io/hardware.h"
 #include "core/io/robot_io.h"
+#include "core/io/urdf_io.h"
 #include "core/kinematics/chain.h"
 #include "core/kinematics/relative.h"
 
@@ -48,6 +49,7 @@ std::vector<std::string> jointNames(const std::vector<RobotModel>& models) {
 
 std::vector<RobotModel> modelsForRobot(const std::string& name) {
   if (name == "baxter") return {loadRobotModel("baxter_left"), loadRobotModel("baxter_right")};
+  if (isUrdfPath(name)) return importUrdfArms(name);  // a multi-arm URDF: every arm
   return {loadRobotModel(name)};
 }
 
@@ -100,15 +102,19 @@ std::vector<RobotExport> robotExports(const Simulation& sim) {
     }
   }
   if (!planar.empty()) {
-    for (Trajectory& t : hardwareTrajectories(times, planar, sc.name)) {
+    std::vector<std::vector<size_t>> arms_of;
+    std::vector<Trajectory> trajs = hardwareTrajectories(times, planar, sc.name, &arms_of);
+    for (size_t k = 0; k < trajs.size(); ++k) {
+      Trajectory& t = trajs[k];
       RobotExport e;
-      e.models = modelsForRobot(t.robot);
-      if (jointNames(e.models) != t.joint_names) e.models = {loadRobotModel(t.robot)};
-      for (int a : planar_arms) {
-        const HardwareMap& h = *sc.arms[a].model.hardware;
-        std::string side;
-        if (h.robot == t.robot || sideStem(h.robot, side) == t.robot) e.arm_names.push_back(sc.arms[a].name);
+      const HardwareMap& h0 = *planar[arms_of[k].front()].model.hardware;
+      if (isUrdfPath(h0.robot)) {
+        for (size_t p : arms_of[k]) e.models.push_back(hardwareRobotModel(*planar[p].model.hardware));
+      } else {
+        e.models = modelsForRobot(t.robot);
+        if (jointNames(e.models) != t.joint_names) e.models = {loadRobotModel(t.robot)};
       }
+      for (size_t p : arms_of[k]) e.arm_names.push_back(sc.arms[planar_arms[p]].name);
       e.traj = std::move(t);
       out.push_back(std::move(e));
     }

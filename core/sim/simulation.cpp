@@ -29,11 +29,7 @@ std::string jointLabel(const Scene& s, int a, int j) {
 
 namespace {
 // Upper bound on how far an arm's tool point can get from its base.
-double reach(const RobotModel& m) {
-  double r = m.mount.translation().norm() + m.tool.translation().norm();
-  for (const DHRow& d : m.dh) r += std::hypot(d.a, d.d);
-  return r;
-}
+double reach(const RobotModel& m) { return m.reach(); }
 
 // A relative target farther apart than the two arms can ever be is refused up front.
 void checkGraspReachable(const Scene& s) {

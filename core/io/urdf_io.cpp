@@ -1,0 +1,450 @@
+#include "core/io/urdf_io.h"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <set>
+
+#include "core/io/atomic_file.h"
+#include "core/io/robot_io.h"
+
+namespace dal {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Beyond these a number is a unit or typing mistake, not a robot: 100 m offsets, 100 rad
+// (16 turns) limits, 1000 rad/s speeds, 10 m visuals.
+constexpr double kMaxOffset = 100, kMaxAngle = 100, kMaxSpeed = 1000, kMaxVisual = 10;
+
+/// Collects what urdfdom reports through console_bridge while it parses, so the error we
+/// throw says what urdfdom found instead of it going to stderr.
+class Capture : public console_bridge::OutputHandler {
+ public:
+  std::string text;
+  void log(const std::string& t, console_bridge::LogLevel level, const char*, int) override {
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_WARN) return;
+    if (!text.empty()) text += "; ";
+    text += t;
+  }
+};
+
+urdf::ModelInterfaceSharedPtr parseWithMessages(const std::string& xml, std::string& messages) {
+  static std::mutex mutex;  // console_bridge's handler is process-wide
+  std::lock_guard<std::mutex> lock(mutex);
+  Capture cap;
+  console_bridge::useOutputHandler(&cap);
+  urdf::ModelInterfaceSharedPtr m;
+  try {
+    m = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {
+    cap.text += (cap.text.empty() ? "" : "; ") + std::string(e.what());
+  }
+  console_bridge::restorePreviousOutputHandler();
+  messages = cap.text;
+  return m;
+}
+
+std::string inQuotes(const std::string& s) { return "'" + s + "'"; }
+
+Pose toPose(const urdf::Pose& p) {
+  Pose T = Pose::Identity();
+  T.translation() = Vec3(p.position.x, p.position.y, p.position.z);
+  const Eigen::Quaterniond q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+  T.linear() = q.normalized().toRotationMatrix();
+  return T;
+}
+
+void checkPose(const urdf::Pose& p, const std::string& what) {
+  const double v[] = {p.position.x, p.position.y, p.position.z, p.rotation.x,
+                      p.rotation.y, p.rotation.z, p.rotation.w};
+  for (double x : v)
+    if (!std::isfinite(x)) throw Error(what + ": <origin> is not finite");
+  if (Vec3(p.position.x, p.position.y, p.position.z).norm() > kMaxOffset)
+    throw Error(what + ": <origin> xyz is more than " + std::to_string(int(kMaxOffset)) +
+                " m from its parent (absurd)");
+}
+
+/// A rotation taking z onto the unit axis a (exact identity for a = z, so DH-shaped URDFs
+/// keep their numbers bit for bit).
+Mat3 alignZ(const Vec3& a) {
+  if (a == Vec3::UnitZ()) return Mat3::Identity();
+  if (a == -Vec3::UnitZ()) return Vec3(1, -1, -1).asDiagonal();
+  return Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), a).toRotationMatrix();
+}
+
+std::string jointWhat(const std::string& where, const urdf::Joint& j) {
+  return where + ": joint " + inQuotes(j.name) + " (" + j.parent_link_name + " -> " + j.child_link_name + ")";
+}
+
+/// Every link's parent joint, refusing a link that is the child of two joints (a closed
+/// loop, which URDF cannot describe and urdfdom does not report).
+std::map<std::string, const urdf::Joint*> parentJoints(const urdf::ModelInterface& m, const std::string& where) {
+  std::map<std::string, const urdf::Joint*> parent;
+  for (const auto& [name, j] : m.joints_) {
+    if (j->child_link_name == j->parent_link_name)
+      throw Error(jointWhat(where, *j) + ": joins a link to itself (a loop)");
+    auto [it, fresh] = parent.emplace(j->child_link_name, j.get());
+    if (!fresh)
+      throw Error(where + ": link " + inQuotes(j->child_link_name) + " is the child of two joints, " +
+                  inQuotes(it->second->name) + " and " + inQuotes(name) +
+                  " (a closed loop; a URDF describes a tree)");
+  }
+  return parent;
+}
+
+bool movable(const urdf::Joint& j) { return j.type != urdf::Joint::FIXED; }
+
+/// Links below `base` with their number of movable joints from base, breadth first (no
+/// recursion: a fuzzed chain may be very deep).
+std::vector<std::pair<std::string, int>> below(const urdf::ModelInterface& m, const std::string& base) {
+  std::vector<std::pair<std::string, int>> out{{base, 0}};
+  for (size_t k = 0; k < out.size(); ++k) {
+    const auto [name, depth] = out[k];
+    const urdf::LinkConstSharedPtr l = m.getLink(name);
+    if (!l) continue;
+    for (const auto& j : l->child_joints)
+      if (j) out.push_back({j->child_link_name, depth + (movable(*j) ? 1 : 0)});
+  }
+  return out;
+}
+
+std::vector<std::string> farthestLeaves(const urdf::ModelInterface& m, const std::string& base, int& best) {
+  best = -1;
+  std::vector<std::string> tied;
+  for (const auto& [name, depth] : below(m, base)) {
+    const urdf::LinkConstSharedPtr l = m.getLink(name);
+    if (!l || !l->child_joints.empty()) continue;  // leaves only
+    if (depth > best) best = depth, tied.clear();
+    if (depth == best) tied.push_back(name);
+  }
+  std::sort(tied.begin(), tied.end());
+  return tied;
+}
+
+std::string defaultTip(const urdf::ModelInterface& m, const std::string& base, const std::string& where) {
+  int best = -1;
+  const std::vector<std::string> tied = farthestLeaves(m, base, best);
+  if (tied.size() == 1) return tied.front();
+  std::string list;
+  for (const auto& t : tied) list += (list.empty() ? "" : ", ") + t;
+  throw Error(where + ": base link " + inQuotes(base) + ": " + std::to_string(tied.size()) +
+              " leaves are equally far (" + std::to_string(best) + " movable joints): " + list +
+              "; choose the tip link");
+}
+
+/// "package://pkg/rest" is looked up as a directory named pkg at or above the URDF's
+/// directory (or beside one), "file://" is a path, anything else is relative to the URDF.
+std::string resolveMesh(const std::string& name, const std::string& dir, const std::string& what) {
+  if (dir.empty()) throw Error(what + ": mesh " + inQuotes(name) + ": no directory to find it from");
+  if (name.rfind("file://", 0) == 0) return name.substr(7);
+  if (name.rfind("package://", 0) == 0) {
+    const std::string rest = name.substr(10);
+    const size_t slash = rest.find('/');
+    const std::string pkg = rest.substr(0, slash), file = slash == std::string::npos ? "" : rest.substr(slash + 1);
+    std::error_code ec;
+    for (fs::path p = fs::absolute(dir, ec); !p.empty(); p = p.parent_path()) {
+      if (p.filename() == pkg && fs::exists(p / file, ec)) return (p / file).string();
+      if (fs::exists(p / pkg / file, ec)) return (p / pkg / file).string();
+      if (p == p.parent_path()) break;
+    }
+    throw Error(what + ": mesh " + inQuotes(name) + ": package " + inQuotes(pkg) + " not found at or above " + dir);
+  }
+  return fs::path(name).is_absolute() ? name : (fs::path(dir) / name).string();
+}
+
+/// A mesh as its bounding cylinder (along the box's longest side), read through Assimp.
+Visual meshCylinder(const std::string& file, const Vec3& scale, const std::string& what) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) throw Error(what + ": mesh file " + file + ": not found");
+  Assimp::Importer imp;
+  const aiScene* s = imp.ReadFile(file, aiProcess_Triangulate);
+  if (!s || !s->mRootNode || s->mNumMeshes == 0)
+    throw Error(what + ": mesh file " + file + ": cannot be read (" +
+                (imp.GetErrorString()[0] ? imp.GetErrorString() : "no meshes in it") + ")");
+  Eigen::AlignedBox3d box;
+  for (unsigned k = 0; k < s->mNumMeshes; ++k)
+    for (unsigned v = 0; v < s->mMeshes[k]->mNumVertices; ++v) {
+      const aiVector3D& p = s->mMeshes[k]->mVertices[v];
+      box.extend(Vec3(p.x, p.y, p.z).cwiseProduct(scale));
+    }
+  if (box.isEmpty() || !box.min().allFinite() || !box.max().allFinite())
+    throw Error(what + ": mesh file " + file + ": has no finite vertices");
+  const Vec3 size = box.sizes();
+  int axis = 0;
+  size.maxCoeff(&axis);
+  Visual v;
+  v.kind = Visual::Kind::Cylinder;
+  const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+  v.size = Vec3::Constant(0.5 * std::hypot(size(a), size(b)));
+  v.size.z() = size(axis);
+  v.pose.translation() = box.center();
+  Mat3 R;  // columns: two sides, then the long side as the cylinder's z
+  R.col(0) = Vec3::Unit(a);
+  R.col(1) = Vec3::Unit(b);
+  R.col(2) = Vec3::Unit(axis);
+  v.pose.linear() = R;
+  v.mesh = file;
+  return v;
+}
+
+Visual readVisual(const urdf::Visual& u, const std::string& dir, const std::string& what) {
+  if (!u.geometry) throw Error(what + ": <visual> has no geometry");
+  checkPose(u.origin, what + " <visual>");
+  Visual v;
+  auto need = [&](double x, const char* name) {
+    if (!std::isfinite(x) || x < 0 || x > kMaxVisual)
+      throw Error(what + ": <visual> " + name + " " + std::to_string(x) + " is not in [0, " +
+                  std::to_string(int(kMaxVisual)) + "] m");
+    return x;
+  };
+  switch (u.geometry->type) {
+    case urdf::Geometry::BOX: {
+      const auto& g = static_cast<const urdf::Box&>(*u.geometry);
+      v.kind = Visual::Kind::Box;
+      v.size = Vec3(need(g.dim.x, "box size"), need(g.dim.y, "box size"), need(g.dim.z, "box size"));
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& g = static_cast<const urdf::Cylinder&>(*u.geometry);
+      v.kind = Visual::Kind::Cylinder;
+      v.size = Vec3(need(g.radius, "cylinder radius"), g.radius, need(g.length, "cylinder length"));
+      break;
+    }
+    case urdf::Geometry::SPHERE: {
+      const auto& g = static_cast<const urdf::Sphere&>(*u.geometry);
+      v.kind = Visual::Kind::Sphere;
+      v.size = Vec3::Constant(need(g.radius, "sphere radius"));
+      break;
+    }
+    case urdf::Geometry::MESH: {
+      const auto& g = static_cast<const urdf::Mesh&>(*u.geometry);
+      const Vec3 scale(g.scale.x, g.scale.y, g.scale.z);
+      if (!scale.allFinite() || scale.cwiseAbs().maxCoeff() > 1e3)
+        throw Error(what + ": <mesh> scale is not finite or absurd");
+      v = meshCylinder(resolveMesh(g.filename, dir, what), scale, what);
+      break;
+    }
+  }
+  v.pose = toPose(u.origin) * v.pose;
+  if (u.material) {
+    const auto& c = u.material->color;
+    const Vec3 rgb(c.r, c.g, c.b);
+    if (rgb.allFinite() && rgb.minCoeff() >= 0 && rgb.maxCoeff() <= 1 && !(rgb.isZero() && c.a == 0))
+      v.rgb = rgb;
+  }
+  return v;
+}
+
+}  // namespace
+
+bool isUrdfPath(const std::string& path) {
+  if (path.size() < 5) return false;
+  std::string ext = path.substr(path.size() - 5);
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return ext == ".urdf";
+}
+
+RobotModel parseUrdf(const std::string& xml, const std::string& where, const std::string& dir,
+                     const UrdfChain& chain) {
+  std::string messages;
+  const urdf::ModelInterfaceSharedPtr um = parseWithMessages(xml, messages);
+  if (!um || !um->getRoot())
+    throw Error(where + ": not a valid URDF" + (messages.empty() ? "" : ": " + messages));
+  const urdf::ModelInterface& u = *um;
+  const auto parent = parentJoints(u, where);
+
+  const std::string base = chain.base.empty() ? u.getRoot()->name : chain.base;
+  if (!u.getLink(base)) throw Error(where + ": base link " + inQuotes(base) + ": no such <link>");
+  const std::string tip = chain.tip.empty() ? defaultTip(u, base, where) : chain.tip;
+  if (!u.getLink(tip)) throw Error(where + ": tip link " + inQuotes(tip) + ": no such <link>");
+
+  // Joints from tip up to base; a loop or reaching the root first means no chain.
+  std::vector<const urdf::Joint*> path;
+  std::set<std::string> seen;
+  for (std::string l = tip; l != base;) {
+    if (!seen.insert(l).second) throw Error(where + ": link " + inQuotes(l) + " is on a loop of joints");
+    const auto it = parent.find(l);
+    if (it == parent.end())
+      throw Error(where + ": no chain from base link " + inQuotes(base) + " to tip link " + inQuotes(tip) +
+                  " (" + inQuotes(tip) + " is not below " + inQuotes(base) + ")");
+    path.push_back(it->second);
+    l = it->second->parent_link_name;
+  }
+  std::reverse(path.begin(), path.end());
+
+  RobotModel m;
+  m.id = u.getName().empty() ? fs::path(where).stem().string() : u.getName();
+  m.name = m.id + " (URDF " + base + " -> " + tip + ")";
+  m.planar = false;
+  m.source = where + " (URDF, chain " + base + " -> " + tip + ")";
+
+  // Walk down: P is the fixed transform since the last movable joint's child frame (or the
+  // base link), R_prev the alignment of that joint's axis onto z.
+  Pose P = Pose::Identity();
+  Mat3 R_prev = Mat3::Identity();
+  bool first = true;
+  std::map<std::string, int> body;              // link -> chain body index
+  body[base] = 0;
+  for (const urdf::Joint* j : path) {
+    const std::string what = jointWhat(where, *j);
+    checkPose(j->parent_to_joint_origin_transform, what);
+    P = P * toPose(j->parent_to_joint_origin_transform);
+    switch (j->type) {
+      case urdf::Joint::FIXED:
+        body[j->child_link_name] = m.dof();
+        continue;
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS:
+        break;
+      case urdf::Joint::PRISMATIC:
+        throw Error(what + ": a prismatic joint; only revolute and continuous joints are supported");
+      case urdf::Joint::FLOATING:
+      case urdf::Joint::PLANAR:
+        throw Error(what + ": a floating or planar joint; only revolute and continuous joints are supported");
+      default:
+        throw Error(what + ": unknown joint type");
+    }
+    if (j->mimic)
+      throw Error(what + ": mimics joint " + inQuotes(j->mimic->joint_name) +
+                  "; coupled joints are not supported");
+    Vec3 a(j->axis.x, j->axis.y, j->axis.z);
+    if (!a.allFinite() || a.norm() < 1e-9) throw Error(what + ": <axis> is zero or not finite");
+    a.normalize();
+    if (m.dof() == kMaxArmDof)
+      throw Error(where + ": more than " + std::to_string(kMaxArmDof) + " movable joints from " + base +
+                  " to " + tip + ", at most " + std::to_string(kMaxArmDof) + " are supported");
+    const Mat3 R = alignZ(a);
+    Pose align = Pose::Identity();
+    align.linear() = R;
+    if (first) {
+      m.mount = P * align;
+      first = false;
+    } else {
+      Pose back = Pose::Identity();
+      back.linear() = R_prev.transpose();
+      m.link.push_back(back * P * align);
+    }
+    R_prev = R;
+    P = Pose::Identity();
+
+    JointSpec s;
+    s.name = j->name;
+    s.continuous = j->type == urdf::Joint::CONTINUOUS;
+    if (!s.continuous && !j->limits) throw Error(what + ": a revolute joint needs <limit lower upper velocity>");
+    if (j->limits) {
+      const urdf::JointLimits& l = *j->limits;
+      if (!std::isfinite(l.velocity) || !(l.velocity > 0) || l.velocity > kMaxSpeed)
+        throw Error(what + ": <limit velocity> " + std::to_string(l.velocity) + " is not in (0, " +
+                    std::to_string(int(kMaxSpeed)) + "] rad/s");
+      s.velocity = l.velocity;
+      if (!s.continuous) {
+        if (!std::isfinite(l.lower) || !std::isfinite(l.upper) || std::abs(l.lower) > kMaxAngle ||
+            std::abs(l.upper) > kMaxAngle)
+          throw Error(what + ": <limit> lower " + std::to_string(l.lower) + ", upper " + std::to_string(l.upper) +
+                      ": not finite or beyond " + std::to_string(int(kMaxAngle)) + " rad (absurd)");
+        if (l.lower > l.upper)
+          throw Error(what + ": <limit> lower " + std::to_string(l.lower) + " > upper " + std::to_string(l.upper));
+        s.lower = l.lower;
+        s.upper = l.upper;
+      }
+    }
+    m.dh.push_back(DHRow{});
+    m.joints.push_back(s);
+    body[j->child_link_name] = m.dof();
+  }
+  if (m.dof() == 0)
+    throw Error(where + ": no revolute or continuous joint between " + inQuotes(base) + " and " + inQuotes(tip));
+  Pose back = Pose::Identity();
+  back.linear() = R_prev.transpose();
+  m.link.push_back(back * P);  // last joint's frame -> the tip link (the flange); tool = identity
+
+  // Visuals of the chain's links and of what hangs off them by fixed joints, each kept
+  // relative to its chain frame: link pose at q = 0 against the frame at q = 0.
+  std::vector<Pose> frame0(m.dof() + 1);
+  frame0[0] = m.mount;
+  for (int i = 0; i < m.dof(); ++i) frame0[i + 1] = frame0[i] * m.link[i];
+  std::vector<std::pair<std::string, Pose>> todo;  // link, pose in the base link at q = 0
+  {
+    Pose T = Pose::Identity();
+    todo.push_back({base, T});
+    for (const urdf::Joint* j : path) {
+      T = T * toPose(j->parent_to_joint_origin_transform);
+      todo.push_back({j->child_link_name, T});
+    }
+  }
+  std::set<std::string> onPath;
+  for (const auto& [l, T] : todo) onPath.insert(l);
+  for (size_t k = 0; k < todo.size(); ++k) {
+    const auto [name, T] = todo[k];
+    const urdf::LinkConstSharedPtr l = u.getLink(name);
+    if (!l) continue;
+    const int b = body.at(name);
+    for (const auto& c : l->child_joints)  // fixed attachments (a gripper, a sensor)
+      if (c && c->type == urdf::Joint::FIXED && !onPath.count(c->child_link_name) && todo.size() < 10000) {
+        checkPose(c->parent_to_joint_origin_transform, jointWhat(where, *c));
+        body[c->child_link_name] = b;
+        todo.push_back({c->child_link_name, T * toPose(c->parent_to_joint_origin_transform)});
+      }
+    for (const auto& vis : l->visual_array) {
+      if (!vis) continue;
+      Visual v = readVisual(*vis, dir, where + ": link " + inQuotes(name));
+      v.body = b;
+      v.pose = frame0[b].inverse() * T * v.pose;
+      m.visuals.push_back(v);
+    }
+  }
+  validate(m, where);
+  return m;
+}
+
+RobotModel importUrdf(const std::string& path, const UrdfChain& chain) {
+  const std::string xml = readFile(path);
+  return parseUrdf(xml, path, fs::path(path).parent_path().string().empty() ? "." : fs::path(path).parent_path().string(),
+                   chain);
+}
+
+UrdfSummary summarizeUrdf(const std::string& path) {
+  const std::string xml = readFile(path);
+  std::string messages;
+  const urdf::ModelInterfaceSharedPtr um = parseWithMessages(xml, messages);
+  if (!um || !um->getRoot()) throw Error(path + ": not a valid URDF" + (messages.empty() ? "" : ": " + messages));
+  parentJoints(*um, path);
+  UrdfSummary s;
+  s.robot = um->getName();
+  for (const auto& [name, l] : um->links_) s.links.push_back(name);
+  s.default_base = um->getRoot()->name;
+  try {
+    s.default_tip = defaultTip(*um, s.default_base, path);
+  } catch (const Error& e) {
+    s.default_error = e.what();
+  }
+  int best = 0;
+  s.arm_tips = farthestLeaves(*um, s.default_base, best);
+  return s;
+}
+
+std::vector<RobotModel> importUrdfArms(const std::string& path) {
+  const UrdfSummary s = summarizeUrdf(path);
+  if (s.arm_tips.size() <= 1) return {importUrdf(path)};
+  std::vector<RobotModel> arms;
+  for (const std::string& tip : s.arm_tips) arms.push_back(importUrdf(path, {"", tip}));
+  return arms;
+}
+
+RobotModel hardwareRobotModel(const HardwareMap& h) {
+  if (isUrdfPath(h.robot)) return importUrdf(h.robot, {h.base_link, h.tip_link});
+  return loadRobotModel(h.robot);
+}
+
+}  // namespace dal
