@@ -9,6 +9,8 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFontMetrics>
+#include <QInputDialog>
+#include <QPushButton>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -25,6 +27,7 @@
 #include <QUndoStack>
 
 #include "core/io/scene_io.h"
+#include "core/io/urdf_io.h"
 
 namespace dal {
 
@@ -149,6 +152,41 @@ bool MainWindow::openFile(const QString& path, QString* error) {
     QMessageBox::critical(this, tr("Cannot open scene"),
                           tr("Could not open %1:\n\n%2\n\nThe current scene is kept.").arg(QDir::toNativeSeparators(path), msg));
     return false;
+  }
+}
+
+// File > Import robot (URDF): the core builds the whole new scene first, so a bad file
+// changes nothing; the import is one undoable edit (or a new document for a new pair).
+void MainWindow::importRobot() {
+  const QString f = QFileDialog::getOpenFileName(this, tr("Import robot"), QString(), tr("URDF (*.urdf)"));
+  if (f.isEmpty()) return;
+  try {
+    const UrdfSummary sum = summarizeUrdf(f.toStdString());
+    UrdfChain chain;
+    if (sum.arm_tips.size() > 1) {
+      QStringList tips;
+      for (const auto& t : sum.arm_tips) tips << QString::fromStdString(t);
+      bool ok = false;
+      const QString tip = QInputDialog::getItem(this, tr("Import robot"), tr("%1 has several arms; tip link:")
+                                                .arg(QString::fromStdString(sum.robot)), tips, 0, false, &ok);
+      if (!ok) return;
+      chain.tip = tip.toStdString();
+    }
+    QMessageBox box(QMessageBox::Question, tr("Import robot"),
+                    tr("Use %1 as arm B of the current scene (a planar sub-chain in a planar scene), "
+                       "or make a new scene of two of them?").arg(QFileInfo(f).fileName()), QMessageBox::Cancel, this);
+    QPushButton* add = box.addButton(tr("Arm B of this scene"), QMessageBox::AcceptRole);
+    QPushButton* pair = box.addButton(tr("New two-arm scene"), QMessageBox::AcceptRole);
+    box.exec();
+    if (box.clickedButton() != add && box.clickedButton() != pair) return;
+    runner_->setPlaying(false);
+    const Scene s = sceneWithUrdfArm(doc_->scene(), f.toStdString(), chain, box.clickedButton() == pair);
+    if (box.clickedButton() == pair) doc_->setScene(s, QString());
+    else doc_->edit(s, Document::Everything, tr("import %1").arg(QFileInfo(f).fileName()));
+  } catch (const std::exception& e) {
+    QMessageBox::critical(this, tr("Cannot import robot"),
+                          tr("Could not import %1:\n\n%2\n\nThe scene is unchanged.")
+                              .arg(QDir::toNativeSeparators(f), QString::fromStdString(e.what())));
   }
 }
 
@@ -313,6 +351,7 @@ void MainWindow::buildMenus() {
       if (d->widget() == replay_) d->show(), d->raise();
     replay_->chooseFile();
   });
+  file->addAction(tr("&Import robot (URDF)..."), this, [this] { importRobot(); });
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
 

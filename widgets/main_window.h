@@ -27,6 +27,7 @@ class MainWindow : public QMainWindow {
   /// the current scene and returns false (error text in *error if given).
   bool openFile(const QString& path, QString* error = nullptr);
   /// Saves through core saveScene (atomic write); false + dialog on failure.
+  void importRobot();
   bool saveFile(const QString& path);
   /// Every scenes/*.json found (DAL_SCENES_DIR, or scenes/ beside the binary).
   static QStringList presetFiles();

@@ -88,6 +88,20 @@ std::vector<float> cylinderMesh(int slices = 20) {
   return v;
 }
 
+/// Unit cube centred at the origin (URDF box visuals), two triangles per face.
+std::vector<float> boxMesh() {
+  std::vector<float> v;
+  for (int axis = 0; axis < 3; ++axis)
+    for (double side : {-1.0, 1.0}) {
+      const Vec3 n = side * Vec3::Unit(axis), u = Vec3::Unit((axis + 1) % 3), w = Vec3::Unit((axis + 2) % 3);
+      const Vec3 c = 0.5 * n;
+      const Vec3 p00 = c - 0.5 * u - 0.5 * w, p10 = c + 0.5 * u - 0.5 * w, p11 = c + 0.5 * u + 0.5 * w,
+                 p01 = c - 0.5 * u + 0.5 * w;
+      for (const Vec3& p : {p00, p10, p11, p00, p11, p01}) push(v, p, n);
+    }
+  return v;
+}
+
 /// Text rasterised on the CPU and drawn as an image: text painted straight onto a GL
 /// surface gives its font engine a GL glyph cache, which Qt 6.4 then destroys after the GL
 /// context at exit (a crash seen with Qt Charts' cached text items), and a window grab
@@ -128,7 +142,7 @@ View3D::View3D(Document* doc, SimRunner* runner, QWidget* parent)
 View3D::~View3D() {
   if (!gl_ready_) return;
   makeCurrent();
-  for (Mesh* m : {&sphere_, &cylinder_, &lines_}) m->vbo.destroy();
+  for (Mesh* m : {&sphere_, &cylinder_, &box_, &lines_}) m->vbo.destroy();
   doneCurrent();
 }
 
@@ -261,6 +275,7 @@ void View3D::initializeGL() {
   }
   uploadMesh(sphere_, sphereMesh());
   uploadMesh(cylinder_, cylinderMesh());
+  uploadMesh(box_, boxMesh());
   lines_.vbo.create();
   lines_.vbo.setUsagePattern(QOpenGLBuffer::StreamDraw);
   gl_ready_ = true;
@@ -346,14 +361,43 @@ void View3D::drawGrid(double z) {
   drawLines({Vec3(0, 0, z), Vec3(0, 0, z + 0.2)}, QColor(40, 70, 200), GL_LINES);
 }
 
+// An imported robot's URDF shapes, each on its chain frame (meshes come as bounding cylinders).
+void View3D::drawVisuals(const RobotModel& m, const ChainData& d) {
+  for (const Visual& v : m.visuals) {
+    if (v.body > d.n) continue;
+    const Pose W = d.frames[v.body] * v.pose;
+    const QColor c = QColor::fromRgbF(v.rgb.x(), v.rgb.y(), v.rgb.z());
+    switch (v.kind) {
+      case Visual::Kind::Sphere:
+        drawSphere(W.translation(), v.size.x(), c);
+        break;
+      case Visual::Kind::Cylinder: {
+        const Vec3 h = 0.5 * v.size.z() * W.linear().col(2);
+        drawCylinder(W.translation() - h, W.translation() + h, v.size.x(), c);
+        break;
+      }
+      case Visual::Kind::Box: {
+        Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+        M.topLeftCorner<3, 3>() = W.linear() * v.size.asDiagonal();
+        M.topRightCorner<3, 1>() = W.translation();
+        drawMesh(box_, toQt(M), c);
+        break;
+      }
+    }
+  }
+}
+
 void View3D::drawChain(const RobotModel& m, const Pose& base, const ChainData& d, const QColor& link,
                        const std::vector<QColor>& joint_colours) {
   double reach = 0;
   for (int i = 0; i < m.dof(); ++i) reach += m.linkOffset(i).lpNorm<1>();
   const double r = std::clamp(0.035 * reach, 0.012, 0.045);
-  drawCylinder(base.translation(), d.frames[0].translation(), 1.2 * r, link.darker(140));  // mount
-  for (int i = 0; i < d.n; ++i) drawCylinder(d.frames[i].translation(), d.frames[i + 1].translation(), r, link);
-  drawCylinder(d.frames[d.n].translation(), d.ee.translation(), 0.7 * r, link.darker(120));
+  if (m.visuals.empty()) {
+    drawCylinder(base.translation(), d.frames[0].translation(), 1.2 * r, link.darker(140));  // mount
+    for (int i = 0; i < d.n; ++i) drawCylinder(d.frames[i].translation(), d.frames[i + 1].translation(), r, link);
+    drawCylinder(d.frames[d.n].translation(), d.ee.translation(), 0.7 * r, link.darker(120));
+  }
+  drawVisuals(m, d);
   // Joint i turns about frames[i].z: a short drum along that axis.
   for (int i = 0; i < d.n; ++i) {
     const Vec3 o = d.frames[i].translation(), z = d.frames[i].linear().col(2);

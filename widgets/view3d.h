@@ -89,6 +89,7 @@ class View3D : public GlHost, protected QOpenGLFunctions {
   /// `d`: the chain's frames from forwardKinematics (the caller keeps them for the object).
   void drawChain(const RobotModel& m, const Pose& base, const ChainData& d, const QColor& link,
                  const std::vector<QColor>& joint_colours);
+  void drawVisuals(const RobotModel& m, const ChainData& d);
   void drawGrid(double z);
   void drawLive();
   void drawReplay();
@@ -113,7 +114,7 @@ class View3D : public GlHost, protected QOpenGLFunctions {
   // GL state
   bool gl_ready_ = false;
   QOpenGLShaderProgram prog_;
-  Mesh sphere_, cylinder_, lines_;
+  Mesh sphere_, cylinder_, box_, lines_;
   QMatrix4x4 vp_;
   QElapsedTimer clock_;
   std::vector<double> frame_ms_;

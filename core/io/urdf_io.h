@@ -48,6 +48,14 @@ UrdfSummary summarizeUrdf(const std::string& path);
 /// (UrdfSummary::arm_tips, in name order: left_* before right_*).
 std::vector<RobotModel> importUrdfArms(const std::string& path);
 
+/// File > Import robot (URDF): a new two-arm spatial scene on the URDF's chain (arms A and
+/// B facing each other 1 m apart, holding their initial relative pose), or `current` with
+/// its arm B (or a new second arm) replaced by the imported one: the full chain in a
+/// spatial scene, the finder's best planar sub-chain in a planar one. Paths in the scene
+/// are absolute. Throws dal::Error naming the file and problem; nothing is changed then.
+struct Scene;
+Scene sceneWithUrdfArm(const Scene& current, const std::string& urdf, const UrdfChain& chain, bool new_pair);
+
 /// The full robot a hardware map names: a URDF chain (robot = path, base_link, tip_link)
 /// or a robot model file / id.
 RobotModel hardwareRobotModel(const HardwareMap& h);

@@ -220,6 +220,22 @@ class TestUrdf : public QObject {
     QVERIFY(again.scene.arms[1] == s.arms[1]);
   }
 
+  void importIntoAScene() {
+    // A new pair of UR5e arms: spatial, both arms the URDF's chain, joint names the URDF's.
+    const Scene cur = loadScene(kData + "/headless/two_arm_line.json").scene;
+    const Scene pair = sceneWithUrdfArm(cur, kRobots + "/ur5e.urdf", {}, true);
+    QCOMPARE(int(pair.arms.size()), 2);
+    QVERIFY(pair.space() == Space::Spatial);
+    QCOMPARE(pair.arms[1].model.joints[0].name, std::string("shoulder_pan_joint"));
+    // Into a planar scene: arm B becomes the Panda's best planar sub-chain (joints 2, 4, 6).
+    const Scene mixed = sceneWithUrdfArm(cur, kRobots + "/panda.urdf", {}, false);
+    QVERIFY(mixed.space() == Space::Planar && mixed.arms[1].model.hardware);
+    QCOMPARE(mixed.arms[1].planar_joints, (std::vector<std::string>{"panda_joint2", "panda_joint4", "panda_joint6"}));
+    QVERIFY(mixed.arms[0] == cur.arms[0]);
+    const std::string e = errorOf([&] { sceneWithUrdfArm(cur, kData + "/urdf_bad/loop.urdf", {}, false); });
+    QVERIFY2(has(e, "loop.urdf") && has(e, "loop"), e.c_str());
+  }
+
   void badFilesNameFileElementAndProblem() {
     struct Bad {
       const char* file;

@@ -1,5 +1,5 @@
-# libFuzzer targets for the three file importers (scene JSON, robot JSON, trajectory
-# CSV/YAML/KRL). Needs clang; tests/fuzz/run_fuzz.sh configures, builds and runs them.
+# libFuzzer targets for the file importers (scene JSON, robot JSON, trajectory
+# CSV/YAML/KRL, URDF). Needs clang; tests/fuzz/run_fuzz.sh configures, builds and runs them.
 # dal_core is instrumented for coverage when the configure adds -fsanitize=fuzzer-no-link
 # to CMAKE_CXX_FLAGS (run_fuzz.sh does); the targets link the libFuzzer driver.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -7,7 +7,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   return()
 endif()
 
-foreach(name fuzz_scene fuzz_robot fuzz_trajectory)
+foreach(name fuzz_scene fuzz_robot fuzz_trajectory fuzz_urdf)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE dal_core)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang-14 (-fsanitize=fuzzer,address,undefined; dal_core
 # instrumented with fuzzer-no-link) and runs each for N seconds (default 60), seeded from
-# scenes/, resources/robots/, tests/data/ (scene fixtures) and tests/data/trajectories/ (if
+# scenes/, resources/robots/ (JSON and URDF), tests/data/ (scene fixtures, URDFs) and tests/data/trajectories/ (if
 # present) plus exporter output written by make_trajectory_seeds. Seeds are copied into a
 # temporary corpus directory; nothing is written into the source tree.
 #
@@ -22,15 +22,17 @@ cmake -S "$SRC" -B "$BUILD" -G Ninja \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link" \
   -DDAL_BUILD_FUZZ=ON -DDAL_SANITIZE=ON -DDAL_BUILD_GUI="$GUI" -DDAL_BUILD_TESTS=OFF >/dev/null
-cmake --build "$BUILD" -j"$JOBS" --target fuzz_scene fuzz_robot fuzz_trajectory make_trajectory_seeds
+cmake --build "$BUILD" -j"$JOBS" --target fuzz_scene fuzz_robot fuzz_trajectory fuzz_urdf make_trajectory_seeds
 
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/dal-fuzz.XXXXXX")
 echo "corpora and logs in $WORK"
-mkdir -p "$WORK"/{scene,robot,trajectory}/{corpus,crashes}
+mkdir -p "$WORK"/{scene,robot,trajectory,urdf}/{corpus,crashes}
 cp "$SRC"/scenes/*.json "$WORK/scene/corpus/"
 cp "$SRC"/tests/data/scene_good.json "$WORK/scene/corpus/" 2>/dev/null || true
 for f in "$SRC"/tests/data/scenes_bad/*.json; do cp "$f" "$WORK/scene/corpus/bad_$(basename "$f")"; done 2>/dev/null || true
 cp "$SRC"/resources/robots/*.json "$WORK/robot/corpus/"
+cp "$SRC"/resources/robots/*.urdf "$WORK/urdf/corpus/"
+for f in "$SRC"/tests/data/urdf/*.urdf "$SRC"/tests/data/urdf_bad/*.urdf; do cp "$f" "$WORK/urdf/corpus/$(basename "$(dirname "$f")")_$(basename "$f")"; done 2>/dev/null || true
 "$BUILD"/tests/fuzz/make_trajectory_seeds "$WORK/trajectory/corpus"
 if [ -d "$SRC/tests/data/trajectories" ]; then
   # Prefix each file with the format byte fuzz_trajectory expects.
@@ -51,12 +53,12 @@ fi
 # prefix of it). DAL_FUZZ_RUNS=-1 lifts the count for long runs.
 runs_for() {
   if [ -n "${DAL_FUZZ_RUNS:-}" ]; then echo "$DAL_FUZZ_RUNS"; return; fi
-  case "$1" in scene) echo 60000 ;; robot) echo 400000 ;; *) echo 20000 ;; esac
+  case "$1" in scene) echo 60000 ;; robot) echo 400000 ;; urdf) echo 20000 ;; *) echo 20000 ;; esac
 }
 
 status=0
 printf '\n%-16s %12s %8s %8s %s\n' target executions corpus crashes notes
-for t in scene robot trajectory; do
+for t in scene robot trajectory urdf; do
   dir="$WORK/$t"
   seeds=$(ls "$dir/corpus" | wc -l)
   set +e

@@ -11,38 +11,16 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include "tests/common/run_app.h"
+
 namespace {
 
-const QString kApp = QStringLiteral(DAL_APP_PATH);
 const QString kData = QStringLiteral(DAL_HEADLESS_DATA_DIR);
 const QString kScene = kData + "/two_arm_line.json";
 const QString kBaxter = kData + "/baxter_planar.json";
 
-struct Result {
-  int code = -1;
-  QString out, err;
-};
-
-Result run(const QStringList& args) {
-  QProcess p;
-  p.setProgram(kApp);
-  p.setArguments(args);
-  auto env = QProcessEnvironment::systemEnvironment();
-  env.insert("QT_QPA_PLATFORM", "offscreen");
-  p.setProcessEnvironment(env);
-  p.start();
-  Result r;
-  if (!p.waitForFinished(120000)) {
-    p.kill();
-    p.waitForFinished();
-    r.err = "timed out";
-    return r;
-  }
-  r.code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
-  r.out = QString::fromUtf8(p.readAllStandardOutput());
-  r.err = QString::fromUtf8(p.readAllStandardError());
-  return r;
-}
+using Result = dal::testing::AppResult;
+Result run(const QStringList& args) { return dal::testing::runApp(args); }
 
 QByteArray readAll(const QString& path) {
   QFile f(path);
