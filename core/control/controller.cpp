@@ -40,28 +40,6 @@ Mat3 fromRotationVector(const Vec3& rv) {
                        : Mat3::Identity();
 }
 
-// Singularity robustness of the pseudo-inverse: below sigma_min = kSigmaDamp the inverse
-// is damped with lambda^2 = (1 - (sigma_min / kSigmaDamp)^2) kLambdaMax^2, so the gain
-// |J^#| stays below 1 / (2 kLambdaMax) instead of growing as 1 / sigma_min; far from
-// singularities the result is the exact pseudo-inverse (3.10).
-constexpr double kSigmaDamp = 0.04;   // m (or rad) per rad
-constexpr double kLambdaMax = 0.05;
-
-// Generalised inverse chosen by the scene's solver (pinv or DLS). Sets *damped when the
-// singularity-robust damping acted.
-int inverse(const ControllerSpec& c, const MatTN& J, MatNT& Jinv, bool* damped = nullptr) {
-  if (c.solver == Solver::DLS) return dls(J, c.damping, c.rank_tolerance, Jinv);
-  const int rank = pinv(J, c.rank_tolerance, Jinv);
-  // |J^+|_F >= 1 / sigma_min: a cheap test that rules out a near-singular J.
-  if (rank == 0 || Jinv.norm() * kSigmaDamp <= 1.0) return rank;
-  Eigen::JacobiSVD<MatTN> svd(J);
-  const double smin = svd.singularValues()(std::min(J.rows(), J.cols()) - 1);
-  if (smin >= kSigmaDamp) return rank;
-  const double r = smin / kSigmaDamp;
-  dls(J, kLambdaMax * std::sqrt(1.0 - r * r), c.rank_tolerance, Jinv);
-  if (damped) *damped = true;
-  return rank;
-}
 }  // namespace
 
 Controller::Controller(const Scene& scene, const double* q_init) {
@@ -444,110 +422,383 @@ void Controller::updateSupervisor(StepReport& out) {
     if (raised_[i] && out.critical[i]) out.degraded |= kSupervisorRaised;
 }
 
-void Controller::solve(int upto, const std::array<bool, kMaxDof>& free, const VecN& dqN,
-                       const std::array<double, kMaxLevels>& s, VecN& dq, StepReport* out,
-                       std::array<int, kMaxLevels>* ranks) {
-  const auto& ctl = scene_.controller;
-  MatN W = MatN::Zero(n_, n_);
-  for (int i = 0; i < n_; ++i) W(i, i) = free[i] ? 1.0 : 0.0;
-  dq = dqN;
-  MatN P = W;          // projector onto what the levels so far leave free (recursive)
-  MatN Pcum = MatN::Identity(n_, n_);  // product of level projectors (successive)
-  MatN P_before = W;   // projector in force before the absolute level
-  MatN Pcum_before = Pcum;
-  MatN P_abs = W;      // the absolute level's own projector (successive)
-  MatNT Jinv;
-  MatTN JW;
-  MatN Pk;
-  VecN c(n_);
-  bool damped = false;
-  for (int k = 0; k < upto; ++k) {
-    const TaskLevel& lv = lv_[k];
-    c.setZero(n_);
-    int rank = 0;
-    if (lv.task) {
-      if (k == abs_level_) {
-        P_before = P;
-        Pcum_before = Pcum;
-      }
-      if (ctl.hierarchy == Hierarchy::Successive) {
-        // v_k = (J_k W)^+ (s_k x_k - J_k dqN);  dq = dqN + v_1 + P_1 (v_2 + P_2 (...)) (3.26)
-        JW = lv.J_vel * W;
-        rank = inverse(ctl, JW, Jinv, &damped);
-        VecT x = s[k] * lv.x_vel;
-        x.noalias() -= lv.J_vel * dqN;
-        c.noalias() = Pcum * (Jinv * x);
-        JW = lv.J_proj * W;
-        MatNT Jp;
-        pinv(JW, ctl.rank_tolerance, Jp);
-        Pk = W;
-        Pk.noalias() -= Jp * JW;  // P_k = W - (J W)^+ (J W)
-        if (k == abs_level_) P_abs = Pk;
-        Pcum = Pcum * Pk;
-        P = Pcum;
-      } else {
-        // dq += (J_k P)^+ (s_k x_k - J_k dq);  P -= (J_k P)^+ (J_k P)  (augmented projector)
-        JW = lv.J_vel * P;
-        rank = inverse(ctl, JW, Jinv, &damped);
-        VecT x = s[k] * lv.x_vel;
-        x.noalias() -= lv.J_vel * dq;
-        c.noalias() = Jinv * x;
-        JW = lv.J_proj * P;
-        MatNT Jp;
-        pinv(JW, ctl.rank_tolerance, Jp);
-        P.noalias() -= Jp * JW;
-        Pcum = P;
-        if (k == abs_level_) P_abs = P;
-      }
-      if (rank < lv.J_vel.rows() && out) out->degraded |= kSingular;
-      if (damped && out) out->degraded |= kDamped | kSingular;
-    }
-    if (lv.js || lv.jl) {
-      VecN v = W * (s[k] * lv.v_js);
-      c.noalias() += Pcum * v;
-      if (lv.jl) {
-        VecN vjl = W * (s[k] * lv.v_jl);
-        if (k == jl_level_ && abs_level_ >= 0 && k == abs_level_ + 1) {
-          // (C + P B) columns (5.16): raised joints skip the absolute level's projector.
-          MatN M = (ctl.hierarchy == Hierarchy::Successive) ? P_abs : P;
-          const MatN& Praised = (ctl.hierarchy == Hierarchy::Successive) ? W : P_before;
-          for (int i = 0; i < n_; ++i)
-            if (limit_raised_[i]) M.col(i) = Praised.col(i);
-          const MatN& outer = (ctl.hierarchy == Hierarchy::Successive) ? Pcum_before : MatN::Identity(n_, n_);
-          c.noalias() += outer * (M * vjl);
-        } else {
-          c.noalias() += Pcum * vjl;
-        }
-      }
-    }
-    dq += c;
-    if (ranks) (*ranks)[k] = rank;
-    if (out) {
-      LevelReport& r = out->level[k];
-      r.priority = lv.priority;
-      r.tasks = lv.tasks;
-      r.rows = static_cast<int>(lv.J_vel.rows());
-      r.rank = rank;
-      // Successive: the nested product of projectors is not itself a projector; its rank
-      // is still the dimension of what passes to the next level.
-      r.null_rank = numericalRank(Pcum, 1e-9);
-      r.s = s[k];
-      r.contribution = c;
-      if (k == 0) out->P_R = Pcum;
-    }
+
+// ------------------------------------------------------------------ redundancy per arm
+// rank(P_X) = n_X - rank(J_X) per arm (5.15): the supervisor's budget and rule (5.14).
+void Controller::armRedundancy(StepReport& out) const {
+  for (int a = 0; a < arms_; ++a) {
+    ArmReport& ar = out.arm[a];
+    const int na = a ? nB_ : nA_;
+    MatTN Jt;
+    taskRows(space_, chain_[a].J, scene_.arms[a].orientation_specified, Jt, 0, na);
+    ar.n = na;
+    ar.task_rows = static_cast<int>(Jt.rows());
+    ar.dr = na - taskRank(Jt, scene_.controller.rank_tolerance);
   }
 }
 
+// Coupled redundancy left by the task levels down to the absolute one: n minus the rank of
+// their stacked rows, counted level by level on the part each adds (no SVD of P).
+void Controller::coupledRedundancy(StepReport& out) const {
+  MatN Q(n_, n_);
+  int cols = 0;
+  MatTN JP;
+  MatNT B;
+  for (int k = 0; k < L_ && k <= abs_level_; ++k) {
+    if (!lv_[k].task) continue;
+    JP = lv_[k].J_vel;
+    if (cols) JP.noalias() -= (lv_[k].J_vel * Q.leftCols(cols)) * Q.leftCols(cols).transpose();
+    const int r = rowSpaceBasis(JP, scene_.controller.rank_tolerance, B);
+    if (cols) B.noalias() -= Q.leftCols(cols) * (Q.leftCols(cols).transpose() * B);
+    for (int j = 0; j < r && cols < n_; ++j) Q.col(cols++) = B.col(j).normalized();
+  }
+  out.dr_coupled = n_ - cols;
+}
+
+// ------------------------------------------------------------------ the hierarchy
+// The level's generalised inverse: the thin QR when it certifies full row rank and no
+// damping is due (|J^+|_F = |R^-1|_F <= 1 / kSigmaDamp, the same test robustInverse makes
+// first), otherwise the SVD / damped route of robustInverse (rare: near singularities).
+void Controller::factorVelocity(const MatTN& J, LevelFactor& f) const {
+  const auto& c = scene_.controller;
+  f.damped = false;
+  f.qr = c.solver != Solver::DLS && f.vel.factor(J) && f.vel.certifies(c.rank_tolerance) &&
+         f.vel.rinv_fro2 * kSigmaDamp * kSigmaDamp <= 1.0;
+  if (f.qr) {
+    f.rank = f.vel.m;
+    return;
+  }
+  f.vel.m = 0;
+  f.rank = robustInverse(J, c.solver == Solver::DLS, c.damping, c.rank_tolerance, f.Jinv, &f.damped);
+  if (c.solver == Solver::DLS) f.damped = true;
+}
+
+void Controller::velocity(const LevelFactor& f, const VecT& b, VecN& y) const {
+  if (f.qr) f.vel.solve(b, y);
+  else y.noalias() = f.Jinv * b;
+}
+
+// P_k u = W u - B_k B_k^T u, the successive level's own projector (4.16, 6.19); u must
+// already be zero on saturated joints (W u = u).
+void Controller::projectSuccessive(int k, VecN& u) const {
+  if (!lv_[k].task) return;
+  const MatNT& B = fa_[k].B;
+  if (B.cols()) u.noalias() -= B * (B.transpose() * u);
+}
+
+// Augmented projector after the rows held in the first `cols` columns of Qaug_:
+// P u = W u - Q Q^T u (u zero on saturated joints).
+void Controller::projectStrict(int cols, VecN& u) const {
+  if (cols) u.noalias() -= Qaug_.leftCols(cols) * (Qaug_.leftCols(cols).transpose() * u);
+}
+
+// (5.16), C + P B: the joint-limit level right below the absolute level passes the absolute
+// level's projector, except the raised joints (limit_raised_), which take the projector in
+// force before the absolute level (the identity rule of (5.14) and the supervisor's choice).
+bool Controller::limitBelowAbsolute(int k) const {
+  return lv_[k].jl && k == jl_level_ && abs_level_ >= 0 && k == abs_level_ + 1;
+}
+void Controller::splitRaised(const VecN& v, VecN& v_nr, VecN& v_r) const {
+  v_nr = v;
+  v_r.setZero(n_);
+  for (int i = 0; i < n_; ++i)
+    if (limit_raised_[i]) {
+      v_r(i) = v(i);
+      v_nr(i) = 0;
+    }
+}
+
+void Controller::terms(const std::array<bool, kMaxDof>& free, const VecN& dqN, SnsTerms& t) {
+  wmask_.resize(n_);
+  for (int i = 0; i < n_; ++i) wmask_(i) = free[i] ? 1.0 : 0.0;
+  if (scene_.controller.hierarchy == Hierarchy::Successive) termsSuccessive(dqN, t);
+  else termsStrict(dqN, t);
+}
+
+// Successive form (3.26, 4.15, 5.12) with the SNS reduction of (6.16)-(6.19):
+//   dq = dq_N + v_1 + P_1 (v_2 + P_2 (v_3 + ...)),  v_k = (J_k W)^+ (s_k x_k - J_k dq_N),
+//   P_k = W - (J_k' W)^+ (J_k' W), J_k' the rows lower levels must respect (P_ab, 4.16).
+// Joint-space velocities (q_H, 6.14) enter W-masked at their level, inside P_k. Composed
+// inside-out, one column per scale: dq = c + sum_k s_k a_k.
+void Controller::termsSuccessive(const VecN& dqN, SnsTerms& t) {
+  const double tol = scene_.controller.rank_tolerance;
+  MatTN JW;
+  for (int k = 0; k < L_; ++k) {
+    const TaskLevel& lv = lv_[k];
+    LevelFactor& f = fa_[k];
+    f.rank = 0;
+    if (!lv.task) continue;
+    JW = lv.J_vel * wmask_.asDiagonal();
+    factorVelocity(JW, f);
+    if (f.qr && lv.J_proj.rows() == lv.J_vel.rows()) {
+      f.B = f.vel.Q;  // same rows: the velocity's QR already spans them
+    } else {
+      JW = lv.J_proj * wmask_.asDiagonal();
+      rowSpaceBasis(JW, tol, f.B);
+    }
+  }
+  const int C = L_ + 1;
+  MatNC U = MatNC::Zero(n_, C);
+  VecN u(n_), y(n_), v_nr, v_r;
+  VecT r;
+  for (int k = L_ - 1; k >= 0; --k) {
+    const TaskLevel& lv = lv_[k];
+    if (lv.js) U.col(1 + k) += lv.v_js.cwiseProduct(wmask_);
+    if (lv.jl && !limitBelowAbsolute(k)) U.col(1 + k) += lv.v_jl.cwiseProduct(wmask_);
+    if (lv.task) {
+      for (int c = 0; c < C; ++c) {
+        u = U.col(c);
+        projectSuccessive(k, u);
+        U.col(c) = u;
+      }
+      velocity(fa_[k], lv.x_vel, y);
+      U.col(1 + k) += y;
+      r.noalias() = -(lv.J_vel * dqN);
+      velocity(fa_[k], r, y);
+      U.col(0) += y;
+    }
+    if (k == abs_level_ && jl_level_ == k + 1 && limitBelowAbsolute(k + 1)) {
+      // (5.16) in the successive form: P_abs for the projected joints, W for the raised.
+      splitRaised(lv_[k + 1].v_jl.cwiseProduct(wmask_), v_nr, v_r);
+      projectSuccessive(k, v_nr);
+      U.col(2 + k) += v_nr + v_r;
+    }
+  }
+  t.c = dqN + U.col(0);
+  for (int k = 0; k < L_; ++k) {
+    t.a[k] = U.col(1 + k);
+    // The SNS keeps a level's exact rank: a damped inverse no longer meets it exactly.
+    t.rank[k] = fa_[k].rank - (fa_[k].damped ? 1 : 0);
+  }
+}
+
+// Strict form (Siciliano-Slotine; the recursive reading of 4.15 / 5.12 with augmented
+// projectors): dq_k = dq_k-1 + (J_k P_k-1)^+ (s_k x_k - J_k dq_k-1),
+//   P_k = W - Q_k Q_k^T,  Q_k an orthonormal basis of the rows of [J_1; ...; J_k] W,
+// grown by the part of each level's rows that P_k-1 leaves (J_k P_k-1 = J_k W - J_k Q Q^T).
+void Controller::termsStrict(const VecN& dqN, SnsTerms& t) {
+  const double tol = scene_.controller.rank_tolerance;
+  const int C = L_ + 1;
+  MatNC D = MatNC::Zero(n_, C);
+  D.col(0) = dqN;
+  Qaug_.resize(n_, n_);
+  int cols = 0, cols_before_abs = 0;
+  MatTN JP;
+  MatNT B;
+  VecN y(n_), u(n_), v_nr, v_r;
+  VecT r;
+  for (int k = 0; k < L_; ++k) {
+    const TaskLevel& lv = lv_[k];
+    LevelFactor& f = fa_[k];
+    f.rank = 0;
+    if (lv.task) {
+      if (k == abs_level_) cols_before_abs = cols;
+      JP = lv.J_vel * wmask_.asDiagonal();
+      if (cols) JP.noalias() -= (lv.J_vel * Qaug_.leftCols(cols)) * Qaug_.leftCols(cols).transpose();
+      factorVelocity(JP, f);
+      for (int c = 0; c < C; ++c) {
+        r.noalias() = -(lv.J_vel * D.col(c));
+        if (c == 1 + k) r += lv.x_vel;
+        velocity(f, r, y);
+        D.col(c) += y;
+      }
+      int add = 0;
+      if (f.qr && lv.J_proj.rows() == lv.J_vel.rows()) {
+        B = f.vel.Q;
+        add = f.vel.m;
+      } else {
+        JP = lv.J_proj * wmask_.asDiagonal();
+        if (cols) JP.noalias() -= (lv.J_proj * Qaug_.leftCols(cols)) * Qaug_.leftCols(cols).transpose();
+        add = rowSpaceBasis(JP, tol, B);
+      }
+      // One reorthogonalisation keeps Q orthonormal to round-off over the levels.
+      if (cols) B.noalias() -= Qaug_.leftCols(cols) * (Qaug_.leftCols(cols).transpose() * B);
+      for (int j = 0; j < add && cols < n_; ++j) Qaug_.col(cols++) = B.col(j).normalized();
+    }
+    f.q1 = cols;
+    if (lv.js) {
+      u = lv.v_js.cwiseProduct(wmask_);
+      projectStrict(cols, u);
+      D.col(1 + k) += u;
+    }
+    if (lv.jl) {
+      if (limitBelowAbsolute(k)) {
+        // (5.16) in the strict form: P after the absolute level for the projected joints,
+        // the projector before it for the raised ones.
+        splitRaised(lv.v_jl.cwiseProduct(wmask_), v_nr, v_r);
+        projectStrict(cols, v_nr);
+        projectStrict(cols_before_abs, v_r);
+        D.col(1 + k) += v_nr + v_r;
+      } else {
+        u = lv.v_jl.cwiseProduct(wmask_);
+        projectStrict(cols, u);
+        D.col(1 + k) += u;
+      }
+    }
+  }
+  t.c = D.col(0);
+  for (int k = 0; k < L_; ++k) {
+    t.a[k] = D.col(1 + k);
+    t.rank[k] = fa_[k].rank - (fa_[k].damped ? 1 : 0);
+  }
+}
+
+// ------------------------------------------------------------------ teaching quantities
+// Per-level contributions, task errors and null ranks, numerically with the step's scales.
+void Controller::teachSuccessive(StepReport& out) const {
+  std::array<VecN, kMaxLevels> w;  // each level's own vector, inside its projector
+  VecN y(n_), v_nr, v_r;
+  VecT r;
+  for (int k = 0; k < L_; ++k) {
+    const TaskLevel& lv = lv_[k];
+    w[k].setZero(n_);
+    if (lv.js) w[k] += s_[k] * lv.v_js.cwiseProduct(wmask_);
+    if (lv.jl && !limitBelowAbsolute(k)) w[k] += s_[k] * lv.v_jl.cwiseProduct(wmask_);
+    if (lv.task) {
+      projectSuccessive(k, w[k]);
+      r = s_[k] * lv.x_vel;
+      r.noalias() -= lv.J_vel * dqN_;
+      velocity(fa_[k], r, y);
+      w[k] += y;
+    }
+  }
+  // Contribution of level k = P_1 ... P_k-1 w_k; the (5.16) term enters below P_abs.
+  for (int k = 0; k < L_; ++k) {
+    VecN c = w[k];
+    int top = k - 1;
+    if (limitBelowAbsolute(k)) {  // k = abs + 1: C + P B below the absolute level
+      splitRaised(s_[k] * lv_[k].v_jl.cwiseProduct(wmask_), v_nr, v_r);
+      c += v_nr;
+      projectSuccessive(abs_level_, c);
+      c += v_r;
+      top = abs_level_ - 1;
+    }
+    for (int j = top; j >= 0; --j) projectSuccessive(j, c);
+    out.level[k].contribution = c;
+  }
+  // Own nested terms u_k = w_k + P_k u_k+1, and J_k (dq_N + u_k) against s_k x_k.
+  VecN u = VecN::Zero(n_);
+  for (int k = L_ - 1; k >= 0; --k) {
+    if (lv_[k].task) projectSuccessive(k, u);
+    u += w[k];
+    if (k == abs_level_ && k + 1 < L_ && limitBelowAbsolute(k + 1)) {
+      splitRaised(s_[k + 1] * lv_[k + 1].v_jl.cwiseProduct(wmask_), v_nr, v_r);
+      projectSuccessive(k, v_nr);
+      u += v_nr + v_r;
+    }
+    if (lv_[k].task) {
+      const VecN dq_k = dqN_ + u;
+      out.level[k].task_error = (lv_[k].J_vel * dq_k - s_[k] * lv_[k].x_vel).cwiseAbs().maxCoeff();
+    }
+  }
+  // Null rank after level k: rank of P_1 ... P_k (not itself a projector), by pivoted QR.
+  MatN Pc = MatN::Identity(n_, n_);
+  for (int k = 0; k < L_; ++k) {
+    if (lv_[k].task) {
+      Pc = Pc * wmask_.asDiagonal();
+      const MatNT& B = fa_[k].B;
+      if (B.cols()) Pc.noalias() -= (Pc * B) * B.transpose();
+    }
+    out.level[k].null_rank = pivotedQRRank(Pc, 1e-9);
+    if (k == 0) out.P_R = Pc;
+  }
+}
+
+void Controller::teachStrict(StepReport& out) const {
+  VecN dq = dqN_, y(n_), u(n_), v_nr, v_r;
+  VecT r;
+  int free_count = 0;
+  for (int i = 0; i < n_; ++i) free_count += free_[i];
+  int cols_before_abs = 0;
+  for (int k = 0; k < L_; ++k) {
+    const TaskLevel& lv = lv_[k];
+    const int cols = fa_[k].q1, cols_prev = k ? fa_[k - 1].q1 : 0;
+    if (k == abs_level_) cols_before_abs = cols_prev;
+    VecN c = VecN::Zero(n_);
+    if (lv.task) {
+      r = s_[k] * lv.x_vel;
+      r.noalias() -= lv.J_vel * dq;
+      velocity(fa_[k], r, c);
+    }
+    if (lv.js) {
+      u = s_[k] * lv.v_js.cwiseProduct(wmask_);
+      projectStrict(cols, u);
+      c += u;
+    }
+    if (lv.jl) {
+      if (limitBelowAbsolute(k)) {
+        splitRaised(s_[k] * lv.v_jl.cwiseProduct(wmask_), v_nr, v_r);
+        projectStrict(cols, v_nr);
+        projectStrict(cols_before_abs, v_r);
+        c += v_nr + v_r;
+      } else {
+        u = s_[k] * lv.v_jl.cwiseProduct(wmask_);
+        projectStrict(cols, u);
+        c += u;
+      }
+    }
+    dq += c;
+    out.level[k].contribution = c;
+    out.level[k].null_rank = free_count - cols;  // P_k = W - Q_k Q_k^T exactly
+    if (k == 0) {
+      out.P_R = wmask_.asDiagonal();
+      if (cols) out.P_R.noalias() -= Qaug_.leftCols(cols) * Qaug_.leftCols(cols).transpose();
+    }
+  }
+  for (int k = 0; k < L_; ++k)
+    if (lv_[k].task)
+      out.level[k].task_error = (lv_[k].J_vel * out.dq - s_[k] * lv_[k].x_vel).cwiseAbs().maxCoeff();
+}
+
+void Controller::report(StepReport& out) const {
+  out.teaching = true;
+  if (out.degraded & kNonFinite) return;
+  for (int a = 0; a < arms_; ++a) {
+    ArmReport& ar = out.arm[a];
+    const int na = a ? nB_ : nA_;
+    MatTN Jt;
+    taskRows(space_, chain_[a].J, scene_.arms[a].orientation_specified, Jt, 0, na);
+    ar.manipulability = manipulability(Jt);
+    relativeManipulability(Jt, ar.r);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxDof> Jpos = chain_[a].J.topRows<3>();
+    ellipse(Jpos, ar.ellipse_axes, ar.ellipse_dirs, positionRows(space_));
+    ar.ee = chain_[a].ee;
+  }
+  if (arms_ == 2) {
+    const int pr = positionRows(space_);
+    MatTN J_R;
+    relativeJacobian(space_, chain_[scene_.master], chain_[1 - scene_.master], scene_.controller.wrench, J_R);
+    out.rel_manipulability = manipulability(J_R.topRows(pr));
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxDof> Jpos = J_R.topRows(pr);
+    ellipse(Jpos, out.rel_ellipse_axes, out.rel_ellipse_dirs, pr);
+  }
+  if (jl_level_ < 0) coupledRedundancy(out);  // else the step computed it for the supervisor
+  if (scene_.controller.hierarchy == Hierarchy::Successive) teachSuccessive(out);
+  else teachStrict(out);
+  bool shared = false;  // (5.16): raised joints share the absolute level's priority
+  if (abs_level_ >= 0 && abs_level_ + 1 < L_ && limitBelowAbsolute(abs_level_ + 1))
+    for (int i = 0; i < n_; ++i) shared |= limit_raised_[i] && lv_[abs_level_ + 1].v_jl(i) != 0;
+  for (int k = 0; k < L_; ++k) {
+    LevelReport& r = out.level[k];
+    r.exact = lv_[k].task && s_[k] > 0 && fa_[k].rank == r.rows && !fa_[k].damped &&
+              !(shared && k == abs_level_);
+  }
+}
+
+// ------------------------------------------------------------------ the step
 void Controller::step(const ControlInput& in, StepReport& out) {
   out.t = in.t;
   out.n = n_;
   out.arms = arms_;
   out.degraded = kDegradedNone;
+  out.teaching = false;
   out.dq.setZero(n_);
   out.saturated.fill(false);
   out.raised.fill(false);
   out.s = 1;
   out.sns_iterations = 0;
+  out.sns.count = 0;
+  out.sns.truncated = false;
   out.e_R.setZero(arms_ == 2 ? poseRows(space_) : 0);
   out.rel_pos_error = out.rel_ori_error = 0;
   out.path_error = 0;
@@ -575,130 +826,69 @@ void Controller::step(const ControlInput& in, StepReport& out) {
   // Kinematics of both arms.
   for (int a = 0; a < arms_; ++a)
     kinematics(scene_.arms[a].model, scene_.arms[a].base, in.q + (a ? nA_ : 0), chain_[a]);
-  // Per-arm redundancy, manipulability, r_i and ellipses (for the report and rule 5.14).
-  for (int a = 0; a < arms_; ++a) {
-    ArmReport& ar = out.arm[a];
-    const int na = a ? nB_ : nA_;
-    MatTN Jt;
-    taskRows(space_, chain_[a].J, scene_.arms[a].orientation_specified, Jt, 0, na);
-    ar.n = na;
-    ar.task_rows = static_cast<int>(Jt.rows());
-    MatNT Jp;
-    const int rk = pinv(Jt, scene_.controller.rank_tolerance, Jp);
-    ar.dr = na - rk;
-    ar.manipulability = manipulability(Jt);
-    relativeManipulability(Jt, ar.r);
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxDof> Jpos = chain_[a].J.topRows<3>();
-    ellipse(Jpos, ar.ellipse_axes, ar.ellipse_dirs, positionRows(space_));
-    ar.ee = chain_[a].ee;
-  }
+  armRedundancy(out);
   buildLevels(in, out);
   if (arms_ == 2) {
     const int pr = positionRows(space_);
     out.rel_pos_error = out.e_R.head(pr).norm();
     out.rel_ori_error = out.e_R.tail(out.e_R.size() - pr).norm();
-    MatTN J_R;
-    relativeJacobian(space_, chain_[scene_.master], chain_[1 - scene_.master], scene_.controller.wrench, J_R);
-    out.rel_manipulability = manipulability(J_R.topRows(pr));
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxDof> Jpos = J_R.topRows(pr);
-    ellipse(Jpos, out.rel_ellipse_axes, out.rel_ellipse_dirs, pr);
   }
-  // Coupled redundancy left by the task levels down to the absolute one: rank of the
-  // augmented projector, built level by level (no stacked Jacobian needed).
-  {
-    MatN P = MatN::Identity(n_, n_);
-    MatTN JP;
-    MatNT JPp;
-    for (int k = 0; k < L_ && k <= abs_level_; ++k) {
-      if (!lv_[k].task) continue;
-      JP = lv_[k].J_vel * P;
-      pinv(JP, scene_.controller.rank_tolerance, JPp);
-      P.noalias() -= JPp * JP;
-    }
-    out.dr_coupled = numericalRank(P, 1e-9);
-  }
+  if (jl_level_ >= 0) coupledRedundancy(out);  // the supervisor's coupled budget
   updateSupervisor(out);
   out.levels = L_;
 
-  std::array<bool, kMaxDof> free;
-  free.fill(true);
-  VecN dqN = VecN::Zero(n_);
-  std::array<double, kMaxLevels> s;
-  s.fill(1.0);
+  free_.fill(true);
+  dqN_.setZero(n_);
+  s_.fill(1.0);
   const auto& ctl = scene_.controller;
   if (ctl.solver == Solver::DLS) out.degraded |= kDamped;
   if (ctl.solver != Solver::SNS) {
-    solve(L_, free, dqN, s, out.dq, &out, nullptr);
+    terms(free_, dqN_, terms_);
+    out.dq = terms_.c;
+    for (int k = 0; k < L_; ++k) out.dq += terms_.a[k];
   } else {
-    // SNS across the hierarchy: process levels in priority order; saturate the most
-    // critical joint while the level's reduced Jacobian keeps its rank, else scale it.
-    auto within = [&](const VecN& v) {
-      for (int i = 0; i < n_; ++i)
-        if (v(i) < out.lower(i) - 1e-12 || v(i) > out.upper(i) + 1e-12) return false;
-      return true;
-    };
     if (ctl.fault_column_always && in.faulty) {
       // Faulty joints run at their reduced bound in the direction the plain solution asks.
-      VecN dq0;
-      solve(L_, free, dqN, s, dq0, nullptr, nullptr);
+      terms(free_, dqN_, terms_);
+      VecN dq0 = terms_.c;
+      for (int k = 0; k < L_; ++k) dq0 += terms_.a[k];
       for (int i = 0; i < n_; ++i)
         if ((*in.faulty)[i]) {
-          free[i] = false;
-          dqN(i) = std::min(out.upper(i), std::max(out.lower(i), dq0(i)));
+          free_[i] = false;
+          dqN_(i) = std::min(out.upper(i), std::max(out.lower(i), dq0(i)));
         }
     }
-    VecN dq, dq0, dq1;
-    std::array<int, kMaxLevels> ranks{}, base{};
+    // One SNS over the whole stack (6.16)-(6.19); the trace goes to the report.
+    const SnsResult res = snsStack(*this, out.lower, out.upper, free_, dqN_, terms_, out.dq, &out.sns);
+    VecN unclipped = terms_.c;
     for (int k = 0; k < L_; ++k) {
-      solve(k + 1, free, dqN, s, dq, nullptr, &base);
-      double s_best = -1;
-      auto free_best = free;
-      VecN dqN_best = dqN;
-      for (int iter = 0; iter <= n_; ++iter) {
-        if (within(dq)) break;
-        ++out.sns_iterations;
-        // dq is affine in s_k: dq = b + s_k a.
-        auto s0 = s, s1 = s;
-        s0[k] = 0;
-        s1[k] = 1;
-        solve(k + 1, free, dqN, s0, dq0, nullptr, nullptr);
-        solve(k + 1, free, dqN, s1, dq1, nullptr, nullptr);
-        const VecN a = dq1 - dq0;
-        int j = -1;
-        const double ts = taskScalingFactor(a, dq0, out.lower, out.upper, free, j);
-        if (ts > s_best) {
-          s_best = ts;
-          free_best = free;
-          dqN_best = dqN;
-        }
-        const bool joint_space = !lv_[k].task;
-        bool restore = joint_space || j < 0;
-        if (!restore) {
-          free[j] = false;
-          dqN(j) = dq(j) > out.upper(j) ? out.upper(j) : (dq(j) < out.lower(j) ? out.lower(j) : (a(j) > 0 ? out.upper(j) : out.lower(j)));
-          s[k] = 1;
-          solve(k + 1, free, dqN, s, dq, nullptr, &ranks);
-          for (int l = 0; l <= k; ++l) restore |= lv_[l].task && ranks[l] < base[l];
-        }
-        if (restore) {
-          free = free_best;
-          dqN = dqN_best;
-          s[k] = std::max(0.0, s_best);
-          if (s_best < 0) out.degraded |= kInfeasible;
-          solve(k + 1, free, dqN, s, dq, nullptr, nullptr);
-          break;
-        }
-      }
+      s_[k] = res.s_level[k];
+      unclipped += s_[k] * terms_.a[k];
+      out.level[k].infeasible = res.infeasible[k];
     }
-    solve(L_, free, dqN, s, out.dq, &out, nullptr);
-    for (int i = 0; i < n_; ++i) {
-      out.saturated[i] = !free[i];
-      const double c = std::min(out.upper(i), std::max(out.lower(i), out.dq(i)));
-      if (std::abs(c - out.dq(i)) > 1e-9) out.degraded |= kInfeasible;
-      out.dq(i) = c;
-    }
-    for (int k = 0; k < L_; ++k) out.s = std::min(out.s, s[k]);
+    if ((unclipped - out.dq).cwiseAbs().maxCoeff() > 1e-9 || !res.feasible) out.degraded |= kInfeasible;
+    out.sns_iterations = res.iterations;
+    out.s = res.s;
     if (out.s < 1) out.degraded |= kScaled;
+    for (int i = 0; i < n_; ++i) out.saturated[i] = !free_[i];
+  }
+  for (int k = 0; k < L_; ++k) {
+    LevelReport& r = out.level[k];
+    const TaskLevel& lv = lv_[k];
+    r.priority = lv.priority;
+    r.tasks = lv.tasks;
+    r.rows = static_cast<int>(lv.J_vel.rows());
+    r.rank = fa_[k].rank;
+    r.s = s_[k];
+    if (ctl.solver != Solver::SNS) r.infeasible = false;
+    r.sns_first = r.sns_count = 0;
+    if (lv.task && r.rank < r.rows) out.degraded |= kSingular;
+    if (fa_[k].damped && ctl.solver != Solver::DLS) out.degraded |= kDamped | kSingular;
+  }
+  for (int i = 0; i < out.sns.count; ++i) {
+    LevelReport& r = out.level[out.sns.level[i]];
+    if (r.sns_count == 0) r.sns_first = i;
+    ++r.sns_count;
   }
   if (!out.dq.allFinite()) {
     out.dq.setZero(n_);
@@ -712,6 +902,7 @@ void Controller::step(const ControlInput& in, StepReport& out) {
       out.degraded |= kOverspeed;
       break;
     }
+  if (in.report) report(out);
 }
 
 }  // namespace dal

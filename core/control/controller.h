@@ -4,17 +4,18 @@
 // the thesis's successive projection (3.26, 4.15, 5.12) or the strict recursive form with
 // augmented projectors (Siciliano-Slotine), optional SNS velocity saturation per level
 // (3.21, 6.16-6.19), joint-limit priority rules (5.14) and the supervisor (5.16-5.17).
-// The StepReport exposes every intermediate quantity for teaching and testing.
+// The StepReport holds what commanding needs (dq, scales, flags, saturation, supervisor)
+// every step, and what only teaching needs (null ranks, contributions, per-level task
+// errors, manipulability, r_i, ellipses) when the input asks for it or report() is called.
 #include <array>
 
 #include "core/control/sns.h"
+#include "core/math/linalg.h"
 #include "core/kinematics/chain.h"
 #include "core/model/scene.h"
 #include "core/world/world.h"
 
 namespace dal {
-
-constexpr int kMaxLevels = 8;
 
 /// Ways a step degraded but still produced a safe command (design note 8).
 enum Degraded : unsigned {
@@ -23,20 +24,33 @@ enum Degraded : unsigned {
   kDamped = 1u << 1,            ///< DLS inverse in use
   kScaled = 1u << 2,            ///< SNS scaled a task (s < 1)
   kSupervisorRaised = 1u << 3,  ///< a critical joint was raised to the absolute level
-  kInfeasible = 1u << 4,        ///< bounds could not all be met; command clipped
+  kInfeasible = 1u << 4,        ///< bounds could not all be met (even s = 0 could not keep a
+                                ///< higher level within them); command clipped
   kNonFinite = 1u << 5,         ///< non-finite input or result; zero velocity commanded
   kFaultClipped = 1u << 6,      ///< a faulty joint could not give the commanded velocity
   kOverspeed = 1u << 7,         ///< a commanded rate exceeds its bound (only SNS bounds them)
 };
 
 struct LevelReport {
+  // Every step:
   int priority = 0;
   unsigned tasks = 0;      ///< bit (1 << int(TaskType)) per task in the level
   int rows = 0;            ///< task rows (0 for joint-space levels)
   int rank = 0;            ///< rank of the level's (reduced/projected) Jacobian
-  int null_rank = 0;       ///< rank of the projector after this level = remaining redundancy
   double s = 1;            ///< SNS scale factor of this level
+  bool infeasible = false; ///< SNS: even s = 0 left a joint out of bounds at this level
+  int sns_first = 0;       ///< SNS: this level's iterations are StepReport::sns entries
+  int sns_count = 0;       ///<   [sns_first, sns_first + sns_count)
+  // Teaching (StepReport::teaching):
+  int null_rank = 0;       ///< rank of the projector after this level = remaining redundancy
   VecN contribution;       ///< this level's share of dq
+  /// True when the level is met exactly: task rows, s > 0, full rank, undamped, and no
+  /// raised joint shares its priority (5.16). Then task_error is round-off.
+  bool exact = false;
+  /// |J_k dq_k - s_k x_k|_inf, m/s or rad/s: the strict form checks the whole command dq;
+  /// the successive form its own nested term dq_k = dq_N + v_k + P_k (v_k+1 + ...) as
+  /// (3.26, 5.12, 6.16) compose it (for the top level that is dq itself).
+  double task_error = 0;
 };
 
 /// The flags of StepReport::degraded as words ("damped scaled ..."), empty when none.
@@ -78,6 +92,10 @@ struct StepReport {
   std::array<bool, kMaxDof> saturated{};
   VecN lower, upper;             ///< velocity bounds used (after faults)
   int sns_iterations = 0;
+  /// Every intermediate command of the SNS search (whole dq, level being saturated, joint
+  /// saturated next, that level's scale), level by level: the thesis's iterations
+  /// (3.22)-(3.24) for each level. Empty unless the solver is SNS.
+  SnsTrace sns;
   // Obstacle (5.4-5.6)
   ObstacleDistance closest;
   double k_a = 0;
@@ -86,6 +104,10 @@ struct StepReport {
   std::array<ArmReport, 2> arm;
   int dr_coupled = 0;            ///< n - rank of [J_R; master rows]: what the levels leave
   unsigned degraded = kDegradedNone;
+  /// True when the teaching quantities (marked above; per-arm manipulability, r, ellipses
+  /// and the relative ellipse too) were computed for this step. arm[].dr and dr_coupled are
+  /// always computed when a joint-limit task is present (the supervisor reads them).
+  bool teaching = false;
 };
 
 /// Inputs that change every step.
@@ -98,6 +120,9 @@ struct ControlInput {
   const VecN* upper = nullptr;
   const std::array<bool, kMaxDof>* faulty = nullptr;
   const World* world = nullptr;   ///< obstacle distances (planar scenes), may be null
+  /// Also compute the teaching quantities (StepReport::teaching). Off for sweeps and
+  /// benchmarks: the command is the same either way.
+  bool report = true;
 };
 
 /// One priority level as assembled for a step.
@@ -112,7 +137,7 @@ struct TaskLevel {
   bool task = false, js = false, jl = false;
 };
 
-class Controller {
+class Controller : private SnsStack {
  public:
   /// Takes the scene's tasks, gains and controller settings; `q_init` (size n) fixes the
   /// grasp to hold and the orientations to keep.
@@ -121,8 +146,11 @@ class Controller {
   void setScene(const Scene& scene);
   const Scene& scene() const { return scene_; }
 
-  /// Computes dq and fills the report. No heap allocation.
+  /// Computes dq and fills the report (the teaching part if in.report). No heap allocation.
   void step(const ControlInput& in, StepReport& out);
+  /// Teaching quantities of the last step, from its factorisations (what step() adds when
+  /// in.report is set). `out` must be the report of that step. No heap allocation.
+  void report(StepReport& out) const;
 
   /// Kinematics of arm a at the last step (frames, Jacobian).
   const ChainData& chain(int a) const { return chain_[a]; }
@@ -130,10 +158,35 @@ class Controller {
   const Pose& relativeTarget() const { return rel_d_; }
 
  private:
+  // One level's factorisation for the current saturation set.
+  struct LevelFactor {
+    bool qr = false;     ///< velocity inverse by the thin QR (exact pseudo-inverse)
+    bool damped = false; ///< singularity-robust damping acted (robustInverse)
+    int rank = 0;
+    ThinQR vel;          ///< of J_k W (successive) or J_k P_k-1 (strict)
+    MatNT Jinv;          ///< generalised inverse when !qr
+    MatNT B;             ///< successive: orthonormal rows whose span P_k removes
+    int q1 = 0;          ///< strict: columns of Qaug_ after this level
+  };
+  using MatNC = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxLevels + 1>;
+
   void buildLevels(const ControlInput& in, StepReport& out);
-  void solve(int upto, const std::array<bool, kMaxDof>& free, const VecN& dqN,
-             const std::array<double, kMaxLevels>& s, VecN& dq, StepReport* out,
-             std::array<int, kMaxLevels>* ranks);
+  void armRedundancy(StepReport& out) const;
+  void coupledRedundancy(StepReport& out) const;
+  // SnsStack: the hierarchy's command for a saturation set, dq = c + sum_k s_k a_k.
+  int levels() const override { return L_; }
+  bool hasTask(int k) const override { return lv_[k].task; }
+  void terms(const std::array<bool, kMaxDof>& free, const VecN& dqN, SnsTerms& t) override;
+  void termsSuccessive(const VecN& dqN, SnsTerms& t);
+  void termsStrict(const VecN& dqN, SnsTerms& t);
+  void factorVelocity(const MatTN& J, LevelFactor& f) const;
+  void velocity(const LevelFactor& f, const VecT& b, VecN& y) const;
+  void projectSuccessive(int k, VecN& u) const;
+  void projectStrict(int cols, VecN& u) const;
+  bool limitBelowAbsolute(int k) const;
+  void splitRaised(const VecN& v, VecN& v_nr, VecN& v_r) const;
+  void teachSuccessive(StepReport& out) const;
+  void teachStrict(StepReport& out) const;
   void updateSupervisor(StepReport& out);
   void armTaskRows(int a, bool orientation, MatTN& J) const;
   void orientationTask(int a, const Mat3& R_d, double gain, MatTN& J, VecT& x) const;
@@ -154,6 +207,13 @@ class Controller {
   std::array<TaskLevel, kMaxLevels> lv_{};
   int abs_level_ = -1, jl_level_ = -1;
   std::array<bool, kMaxDof> limit_raised_{};  ///< columns using the identity rule
+  // The last step's saturation set, scales and factorisations (report() reads them).
+  std::array<bool, kMaxDof> free_{};
+  VecN dqN_, wmask_;
+  std::array<double, kMaxLevels> s_{};
+  std::array<LevelFactor, kMaxLevels> fa_{};
+  MatN Qaug_;                     ///< strict: orthonormal rows of [J_1; ...; J_k] W
+  SnsTerms terms_;
 };
 
 }  // namespace dal

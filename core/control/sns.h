@@ -1,32 +1,81 @@
 #pragma once
-// Saturation in the Null Space (Flacco, Siciliano, De Luca), thesis (3.21) and 3.2.4:
-// joints that would exceed their velocity bounds are saturated one at a time (the most
-// critical first) and their excess is made up by the remaining joints through the null
-// space of the reduced Jacobian J W; when that is no longer possible the task velocity
-// is scaled by the largest feasible s in [0, 1].
+// Saturation in the Null Space (Flacco, Siciliano, De Luca), thesis (3.21) and 3.2.4,
+// extended to a stack of priority levels as in (6.16)-(6.19): joints that would exceed
+// their velocity bounds are saturated one at a time (the most critical first), their
+// excess is made up by the remaining joints through the null space of the reduced
+// Jacobians (one W and one q_f for the whole stack), and when that no longer keeps a
+// level's rank the level's velocity is scaled by the largest feasible s in [0, 1].
+//
+// One solver serves the single task of (3.22)-(3.24) (snsVelocity) and the controller's
+// hierarchy (snsStack): the controller only supplies how its levels compose a command.
 #include <array>
 
 #include "core/model/types.h"
 
 namespace dal {
 
+constexpr int kMaxLevels = 8;
+
+/// The whole command of a stack for one saturation set (joints in `free` move, the others
+/// run at dq_N): it is affine in every level's scale, dq = c + sum_k s_k a_k.
+struct SnsTerms {
+  VecN c;
+  std::array<VecN, kMaxLevels> a;
+  std::array<int, kMaxLevels> rank{};  ///< rank of each task level's reduced Jacobian
+};
+
+/// A stack of priority levels as the SNS sees it (level 0 = highest priority).
+class SnsStack {
+ public:
+  virtual ~SnsStack() = default;
+  virtual int levels() const = 0;
+  /// True for a level with task rows (joints are saturated to keep it exact); false for a
+  /// joint-space velocity (objectives, repulsive joint-limit velocity), which is only scaled.
+  virtual bool hasTask(int k) const = 0;
+  /// The terms for this saturation set. A task level whose rank is kept must meet its
+  /// scaled task exactly for every s, and no level may move a joint outside `free`.
+  virtual void terms(const std::array<bool, kMaxDof>& free, const VecN& dqN, SnsTerms& t) = 0;
+};
+
+/// Every intermediate solution of one SNS run, for teaching: entry i is the whole command
+/// (all levels) while level `level[i]` was being saturated, then the joint saturated next
+/// (-1: none; the level was done, or this is its scaled solution). For one task this is
+/// the sequence (3.22), (3.23), (3.24) of section 3.2.4. Fixed size, no heap.
+struct SnsTrace {
+  static constexpr int kMax = kMaxDof + 2 * kMaxLevels + 1;
+  int count = 0;
+  bool truncated = false;                   ///< more iterations than kMax (not recorded)
+  std::array<VecN, kMax> dq;                ///< whole command of iteration i, rad/s
+  std::array<int, kMax> level{};            ///< level being saturated
+  std::array<int, kMax> saturated_joint{};  ///< joint saturated after solution i (-1: none)
+  std::array<double, kMax> s{};             ///< that level's scale in solution i
+};
+
 struct SnsResult {
-  double s = 1;          ///< task scaling factor
+  double s = 1;          ///< smallest scale over the levels (the task's, for one task)
+  std::array<double, kMaxLevels> s_level{};  ///< scale of each level
+  std::array<bool, kMaxLevels> infeasible{};  ///< even s_k = 0 left a joint out of bounds
   int iterations = 0;    ///< number of saturation steps taken
   int saturated = 0;     ///< joints left at a bound
-  bool feasible = true;  ///< false if even s = 0 violates a bound (bounds not containing 0)
+  bool feasible = true;  ///< false if some level was infeasible (bounds cannot hold it)
 };
 
-/// Optional record of each intermediate solution, for teaching (3.22)-(3.24).
-struct SnsTrace {
-  static constexpr int kMax = kMaxDof + 1;
-  int count = 0;
-  std::array<VecN, kMax> dq;
-  std::array<int, kMax> saturated_joint{};  ///< joint saturated after solution i (-1: none)
-};
+/// Multi-level SNS. Level by level, from the highest: the whole command (lower levels at
+/// their tentative scale 1) is checked; within the bounds, the search ends. Otherwise, if
+/// the command of the levels up to k is within bounds, the excess comes from lower levels
+/// and the next level is taken. Else the joint that limits s_k most is saturated (it stays
+/// saturated for every lower level) and the stack re-composed; when that would cost a task
+/// level up to k its rank, the best saturation set seen is restored and s_k set to the
+/// largest value that keeps levels up to k within bounds. Higher levels keep their fixed
+/// scales exactly. On return `free` / `dqN` hold the saturation set, `t` its terms (the
+/// stack's last terms() call is for this set) and dq the clipped command. No heap.
+SnsResult snsStack(SnsStack& stack, const VecN& lower, const VecN& upper,
+                   std::array<bool, kMaxDof>& free, VecN& dqN, SnsTerms& t, VecN& dq,
+                   SnsTrace* trace = nullptr);
 
 /// Solves J dq = s xdot with lower <= dq <= upper, maximising s, minimum-norm among the
-/// free joints. saturated[i] is set for joints left at a bound. No heap allocation.
+/// free joints (3.21): snsStack on a one-level stack. saturated[i] is set for joints left
+/// at a bound. No heap allocation.
 SnsResult snsVelocity(const MatTN& J, const VecT& xdot, const VecN& lower, const VecN& upper,
                       double rank_tol, VecN& dq, std::array<bool, kMaxDof>* saturated = nullptr,
                       SnsTrace* trace = nullptr);

@@ -1,6 +1,7 @@
 #include "core/math/linalg.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <Eigen/Eigenvalues>
 #include <array>
 #include <cmath>
@@ -9,16 +10,17 @@ namespace dal {
 
 namespace {
 using SVD = Eigen::JacobiSVD<MatTN, Eigen::ColPivHouseholderQRPreconditioner>;
+}  // namespace
 
-// Fast path for the wide, full-row-rank Jacobians of the control loop: Householder QR
-// of J^T = Q R gives J^+ = Q [R^-T; 0], backward stable like the SVD (no squared condition
-// number as with J J^T). It is taken only when 1 / |R^-1|_F > tol, which bounds the
-// smallest singular value from below, so the SVD would have kept every singular value
-// too; everything else (tall, rank-deficient, near tol) goes to the SVD.
-bool wideQRPinv(const MatTN& J, double tol, MatNT& J_pinv) {
-  const int m = static_cast<int>(J.rows()), n = static_cast<int>(J.cols());
-  if (m > n) return false;
-  MatNT A = J.transpose();  // n x m; Householder vectors below the diagonal, R above
+bool ThinQR::factor(const MatTN& J) {
+  m = static_cast<int>(J.rows());
+  const int n = static_cast<int>(J.cols());
+  rinv_fro2 = 0;
+  if (m == 0 || m > n) {
+    m = 0;
+    return false;
+  }
+  MatNT A = J.transpose();  // Householder vectors below the diagonal, R above
   std::array<double, kMaxTaskRows> tau;
   for (int k = 0; k < m; ++k) {
     double tail = 0;
@@ -41,37 +43,93 @@ bool wideQRPinv(const MatTN& J, double tol, MatNT& J_pinv) {
       for (int i = k + 1; i < n; ++i) A(i, j) -= w * A(i, k);
     }
   }
-  // R^-1 (upper triangular), column by column.
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskRows, kMaxTaskRows> Ri =
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskRows, kMaxTaskRows>::Zero(m, m);
+  R.setZero(m, m);
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i <= j; ++i) R(i, j) = A(i, j);
   for (int i = 0; i < m; ++i)
-    if (A(i, i) == 0) return false;
-  double fro2 = 0;
-  for (int c = 0; c < m; ++c) {
+    if (R(i, i) == 0) {
+      m = 0;
+      return false;
+    }
+  // |R^-1|_F^2, column by column of the upper-triangular inverse.
+  std::array<double, kMaxTaskRows> col;
+  for (int c = 0; c < m; ++c)
     for (int i = c; i >= 0; --i) {
       double v = i == c ? 1.0 : 0.0;
-      for (int k = i + 1; k <= c; ++k) v -= A(i, k) * Ri(k, c);
-      Ri(i, c) = v / A(i, i);
-      fro2 += Ri(i, c) * Ri(i, c);
+      for (int k = i + 1; k <= c; ++k) v -= R(i, k) * col[k];
+      col[i] = v / R(i, i);
+      rinv_fro2 += col[i] * col[i];
     }
-  }
-  if (!(fro2 * tol * tol < 1.0)) return false;  // cannot certify sigma_min > tol
-  // J^+ = H_0 ... H_{m-1} [R^-T; 0]
-  J_pinv.setZero(n, m);
-  J_pinv.topRows(m) = Ri.transpose();
+  // Q = H_0 ... H_{m-1} [I; 0], accumulated backwards: H_k touches rows k.. and only the
+  // columns j >= k are nonzero there at that point.
+  Q.setZero(n, m);
+  for (int i = 0; i < m; ++i) Q(i, i) = 1;
   for (int k = m - 1; k >= 0; --k) {
     if (tau[k] == 0) continue;
-    for (int j = 0; j < m; ++j) {
-      double w = J_pinv(k, j);
-      for (int i = k + 1; i < n; ++i) w += A(i, k) * J_pinv(i, j);
+    for (int j = k; j < m; ++j) {
+      double w = Q(k, j);
+      for (int i = k + 1; i < n; ++i) w += A(i, k) * Q(i, j);
       w *= tau[k];
-      J_pinv(k, j) -= w;
-      for (int i = k + 1; i < n; ++i) J_pinv(i, j) -= w * A(i, k);
+      Q(k, j) -= w;
+      for (int i = k + 1; i < n; ++i) Q(i, j) -= w * A(i, k);
     }
   }
   return true;
 }
-}  // namespace
+
+void ThinQR::solve(const VecT& b, VecN& y) const {
+  std::array<double, kMaxTaskRows> z;  // R^T z = b, forward substitution
+  for (int i = 0; i < m; ++i) {
+    double v = b(i);
+    for (int k = 0; k < i; ++k) v -= R(k, i) * z[k];
+    z[i] = v / R(i, i);
+  }
+  const int n = static_cast<int>(Q.rows());
+  y.setZero(n);
+  for (int j = 0; j < m; ++j) y += z[j] * Q.col(j);
+}
+
+int rowSpaceBasis(const MatTN& J, double tol, MatNT& B) {
+  const int n = static_cast<int>(J.cols());
+  ThinQR qr;
+  if (qr.factor(J) && qr.certifies(tol)) {
+    B = qr.Q;
+    return qr.m;
+  }
+  B.resize(n, 0);
+  if (J.rows() == 0) return 0;
+  SVD svd(J, Eigen::ComputeFullV);
+  const auto& S = svd.singularValues();
+  int r = 0;
+  while (r < S.size() && S(r) > tol) ++r;
+  B = svd.matrixV().leftCols(r);
+  return r;
+}
+
+int taskRank(const MatTN& J, double tol) {
+  if (J.rows() == 0) return 0;
+  ThinQR qr;
+  if (qr.factor(J) && qr.certifies(tol)) return qr.m;
+  SVD svd(J);
+  const auto& S = svd.singularValues();
+  int r = 0;
+  for (int i = 0; i < S.size(); ++i) r += S(i) > tol;
+  return r;
+}
+
+int robustInverse(const MatTN& J, bool use_dls, double k, double tol, MatNT& J_inv, bool* damped) {
+  if (use_dls) return dls(J, k, tol, J_inv);
+  const int r = pinv(J, tol, J_inv);
+  // |J^+|_F >= 1 / sigma_min: a cheap test that rules out a near-singular J.
+  if (r == 0 || J_inv.norm() * kSigmaDamp <= 1.0) return r;
+  Eigen::JacobiSVD<MatTN> svd(J);
+  const double smin = svd.singularValues()(std::min(J.rows(), J.cols()) - 1);
+  if (smin >= kSigmaDamp) return r;
+  const double q = smin / kSigmaDamp;
+  dls(J, kLambdaMax * std::sqrt(1.0 - q * q), tol, J_inv);
+  if (damped) *damped = true;
+  return r;
+}
 
 int pinv(const MatTN& J, double tol, MatNT& J_pinv) {
   const int m = static_cast<int>(J.rows()), n = static_cast<int>(J.cols());
@@ -79,7 +137,14 @@ int pinv(const MatTN& J, double tol, MatNT& J_pinv) {
     J_pinv.setZero(n, m);
     return 0;
   }
-  if (wideQRPinv(J, tol, J_pinv)) return m;
+  // Wide and certified full row rank: J^+ = Q R^-T, backward stable like the SVD.
+  ThinQR qr;
+  if (qr.factor(J) && qr.certifies(tol)) {
+    MatTT Ri = MatTT::Identity(m, m);
+    qr.R.triangularView<Eigen::Upper>().solveInPlace(Ri);
+    J_pinv.noalias() = qr.Q * Ri.transpose();
+    return m;
+  }
   J_pinv.setZero(n, m);
   SVD svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const auto& S = svd.singularValues();
@@ -102,13 +167,7 @@ int dls(const MatTN& J, double k, double tol, MatNT& J_dls) {
   Eigen::LDLT<decltype(A)> ldlt(A);
   J_dls.noalias() = J.transpose() * ldlt.solve(
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskRows, kMaxTaskRows>::Identity(m, m));
-  MatNT scratch;  // the QR certificate of full row rank is far cheaper than an SVD
-  if (wideQRPinv(J, tol, scratch)) return m;
-  SVD svd(J);
-  const auto& S = svd.singularValues();
-  int rank = 0;
-  for (int i = 0; i < S.size(); ++i) rank += S(i) > tol ? 1 : 0;
-  return rank;
+  return taskRank(J, tol);  // the QR certificate of full row rank is far cheaper than an SVD
 }
 
 int weightedPinv(const MatTN& J, const VecN& w, double tol, MatNT& J_pinv) {
@@ -131,6 +190,14 @@ int numericalRank(const MatN& M, double tol) {
   Eigen::JacobiSVD<MatN> svd(M);
   int r = 0;
   for (int i = 0; i < svd.singularValues().size(); ++i) r += svd.singularValues()(i) > tol;
+  return r;
+}
+
+int pivotedQRRank(const MatN& M, double tol) {
+  Eigen::ColPivHouseholderQR<MatN> qr(M);
+  const auto& R = qr.matrixQR();
+  int r = 0;
+  for (int i = 0; i < std::min(R.rows(), R.cols()); ++i) r += std::abs(R(i, i)) > tol;
   return r;
 }
 

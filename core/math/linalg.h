@@ -7,6 +7,45 @@
 
 namespace dal {
 
+/// m x m matrices of one task level (triangular factors, Gram matrices).
+using MatTT = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskRows, kMaxTaskRows>;
+
+/// Thin Householder QR of the transpose of a wide task Jacobian: J^T = Q R, Q n x m with
+/// orthonormal columns (a basis of J's row space), R m x m upper triangular. This is the
+/// one orthogonal kernel of the control step: J^+ b = Q R^-T b without forming J J^T (whose
+/// condition number is the square of J's), and the projector onto null(J) is I - Q Q^T.
+/// Zero columns of J (saturated joints) give zero rows of Q, so W J^T factors as it stands.
+struct ThinQR {
+  MatNT Q;
+  MatTT R;
+  int m = 0;
+  double rinv_fro2 = 0;  ///< |R^-1|_F^2 = |J^+|_F^2; 1/|R^-1|_F is a lower bound on sigma_min
+  /// Factors J^T; false when J is tall, empty, or R has an exact zero on its diagonal.
+  bool factor(const MatTN& J);
+  /// True when sigma_min(J) > tol is certified: the SVD would then keep every singular
+  /// value, so the QR solution equals the truncated-SVD pseudo-inverse (3.10).
+  bool certifies(double tol) const { return m > 0 && rinv_fro2 * tol * tol < 1.0; }
+  /// y = J^+ b = Q R^-T b (b of size m).
+  void solve(const VecT& b, VecN& y) const;
+};
+
+/// Orthonormal basis (columns of B, n x rank) of the row space of J, singular values <= tol
+/// dropped: from the QR when it certifies full row rank, else from the SVD. Returns rank.
+int rowSpaceBasis(const MatTN& J, double tol, MatNT& B);
+
+/// Rank of J at tolerance tol (singular values > tol), by the QR certificate when it holds
+/// (almost always in the control loop), else the SVD.
+int taskRank(const MatTN& J, double tol);
+
+/// Singularity-robust generalised inverse used by the controller (3.10, 3.11): with `dls`
+/// the damped least-squares inverse with damping k; otherwise the pseudo-inverse, damped
+/// only below sigma_min = kSigmaDamp (lambda^2 = (1 - (sigma_min / kSigmaDamp)^2)
+/// kLambdaMax^2), so |J^#| stays below 1 / (2 kLambdaMax) instead of growing as
+/// 1 / sigma_min. Sets *damped when the damping acted. Returns rank(J) at tol.
+constexpr double kSigmaDamp = 0.04;  // m (or rad) per rad
+constexpr double kLambdaMax = 0.05;
+int robustInverse(const MatTN& J, bool dls, double k, double tol, MatNT& J_inv, bool* damped);
+
 /// Moore-Penrose pseudo-inverse J^+ (3.10) via SVD; singular values <= tol are treated as
 /// zero, so J^+ stays bounded at singularities. Returns rank(J).
 int pinv(const MatTN& J, double tol, MatNT& J_pinv);
@@ -25,6 +64,10 @@ void nullProjector(const MatTN& J, const MatNT& J_pinv, MatN& P);
 
 /// Numerical rank: number of singular values > tol.
 int numericalRank(const MatN& M, double tol);
+
+/// Rank of a square matrix by column-pivoted Householder QR (rank-revealing), pivots
+/// <= tol counted as zero: cheaper than the SVD of numericalRank, for the report.
+int pivotedQRRank(const MatN& M, double tol);
 
 /// Rank of an orthogonal projector (trace, rounded); exact for P^2 = P = P^T.
 int projectorRank(const MatN& P);
