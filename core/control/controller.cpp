@@ -530,9 +530,24 @@ void Controller::termsSuccessive(const VecN& dqN, SnsTerms& t) {
     if (!lv.task) continue;
     JW = lv.J_vel * wmask_.asDiagonal();
     factorVelocity(JW, f);
-    if (f.qr && lv.J_proj.rows() == lv.J_vel.rows()) {
+    const int m = static_cast<int>(lv.J_vel.rows()), extra = static_cast<int>(lv.J_proj.rows()) - m;
+    bool done = false;
+    if (f.qr && extra == 0) {
       f.B = f.vel.Q;  // same rows: the velocity's QR already spans them
-    } else {
+      done = true;
+    } else if (f.qr) {
+      // J_proj = [J_vel; J_extra] (the slave's rows of P_ab, 4.16): the velocity's Q plus
+      // a basis of what the extra rows add, when that part certifies full rank.
+      JW = lv.J_proj.bottomRows(extra) * wmask_.asDiagonal();
+      JW.noalias() -= (JW * f.vel.Q) * f.vel.Q.transpose();
+      if (extra_.factor(JW) && extra_.certifies(tol)) {
+        f.B.resize(n_, m + extra);
+        f.B.leftCols(m) = f.vel.Q;
+        f.B.rightCols(extra) = extra_.Q;
+        done = true;
+      }
+    }
+    if (!done) {
       JW = lv.J_proj * wmask_.asDiagonal();
       rowSpaceBasis(JW, tol, f.B);
     }
@@ -902,7 +917,15 @@ void Controller::step(const ControlInput& in, StepReport& out) {
       out.degraded |= kOverspeed;
       break;
     }
-  if (in.report) report(out);
+  if (in.report) {
+    report(out);
+  } else {  // no stale teaching values from an earlier step
+    for (int a = 0; a < arms_; ++a) {
+      out.arm[a].manipulability = 0;
+      out.arm[a].r.setZero(out.arm[a].n);
+    }
+    out.rel_manipulability = 0;
+  }
 }
 
 }  // namespace dal

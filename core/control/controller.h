@@ -213,6 +213,7 @@ class Controller : private SnsStack {
   std::array<double, kMaxLevels> s_{};
   std::array<LevelFactor, kMaxLevels> fa_{};
   MatN Qaug_;                     ///< strict: orthonormal rows of [J_1; ...; J_k] W
+  ThinQR extra_;                  ///< scratch: the projector rows beyond the velocity rows
   SnsTerms terms_;
 };
 

@@ -173,6 +173,7 @@ void Simulation::step() {
   in.upper = &upper;
   in.faulty = &faulty;
   in.world = world_.get();
+  in.report = report_on_;
   if (const TaskSpec* abs = scene_.findTask(TaskType::Absolute)) {
     evaluatePath(abs->path, t_, in.p_Ad, in.v_Ad);
   } else {

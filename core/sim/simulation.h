@@ -61,6 +61,9 @@ class Simulation {
   const std::vector<Sample>& samples() const { return samples_; }
   /// Keep at most this many samples (GUI ring); 0 = all (headless).
   void setRecordLimit(size_t n) { record_limit_ = n; }
+  /// Ask the controller for its teaching quantities each step (default). Off for sweeps
+  /// and benchmarks: the command is the same, the samples' r_i and manipulability are 0.
+  void setReport(bool on) { report_on_ = on; }
   Metrics metrics() const;
   double wallTime() const { return wall_s_; }
   /// Velocity bound multiplier per joint from the faults active at time t (1 = healthy).
@@ -78,6 +81,7 @@ class Simulation {
   StepReport report_;
   std::vector<Sample> samples_;
   size_t record_limit_ = 0;
+  bool report_on_ = true;
   double wall_s_ = 0;
   // Running metrics (over all steps, also when samples are trimmed)
   Metrics acc_;

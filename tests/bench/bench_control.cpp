@@ -6,7 +6,10 @@
 // Run it all (Release build, no -march=native: Debian's KDL crashes with it):
 //   cmake -S . -B build/bench -G Ninja -DCMAKE_BUILD_TYPE=Release -DDAL_BUILD_GUI=OFF -DDAL_BUILD_BENCH=ON
 //   cmake --build build/bench --target dal_bench && build/bench/tests/bench/dal_bench
-// A summary table (medians, ratios to KDL and to the targets) is printed at the end.
+// A summary table (median / p99 / worst per call, the largest task error per level and the
+// bound excess, ratios to KDL and to the targets) is printed at the end. The control steps
+// are timed with the teaching report off (what a sweep runs); the report is then asked for
+// outside the timing, to read each level's task error against its own equation.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -31,6 +34,7 @@
 #include "core/math/linalg.h"
 #include "core/sim/simulation.h"
 #include "tests/common/kdl_chain.h"
+#include "tests/common/sns_scenes.h"
 
 using namespace dal;
 using Clock = std::chrono::steady_clock;
@@ -42,6 +46,10 @@ constexpr int kProblems = 10000;
 // Per-call timings of one benchmark; the summary reads them after the run.
 struct Stats {
   double median_us = 0, p99_us = 0, max_us = 0, err = 0, extra = 0;
+  int levels = 0;                     ///< step cases: task levels checked
+  std::array<double, 4> level_err{};  ///< largest |J_k dq_k - s_k x_k| per level (exact levels)
+  double bound = -1;                  ///< largest bound excess (-1: not checked)
+  long inexact = 0;                   ///< levels with s > 0 not exact (rank lost), over all calls
 };
 std::map<std::string, Stats>& results() {
   static std::map<std::string, Stats> r;
@@ -81,24 +89,26 @@ struct SnsProblem {
   MatTN J;
   VecT x;
 };
-const std::vector<SnsProblem>& snsProblems() {
-  static std::vector<SnsProblem> p = [] {
-    std::mt19937 rng(2024);
+const std::vector<SnsProblem>& snsProblems(int n) {
+  static std::map<int, std::vector<SnsProblem>> all;
+  auto& p = all[n];
+  if (p.empty()) {
+    std::mt19937 rng(n == 7 ? 2024 : 2024 + n);
     std::uniform_real_distribution<double> U(-1, 1);
-    std::vector<SnsProblem> v(kProblems);
-    for (auto& q : v) {
-      q.J = MatTN::NullaryExpr(6, 7, [&]() { return U(rng); });
+    p.resize(kProblems);
+    for (auto& q : p) {
+      q.J = MatTN::NullaryExpr(6, n, [&]() { return U(rng); });
       q.x = VecT::NullaryExpr(6, [&]() { return U(rng); });
     }
-    return v;
-  }();
+  }
   return p;
 }
 
 void BM_Sns6x7(benchmark::State& st) {
   const double scale = st.range(0) == 0 ? 1.0 : 0.2;
-  const auto& P = snsProblems();
-  const VecN lo = -VecN::Ones(7), hi = VecN::Ones(7);
+  const int n = static_cast<int>(st.range(1));
+  const auto& P = snsProblems(n);
+  const VecN lo = -VecN::Ones(n), hi = VecN::Ones(n);
   std::vector<VecT> xs(P.size());
   for (size_t i = 0; i < P.size(); ++i) xs[i] = scale * P[i].x;
   Timer t(3 * P.size());
@@ -119,10 +129,15 @@ void BM_Sns6x7(benchmark::State& st) {
   }
   st.counters["bound_excess"] = std::max(0.0, bound_err);
   st.counters["scaled_frac"] = double(scaled) / std::max(1, calls);
-  finish(st, scale == 1.0 ? "1_sns_6x7/xdot" : "1_sns_6x7/xdot*0.2", t, task_err, "task_err", std::max(0.0, bound_err), "bound_excess");
+  const std::string key = "1_sns_6x" + std::to_string(n) + (scale == 1.0 ? "/xdot" : "/xdot*0.2");
+  finish(st, key, t, task_err, "task_err", std::max(0.0, bound_err), "bound_excess");
+  results()[key].levels = 1;
+  results()[key].level_err[0] = task_err;
+  results()[key].bound = std::max(0.0, bound_err);
 }
-BENCHMARK(BM_Sns6x7)->Name("1_sns_6x7/xdot")->Arg(0)->Iterations(3 * kProblems);
-BENCHMARK(BM_Sns6x7)->Name("1_sns_6x7/xdot*0.2")->Arg(1)->Iterations(3 * kProblems);
+BENCHMARK(BM_Sns6x7)->Name("1_sns_6x7/xdot")->Args({0, 7})->Iterations(3 * kProblems);
+BENCHMARK(BM_Sns6x7)->Name("1_sns_6x7/xdot*0.2")->Args({1, 7})->Iterations(3 * kProblems);
+BENCHMARK(BM_Sns6x7)->Name("1_sns_6x14/xdot")->Args({0, 14})->Iterations(3 * kProblems);
 
 // ---------------------------------------------------------------- (2) LWR4+ vs KDL
 using dal::testing::kdlChain;
@@ -271,74 +286,18 @@ BENCHMARK(BM_LwrKdl)->Name("2_lwr4/kdl_wdls")->Arg(kDls)->Iterations(3 * kProble
 
 // ---------------------------------------------------------------- (3)(4) full steps
 // Random states around the scene's initial configuration; the target near the master's
-// end-effector. Checks: bounds, and the top (relative) level J_R dq = s_1 K_R e_R.
+// end-effector (tests/common/sns_scenes.h, the states test_sns_exact checks). Checks:
+// bounds, every exact level's own equation (StepReport::level[k].task_error), and the top
+// (relative) level J_R dq = s_1 K_R e_R computed independently.
 struct StepCase {
   Scene scene;
   std::vector<VecN> q;
   std::vector<Vec3> p;
 };
 
-Scene baxterScene() {
-  Scene s;
-  s.name = "bench_baxter";
-  s.title = "Baxter, relative + absolute + mid-range, SNS";
-  const std::vector<double> qL = {0.3, -0.55, -0.2, 1.0, 0.2, 0.9, 0.1};
-  const std::vector<double> qR = {-0.3, -0.55, 0.2, 1.0, -0.2, 0.9, -0.1};
-  for (int a = 0; a < 2; ++a) {
-    ArmSpec arm;
-    arm.name = a ? "B" : "A";
-    arm.robot = a ? "baxter_right" : "baxter_left";
-    arm.model = loadRobotModel(arm.robot);
-    arm.q0 = a ? qR : qL;
-    arm.orientation_specified = true;
-    s.arms.push_back(arm);
-  }
-  ChainData d;
-  kinematics(s.arms[0].model, s.arms[0].base, qL.data(), d);
-  TaskSpec rel;
-  rel.type = TaskType::Relative;
-  rel.priority = 1;
-  rel.gain = 10;
-  TaskSpec abs;
-  abs.type = TaskType::Absolute;
-  abs.priority = 2;
-  abs.gain = 5;
-  abs.path.kind = Path::Kind::Line;
-  abs.path.from = d.ee.translation();
-  abs.path.to = d.ee.translation() + Vec3(0.0, 0.0, 0.2);
-  abs.path.speed = 0.1;
-  TaskSpec mid;
-  mid.type = TaskType::MidRange;
-  mid.priority = 3;
-  mid.gain = 1;
-  s.tasks = {rel, abs, mid};
-  s.controller.solver = Solver::SNS;
-  s.dt = 0.001;
-  s.duration = 2.0;
-  validate(s);
-  return s;
-}
-
 StepCase makeStepCase(const Scene& scene, double dq_spread, double p_spread, unsigned seed) {
-  StepCase c;
-  c.scene = scene;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(-1, 1);
-  const int n = scene.dof();
-  VecN q0(n);
-  for (int a = 0, i = 0; a < static_cast<int>(scene.arms.size()); ++a)
-    for (double v : scene.arms[a].q0) q0(i++) = v;
-  ChainData d;
-  kinematics(scene.arms[scene.master].model, scene.arms[scene.master].base,
-             q0.data() + (scene.master ? scene.arms[0].model.dof() : 0), d);
-  for (int k = 0; k < kProblems; ++k) {
-    VecN q = q0;
-    for (int i = 0; i < n; ++i) q(i) += dq_spread * U(rng);
-    Vec3 p = d.ee.translation() + p_spread * Vec3(U(rng), U(rng), scene.space() == Space::Planar ? 0 : U(rng));
-    c.q.push_back(q);
-    c.p.push_back(p);
-  }
-  return c;
+  const dal::testing::RandomStates st = dal::testing::randomStates(scene, kProblems, dq_spread, p_spread, seed);
+  return StepCase{scene, st.q, st.p};
 }
 
 void runSteps(benchmark::State& st, const std::string& key, const StepCase& c) {
@@ -351,7 +310,9 @@ void runSteps(benchmark::State& st, const std::string& key, const StepCase& c) {
   Timer t(3 * kProblems);
   StepReport rep;
   double err = 0, bound = 0;
-  int scaled = 0, calls = 0;
+  int scaled = 0, calls = 0, levels = 0;
+  long inexact = 0;
+  std::array<double, 4> level_err{};
   size_t i = 0;
   std::array<ChainData, 2> ch;
   for (auto _ : st) {
@@ -364,11 +325,21 @@ void runSteps(benchmark::State& st, const std::string& key, const StepCase& c) {
     in.q = c.q[i].data();
     in.p_Ad = c.p[i];
     in.world = &world;
+    in.report = false;
     t.start();
     ctl.step(in, rep);
     t.stop();
     benchmark::DoNotOptimize(rep.dq.data());
-    for (int j = 0; j < n; ++j) bound = std::max({bound, rep.dq(j) - rep.upper(j), rep.lower(j) - rep.dq(j)});
+    ctl.report(rep);  // untimed: the per-level task errors
+    for (int k = 0; k < rep.levels && k < 4; ++k) {
+      const LevelReport& L = rep.level[k];
+      if (L.rows == 0 || L.s <= 0) continue;
+      if (L.exact) level_err[k] = std::max(level_err[k], L.task_error);
+      else ++inexact;
+    }
+    levels = std::max(levels, rep.levels);
+    if (scene.controller.solver == Solver::SNS)
+      for (int j = 0; j < n; ++j) bound = std::max({bound, rep.dq(j) - rep.upper(j), rep.lower(j) - rep.dq(j)});
     if (rel && scene.dualArm()) {
       MatTN J_R;
       relativeJacobian(scene.space(), ctl.chain(scene.master), ctl.chain(1 - scene.master), scene.controller.wrench,
@@ -388,7 +359,13 @@ void runSteps(benchmark::State& st, const std::string& key, const StepCase& c) {
   }
   st.counters["bound_excess"] = std::max(0.0, bound);
   st.counters["scaled_frac"] = double(scaled) / std::max(1, calls);
+  st.counters["inexact_levels"] = inexact;
   finish(st, key, t, err, "rel_task_err", std::max(0.0, bound), "bound_excess");
+  Stats& r = results()[key];
+  r.levels = levels;
+  r.level_err = level_err;
+  r.bound = scene.controller.solver == Solver::SNS ? std::max(0.0, bound) : -1;
+  r.inexact = inexact;
 }
 
 const Scene& wheelchair() {
@@ -396,7 +373,7 @@ const Scene& wheelchair() {
   return s;
 }
 const Scene& baxter() {
-  static Scene s = baxterScene();
+  static Scene s = dal::testing::baxterSnsScene();
   return s;
 }
 
@@ -417,9 +394,16 @@ BENCHMARK(BM_StepPlanarSns)->Name("3b_step_planar_3+3_sns_fault_scene")->Iterati
 
 void BM_StepBaxter(benchmark::State& st) {
   static StepCase c = makeStepCase(baxter(), 0.2, 0.1, 33);
-  runSteps(st, "4_step_baxter_14dof_sns", c);
+  static StepCase strict = [] {
+    StepCase s = c;
+    s.scene.controller.hierarchy = Hierarchy::Recursive;
+    return s;
+  }();
+  if (st.range(0) == 0) runSteps(st, "4_step_baxter_14dof_sns", c);
+  else runSteps(st, "4b_step_baxter_14dof_sns_strict", strict);
 }
-BENCHMARK(BM_StepBaxter)->Name("4_step_baxter_14dof_sns")->Iterations(3 * kProblems);
+BENCHMARK(BM_StepBaxter)->Name("4_step_baxter_14dof_sns")->Arg(0)->Iterations(3 * kProblems);
+BENCHMARK(BM_StepBaxter)->Name("4b_step_baxter_14dof_sns_strict")->Arg(1)->Iterations(3 * kProblems);
 
 // ---------------------------------------------------------------- (5) relativeJacobian
 void BM_RelJ(benchmark::State& st) {
@@ -472,6 +456,7 @@ void BM_Run(benchmark::State& st) {
   for (auto _ : st) {
     st.PauseTiming();
     Simulation sim(s);
+    sim.setReport(false);  // what a sweep runs: the command without the teaching quantities
     st.ResumeTiming();
     const auto t0 = Clock::now();
     sim.run();
@@ -501,9 +486,21 @@ BENCHMARK(BM_Run)->Name("6_run/baxter_sns")->Arg(1)->Iterations(3)->Unit(benchma
 void summary() {
   auto& R = results();
   auto get = [&](const std::string& k) { return R.count(k) ? R[k] : Stats{}; };
-  std::printf("\n%-44s %10s %10s %10s %12s\n", "case", "median_us", "p99_us", "max_us", "check");
-  for (auto& [k, s] : R)
-    std::printf("%-44s %10.3f %10.3f %10.3f %12.3g\n", k.c_str(), s.median_us, s.p99_us, s.max_us, s.err);
+  std::printf("\n%-40s %9s %9s %9s %11s %9s %9s %9s %9s %8s\n", "case", "median_us", "p99_us", "max_us", "check",
+              "err_L1", "err_L2", "err_L3", "bound_exc", "inexact");
+  for (auto& [k, s] : R) {
+    std::printf("%-40s %9.3f %9.3f %9.3f %11.3g", k.c_str(), s.median_us, s.p99_us, s.max_us, s.err);
+    for (int l = 0; l < 3; ++l) {
+      if (l < s.levels) std::printf(" %9.2g", s.level_err[l]);
+      else std::printf(" %9s", "-");
+    }
+    if (s.bound >= 0) std::printf(" %9.2g", s.bound);
+    else std::printf(" %9s", "-");
+    if (s.levels > 1) std::printf(" %8ld", s.inexact);
+    std::printf("\n");
+  }
+  std::printf("(err_Lk: largest |J_k dq_k - s_k x_k| over the calls where level k is exact (s_k > 0, full rank);\n"
+              " inexact: level-calls with s_k > 0 that lost rank; check: the case's own counter, see its row)\n");
   std::printf("\nproject / KDL (median):\n");
   const char* pairs[][2] = {{"2_lwr4/project_pinv", "2_lwr4/kdl_pinv"},
                             {"2_lwr4/project_pinv_nso", "2_lwr4/kdl_pinv_nso"},
@@ -513,21 +510,23 @@ void summary() {
     const double a = get(p[0]).median_us, b = get(p[1]).median_us;
     if (a > 0 && b > 0) std::printf("  %-26s / %-22s = %.3f\n", p[0], p[1], a / b);
   }
-  std::printf("\ntargets (median per call; throughput = slowest of 3 runs):\n");
+  std::printf("\ntargets (issue 12; median per call; throughput = slowest of 3 runs):\n");
   auto target = [&](const char* name, const std::string& k, double v, double lim, bool le, const char* unit) {
     if (!R.count(k)) return;
     std::printf("  %-40s %12.3f %-8s target %s %g  -> %s (ratio %.2f)\n", name, v, unit, le ? "<=" : ">=", lim,
                 (le ? v <= lim : v >= lim) ? "MET" : "NOT MET", v / lim);
   };
-  target("case 1 SNS 6x7 (xdot)", "1_sns_6x7/xdot", get("1_sns_6x7/xdot").median_us, 1.5, true, "us");
-  target("case 1 SNS 6x7 (0.2 xdot)", "1_sns_6x7/xdot*0.2", get("1_sns_6x7/xdot*0.2").median_us, 1.5, true, "us");
-  target("case 3 planar 3+3 step", "3_step_planar_3+3_pinv_obstacle",
+  target("SNS 6x7 (xdot)", "1_sns_6x7/xdot", get("1_sns_6x7/xdot").median_us, 1.0, true, "us");
+  target("SNS 6x7 (0.2 xdot)", "1_sns_6x7/xdot*0.2", get("1_sns_6x7/xdot*0.2").median_us, 1.0, true, "us");
+  target("planar 3+3 step, pinv + obstacle", "3_step_planar_3+3_pinv_obstacle",
          get("3_step_planar_3+3_pinv_obstacle").median_us, 2.0, true, "us");
-  target("case 4 Baxter 14-DOF SNS step", "4_step_baxter_14dof_sns", get("4_step_baxter_14dof_sns").median_us, 10.0,
+  target("planar 3+3 step, SNS fault scene", "3b_step_planar_3+3_sns_fault_scene",
+         get("3b_step_planar_3+3_sns_fault_scene").median_us, 4.0, true, "us");
+  target("Baxter 14-DOF 3-level SNS step", "4_step_baxter_14dof_sns", get("4_step_baxter_14dof_sns").median_us, 10.0,
          true, "us");
-  target("case 6 Baxter run", "6_run/baxter_sns", get("6_run/baxter_sns").extra, 1e5, false, "steps/s");
-  std::printf("  %-40s %12.0f steps/s (no target)\n", "case 6 fault_tolerance_fast_q1_80_t5 run",
-              get("6_run/fault_tolerance_fast_q1_80_t5").extra);
+  target("headless Baxter run (report off)", "6_run/baxter_sns", get("6_run/baxter_sns").extra, 1e5, false, "steps/s");
+  target("headless fault scene run (report off)", "6_run/fault_tolerance_fast_q1_80_t5",
+         get("6_run/fault_tolerance_fast_q1_80_t5").extra, 2e5, false, "steps/s");
 }
 
 }  // namespace
