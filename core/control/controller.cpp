@@ -456,27 +456,13 @@ void Controller::coupledRedundancy(StepReport& out) const {
 }
 
 // ------------------------------------------------------------------ the hierarchy
-// The level's generalised inverse: the thin QR when it certifies full row rank and no
-// damping is due (|J^+|_F = |R^-1|_F <= 1 / kSigmaDamp, the same test robustInverse makes
-// first), otherwise the SVD / damped route of robustInverse (rare: near singularities).
+// The level's generalised inverse and row basis, from one factorisation (LevelInverse).
 void Controller::factorVelocity(const MatTN& J, LevelFactor& f) const {
   const auto& c = scene_.controller;
-  f.damped = false;
-  f.qr = c.solver != Solver::DLS && f.vel.factor(J) && f.vel.certifies(c.rank_tolerance) &&
-         f.vel.rinv_fro2 * kSigmaDamp * kSigmaDamp <= 1.0;
-  if (f.qr) {
-    f.rank = f.vel.m;
-    return;
-  }
-  f.vel.m = 0;
-  f.rank = robustInverse(J, c.solver == Solver::DLS, c.damping, c.rank_tolerance, f.Jinv, &f.damped);
-  if (c.solver == Solver::DLS) f.damped = true;
+  f.vel.compute(J, c.solver == Solver::DLS, c.damping, c.rank_tolerance);
 }
 
-void Controller::velocity(const LevelFactor& f, const VecT& b, VecN& y) const {
-  if (f.qr) f.vel.solve(b, y);
-  else y.noalias() = f.Jinv * b;
-}
+void Controller::velocity(const LevelFactor& f, const VecT& b, VecN& y) const { f.vel.solve(b, y); }
 
 // P_k u = W u - B_k B_k^T u, the successive level's own projector (4.16, 6.19); u must
 // already be zero on saturated joints (W u = u).
@@ -526,23 +512,25 @@ void Controller::termsSuccessive(const VecN& dqN, SnsTerms& t) {
   for (int k = 0; k < L_; ++k) {
     const TaskLevel& lv = lv_[k];
     LevelFactor& f = fa_[k];
-    f.rank = 0;
+    f.vel.rank = 0;
+    f.vel.damped = false;
     if (!lv.task) continue;
     JW = lv.J_vel * wmask_.asDiagonal();
     factorVelocity(JW, f);
     const int m = static_cast<int>(lv.J_vel.rows()), extra = static_cast<int>(lv.J_proj.rows()) - m;
     bool done = false;
-    if (f.qr && extra == 0) {
-      f.B = f.vel.Q;  // same rows: the velocity's QR already spans them
+    if (extra == 0) {
+      f.B = f.vel.basis;  // same rows: the velocity's factorisation already spans them
       done = true;
-    } else if (f.qr) {
-      // J_proj = [J_vel; J_extra] (the slave's rows of P_ab, 4.16): the velocity's Q plus
-      // a basis of what the extra rows add, when that part certifies full rank.
+    } else if (f.vel.rank == m) {
+      // J_proj = [J_vel; J_extra] (the slave's rows of P_ab, 4.16): the velocity's basis
+      // plus a basis of what the extra rows add, when that part certifies full rank.
+      const MatNT& Q = f.vel.basis;
       JW = lv.J_proj.bottomRows(extra) * wmask_.asDiagonal();
-      JW.noalias() -= (JW * f.vel.Q) * f.vel.Q.transpose();
+      JW.noalias() -= (JW * Q) * Q.transpose();
       if (extra_.factor(JW) && extra_.certifies(tol)) {
         f.B.resize(n_, m + extra);
-        f.B.leftCols(m) = f.vel.Q;
+        f.B.leftCols(m) = Q;
         f.B.rightCols(extra) = extra_.Q;
         done = true;
       }
@@ -583,7 +571,7 @@ void Controller::termsSuccessive(const VecN& dqN, SnsTerms& t) {
   for (int k = 0; k < L_; ++k) {
     t.a[k] = U.col(1 + k);
     // The SNS keeps a level's exact rank: a damped inverse no longer meets it exactly.
-    t.rank[k] = fa_[k].rank - (fa_[k].damped ? 1 : 0);
+    t.rank[k] = fa_[k].vel.rank - (fa_[k].vel.damped ? 1 : 0);
   }
 }
 
@@ -605,7 +593,8 @@ void Controller::termsStrict(const VecN& dqN, SnsTerms& t) {
   for (int k = 0; k < L_; ++k) {
     const TaskLevel& lv = lv_[k];
     LevelFactor& f = fa_[k];
-    f.rank = 0;
+    f.vel.rank = 0;
+    f.vel.damped = false;
     if (lv.task) {
       if (k == abs_level_) cols_before_abs = cols;
       JP = lv.J_vel * wmask_.asDiagonal();
@@ -618,9 +607,9 @@ void Controller::termsStrict(const VecN& dqN, SnsTerms& t) {
         D.col(c) += y;
       }
       int add = 0;
-      if (f.qr && lv.J_proj.rows() == lv.J_vel.rows()) {
-        B = f.vel.Q;
-        add = f.vel.m;
+      if (lv.J_proj.rows() == lv.J_vel.rows()) {
+        B = f.vel.basis;
+        add = f.vel.rank;
       } else {
         JP = lv.J_proj * wmask_.asDiagonal();
         if (cols) JP.noalias() -= (lv.J_proj * Qaug_.leftCols(cols)) * Qaug_.leftCols(cols).transpose();
@@ -654,7 +643,7 @@ void Controller::termsStrict(const VecN& dqN, SnsTerms& t) {
   t.c = D.col(0);
   for (int k = 0; k < L_; ++k) {
     t.a[k] = D.col(1 + k);
-    t.rank[k] = fa_[k].rank - (fa_[k].damped ? 1 : 0);
+    t.rank[k] = fa_[k].vel.rank - (fa_[k].vel.damped ? 1 : 0);
   }
 }
 
@@ -795,7 +784,7 @@ void Controller::report(StepReport& out) const {
     for (int i = 0; i < n_; ++i) shared |= limit_raised_[i] && lv_[abs_level_ + 1].v_jl(i) != 0;
   for (int k = 0; k < L_; ++k) {
     LevelReport& r = out.level[k];
-    r.exact = lv_[k].task && s_[k] > 0 && fa_[k].rank == r.rows && !fa_[k].damped &&
+    r.exact = lv_[k].task && s_[k] > 0 && fa_[k].vel.rank == r.rows && fa_[k].vel.exact &&
               !(shared && k == abs_level_);
   }
 }
@@ -893,12 +882,12 @@ void Controller::step(const ControlInput& in, StepReport& out) {
     r.priority = lv.priority;
     r.tasks = lv.tasks;
     r.rows = static_cast<int>(lv.J_vel.rows());
-    r.rank = fa_[k].rank;
+    r.rank = fa_[k].vel.rank;
     r.s = s_[k];
     if (ctl.solver != Solver::SNS) r.infeasible = false;
     r.sns_first = r.sns_count = 0;
     if (lv.task && r.rank < r.rows) out.degraded |= kSingular;
-    if (fa_[k].damped && ctl.solver != Solver::DLS) out.degraded |= kDamped | kSingular;
+    if (fa_[k].vel.damped && ctl.solver != Solver::DLS) out.degraded |= kDamped | kSingular;
   }
   for (int i = 0; i < out.sns.count; ++i) {
     LevelReport& r = out.level[out.sns.level[i]];

@@ -160,11 +160,7 @@ class Controller : private SnsStack {
  private:
   // One level's factorisation for the current saturation set.
   struct LevelFactor {
-    bool qr = false;     ///< velocity inverse by the thin QR (exact pseudo-inverse)
-    bool damped = false; ///< singularity-robust damping acted (robustInverse)
-    int rank = 0;
-    ThinQR vel;          ///< of J_k W (successive) or J_k P_k-1 (strict)
-    MatNT Jinv;          ///< generalised inverse when !qr
+    LevelInverse vel;    ///< of J_k W (successive) or J_k P_k-1 (strict)
     MatNT B;             ///< successive: orthonormal rows whose span P_k removes
     int q1 = 0;          ///< strict: columns of Qaug_ after this level
   };

@@ -117,18 +117,69 @@ int taskRank(const MatTN& J, double tol) {
   return r;
 }
 
-int robustInverse(const MatTN& J, bool use_dls, double k, double tol, MatNT& J_inv, bool* damped) {
-  if (use_dls) return dls(J, k, tol, J_inv);
-  const int r = pinv(J, tol, J_inv);
-  // |J^+|_F >= 1 / sigma_min: a cheap test that rules out a near-singular J.
-  if (r == 0 || J_inv.norm() * kSigmaDamp <= 1.0) return r;
-  Eigen::JacobiSVD<MatTN> svd(J);
-  const double smin = svd.singularValues()(std::min(J.rows(), J.cols()) - 1);
-  if (smin >= kSigmaDamp) return r;
-  const double q = smin / kSigmaDamp;
-  dls(J, kLambdaMax * std::sqrt(1.0 - q * q), tol, J_inv);
-  if (damped) *damped = true;
-  return r;
+void LevelInverse::compute(const MatTN& J, bool use_dls, double k, double tol) {
+  const int m = static_cast<int>(J.rows()), n = static_cast<int>(J.cols());
+  exact = damped = false;
+  if (use_dls) {
+    damped = true;
+    rank = rowSpaceBasis(J, tol, basis);
+    dls(J, k, tol, J_inv);
+    return;
+  }
+  if (m == 0) {
+    rank = 0;
+    J_inv.setZero(n, 0);
+    basis.resize(n, 0);
+    return;
+  }
+  if (qr.factor(J) && qr.certifies(tol)) {
+    rank = m;
+    basis = qr.Q;
+    // |J^+|_F = |R^-1|_F >= 1 / sigma_min: the cheap test that rules damping out.
+    double smin = kSigmaDamp;
+    if (qr.rinv_fro2 * kSigmaDamp * kSigmaDamp > 1.0)
+      smin = Eigen::JacobiSVD<MatTT>(qr.R).singularValues()(m - 1);  // sigma(J) = sigma(R)
+    if (smin >= kSigmaDamp) {
+      exact = true;
+      return;
+    }
+    // J = R^T Q^T: J^T (J J^T + lambda^2 I)^-1 = Q R (R^T R + lambda^2 I)^-1.
+    const double q = smin / kSigmaDamp, lambda2 = kLambdaMax * kLambdaMax * (1.0 - q * q);
+    MatTT G(m, m);
+    G.noalias() = qr.R.transpose() * qr.R;
+    G.diagonal().array() += lambda2;
+    MatTT Xt = qr.R.transpose();
+    Eigen::LLT<MatTT>(G).solveInPlace(Xt);  // Xt = G^-1 R^T
+    J_inv.noalias() = qr.Q * Xt.transpose();
+    damped = true;
+    return;
+  }
+  // Rank-deficient or not certified: one SVD gives the rank, the truncated pseudo-inverse,
+  // the basis and sigma_min; the damped inverse V diag(sigma / (sigma^2 + lambda^2)) U^T
+  // is the DLS inverse (3.11) written in the same factors.
+  SVD svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const auto& S = svd.singularValues();
+  rank = 0;
+  while (rank < S.size() && S(rank) > tol) ++rank;
+  basis = svd.matrixV().leftCols(rank);
+  J_inv.setZero(n, m);
+  double fro2 = 0;
+  for (int i = 0; i < rank; ++i) fro2 += 1.0 / (S(i) * S(i));
+  const double smin = S(S.size() - 1);
+  if (rank == 0 || fro2 * kSigmaDamp * kSigmaDamp <= 1.0 || smin >= kSigmaDamp) {
+    for (int i = 0; i < rank; ++i)
+      J_inv.noalias() += (svd.matrixV().col(i) / S(i)) * svd.matrixU().col(i).transpose();
+    return;
+  }
+  const double q = smin / kSigmaDamp, lambda2 = kLambdaMax * kLambdaMax * (1.0 - q * q);
+  for (int i = 0; i < S.size(); ++i)
+    J_inv.noalias() += (svd.matrixV().col(i) * (S(i) / (S(i) * S(i) + lambda2))) * svd.matrixU().col(i).transpose();
+  damped = true;
+}
+
+void LevelInverse::solve(const VecT& b, VecN& y) const {
+  if (exact) qr.solve(b, y);
+  else y.noalias() = J_inv * b;
 }
 
 int pinv(const MatTN& J, double tol, MatNT& J_pinv) {

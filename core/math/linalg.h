@@ -37,14 +37,27 @@ int rowSpaceBasis(const MatTN& J, double tol, MatNT& B);
 /// (almost always in the control loop), else the SVD.
 int taskRank(const MatTN& J, double tol);
 
-/// Singularity-robust generalised inverse used by the controller (3.10, 3.11): with `dls`
-/// the damped least-squares inverse with damping k; otherwise the pseudo-inverse, damped
-/// only below sigma_min = kSigmaDamp (lambda^2 = (1 - (sigma_min / kSigmaDamp)^2)
-/// kLambdaMax^2), so |J^#| stays below 1 / (2 kLambdaMax) instead of growing as
-/// 1 / sigma_min. Sets *damped when the damping acted. Returns rank(J) at tol.
+/// Singularity-robust generalised inverse of one task level, as the controller uses it
+/// (3.10, 3.11), with the orthonormal basis of J's row space that its projector needs, all
+/// from one factorisation. With `dls` the damped least-squares inverse with damping k.
+/// Otherwise the pseudo-inverse, damped only below sigma_min = kSigmaDamp with
+/// lambda^2 = (1 - (sigma_min / kSigmaDamp)^2) kLambdaMax^2, so |J^#| stays below
+/// 1 / (2 kLambdaMax) instead of growing as 1 / sigma_min. The thin QR serves whenever it
+/// certifies full row rank (sigma_min from the m x m R when the cheap |R^-1|_F test cannot
+/// rule damping out); one SVD serves the rest.
 constexpr double kSigmaDamp = 0.04;  // m (or rad) per rad
 constexpr double kLambdaMax = 0.05;
-int robustInverse(const MatTN& J, bool dls, double k, double tol, MatNT& J_inv, bool* damped);
+struct LevelInverse {
+  ThinQR qr;
+  bool exact = false;   ///< J^+ = Q R^-T, undamped: the level is met to round-off
+  bool damped = false;  ///< damping acted (always with dls)
+  int rank = 0;         ///< rank(J) at tol
+  MatNT J_inv;          ///< the inverse when !exact
+  MatNT basis;          ///< orthonormal basis of J's row space at tol (n x rank)
+  void compute(const MatTN& J, bool dls, double k, double tol);
+  /// y = J^# b.
+  void solve(const VecT& b, VecN& y) const;
+};
 
 /// Moore-Penrose pseudo-inverse J^+ (3.10) via SVD; singular values <= tol are treated as
 /// zero, so J^+ stays bounded at singularities. Returns rank(J).
