@@ -42,6 +42,25 @@ Mat3 fromRotationVector(const Vec3& rv) {
 
 }  // namespace
 
+// (5.16)-(5.17): the matrix the joint-limit velocities pass through below the absolute
+// level. P_X is that level's projector, I_free the identity on the joints SNS leaves free.
+// Joints raised by rule (5.14, whole non-redundant arms: P_IB, P_IA) take I's column; for
+// the joints the supervisor raises, B zeroes their part of P_X and C puts I's in its place,
+// on rows as printed (C + B P_X) or on columns as the text says (P_X B + C). For the block
+// of a whole arm the two coincide; for one joint of a redundant arm they do not.
+void supervisedProjector(const MatN& P_X, const MatN& I_free, const std::array<bool, kMaxDof>& by_rule,
+                         const std::array<bool, kMaxDof>& by_supervisor, LimitForm form, MatN& M) {
+  M = P_X;
+  const int n = static_cast<int>(P_X.rows());
+  for (int i = 0; i < n; ++i)
+    if (by_rule[i]) M.col(i) = I_free.col(i);
+  for (int i = 0; i < n; ++i) {
+    if (!by_supervisor[i] || by_rule[i]) continue;
+    if (form == LimitForm::Rows) M.row(i) = I_free.row(i);
+    else M.col(i) = I_free.col(i);
+  }
+}
+
 Controller::Controller(const Scene& scene, const double* q_init) {
   scene_ = scene;
   arms_ = static_cast<int>(scene.arms.size());
@@ -276,16 +295,20 @@ void Controller::buildLevels(const ControlInput& in, StepReport& out) {
             const int i = (cj.arm ? nA_ : 0) + cj.joint;
             const double q = in.q[i];
             const double a_lo = q - cj.limit_lower, a_hi = cj.limit_upper - q;
-            double w = 0, qT = q;
+            double w = 0, qT = q, alpha = a_lo, beta = 0;
             if (a_lo <= a_hi) {
-              w = activation(a_lo, cj.threshold_lower - cj.limit_lower);
+              beta = cj.threshold_lower - cj.limit_lower;
               qT = cj.threshold_lower;
             } else {
-              w = activation(a_hi, cj.limit_upper - cj.threshold_upper);
+              alpha = a_hi;
+              beta = cj.limit_upper - cj.threshold_upper;
               qT = cj.threshold_upper;
             }
+            w = activation(alpha, beta);
             out.w(i) = w;
-            out.critical[i] = w > 0;
+            // Critical by the definition (alpha < beta, 5.2.1), not by w > 0: just inside
+            // the threshold (5.11) rounds to exactly 0 in double precision.
+            out.critical[i] = alpha < beta;
             const double v = cj.h * w * (qT - q);
             out.dq_limits(i) += v;
             lv.v_jl(i) += v;
@@ -355,6 +378,7 @@ void Controller::updateSupervisor(StepReport& out) {
   // Which critical joints may pass the absolute level at its own priority (identity
   // column) instead of through its null space (5.14, 5.16, 5.17).
   limit_raised_.fill(false);
+  raised_now_.fill(false);
   if (jl_level_ < 0) return;
   const TaskSpec* jl = scene_.findTask(TaskType::JointLimits);
   const LimitRule rule = jl ? jl->rule : LimitRule::Auto;
@@ -377,19 +401,18 @@ void Controller::updateSupervisor(StepReport& out) {
     for (int i = 0; i < n_; ++i) out.raised[i] = limit_raised_[i] && out.critical[i];
     return;
   }
-  // Record the order in which joints become critical (Fig. 5.21).
+  // Detection order of critical joints (Fig. 5.21): the last detected is the one raised.
+  // Instant (5.17 as printed): n_X counts the joints critical now, so a joint's place
+  // ends with its critical episode. Sticky: the place is kept until hand-back frees it.
   for (int i = 0; i < n_; ++i) {
     if (out.critical[i] && detect_order_[i] == 0) detect_order_[i] = ++detect_counter_;
-    if (!out.critical[i] && ctl.hand_back && detect_order_[i] != 0) {
-      detect_order_[i] = 0;  // extension: a joint no longer critical hands back its priority
-      raised_[i] = false;
-    }
+    if (out.critical[i] || detect_order_[i] == 0) continue;
+    if (ctl.budget == Budget::Instant || ctl.hand_back) detect_order_[i] = 0;
+    if (ctl.hand_back) raised_[i] = false;  // extension: priority handed back as well
   }
   // Budget of redundancy: rank(P_X) per arm (thesis), or what the levels leave (coupled).
   std::array<int, 2> budget{out.arm[0].dr, arms_ > 1 ? out.arm[1].dr : 0};
   int coupled = out.dr_coupled;
-  // Joints already projected keep their place; newly critical ones are raised when the
-  // arm has more critical joints than redundant motions.
   std::array<int, kMaxDof> order{};
   int cnt = 0;
   for (int i = 0; i < n_; ++i)
@@ -404,22 +427,16 @@ void Controller::updateSupervisor(StepReport& out) {
     // step in detection order, so it returns to the null space when redundancy frees up.
     if (raised_[i] && !ctl.hand_back) continue;
     raised_[i] = false;
-    bool fits;
-    if (ctl.redundancy == Redundancy::PerArm) fits = budget[a] > 0;
-    else fits = coupled > 0;
-    if (fits) {
-      if (ctl.redundancy == Redundancy::PerArm) --budget[a];
-      else --coupled;
-    } else {
-      raised_[i] = true;
-    }
+    int& left = ctl.redundancy == Redundancy::PerArm ? budget[a] : coupled;
+    if (left > 0) --left;
+    else raised_[i] = true;
   }
   for (int i = 0; i < n_; ++i) {
-    if (raised_[i]) limit_raised_[i] = true;
-    out.raised[i] = limit_raised_[i] && out.critical[i];
-  }
-  for (int i = 0; i < n_; ++i)
+    // B and C act on the critical joints' entries only (5.16).
+    raised_now_[i] = raised_[i] && !limit_raised_[i] && out.critical[i];
+    out.raised[i] = (limit_raised_[i] || raised_[i]) && out.critical[i];
     if (raised_[i] && out.critical[i]) out.degraded |= kSupervisorRaised;
+  }
 }
 
 
@@ -433,7 +450,10 @@ void Controller::armRedundancy(StepReport& out) const {
     taskRows(space_, chain_[a].J, scene_.arms[a].orientation_specified, Jt, 0, na);
     ar.n = na;
     ar.task_rows = static_cast<int>(Jt.rows());
-    ar.dr = na - taskRank(Jt, scene_.controller.rank_tolerance);
+    MatNT B;  // P_X = I - B B^T, B an orthonormal basis of J_X's row space
+    ar.dr = na - rowSpaceBasis(Jt, scene_.controller.rank_tolerance, B);
+    ar.P_diag.resize(na);
+    for (int j = 0; j < na; ++j) ar.P_diag(j) = 1.0 - B.row(j).squaredNorm();
   }
 }
 
@@ -478,20 +498,27 @@ void Controller::projectStrict(int cols, VecN& u) const {
   if (cols) u.noalias() -= Qaug_.leftCols(cols) * (Qaug_.leftCols(cols).transpose() * u);
 }
 
-// (5.16), C + P B: the joint-limit level right below the absolute level passes the absolute
-// level's projector, except the raised joints (limit_raised_), which take the projector in
-// force before the absolute level (the identity rule of (5.14) and the supervisor's choice).
+// (5.16): the joint-limit level right below the absolute level passes the absolute level's
+// projector P_X as supervisedProjector combines it with the identity for the raised joints
+// (rule 5.14, supervisor 5.17); the levels above still bound the result (the caller applies
+// them). The n x n matrices are formed only for this level.
 bool Controller::limitBelowAbsolute(int k) const {
   return lv_[k].jl && k == jl_level_ && abs_level_ >= 0 && k == abs_level_ + 1;
 }
-void Controller::splitRaised(const VecN& v, VecN& v_nr, VecN& v_r) const {
-  v_nr = v;
-  v_r.setZero(n_);
-  for (int i = 0; i < n_; ++i)
-    if (limit_raised_[i]) {
-      v_r(i) = v(i);
-      v_nr(i) = 0;
-    }
+void Controller::limitCombination(const MatN& P_X, const VecN& v, VecN& out) const {
+  const MatN I_free = wmask_.asDiagonal();
+  MatN M;
+  supervisedProjector(P_X, I_free, limit_raised_, raised_now_, scene_.controller.limit_form, M);
+  out.noalias() = M * v;
+}
+void Controller::successiveProjector(int k, MatN& P) const {
+  P = wmask_.asDiagonal();
+  const MatNT& B = fa_[k].B;
+  if (lv_[k].task && B.cols()) P.noalias() -= B * B.transpose();
+}
+void Controller::strictProjector(int cols, MatN& P) const {
+  P = wmask_.asDiagonal();
+  if (cols) P.noalias() -= Qaug_.leftCols(cols) * Qaug_.leftCols(cols).transpose();
 }
 
 void Controller::terms(const std::array<bool, kMaxDof>& free, const VecN& dqN, SnsTerms& t) {
@@ -542,7 +569,7 @@ void Controller::termsSuccessive(const VecN& dqN, SnsTerms& t) {
   }
   const int C = L_ + 1;
   MatNC U = MatNC::Zero(n_, C);
-  VecN u(n_), y(n_), v_nr, v_r;
+  VecN u(n_), y(n_);
   VecT r;
   for (int k = L_ - 1; k >= 0; --k) {
     const TaskLevel& lv = lv_[k];
@@ -561,10 +588,11 @@ void Controller::termsSuccessive(const VecN& dqN, SnsTerms& t) {
       U.col(0) += y;
     }
     if (k == abs_level_ && jl_level_ == k + 1 && limitBelowAbsolute(k + 1)) {
-      // (5.16) in the successive form: P_abs for the projected joints, W for the raised.
-      splitRaised(lv_[k + 1].v_jl.cwiseProduct(wmask_), v_nr, v_r);
-      projectSuccessive(k, v_nr);
-      U.col(2 + k) += v_nr + v_r;
+      // (5.16) in the successive form: P_R (C + B P_AB) v, P_R applied by the levels above.
+      MatN P_abs;
+      successiveProjector(k, P_abs);
+      limitCombination(P_abs, lv_[k + 1].v_jl.cwiseProduct(wmask_), u);
+      U.col(2 + k) += u;
     }
   }
   t.c = dqN + U.col(0);
@@ -588,7 +616,7 @@ void Controller::termsStrict(const VecN& dqN, SnsTerms& t) {
   int cols = 0, cols_before_abs = 0;
   MatTN JP;
   MatNT B;
-  VecN y(n_), u(n_), v_nr, v_r;
+  VecN y(n_), u(n_);
   VecT r;
   for (int k = 0; k < L_; ++k) {
     const TaskLevel& lv = lv_[k];
@@ -627,12 +655,13 @@ void Controller::termsStrict(const VecN& dqN, SnsTerms& t) {
     }
     if (lv.jl) {
       if (limitBelowAbsolute(k)) {
-        // (5.16) in the strict form: P after the absolute level for the projected joints,
-        // the projector before it for the raised ones.
-        splitRaised(lv.v_jl.cwiseProduct(wmask_), v_nr, v_r);
-        projectStrict(cols, v_nr);
-        projectStrict(cols_before_abs, v_r);
-        D.col(1 + k) += v_nr + v_r;
+        // (5.16) in the strict form: M built on the projector after the absolute level,
+        // bounded by the projector in force before it.
+        MatN P_X;
+        strictProjector(cols, P_X);
+        limitCombination(P_X, lv.v_jl.cwiseProduct(wmask_), u);
+        projectStrict(cols_before_abs, u);
+        D.col(1 + k) += u;
       } else {
         u = lv.v_jl.cwiseProduct(wmask_);
         projectStrict(cols, u);
@@ -651,7 +680,7 @@ void Controller::termsStrict(const VecN& dqN, SnsTerms& t) {
 // Per-level contributions, task errors and null ranks, numerically with the step's scales.
 void Controller::teachSuccessive(StepReport& out) const {
   std::array<VecN, kMaxLevels> w;  // each level's own vector, inside its projector
-  VecN y(n_), v_nr, v_r;
+  VecN y(n_), v_nr;
   VecT r;
   for (int k = 0; k < L_; ++k) {
     const TaskLevel& lv = lv_[k];
@@ -670,11 +699,12 @@ void Controller::teachSuccessive(StepReport& out) const {
   for (int k = 0; k < L_; ++k) {
     VecN c = w[k];
     int top = k - 1;
-    if (limitBelowAbsolute(k)) {  // k = abs + 1: C + P B below the absolute level
-      splitRaised(s_[k] * lv_[k].v_jl.cwiseProduct(wmask_), v_nr, v_r);
-      c += v_nr;
+    if (limitBelowAbsolute(k)) {  // k = abs + 1: (5.16) below the absolute level
+      MatN P_abs;
+      successiveProjector(abs_level_, P_abs);
+      limitCombination(P_abs, s_[k] * lv_[k].v_jl.cwiseProduct(wmask_), v_nr);
       projectSuccessive(abs_level_, c);
-      c += v_r;
+      c += v_nr;
       top = abs_level_ - 1;
     }
     for (int j = top; j >= 0; --j) projectSuccessive(j, c);
@@ -686,9 +716,10 @@ void Controller::teachSuccessive(StepReport& out) const {
     if (lv_[k].task) projectSuccessive(k, u);
     u += w[k];
     if (k == abs_level_ && k + 1 < L_ && limitBelowAbsolute(k + 1)) {
-      splitRaised(s_[k + 1] * lv_[k + 1].v_jl.cwiseProduct(wmask_), v_nr, v_r);
-      projectSuccessive(k, v_nr);
-      u += v_nr + v_r;
+      MatN P_abs;
+      successiveProjector(k, P_abs);
+      limitCombination(P_abs, s_[k + 1] * lv_[k + 1].v_jl.cwiseProduct(wmask_), v_nr);
+      u += v_nr;
     }
     if (lv_[k].task) {
       const VecN dq_k = dqN_ + u;
@@ -709,7 +740,7 @@ void Controller::teachSuccessive(StepReport& out) const {
 }
 
 void Controller::teachStrict(StepReport& out) const {
-  VecN dq = dqN_, y(n_), u(n_), v_nr, v_r;
+  VecN dq = dqN_, y(n_), u(n_);
   VecT r;
   int free_count = 0;
   for (int i = 0; i < n_; ++i) free_count += free_[i];
@@ -731,10 +762,11 @@ void Controller::teachStrict(StepReport& out) const {
     }
     if (lv.jl) {
       if (limitBelowAbsolute(k)) {
-        splitRaised(s_[k] * lv.v_jl.cwiseProduct(wmask_), v_nr, v_r);
-        projectStrict(cols, v_nr);
-        projectStrict(cols_before_abs, v_r);
-        c += v_nr + v_r;
+        MatN P_X;
+        strictProjector(cols, P_X);
+        limitCombination(P_X, s_[k] * lv.v_jl.cwiseProduct(wmask_), u);
+        projectStrict(cols_before_abs, u);
+        c += u;
       } else {
         u = s_[k] * lv.v_jl.cwiseProduct(wmask_);
         projectStrict(cols, u);
@@ -781,7 +813,8 @@ void Controller::report(StepReport& out) const {
   else teachStrict(out);
   bool shared = false;  // (5.16): raised joints share the absolute level's priority
   if (abs_level_ >= 0 && abs_level_ + 1 < L_ && limitBelowAbsolute(abs_level_ + 1))
-    for (int i = 0; i < n_; ++i) shared |= limit_raised_[i] && lv_[abs_level_ + 1].v_jl(i) != 0;
+    for (int i = 0; i < n_; ++i)
+      shared |= (limit_raised_[i] || raised_now_[i]) && lv_[abs_level_ + 1].v_jl(i) != 0;
   for (int k = 0; k < L_; ++k) {
     LevelReport& r = out.level[k];
     r.exact = lv_[k].task && s_[k] > 0 && fa_[k].vel.rank == r.rows && fa_[k].vel.exact &&
