@@ -170,6 +170,7 @@ void Simulation::evaluate() {
   in.upper = &upper_;
   in.faulty = &faulty;
   in.world = world_.get();
+  in.report = report_on_;
   if (const TaskSpec* abs = scene_.findTask(TaskType::Absolute)) {
     evaluatePath(abs->path, t_, in.p_Ad, in.v_Ad);
   } else {
