@@ -4,8 +4,6 @@
 
 #include <QApplication>
 #include <QCommandLineParser>
-#include <QFileInfo>
-#include <QMessageBox>
 #include <QTimer>
 #include <cstdio>
 
@@ -36,14 +34,12 @@ int runGui(int argc, char** argv) {
   MainWindow w;
   const QStringList sz = cl.value(size).split('x');
   if (sz.size() == 2) w.resize(sz[0].toInt(), sz[1].toInt());
-  QString scene = cl.positionalArguments().value(0);
-  if (scene.isEmpty()) {
-    scene = MainWindow::scenesDir() + "/sandbox.json";
-    if (!QFileInfo::exists(scene) && !MainWindow::presetFiles().isEmpty()) scene = MainWindow::presetFiles().first();
-  }
+  const QString scene = cl.positionalArguments().value(0);
   w.show();
-  if (!scene.isEmpty()) w.openFile(scene);
-  if (!cl.isSet(shot)) w.offerRecovery();  // after a crash, offer the unsaved scene back
+  if (cl.isSet(shot))
+    w.openFile(scene.isEmpty() ? MainWindow::defaultScene() : scene);
+  else
+    w.start(scene);  // opens the scene, then offers back what a crash left unsaved
 
   if (cl.isSet(shot)) {
     const QString file = cl.value(shot);

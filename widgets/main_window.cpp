@@ -11,13 +11,14 @@
 #include <QFontMetrics>
 #include <QLabel>
 #include <QMenuBar>
+#include <QLocale>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QPainter>
 #include <QSaveFile>
 #include <QScrollArea>
 #include <QSettings>
 #include <QStackedWidget>
-#include <QStandardPaths>
 #include <QStatusBar>
 #include <QSvgGenerator>
 #include <QTimer>
@@ -30,12 +31,14 @@ namespace dal {
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   doc_ = new Document(this);
-  // Autosave for crash recovery; the file goes once the scene is saved, reloaded or closed.
+  // Autosave for crash recovery, to this window's own file; it goes once the scene is
+  // saved, reloaded or closed (loading touches no other window's file).
+  autosave_ = std::make_unique<Autosave>();
   auto* autosave = new QTimer(this);
   connect(autosave, &QTimer::timeout, this, [this]() { autosaveNow(); });
   autosave->start(3000);
   connect(doc_, &Document::fileChanged, this, [this]() {
-    if (!doc_->isModified()) QFile::remove(recoveryPath());
+    if (!doc_->isModified()) autosave_->remove();
   });
   runner_ = new SimRunner(doc_, this);
   view_ = new SceneView(doc_, runner_, this);
@@ -122,6 +125,19 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   QSettings st;
   restoreGeometry(st.value("window/geometry").toByteArray());
   updateTitle();
+}
+
+MainWindow::~MainWindow() = default;  // the autosave's lock goes, its file stays
+
+QString MainWindow::defaultScene() {
+  const QString sandbox = scenesDir() + "/sandbox.json";
+  if (QFileInfo::exists(sandbox) || presetFiles().isEmpty()) return sandbox;
+  return presetFiles().first();
+}
+
+void MainWindow::start(const QString& scene, bool ask) {
+  openFile(scene.isEmpty() ? defaultScene() : scene);
+  offerRecovery(ask);
 }
 
 QString MainWindow::scenesDir() {
@@ -275,18 +291,12 @@ void MainWindow::buildMenus() {
   updatePresetsMenu();
   recent_menu_ = file->addMenu(tr("Open &recent"));
   updateRecentMenu();
-  file->addAction(tr("&Save"), QKeySequence::Save, this, [this] {
-    if (doc_->filePath().isEmpty()) {
-      const QString f = QFileDialog::getSaveFileName(this, tr("Save scene"), QString(), tr("Scenes (*.json)"));
-      if (!f.isEmpty()) saveFile(f);
-    } else {
-      saveFile(doc_->filePath());
-    }
-  });
-  file->addAction(tr("Save &as..."), QKeySequence::SaveAs, this, [this] {
-    const QString f = QFileDialog::getSaveFileName(this, tr("Save scene"), doc_->filePath(), tr("Scenes (*.json)"));
-    if (!f.isEmpty()) saveFile(f);
-  });
+  file->addAction(tr("&Save"), QKeySequence::Save, this, [this] { saveOrAsk(false); });
+  // The platform's Save As binding is empty outside KDE/GNOME themes (plain X11, Xvfb):
+  // Ctrl+Shift+S then, so that the menu shows it everywhere.
+  QList<QKeySequence> saveAsKeys = QKeySequence::keyBindings(QKeySequence::SaveAs);
+  if (saveAsKeys.isEmpty()) saveAsKeys << QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S);
+  file->addAction(tr("Save &as..."), this, [this] { saveOrAsk(true); })->setShortcuts(saveAsKeys);
   file->addSeparator();
   file->addAction(tr("Export scene &image..."), this, [this] {
     const QString f = QFileDialog::getSaveFileName(this, tr("Export scene"), "scene.png", tr("PNG (*.png);;SVG (*.svg)"));
@@ -450,12 +460,25 @@ void MainWindow::updateTitle() {
   setWindowTitle(QString("%1%2 - DualArmLab").arg(name, doc_->isModified() ? "*" : ""));
 }
 
+bool MainWindow::saveOrAsk(bool choose) {
+  if (!choose && !doc_->filePath().isEmpty()) return saveFile(doc_->filePath());
+  const QString f = QFileDialog::getSaveFileName(this, tr("Save scene"), doc_->filePath(), tr("Scenes (*.json)"));
+  return !f.isEmpty() && saveFile(f);
+}
+
 bool MainWindow::confirmDiscard() {
   if (!doc_->isModified() || !isVisible()) return true;
-  const auto b = QMessageBox::question(this, tr("Unsaved changes"),
-                                       tr("The scene has unsaved edits. Discard them?"),
-                                       QMessageBox::Discard | QMessageBox::Cancel);
-  return b == QMessageBox::Discard;
+  QMessageBox box(QMessageBox::Warning, tr("Unsaved changes"), tr("The scene has unsaved edits."),
+                  QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, this);
+  box.setInformativeText(tr("Save them before going on?"));
+  // Return saves, Escape cancels: no single key throws the edits away.
+  box.setDefaultButton(QMessageBox::Save);
+  box.setEscapeButton(QMessageBox::Cancel);
+  switch (box.exec()) {
+    case QMessageBox::Save: return saveOrAsk(false);
+    case QMessageBox::Discard: return true;
+    default: return false;
+  }
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
@@ -464,16 +487,8 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     return;
   }
   QSettings().setValue("window/geometry", saveGeometry());
-  QFile::remove(recoveryPath());  // a deliberate close: nothing to recover
+  autosave_->remove();  // a deliberate close: nothing to recover
   e->accept();
-}
-
-QString MainWindow::recoveryPath() {
-  const QByteArray env = qgetenv("DAL_RECOVERY_FILE");
-  if (!env.isEmpty()) return QString::fromLocal8Bit(env);
-  const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation);
-  QDir().mkpath(dir);
-  return dir + "/recovery.json";
 }
 
 bool MainWindow::autosaveNow() {
@@ -484,36 +499,54 @@ bool MainWindow::autosaveNow() {
   } catch (const std::exception&) {
     return false;  // an edit the writer refuses is not worth a dialog every 3 s
   }
-  QSaveFile f(recoveryPath());
-  if (!f.open(QIODevice::WriteOnly)) return false;
-  f.write(text.data(), static_cast<qint64>(text.size()));
-  return f.commit();
+  return autosave_->write(text);
 }
 
-bool MainWindow::offerRecovery(bool ask) {
-  const QString path = recoveryPath();
-  if (!QFileInfo::exists(path)) return false;
-  if (ask && QMessageBox::question(this, tr("Recover scene"),
-                                   tr("DualArmLab did not close cleanly last time. Recover the "
-                                      "scene with its unsaved edits?"),
-                                   QMessageBox::Yes | QMessageBox::No) != QMessageBox::Yes) {
-    QFile::remove(path);
-    return false;
-  }
-  try {
-    const LoadResult r = loadScene(path.toStdString());
-    doc_->setScene(r.scene, QString());
+int MainWindow::offerRecovery(bool ask) {
+  int recovered = 0;
+  for (Autosave::Orphan& o : Autosave::claimOrphans()) {
+    LoadResult r;
+    try {
+      r = loadScene(o.path.toStdString());
+    } catch (const std::exception& e) {
+      // Kept, not deleted: the file may still be read by hand.
+      QMessageBox::warning(this, tr("Recover scene"),
+                           tr("The autosave %1 cannot be read: %2").arg(QDir::toNativeSeparators(o.path), e.what()));
+      continue;
+    }
+    if (ask) {
+      QMessageBox box(QMessageBox::Question, tr("Recover scene"),
+                      tr("DualArmLab did not close cleanly: the scene \"%1\" has unsaved edits "
+                         "(autosaved %2). Recover them?")
+                          .arg(QString::fromStdString(r.scene.name), QLocale().toString(o.saved, QLocale::ShortFormat)),
+                      QMessageBox::NoButton, this);
+      QPushButton* take = box.addButton(tr("Recover"), QMessageBox::AcceptRole);
+      QPushButton* drop = box.addButton(tr("Discard"), QMessageBox::DestructiveRole);
+      QPushButton* later = box.addButton(tr("Keep for later"), QMessageBox::RejectRole);
+      box.setDefaultButton(take);
+      box.setEscapeButton(later);
+      box.exec();
+      if (box.clickedButton() == drop) o.discard();
+      if (box.clickedButton() != take) continue;  // "later": the lock goes, the file stays
+    }
+    // This window takes the first one when it holds nothing unsaved; others get their own.
+    MainWindow* w = this;
+    if (doc_->isModified()) {
+      w = new MainWindow;
+      w->setAttribute(Qt::WA_DeleteOnClose);
+      w->resize(size());
+      w->show();
+    }
+    w->doc_->setScene(r.scene, QString());
     // Left unsaved on purpose (the user chooses where it goes): closing asks, autosave goes on.
-    doc_->edit(r.scene, Document::Everything, tr("recover unsaved scene"));
-    autosaveNow();
-    statusBar()->showMessage(tr("Recovered the unsaved scene; save it to keep it"), 8000);
-    return true;
-  } catch (const std::exception& e) {
-    QMessageBox::warning(this, tr("Recover scene"),
-                         tr("The recovery file %1 cannot be read: %2").arg(path, e.what()));
-    QFile::remove(path);
-    return false;
+    w->doc_->edit(r.scene, Document::Everything, tr("recover unsaved scene"));
+    // The window's own autosave holds the edits before the orphan goes.
+    if (!w->autosaveNow()) continue;
+    o.discard();
+    w->statusBar()->showMessage(tr("Recovered the unsaved scene; save it to keep it"), 8000);
+    ++recovered;
   }
+  return recovered;
 }
 
 }  // namespace dal

@@ -2,7 +2,9 @@
 // Main window: the scene view in the centre, docks for the task stack, controller, faults,
 // null space, plots and lesson; menus for files, presets, simulation and view.
 #include <QMainWindow>
+#include <memory>
 
+#include "widgets/autosave.h"
 #include "widgets/document.h"
 #include "widgets/export_dialog.h"
 #include "widgets/panels.h"
@@ -22,6 +24,14 @@ class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
   explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  /// What `main` does once the window is shown: opens `scene` (none: the default preset,
+  /// see defaultScene()), then offers every orphaned autosave (offerRecovery). The order
+  /// matters no more: each window's autosave is its own file.
+  void start(const QString& scene, bool ask = true);
+  /// scenes/sandbox.json, or the first preset when there is none.
+  static QString defaultScene();
 
   /// Opens a scene file; on failure shows a dialog naming the file and the problem, keeps
   /// the current scene and returns false (error text in *error if given).
@@ -59,13 +69,17 @@ class MainWindow : public QMainWindow {
   LessonPanel* lesson() { return lesson_; }
 
   /// Crash recovery: while the scene has unsaved edits it is written every few seconds to
-  /// recoveryPath() (atomically); a clean save, load or close removes the file.
-  static QString recoveryPath();
-  /// Writes the recovery file now if the scene has unsaved edits; true if written.
+  /// this window's own autosave file (atomically, locked); a clean save, load or close
+  /// removes it. A window destroyed without a clean close leaves it for the next start.
+  QString recoveryPath() const { return autosave_->path(); }
+  /// Writes the autosave now if the scene has unsaved edits; true if written.
   bool autosaveNow();
-  /// If a recovery file from an earlier session exists, offers it (ask = false: takes it
-  /// without asking, for tests) and opens it as an unsaved scene. True if recovered.
-  bool offerRecovery(bool ask = true);
+  /// Offers back each autosave no live window holds, one question each (Recover is the
+  /// default; Discard deletes it; Escape keeps it for the next start). The first recovered
+  /// scene replaces this window's scene if that has no unsaved edits, each further one
+  /// opens in a window of its own. ask = false takes them all without asking (tests).
+  /// Returns how many were recovered.
+  int offerRecovery(bool ask = true);
 
   /// Label/zoom scale for projectors (Ctrl+plus / Ctrl+minus).
   void setUiScale(double s);
@@ -84,10 +98,16 @@ class MainWindow : public QMainWindow {
   void updateRecentMenu();
   void updatePresetsMenu();
   void updateTitle();
+  /// Before the scene is replaced or the window closes: true if there are no unsaved
+  /// edits or the user saved them or chose Discard; Save is the default button (Return
+  /// never discards), Escape cancels.
   bool confirmDiscard();
+  /// Save; to a chosen file when the scene has none. False if cancelled or it failed.
+  bool saveOrAsk(bool choose);
   void fitFrameLabel();
 
   Document* doc_;
+  std::unique_ptr<Autosave> autosave_;
   SimRunner* runner_;
   SceneView* view_;
   View3D* view3d_;

@@ -11,7 +11,7 @@ function(dal_add_widget_test name)
              COMMAND ${DAL_XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:widgets_${name}>)
     # Keep the tests' autosaves out of the user's own recovery file.
     set_tests_properties(widgets_${name} PROPERTIES LABELS widgets TIMEOUT 600
-                         ENVIRONMENT "DAL_RECOVERY_FILE=${CMAKE_CURRENT_BINARY_DIR}/recovery_${name}.json")
+                         ENVIRONMENT "DAL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery_${name}")
   endif()
 endfunction()
 
