@@ -52,17 +52,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(view3d_, &View3D::frameDrawn, this, &MainWindow::frameDrawn);
   base_font_pt_ = QApplication::font().pointSizeF() > 0 ? QApplication::font().pointSizeF() : 9;
 
-  auto dock = [this](const QString& title, QWidget* w, Qt::DockWidgetArea area, bool scroll = false) {
+  // Every dock scrolls: its content's minimum size (larger with the text scale) then bounds
+  // the scroll area's, not the window's, which must fit 1024x600 at 1x and 1280x720 at the
+  // largest text (issue 18).
+  auto dock = [this](const QString& title, QWidget* w, Qt::DockWidgetArea area) {
     auto* d = new QDockWidget(title, this);
     d->setObjectName(title);
-    if (scroll) {
-      auto* sa = new QScrollArea(d);
-      sa->setWidget(w);
-      sa->setWidgetResizable(true);
-      d->setWidget(sa);
-    } else {
-      d->setWidget(w);
-    }
+    auto* sa = new QScrollArea(d);
+    sa->setWidget(w);
+    sa->setWidgetResizable(true);
+    sa->setFrameShape(QFrame::NoFrame);
+    d->setWidget(sa);
     addDockWidget(area, d);
     return d;
   };
@@ -74,12 +74,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   lesson_ = new LessonPanel(doc_);
   replay_ = new ReplayPanel(view3d_);
   auto* dTasks = dock(tr("Task stack"), tasks_, Qt::LeftDockWidgetArea);
-  auto* dCtl = dock(tr("Controller"), controller_, Qt::LeftDockWidgetArea, true);
-  auto* dFault = dock(tr("Faults"), faults_, Qt::LeftDockWidgetArea, true);
+  auto* dCtl = dock(tr("Controller"), controller_, Qt::LeftDockWidgetArea);
+  auto* dFault = dock(tr("Faults"), faults_, Qt::LeftDockWidgetArea);
   auto* dNull = dock(tr("Null space"), null_, Qt::RightDockWidgetArea);
   auto* dLesson = dock(tr("Lesson"), lesson_, Qt::RightDockWidgetArea);
   auto* dPlots = dock(tr("Plots"), plots_, Qt::BottomDockWidgetArea);
-  auto* dReplay = dock(tr("Replay"), replay_, Qt::RightDockWidgetArea, true);  // scrolls: fits 800 px
+  auto* dReplay = dock(tr("Replay"), replay_, Qt::RightDockWidgetArea);
   tabifyDockWidget(dCtl, dFault);
   dCtl->raise();
   tabifyDockWidget(dNull, dLesson);
@@ -91,6 +91,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   frame_label_ = new QLabel(this);
   fitFrameLabel();
   status_label_ = new QLabel(this);
+  // A long message is cut, never widens the window.
+  status_label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  status_label_->setMinimumWidth(1);
   statusBar()->addWidget(status_label_, 1);
   statusBar()->addPermanentWidget(frame_label_);
   connect(view_, &SceneView::status, status_label_, &QLabel::setText);
@@ -269,13 +272,43 @@ ExportDialog* MainWindow::openExportDialog(bool exec) {
 }
 
 void MainWindow::setUiScale(double s) {
+  const double before = ui_scale_;
   ui_scale_ = std::clamp(s, 0.6, 3.0);
+  // Larger text widens the docks' contents and so the docks; back at 1x they return to
+  // the sizes they had there (and the window to its size, if the text grew it).
+  if (before == 1 && ui_scale_ != 1) {
+    normal_docks_.clear();
+    for (QDockWidget* d : findChildren<QDockWidget*>())
+      if (d->isVisible() && !d->isFloating()) normal_docks_.push_back({d, d->size()});
+    normal_window_ = size();
+  }
   QFont f = QApplication::font();
   f.setPointSizeF(base_font_pt_ * ui_scale_);
   QApplication::setFont(f);
   fitFrameLabel();
   view_->setFontScale(ui_scale_);
   view3d_->setFontScale(ui_scale_);
+  if (ui_scale_ == 1 && !normal_docks_.empty()) restoreNormalDocks();
+}
+
+void MainWindow::restoreNormalDocks() {
+  // After the font change has been laid out (the new minimum sizes are known).
+  QTimer::singleShot(0, this, [this] {
+    if (ui_scale_ != 1) return;
+    if (!(windowState() & (Qt::WindowMaximized | Qt::WindowFullScreen)) && size() != normal_window_)
+      resize(normal_window_);
+    QList<QDockWidget*> h, v;
+    QList<int> w, ht;
+    for (const auto& [d, sz] : normal_docks_) {
+      if (!d || !d->isVisible()) continue;
+      const Qt::DockWidgetArea a = dockWidgetArea(d);
+      if (a == Qt::LeftDockWidgetArea || a == Qt::RightDockWidgetArea) h << d, w << sz.width();
+      else v << d, ht << sz.height();
+    }
+    resizeDocks(h, w, Qt::Horizontal);
+    resizeDocks(v, ht, Qt::Vertical);
+    normal_docks_.clear();
+  });
 }
 
 void MainWindow::buildMenus() {

@@ -2,6 +2,8 @@
 // Main window: the scene view in the centre, docks for the task stack, controller, faults,
 // null space, plots and lesson; menus for files, presets, simulation and view.
 #include <QMainWindow>
+#include <QPointer>
+#include <vector>
 #include <memory>
 
 #include "widgets/autosave.h"
@@ -14,6 +16,7 @@
 #include "widgets/sim_runner.h"
 #include "widgets/view3d.h"
 
+class QDockWidget;
 class QLabel;
 class QMenu;
 class QStackedWidget;
@@ -105,6 +108,7 @@ class MainWindow : public QMainWindow {
   /// Save; to a chosen file when the scene has none. False if cancelled or it failed.
   bool saveOrAsk(bool choose);
   void fitFrameLabel();
+  void restoreNormalDocks();
 
   Document* doc_;
   std::unique_ptr<Autosave> autosave_;
@@ -124,6 +128,9 @@ class MainWindow : public QMainWindow {
   QLabel *frame_label_, *status_label_;
   QAction* play_action_ = nullptr;
   double ui_scale_ = 1;
+  /// Dock and window sizes at 1x text, taken when the text grows; Ctrl+0 puts them back.
+  std::vector<std::pair<QPointer<QDockWidget>, QSize>> normal_docks_;
+  QSize normal_window_;
   double base_font_pt_ = 9;
 };
 
