@@ -1,6 +1,7 @@
 // GUI input soak: a seeded random stream of real input events (QTest mouse and key events,
 // wheel events sent to the GL surfaces) over every preset, 2D and 3D, for
 // DAL_SOAK_SECONDS (default 60; the README's hour is 3600) with DAL_SOAK_SEED (default 1).
+// Each preset gets seconds / presets, between 2 and 30 s, in turn until the time is up.
 // Drags, clicks and double-clicks anywhere in the window, wheel turns, right-clicks (and a
 // random entry of the menu that opens), the window's shortcuts, digits typed into whatever
 // has focus, Tab, preset switches; modal dialogs and popups that open are answered (Escape /
@@ -289,12 +290,15 @@ class SoakGui : public QObject {
     Soak soak(w, seed);
     QElapsedTimer clock;
     clock.start();
-    const double per_preset = std::max(2.0, seconds / presets.size());
+    // 2 to 30 s a preset: a minute visits each once, an hour cycles through all about 5 times
+    // (so memory is compared cycle to cycle).
+    const double per_preset = std::clamp(seconds / presets.size(), 2.0, 30.0);
     long long bursts = 0, checked_steps = 0, exact_steps = 0;
     double max_latency_ms = 0, max_e_exact = 0, max_ratio = 0;
     int cycle = 0;
     std::printf("soak: %.0f s, seed %u, %d presets, %d events a burst, RSS after warm-up %.1f MB\n", seconds, seed,
                 static_cast<int>(presets.size()), burst_events, rss0);
+    std::fflush(stdout);
     for (int i = 0; clock.elapsed() < seconds * 1000; ++i) {
       const QString& preset = presets[i % presets.size()];
       if (i % presets.size() == 0 && i > 0) {
