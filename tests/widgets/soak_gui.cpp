@@ -14,7 +14,8 @@
 //    joint-to-tool distances plus the tools' distance (the curvature of the relative pose in
 //    q is bounded by these lever arms), plus 1 um of round-off;
 //  - memory stays flat: resident memory at the end is within 64 MB + 25 % of what it was
-//    after a first warm-up pass over every preset.
+//    at the end of the first full cycle (after a warm-up pass over every preset when the
+//    run is shorter than one cycle).
 // Figures are printed (events, dialogs, steps checked, latency, RSS) and asserted only as
 // above. Presets are copied to a temporary directory first, so a Ctrl+S saves the copy.
 #include <QDialog>
@@ -286,6 +287,7 @@ class SoakGui : public QObject {
       QTest::qWait(30);
     }
     const double rss0 = residentMB();
+    double rss_cycle1 = 0;
     double rss_max = rss0;
     Soak soak(w, seed);
     QElapsedTimer clock;
@@ -303,6 +305,7 @@ class SoakGui : public QObject {
       const QString& preset = presets[i % presets.size()];
       if (i % presets.size() == 0 && i > 0) {
         ++cycle;
+        if (cycle == 1) rss_cycle1 = residentMB();
         std::printf("soak: cycle %d at %.0f s: RSS %.1f MB, %d events, %lld exact steps checked\n", cycle,
                     clock.elapsed() / 1000.0, residentMB(), soak.events, exact_steps);
         std::fflush(stdout);
@@ -374,8 +377,12 @@ class SoakGui : public QObject {
                 checked_steps, exact_steps, max_e_exact, max_ratio);
     std::printf("soak: longest answer %.1f ms; RSS %.1f MB after warm-up, %.1f MB max, %.1f MB at the end\n",
                 max_latency_ms, rss0, rss_max, rss1);
-    QVERIFY2(rss1 <= rss0 * 1.25 + 64,
-             qPrintable(QString("memory grew from %1 MB to %2 MB").arg(rss0).arg(rss1)));
+    // Each preset's recorded run (SimRunner::kRecordLimit samples) and caches reach their
+    // high-water mark during the first full cycle; after it, memory must stay flat.
+    const double base = cycle >= 1 ? rss_cycle1 : rss0;
+    std::printf("soak: memory baseline %.1f MB (%s)\n", base, cycle >= 1 ? "end of the first cycle" : "after warm-up");
+    QVERIFY2(rss1 <= base * 1.25 + 64,
+             qPrintable(QString("memory grew from %1 MB to %2 MB").arg(base).arg(rss1)));
   }
 };
 
