@@ -53,6 +53,26 @@ class TestSupervisorControls : public QObject {
              qPrintable(p.supervisor()->toolTip()));
     QVERIFY(d.undoStack()->count() == 0);  // showing a scene is not an edit
   }
+
+  // Issue 13: the strict form is not the thesis's; the hierarchy control and the strict
+  // scenes' notes say whose it is.
+  void strictFormIsNamedSicilianoSlotine() {
+    Document d;
+    d.load(preset("obstacle_wheelchair_recursive"));
+    ControllerPanel p(&d);
+    const QComboBox* hierarchy = nullptr;
+    for (const QComboBox* c : p.findChildren<QComboBox*>())
+      if (c->findText("Recursive", Qt::MatchContains) >= 0) hierarchy = c;
+    QVERIFY(hierarchy);
+    QVERIFY2(hierarchy->toolTip().contains("Siciliano-Slotine") &&
+                 hierarchy->toolTip().contains("not the thesis"),
+             qPrintable(hierarchy->toolTip()));
+    for (const char* name : {"obstacle_wheelchair_recursive", "joint_limits_case_III_recursive"}) {
+      QFile f(preset(name));
+      QVERIFY(f.open(QIODevice::ReadOnly));
+      QVERIFY2(f.readAll().contains("Siciliano-Slotine"), name);
+    }
+  }
 };
 
 QTEST_MAIN(TestSupervisorControls)
