@@ -468,6 +468,9 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
   redundancy_ = new QLabel(this);
   redundancy_->setWordWrap(true);
   redundancy_->setToolTip(tr("dr = rank P_X of each arm (5.15) and the coupled redundancy n - rank[J_R; J_A]"));
+  // Room for its longest text, so a text that wraps differently does not re-lay out the dock
+  // (and repaint the bars) at every panel tick.
+  redundancy_->setMinimumHeight(redundancy_->fontMetrics().lineSpacing() * 3);
   lay->addWidget(redundancy_);
   auto* row = new QHBoxLayout;
   direction_ = new QSpinBox(this);
