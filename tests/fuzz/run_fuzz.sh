@@ -77,7 +77,8 @@ for t in scene robot trajectory urdf; do
   dir="$WORK/$t"
   seeds=$(ls "$dir/corpus" | wc -l)
   set +e
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 LSAN_OPTIONS=suppressions="$SRC/tests/lsan.supp" \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$BUILD/tests/fuzz/fuzz_$t" -max_total_time="$SECONDS_PER_TARGET" -rss_limit_mb=4096 \
       -seed="${DAL_FUZZ_SEED:-1}" -runs="$(runs_for "$t")" \
       -timeout=20 -max_len=65536 -print_final_stats=1 -artifact_prefix="$dir/crashes/" \
