@@ -54,7 +54,11 @@ double residentMB() {
 }
 
 // True if the relative task is enabled and alone at the smallest priority number.
+// The grasp bound below holds only for the exact relative Jacobian: with psi of (4.8)
+// approximated by the identity, J_R misses S(P_R) R^T J_oA and the grasp drifts at first
+// order by design (obstacle_wheelchair_identity_wrench shows that drift).
 bool relativeOnTop(const Scene& s) {
+  if (s.controller.wrench != Wrench::Exact) return false;
   int best = 1 << 30, rel = -1, at_best = 0;
   for (const TaskSpec& t : s.tasks)
     if (t.enabled) best = std::min(best, t.priority);
