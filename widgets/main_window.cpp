@@ -18,8 +18,11 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFontMetrics>
+#include <QInputDialog>
+#include <QPushButton>
 #include <QLabel>
 #include <QMenuBar>
+#include <QLocale>
 #include <QMessageBox>
 #include <QPainter>
 #include <QSaveFile>
@@ -27,7 +30,6 @@
 #include <QScrollArea>
 #include <QSettings>
 #include <QStackedWidget>
-#include <QStandardPaths>
 #include <QStatusBar>
 #include <QSvgGenerator>
 #include <QTimer>
@@ -35,6 +37,7 @@
 #include <QUndoStack>
 
 #include "core/io/scene_io.h"
+#include "core/io/urdf_io.h"
 
 namespace dal {
 
@@ -91,12 +94,14 @@ bool MainWindow::eventFilter(QObject* o, QEvent* e) {
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   doc_ = new Document(this);
-  // Autosave for crash recovery; the file goes once the scene is saved, reloaded or closed.
+  // Autosave for crash recovery, to this window's own file; it goes once the scene is
+  // saved, reloaded or closed (loading touches no other window's file).
+  autosave_ = std::make_unique<Autosave>();
   auto* autosave = new QTimer(this);
   connect(autosave, &QTimer::timeout, this, [this]() { autosaveNow(); });
   autosave->start(3000);
   connect(doc_, &Document::fileChanged, this, [this]() {
-    if (!doc_->isModified()) QFile::remove(recoveryPath());
+    if (!doc_->isModified()) autosave_->remove();
   });
   runner_ = new SimRunner(doc_, this);
   view_ = new SceneView(doc_, runner_, this);
@@ -111,17 +116,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   base_font_ = QApplication::font();
   base_font_pt_ = base_font_.pointSizeF() > 0 ? base_font_.pointSizeF() : 9;
 
-  auto dock = [this](const QString& title, QWidget* w, Qt::DockWidgetArea area, bool scroll = false) {
+  // Every dock scrolls: its content's minimum size (larger with the text scale) then bounds
+  // the scroll area's, not the window's, which must fit 1024x600 at 1x and 1280x720 at the
+  // largest text (issue 18).
+  auto dock = [this](const QString& title, QWidget* w, Qt::DockWidgetArea area) {
     auto* d = new QDockWidget(title, this);
     d->setObjectName(title);
-    if (scroll) {
-      auto* sa = new QScrollArea(d);
-      sa->setWidget(w);
-      sa->setWidgetResizable(true);
-      d->setWidget(sa);
-    } else {
-      d->setWidget(w);
-    }
+    auto* sa = new QScrollArea(d);
+    sa->setWidget(w);
+    sa->setWidgetResizable(true);
+    sa->setFrameShape(QFrame::NoFrame);
+    d->setWidget(sa);
     addDockWidget(area, d);
     return d;
   };
@@ -134,12 +139,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   joints_ = new JointTablePanel(doc_, runner_);
   replay_ = new ReplayPanel(view3d_);
   auto* dTasks = dock(tr("Task stack"), tasks_, Qt::LeftDockWidgetArea);
-  auto* dCtl = dock(tr("Controller"), controller_, Qt::LeftDockWidgetArea, true);
-  auto* dFault = dock(tr("Faults"), faults_, Qt::LeftDockWidgetArea, true);
+  auto* dCtl = dock(tr("Controller"), controller_, Qt::LeftDockWidgetArea);
+  auto* dFault = dock(tr("Faults"), faults_, Qt::LeftDockWidgetArea);
   auto* dNull = dock(tr("Null space"), null_, Qt::RightDockWidgetArea);
   auto* dLesson = dock(tr("Lesson"), lesson_, Qt::RightDockWidgetArea);
   auto* dPlots = dock(tr("Plots"), plots_, Qt::BottomDockWidgetArea);
-  auto* dReplay = dock(tr("Replay"), replay_, Qt::RightDockWidgetArea, true);  // scrolls: fits 800 px
+  auto* dReplay = dock(tr("Replay"), replay_, Qt::RightDockWidgetArea);
   auto* dJoints = dock(tr("Joints"), joints_, Qt::BottomDockWidgetArea);
   tabifyDockWidget(dPlots, dJoints);
   dPlots->raise();
@@ -154,6 +159,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   frame_label_ = new QLabel(this);
   fitFrameLabel();
   status_label_ = new QLabel(this);
+  // A long message is cut, never widens the window.
+  status_label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  status_label_->setMinimumWidth(1);
   statusBar()->addWidget(status_label_, 1);
   statusBar()->addPermanentWidget(frame_label_);
   connect(view_, &SceneView::status, status_label_, &QLabel::setText);
@@ -191,6 +199,19 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   updateTitle();
 }
 
+MainWindow::~MainWindow() = default;  // the autosave's lock goes, its file stays
+
+QString MainWindow::defaultScene() {
+  const QString sandbox = scenesDir() + "/sandbox.json";
+  if (QFileInfo::exists(sandbox) || presetFiles().isEmpty()) return sandbox;
+  return presetFiles().first();
+}
+
+void MainWindow::start(const QString& scene, bool ask) {
+  openFile(scene.isEmpty() ? defaultScene() : scene);
+  offerRecovery(ask);
+}
+
 QString MainWindow::scenesDir() {
   const QString beside = QCoreApplication::applicationDirPath() + "/scenes";
   if (QDir(beside).exists()) return beside;
@@ -216,6 +237,41 @@ bool MainWindow::openFile(const QString& path, QString* error) {
     QMessageBox::critical(this, tr("Cannot open scene"),
                           tr("Could not open %1:\n\n%2\n\nThe current scene is kept.").arg(QDir::toNativeSeparators(path), msg));
     return false;
+  }
+}
+
+// File > Import robot (URDF): the core builds the whole new scene first, so a bad file
+// changes nothing; the import is one undoable edit (or a new document for a new pair).
+void MainWindow::importRobot() {
+  const QString f = QFileDialog::getOpenFileName(this, tr("Import robot"), QString(), tr("URDF (*.urdf)"));
+  if (f.isEmpty()) return;
+  try {
+    const UrdfSummary sum = summarizeUrdf(f.toStdString());
+    UrdfChain chain;
+    if (sum.arm_tips.size() > 1) {
+      QStringList tips;
+      for (const auto& t : sum.arm_tips) tips << QString::fromStdString(t);
+      bool ok = false;
+      const QString tip = QInputDialog::getItem(this, tr("Import robot"), tr("%1 has several arms; tip link:")
+                                                .arg(QString::fromStdString(sum.robot)), tips, 0, false, &ok);
+      if (!ok) return;
+      chain.tip = tip.toStdString();
+    }
+    QMessageBox box(QMessageBox::Question, tr("Import robot"),
+                    tr("Use %1 as arm B of the current scene (a planar sub-chain in a planar scene), "
+                       "or make a new scene of two of them?").arg(QFileInfo(f).fileName()), QMessageBox::Cancel, this);
+    QPushButton* add = box.addButton(tr("Arm B of this scene"), QMessageBox::AcceptRole);
+    QPushButton* pair = box.addButton(tr("New two-arm scene"), QMessageBox::AcceptRole);
+    box.exec();
+    if (box.clickedButton() != add && box.clickedButton() != pair) return;
+    runner_->setPlaying(false);
+    const Scene s = sceneWithUrdfArm(doc_->scene(), f.toStdString(), chain, box.clickedButton() == pair);
+    if (box.clickedButton() == pair) doc_->setScene(s, QString());
+    else doc_->edit(s, Document::Everything, tr("import %1").arg(QFileInfo(f).fileName()));
+  } catch (const std::exception& e) {
+    QMessageBox::critical(this, tr("Cannot import robot"),
+                          tr("Could not import %1:\n\n%2\n\nThe scene is unchanged.")
+                              .arg(QDir::toNativeSeparators(f), QString::fromStdString(e.what())));
   }
 }
 
@@ -320,7 +376,16 @@ ExportDialog* MainWindow::openExportDialog(bool exec) {
 }
 
 void MainWindow::setUiScale(double s) {
+  const double before = ui_scale_;
   ui_scale_ = std::clamp(s, 0.6, 3.0);
+  // Larger text widens the docks' contents and so the docks; back at 1x they return to
+  // the sizes they had there (and the window to its size, if the text grew it).
+  if (before == 1 && ui_scale_ != 1) {
+    normal_docks_.clear();
+    for (QDockWidget* d : findChildren<QDockWidget*>())
+      if (d->isVisible() && !d->isFloating()) normal_docks_.push_back({d, d->size()});
+    normal_window_ = size();
+  }
   // Scale 1 is the font the window started with, exactly (a point size set on a font given
   // in pixels is not the same font, and the docks came back a few pixels off).
   QFont f = base_font_;
@@ -330,6 +395,27 @@ void MainWindow::setUiScale(double s) {
   view_->setFontScale(ui_scale_);
   view3d_->setFontScale(ui_scale_);
   plots_->setFontScale(ui_scale_);
+  if (ui_scale_ == 1 && !normal_docks_.empty()) restoreNormalDocks();
+}
+
+void MainWindow::restoreNormalDocks() {
+  // After the font change has been laid out (the new minimum sizes are known).
+  QTimer::singleShot(0, this, [this] {
+    if (ui_scale_ != 1) return;
+    if (!(windowState() & (Qt::WindowMaximized | Qt::WindowFullScreen)) && size() != normal_window_)
+      resize(normal_window_);
+    QList<QDockWidget*> h, v;
+    QList<int> w, ht;
+    for (const auto& [d, sz] : normal_docks_) {
+      if (!d || !d->isVisible()) continue;
+      const Qt::DockWidgetArea a = dockWidgetArea(d);
+      if (a == Qt::LeftDockWidgetArea || a == Qt::RightDockWidgetArea) h << d, w << sz.width();
+      else v << d, ht << sz.height();
+    }
+    resizeDocks(h, w, Qt::Horizontal);
+    resizeDocks(v, ht, Qt::Vertical);
+    normal_docks_.clear();
+  });
 }
 
 void MainWindow::setPresentation(bool on) {
@@ -407,18 +493,12 @@ void MainWindow::buildMenus() {
   updatePresetsMenu();
   recent_menu_ = file->addMenu(tr("Open &recent"));
   updateRecentMenu();
-  file->addAction(tr("&Save"), QKeySequence::Save, this, [this] {
-    if (doc_->filePath().isEmpty()) {
-      const QString f = QFileDialog::getSaveFileName(this, tr("Save scene"), QString(), tr("Scenes (*.json)"));
-      if (!f.isEmpty()) saveFile(f);
-    } else {
-      saveFile(doc_->filePath());
-    }
-  });
-  file->addAction(tr("Save &as..."), QKeySequence::SaveAs, this, [this] {
-    const QString f = QFileDialog::getSaveFileName(this, tr("Save scene"), doc_->filePath(), tr("Scenes (*.json)"));
-    if (!f.isEmpty()) saveFile(f);
-  });
+  file->addAction(tr("&Save"), QKeySequence::Save, this, [this] { saveOrAsk(false); });
+  // The platform's Save As binding is empty outside KDE/GNOME themes (plain X11, Xvfb):
+  // Ctrl+Shift+S then, so that the menu shows it everywhere.
+  QList<QKeySequence> saveAsKeys = QKeySequence::keyBindings(QKeySequence::SaveAs);
+  if (saveAsKeys.isEmpty()) saveAsKeys << QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S);
+  file->addAction(tr("Save &as..."), this, [this] { saveOrAsk(true); })->setShortcuts(saveAsKeys);
   file->addSeparator();
   file->addAction(tr("Export scene &image..."), this, [this] {
     const QString f = QFileDialog::getSaveFileName(this, tr("Export scene"), "scene.png", tr("PNG (*.png);;SVG (*.svg)"));
@@ -445,6 +525,7 @@ void MainWindow::buildMenus() {
       if (d->widget() == replay_) d->show(), d->raise();
     replay_->chooseFile();
   });
+  file->addAction(tr("&Import robot (URDF)..."), this, [this] { importRobot(); });
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
 
@@ -622,12 +703,25 @@ void MainWindow::updateTitle() {
   setWindowTitle(QString("%1%2 - DualArmLab").arg(name, doc_->isModified() ? "*" : ""));
 }
 
+bool MainWindow::saveOrAsk(bool choose) {
+  if (!choose && !doc_->filePath().isEmpty()) return saveFile(doc_->filePath());
+  const QString f = QFileDialog::getSaveFileName(this, tr("Save scene"), doc_->filePath(), tr("Scenes (*.json)"));
+  return !f.isEmpty() && saveFile(f);
+}
+
 bool MainWindow::confirmDiscard() {
   if (!doc_->isModified() || !isVisible()) return true;
-  const auto b = QMessageBox::question(this, tr("Unsaved changes"),
-                                       tr("The scene has unsaved edits. Discard them?"),
-                                       QMessageBox::Discard | QMessageBox::Cancel);
-  return b == QMessageBox::Discard;
+  QMessageBox box(QMessageBox::Warning, tr("Unsaved changes"), tr("The scene has unsaved edits."),
+                  QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, this);
+  box.setInformativeText(tr("Save them before going on?"));
+  // Return saves, Escape cancels: no single key throws the edits away.
+  box.setDefaultButton(QMessageBox::Save);
+  box.setEscapeButton(QMessageBox::Cancel);
+  switch (box.exec()) {
+    case QMessageBox::Save: return saveOrAsk(false);
+    case QMessageBox::Discard: return true;
+    default: return false;
+  }
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
@@ -636,16 +730,8 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     return;
   }
   QSettings().setValue("window/geometry", saveGeometry());
-  QFile::remove(recoveryPath());  // a deliberate close: nothing to recover
+  autosave_->remove();  // a deliberate close: nothing to recover
   e->accept();
-}
-
-QString MainWindow::recoveryPath() {
-  const QByteArray env = qgetenv("DAL_RECOVERY_FILE");
-  if (!env.isEmpty()) return QString::fromLocal8Bit(env);
-  const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation);
-  QDir().mkpath(dir);
-  return dir + "/recovery.json";
 }
 
 bool MainWindow::autosaveNow() {
@@ -656,36 +742,54 @@ bool MainWindow::autosaveNow() {
   } catch (const std::exception&) {
     return false;  // an edit the writer refuses is not worth a dialog every 3 s
   }
-  QSaveFile f(recoveryPath());
-  if (!f.open(QIODevice::WriteOnly)) return false;
-  f.write(text.data(), static_cast<qint64>(text.size()));
-  return f.commit();
+  return autosave_->write(text);
 }
 
-bool MainWindow::offerRecovery(bool ask) {
-  const QString path = recoveryPath();
-  if (!QFileInfo::exists(path)) return false;
-  if (ask && QMessageBox::question(this, tr("Recover scene"),
-                                   tr("DualArmLab did not close cleanly last time. Recover the "
-                                      "scene with its unsaved edits?"),
-                                   QMessageBox::Yes | QMessageBox::No) != QMessageBox::Yes) {
-    QFile::remove(path);
-    return false;
-  }
-  try {
-    const LoadResult r = loadScene(path.toStdString());
-    doc_->setScene(r.scene, QString());
+int MainWindow::offerRecovery(bool ask) {
+  int recovered = 0;
+  for (Autosave::Orphan& o : Autosave::claimOrphans()) {
+    LoadResult r;
+    try {
+      r = loadScene(o.path.toStdString());
+    } catch (const std::exception& e) {
+      // Kept, not deleted: the file may still be read by hand.
+      QMessageBox::warning(this, tr("Recover scene"),
+                           tr("The autosave %1 cannot be read: %2").arg(QDir::toNativeSeparators(o.path), e.what()));
+      continue;
+    }
+    if (ask) {
+      QMessageBox box(QMessageBox::Question, tr("Recover scene"),
+                      tr("DualArmLab did not close cleanly: the scene \"%1\" has unsaved edits "
+                         "(autosaved %2). Recover them?")
+                          .arg(QString::fromStdString(r.scene.name), QLocale().toString(o.saved, QLocale::ShortFormat)),
+                      QMessageBox::NoButton, this);
+      QPushButton* take = box.addButton(tr("Recover"), QMessageBox::AcceptRole);
+      QPushButton* drop = box.addButton(tr("Discard"), QMessageBox::DestructiveRole);
+      QPushButton* later = box.addButton(tr("Keep for later"), QMessageBox::RejectRole);
+      box.setDefaultButton(take);
+      box.setEscapeButton(later);
+      box.exec();
+      if (box.clickedButton() == drop) o.discard();
+      if (box.clickedButton() != take) continue;  // "later": the lock goes, the file stays
+    }
+    // This window takes the first one when it holds nothing unsaved; others get their own.
+    MainWindow* w = this;
+    if (doc_->isModified()) {
+      w = new MainWindow;
+      w->setAttribute(Qt::WA_DeleteOnClose);
+      w->resize(size());
+      w->show();
+    }
+    w->doc_->setScene(r.scene, QString());
     // Left unsaved on purpose (the user chooses where it goes): closing asks, autosave goes on.
-    doc_->edit(r.scene, Document::Everything, tr("recover unsaved scene"));
-    autosaveNow();
-    statusBar()->showMessage(tr("Recovered the unsaved scene; save it to keep it"), 8000);
-    return true;
-  } catch (const std::exception& e) {
-    QMessageBox::warning(this, tr("Recover scene"),
-                         tr("The recovery file %1 cannot be read: %2").arg(path, e.what()));
-    QFile::remove(path);
-    return false;
+    w->doc_->edit(r.scene, Document::Everything, tr("recover unsaved scene"));
+    // The window's own autosave holds the edits before the orphan goes.
+    if (!w->autosaveNow()) continue;
+    o.discard();
+    w->statusBar()->showMessage(tr("Recovered the unsaved scene; save it to keep it"), 8000);
+    ++recovered;
   }
+  return recovered;
 }
 
 }  // namespace dal

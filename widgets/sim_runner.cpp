@@ -123,6 +123,7 @@ void SimRunner::tick() {
     return;
   }
   if (end) {
+    sim_->finish();  // the state reached at T is the run's last sample, as headless
     playing_ = false;
     acc_ = 0;
     emit stepped();

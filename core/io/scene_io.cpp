@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <set>
@@ -11,7 +12,10 @@
 #include <utility>
 
 #include "core/io/atomic_file.h"
+#include "core/io/nesting.h"
 #include "core/io/robot_io.h"
+#include "core/io/urdf_io.h"
+#include "core/kinematics/planar_subchain.h"
 
 namespace dal {
 
@@ -239,7 +243,7 @@ Mat3 rotationFromRpy(const Vec3& rpy) {
 }
 
 bool looksLikePath(const std::string& robot) {
-  return robot.find('/') != std::string::npos ||
+  return robot.find('/') != std::string::npos || isUrdfPath(robot) ||
          (robot.size() > 5 && robot.compare(robot.size() - 5, 5, ".json") == 0);
 }
 
@@ -257,6 +261,65 @@ std::vector<JointOverride> readJointOverrides(Ctx& c, const json& v, const std::
     out.push_back(jo);
   }
   return out;
+}
+
+// A URDF arm: the chain ("chain": {"base", "tip"}) and optionally a planar sub-chain
+// ("planar": {"joints": [URDF joint names], "hold": {name: rad}}) with its hardware map.
+void readUrdfArm(Ctx& c, Obj& o, const std::string& where, ArmSpec& a) {
+  if (const json* v = o.opt("chain")) {
+    Obj ch(c, *v, o.at("chain"));
+    readString(c, ch, "base", a.urdf_base);
+    readString(c, ch, "tip", a.urdf_tip);
+    ch.finish();
+  }
+  const std::string file = std::filesystem::absolute(where).lexically_normal().string();
+  RobotModel full;
+  try {
+    full = importUrdf(file, {a.urdf_base, a.urdf_tip});
+  } catch (const Error& e) {
+    c.fail(o.at("robot"), ": " + std::string(e.what()));
+  }
+  const json* pv = o.opt("planar");
+  if (!pv) {
+    a.model = full;
+    return;
+  }
+  Obj pl(c, *pv, o.at("planar"));
+  auto jointIndex = [&](const std::string& name, const std::string& path) {
+    for (int k = 0; k < full.dof(); ++k)
+      if (full.joints[k].name == name) return k;
+    std::string list;
+    for (const auto& jt : full.joints) list += (list.empty() ? "" : ", ") + jt.name;
+    c.fail(path, ": \"" + name + "\" is not a joint of the chain (" + list + ")");
+  };
+  std::vector<int> S;
+  const json& js = readArray(c, pl.req("joints"), pl.at("joints"));
+  for (size_t k = 0; k < js.size(); ++k) {
+    const std::string name = readString(c, js[k], idx(pl.at("joints"), k));
+    S.push_back(jointIndex(name, idx(pl.at("joints"), k)));
+    a.planar_joints.push_back(name);
+  }
+  std::vector<double> hold = defaultHold(full);
+  if (const json* hv = pl.opt("hold")) {
+    if (!hv->is_object()) c.fail(pl.at("hold"), " must be an object {joint name: rad}, got " + typeOf(*hv));
+    for (auto it = hv->begin(); it != hv->end(); ++it) {
+      const std::string path = member(pl.at("hold"), it.key());
+      const double q = readDouble(c, it.value(), path);
+      hold[jointIndex(it.key(), path)] = q;
+      a.planar_hold.push_back({it.key(), q});
+    }
+  }
+  pl.finish();
+  try {
+    a.model = planarSubchain(full, S, hold, file).model;
+  } catch (const Error& e) {
+    c.fail(o.at("planar"), ": " + std::string(e.what()));
+  }
+  HardwareMap& h = *a.model.hardware;
+  h.base_link = a.urdf_base;
+  h.tip_link = a.urdf_tip;
+  // Two chains of a multi-arm URDF (Baxter) are arms of one robot: its export has both.
+  if (!a.urdf_tip.empty() && summarizeUrdf(file).arm_tips.size() > 1) h.arm_prefix = a.urdf_tip;
 }
 
 ArmSpec readArm(Ctx& c, const json& j, size_t i) {
@@ -294,10 +357,16 @@ ArmSpec readArm(Ctx& c, const json& j, size_t i) {
     // Relative robot file paths are relative to the scene file, not the working directory.
     std::string where = a.robot;
     if (looksLikePath(where) && where[0] != '/' && !c.dir.empty()) where = c.dir + "/" + where;
-    try {
-      a.model = loadRobotModel(where);
-    } catch (const Error& e) {
-      c.fail(o.at("robot"), ": " + std::string(e.what()));
+    if (isUrdfPath(where)) {
+      readUrdfArm(c, o, where, a);
+    } else {
+      if (o.opt("chain") || o.opt("planar"))
+        c.fail(o.at(o.opt("chain") ? "chain" : "planar"), ": only a URDF robot (robot \"....urdf\") has a chain or a planar sub-chain");
+      try {
+        a.model = loadRobotModel(where);
+      } catch (const Error& e) {
+        c.fail(o.at("robot"), ": " + std::string(e.what()));
+      }
     }
     if (o.opt("links"))
       c.fail(o.at("links"), ": only an inline planar arm (robot \"planar\") has links; \"" +
@@ -529,6 +598,42 @@ FaultSpec readFault(Ctx& c, const json& j, size_t i) {
   return f;
 }
 
+std::vector<Expectation> readExpectations(Ctx& c, const json& v, const std::string& path) {
+  std::vector<Expectation> out;
+  Obj ex(c, v, path);
+  for (auto it = v.begin(); it != v.end(); ++it) {
+    if (it->is_null()) continue;
+    Expectation e;
+    e.metric = it.key();
+    Obj b(c, *it, ex.at(it.key()));
+    ex.opt(it.key());
+    if (const json* x = b.opt("min")) e.min = readDouble(c, *x, b.at("min"));
+    if (const json* x = b.opt("max")) e.max = readDouble(c, *x, b.at("max"));
+    b.finish();
+    out.push_back(e);
+  }
+  ex.finish();
+  return out;
+}
+
+Comparison readComparison(Ctx& c, const json& j, size_t i) {
+  Obj o(c, j, idx("comparisons", i));
+  Comparison k;
+  k.label = readString(c, o.req("label"), o.at("label"));
+  const json& set = readArray(c, o.req("set"), o.at("set"));
+  for (size_t m = 0; m < set.size(); ++m) {
+    const std::string at = idx(o.at("set"), m);
+    const std::string a = readString(c, set[m], at);
+    const size_t eq = a.find('=');
+    if (eq == std::string::npos || eq == 0) c.fail(at, ": \"" + a + "\" is not PATH=VALUE");
+    k.set.push_back({a.substr(0, eq), a.substr(eq + 1)});
+  }
+  if (const json* v = o.opt("expectations"))
+    k.expectations = readExpectations(c, *v, o.at("expectations"));
+  o.finish();
+  return k;
+}
+
 Scene readScene(Ctx& c, const json& j) {
   if (!j.is_object()) c.fail("", " must be a JSON object, got " + typeOf(j));
   Obj o(c, j, "");
@@ -581,20 +686,10 @@ Scene readScene(Ctx& c, const json& j) {
     readDouble(c, sim, "duration", s.duration);
     sim.finish();
   }
-  if (const json* v = o.opt("expectations")) {
-    Obj ex(c, *v, "expectations");
-    for (auto it = v->begin(); it != v->end(); ++it) {
-      if (it->is_null()) continue;
-      Expectation e;
-      e.metric = it.key();
-      Obj b(c, *it, ex.at(it.key()));
-      ex.opt(it.key());
-      if (const json* x = b.opt("min")) e.min = readDouble(c, *x, b.at("min"));
-      if (const json* x = b.opt("max")) e.max = readDouble(c, *x, b.at("max"));
-      b.finish();
-      s.expectations.push_back(e);
-    }
-    ex.finish();
+  if (const json* v = o.opt("expectations")) s.expectations = readExpectations(c, *v, "expectations");
+  if (const json* v = o.opt("comparisons")) {
+    for (size_t i = 0; i < readArray(c, *v, "comparisons").size(); ++i)
+      s.comparisons.push_back(readComparison(c, (*v)[i], i));
   }
   o.finish();
 
@@ -602,6 +697,17 @@ Scene readScene(Ctx& c, const json& j) {
     validate(s);
   } catch (const Error& e) {
     throw Error(c.source + ": " + e.what());
+  }
+  // A comparison must make a valid scene: found when the file is read, not when a student
+  // asks for it. The variants carry no comparisons, so this does not recurse.
+  for (size_t i = 0; i < s.comparisons.size(); ++i) {
+    try {
+      parseVariant(j, s.comparisons[i], c.source, idx("comparisons", i) + ".set");
+    } catch (const Error& e) {
+      std::string what = e.what();
+      if (what.rfind(c.source + ": ", 0) == 0) what = what.substr(c.source.size() + 2);
+      c.fail(idx("comparisons", i), " (\"" + s.comparisons[i].label + "\"): " + what);
+    }
   }
   return s;
 }
@@ -710,6 +816,20 @@ ojson writeArm(const ArmSpec& a) {
       joints.push_back(o);
     }
   }
+  if (!a.urdf_base.empty() || !a.urdf_tip.empty()) {
+    ojson ch = ojson::object();
+    if (!a.urdf_base.empty()) ch["base"] = a.urdf_base;
+    if (!a.urdf_tip.empty()) ch["tip"] = a.urdf_tip;
+    j["chain"] = ch;
+  }
+  if (!a.planar_joints.empty()) {
+    ojson pl = ojson::object();
+    pl["joints"] = a.planar_joints;
+    ojson hold = ojson::object();
+    for (const auto& [name, q] : a.planar_hold) hold[name] = q;
+    if (!hold.empty()) pl["hold"] = hold;
+    j["planar"] = pl;
+  }
   j["base"] = writeBase(a);
   j["q0"] = numbers(a.q0);
   j["orientation"] = a.orientation_specified ? "specified" : "free";
@@ -811,6 +931,17 @@ ojson writeTask(const TaskSpec& t, Space space) {
   return j;
 }
 
+ojson writeExpectations(const std::vector<Expectation>& ex) {
+  ojson o = ojson::object();
+  for (const Expectation& e : ex) {
+    ojson b = ojson::object();
+    if (e.min) b["min"] = *e.min;
+    if (e.max) b["max"] = *e.max;
+    o[e.metric] = b;
+  }
+  return o;
+}
+
 ojson writeScene(const Scene& s) {
   const Space space = s.space();
   ojson j = ojson::object();
@@ -887,15 +1018,19 @@ ojson writeScene(const Scene& s) {
     j["faults"] = faults;
   }
   j["sim"] = {{"dt", s.dt}, {"duration", s.duration}};
-  if (!s.expectations.empty()) {
-    ojson ex = ojson::object();
-    for (const Expectation& e : s.expectations) {
-      ojson b = ojson::object();
-      if (e.min) b["min"] = *e.min;
-      if (e.max) b["max"] = *e.max;
-      ex[e.metric] = b;
+  if (!s.expectations.empty()) j["expectations"] = writeExpectations(s.expectations);
+  if (!s.comparisons.empty()) {
+    ojson cs = ojson::array();
+    for (const Comparison& k : s.comparisons) {
+      ojson o = ojson::object();
+      o["label"] = k.label;
+      ojson set = ojson::array();
+      for (const auto& [path, value] : k.set) set.push_back(path + "=" + value);
+      o["set"] = set;
+      if (k.expectations) o["expectations"] = writeExpectations(*k.expectations);
+      cs.push_back(o);
     }
-    j["expectations"] = ex;
+    j["comparisons"] = cs;
   }
   return j;
 }
@@ -909,9 +1044,9 @@ struct Step {
   size_t index = 0;
 };
 
-std::vector<Step> parseOverridePath(const std::string& path) {
+std::vector<Step> parseOverridePath(const std::string& path, const std::string& option) {
   const auto bad = [&](const std::string& why) -> Error {
-    return Error("--set " + path + ": malformed path (" + why +
+    return Error(option + " " + path + ": malformed path (" + why +
                  "; expected e.g. controller.damping or tasks[2].gain)");
   };
   std::vector<Step> steps;
@@ -1009,6 +1144,7 @@ LoadResult parseSceneJson(const nlohmann::json& j, const std::string& source_nam
 
 nlohmann::json parseSceneText(const std::string& text, const std::string& source_name,
                               std::vector<std::string>* warnings) {
+  checkJsonNesting(text, source_name);
   json j;
   DuplicateKeyFinder duplicates;
   try {
@@ -1070,8 +1206,10 @@ void saveScene(const Scene& s, const std::string& path) {
   writeFileAtomic(path, sceneToJson(s));
 }
 
-void applyOverride(nlohmann::json& sceneJson, const std::string& path, const std::string& value) {
-  const std::vector<Step> steps = parseOverridePath(path);
+void applyOverride(nlohmann::json& sceneJson, const std::string& path, const std::string& value,
+                   const std::string& option) {
+  const std::vector<Step> steps = parseOverridePath(path, option);
+  checkJsonNesting(value, option + " " + path);
   json v = json::parse(value, nullptr, /*allow_exceptions=*/false);
   if (v.is_discarded()) v = value;
 
@@ -1083,10 +1221,10 @@ void applyOverride(nlohmann::json& sceneJson, const std::string& path, const std
     const bool last = k + 1 == steps.size();
     if (s.is_index) {
       if (!cur->is_array())
-        throw Error("--set " + path + ": " + at + " is " + std::string(cur->type_name()) +
+        throw Error(option + " " + path + ": " + at + " is " + std::string(cur->type_name()) +
                     ", not an array");
       if (s.index >= cur->size())
-        throw Error("--set " + path + ": " + idx(at, s.index) + " does not exist (" + at +
+        throw Error(option + " " + path + ": " + idx(at, s.index) + " does not exist (" + at +
                     " has " + std::to_string(cur->size()) + " entries)");
       at = idx(at, s.index);
       cur = &(*cur)[s.index];
@@ -1094,11 +1232,11 @@ void applyOverride(nlohmann::json& sceneJson, const std::string& path, const std
       // Absent or null objects on the way are created: "object.radius=0.1" on "object": null.
       if (cur->is_null()) *cur = json::object();
       if (!cur->is_object())
-        throw Error("--set " + path + ": " + (at.empty() ? "the scene" : at) + " is " +
+        throw Error(option + " " + path + ": " + (at.empty() ? "the scene" : at) + " is " +
                     std::string(cur->type_name()) + ", not an object");
       at = member(at, s.key);
       if (!last && !cur->contains(s.key) && steps[k + 1].is_index)
-        throw Error("--set " + path + ": " + at + " does not exist");
+        throw Error(option + " " + path + ": " + at + " does not exist");
       cur = &(*cur)[s.key];
     }
   }
@@ -1114,8 +1252,33 @@ void applyOverride(nlohmann::json& sceneJson, const std::string& path, const std
   }
   for (const Finding& f : findings)
     if (isPrefixPath(f.path, at) || isPrefixPath(at, f.path))
-      throw Error("--set " + path + ": " + f.path + f.problem.substr(0, f.problem.find(" (ignored)")));
+      throw Error(option + " " + path + ": " + f.path + f.problem.substr(0, f.problem.find(" (ignored)")));
   sceneJson = std::move(updated);
+}
+
+LoadResult parseVariant(const nlohmann::json& sceneJson, const Comparison& k,
+                        const std::string& source_name, const std::string& option) {
+  json j = sceneJson;
+  // A variant is one run: the suggestions belong to the scene it came from.
+  if (j.is_object()) j.erase("comparisons");
+  for (const auto& [path, value] : k.set) applyOverride(j, path, value, option);
+  LoadResult r = parseSceneJson(j, source_name);
+  if (k.expectations) r.scene.expectations = *k.expectations;
+  return r;
+}
+
+Scene variantOf(const Scene& s, const Comparison& k, const std::string& source_name) {
+  return parseVariant(json::parse(sceneToJson(s)), k, source_name).scene;
+}
+
+std::string overridesLabel(const std::vector<std::pair<std::string, std::string>>& set) {
+  std::string out;
+  for (const auto& [path, value] : set) {
+    // Expectations say what a run should do, not what it does: they name no run.
+    if (path == "expectations" || path.rfind("expectations.", 0) == 0) continue;
+    out += (out.empty() ? "" : ", ") + path + "=" + value;
+  }
+  return out;
 }
 
 }  // namespace dal

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/model/robot_model.h"
@@ -21,12 +22,18 @@ struct JointOverride {
 
 struct ArmSpec {
   std::string name = "A";
-  std::string robot = "planar";  ///< model id in resources/robots or "planar" (inline links)
+  std::string robot = "planar";  ///< model id in resources/robots, a model or URDF file, or "planar" (inline links)
   RobotModel model;              ///< resolved model (inline links or loaded file + overrides)
   /// Robot-file arms only: the overrides as the scene wrote them (entry i = joint i), so a
   /// saved scene names the robot instead of inlining it; `model` has them applied. Planar
   /// arms keep their links and limits in `model` and leave this empty.
   std::vector<JointOverride> joint_overrides;
+  /// URDF arms (robot = a .urdf path): the chain's links as the scene named them (empty:
+  /// the importer's defaults) and, for a planar sub-chain, its joints (URDF names) and the
+  /// values the scene holds other joints at (the rest at defaultHold).
+  std::string urdf_base, urdf_tip;
+  std::vector<std::string> planar_joints;
+  std::vector<std::pair<std::string, double>> planar_hold;
   Pose base = Pose::Identity();  ///< world -> arm base
   /// Roll, pitch, yaw the base rotation was built from (R = Rz(yaw) Ry(pitch) Rx(roll);
   /// planar: yaw = theta). Lets a saved file repeat the angles exactly; ignored by the
@@ -37,7 +44,8 @@ struct ArmSpec {
   bool operator==(const ArmSpec& o) const {
     return name == o.name && robot == o.robot && base.matrix() == o.base.matrix() &&
            q0 == o.q0 && orientation_specified == o.orientation_specified && model == o.model &&
-           joint_overrides == o.joint_overrides;
+           joint_overrides == o.joint_overrides && urdf_base == o.urdf_base && urdf_tip == o.urdf_tip &&
+           planar_joints == o.planar_joints && planar_hold == o.planar_hold;
   }
 };
 
@@ -186,6 +194,17 @@ struct Expectation {
   bool operator==(const Expectation&) const = default;
 };
 
+/// A second run of the same scene that a lesson suggests (issue 15): the scene with
+/// `set` applied as `--set PATH=VALUE` applies it, and, when given, its own expectations
+/// in place of the scene's (a variant is often expected to do worse: contacts without
+/// the obstacle task, drift with psi = I).
+struct Comparison {
+  std::string label;                                     ///< e.g. "obstacle task off"
+  std::vector<std::pair<std::string, std::string>> set;  ///< (path, value as typed)
+  std::optional<std::vector<Expectation>> expectations;
+  bool operator==(const Comparison&) const = default;
+};
+
 struct Scene {
   std::string name, title, description;
   std::vector<std::string> notes;  ///< choices made where the thesis is silent, and why
@@ -199,6 +218,7 @@ struct Scene {
   std::vector<FaultSpec> faults;
   double dt = 0.001, duration = 1.0;  ///< s
   std::vector<Expectation> expectations;
+  std::vector<Comparison> comparisons;  ///< suggested side-by-side runs, in lesson order
 
   Space space() const { return arms.empty() ? Space::Planar : arms[0].model.space(); }
   int dof() const {

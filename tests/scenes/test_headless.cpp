@@ -7,42 +7,23 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
+#include <QRegularExpression>
 #include <QSet>
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include <cmath>
+
+#include "tests/common/run_app.h"
+
 namespace {
 
-const QString kApp = QStringLiteral(DAL_APP_PATH);
 const QString kData = QStringLiteral(DAL_HEADLESS_DATA_DIR);
 const QString kScene = kData + "/two_arm_line.json";
 const QString kBaxter = kData + "/baxter_planar.json";
 
-struct Result {
-  int code = -1;
-  QString out, err;
-};
-
-Result run(const QStringList& args) {
-  QProcess p;
-  p.setProgram(kApp);
-  p.setArguments(args);
-  auto env = QProcessEnvironment::systemEnvironment();
-  env.insert("QT_QPA_PLATFORM", "offscreen");
-  p.setProcessEnvironment(env);
-  p.start();
-  Result r;
-  if (!p.waitForFinished(120000)) {
-    p.kill();
-    p.waitForFinished();
-    r.err = "timed out";
-    return r;
-  }
-  r.code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
-  r.out = QString::fromUtf8(p.readAllStandardOutput());
-  r.err = QString::fromUtf8(p.readAllStandardError());
-  return r;
-}
+using Result = dal::testing::AppResult;
+Result run(const QStringList& args) { return dal::testing::runApp(args); }
 
 QByteArray readAll(const QString& path) {
   QFile f(path);
@@ -103,18 +84,45 @@ class TestHeadless : public QObject {
       QCOMPARE(o["value"].toDouble(), s["metrics"].toObject()[o["metric"].toString()].toDouble());
     }
 
-    // CSV: a header plus one row per step, starting at t = 0, ending one dt before the end.
+    // CSV: a header plus one row per instant, from t = 0 to the end state at t = T.
     const QStringList lines = csvLines(dir.filePath("trajectory.csv"));
-    QCOMPARE(int(lines.size()), s["steps"].toInt() + 1);
+    QCOMPARE(int(lines.size()), s["steps"].toInt() + 2);
     QVERIFY(lines[0].startsWith("t,q_A1,"));
     QCOMPARE(lines[1].section(',', 0, 0).toDouble(), 0.0);
-    QCOMPARE(lines.last().section(',', 0, 0).toDouble(), 2.995);
+    QCOMPARE(lines.last().section(',', 0, 0).toDouble(), 3.0);
+    // final_q_* is the state at T (the last row), not the one a step before it.
+    const QStringList head = lines[0].split(',');
+    const QStringList last = lines.last().split(',');
+    for (const char* j : {"A1", "A2", "A3", "B1", "B2", "B3"})
+      QCOMPARE(last[head.indexOf(QString("q_") + j)].toDouble(),
+               s["metrics"].toObject()[QString("final_q_") + j].toDouble());
     // The largest path error in the CSV is the summary's.
     const int col = lines[0].split(',').indexOf("path_error");
     QVERIFY(col > 0);
     double mx = 0;
     for (int i = 1; i < lines.size(); ++i) mx = std::max(mx, lines[i].split(',')[col].toDouble());
     QCOMPARE(mx, s["max_path_error"].toDouble());
+  }
+
+  // Issue 13: the path moves from its start time on, so the first control step of the
+  // section 3.2.4 example commands the path velocity and SNS gives (3.24),
+  // dq = [-1, 1.2, 1, -3.9] rad/s, printed to one decimal. Before, the first row was 0.
+  void firstRowOfSnsExampleReproduces324() {
+    QTemporaryDir dir;
+    const Result r = run({"--headless", QStringLiteral(DAL_SCENES_DIR) + "/sns_example.json", "--out",
+                          dir.path(), "--quiet"});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    const QStringList lines = csvLines(dir.filePath("trajectory.csv"));
+    QVERIFY(lines.size() > 2);
+    const QStringList head = lines[0].split(',');
+    const QStringList row = lines[1].split(',');
+    QCOMPARE(row[0].toDouble(), 0.0);
+    const double expected[4] = {-1, 1.2, 1, -3.9};
+    for (int j = 0; j < 4; ++j) {
+      const double dq = row[head.indexOf(QString("dq_A%1").arg(j + 1))].toDouble();
+      QVERIFY2(std::abs(dq - expected[j]) <= 0.05 + 1e-12,
+               qPrintable(QString("dq_A%1 = %2, (3.24) gives %3").arg(j + 1).arg(dq).arg(expected[j])));
+    }
   }
 
   void runsAreDeterministic() {
@@ -244,6 +252,124 @@ class TestHeadless : public QObject {
     QVERIFY(bad.err.contains("faults[3]"));
   }
 
+  void compareRunsEqualSeparateRunsBitForBit() {
+    // B (three times the path speed) against A (the scene): each trajectory is the one a
+    // run of its own gives, and comparison.json's differences are B - A of those runs.
+    QTemporaryDir d, a, b;
+    const QString speed = "tasks[1].path.speed=0.3";
+    // B is held to 2 mm of path error, which the faster path exceeds (A keeps 0.5 mm).
+    const QString tight = "expectations.max_path_error.max=0.002";
+    const Result r = run({"--headless", kScene, "--out", d.path(), "--compare", speed, "--compare", tight});
+    QCOMPARE(run({"--headless", kScene, "--out", a.path(), "--quiet"}).code, 0);
+    const int codeB = run({"--headless", kScene, "--out", b.path(), "--quiet", "--set", speed, "--set", tight}).code;
+    QCOMPARE(codeB, 1);
+    QVERIFY2(r.code == 1, qPrintable(r.out + r.err));
+    const QByteArray ta = readAll(d.filePath("a/trajectory.csv"));
+    QVERIFY(ta.size() > 1000);
+    QCOMPARE(ta, readAll(a.filePath("trajectory.csv")));
+    QCOMPARE(readAll(d.filePath("b/trajectory.csv")), readAll(b.filePath("trajectory.csv")));
+    QVERIFY(ta != readAll(d.filePath("b/trajectory.csv")));
+
+    const QJsonObject sa = readJson(a.filePath("summary.json"));
+    const QJsonObject sb = readJson(b.filePath("summary.json"));
+    const QJsonObject c = readJson(d.filePath("comparison.json"));
+    QVERIFY(!c["passed"].toBool());
+    QVERIFY(c["a"].toObject()["passed"].toBool());
+    QVERIFY(!c["b"].toObject()["passed"].toBool());
+    QVERIFY(c["b"].toObject()["failed_expectations"].toArray().contains(QJsonValue("max_path_error")));
+    QVERIFY(c["b"].toObject()["overrides"].toArray().contains(QJsonValue(speed)));
+    // The label names the run by what changes it, not by its expectations.
+    QCOMPARE(c["b"].toObject()["label"].toString(), "B: " + speed);
+    const QJsonObject m = c["metrics"].toObject();
+    for (const char* k : {"max_path_error", "min_task_scaling", "max_relative_position_error",
+                          "mean_path_error", "steps"}) {
+      const QJsonObject x = m[k].toObject();
+      const double va = sa["metrics"].toObject()[k].toDouble(), vb = sb["metrics"].toObject()[k].toDouble();
+      QCOMPARE(x["a"].toDouble(), va);
+      QCOMPARE(x["b"].toDouble(), vb);
+      QCOMPARE(x["b_minus_a"].toDouble(), vb - va);
+    }
+    QVERIFY(m["max_path_error"].toObject()["b_minus_a"].toDouble() > 0.003);  // 0.5 mm -> 4.3 mm
+    // The per-run summaries are the separate runs' (but for the wall time).
+    const QJsonObject da = readJson(d.filePath("a/summary.json"));
+    QCOMPARE(da["max_path_error"].toDouble(), sa["max_path_error"].toDouble());
+    QCOMPARE(readJson(d.filePath("b/summary.json"))["max_path_error"].toDouble(),
+             sb["max_path_error"].toDouble());
+    // Stdout: each run's expectations, then A, B and B - A.
+    QVERIFY2(r.out.contains("B FAIL max_path_error"), qPrintable(r.out));
+    QVERIFY(r.out.contains("B - A"));
+    QVERIFY(r.out.contains("compare: A passed, B FAILED"));
+  }
+
+  void compareExits0WhenBothPass() {
+    QTemporaryDir d;
+    const Result r = run({"--headless", kScene, "--quiet", "--out", d.path(), "--compare",
+                          "faults[0].reduction=0.8", "--compare", "tasks[0].gain=25"});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    const QJsonObject c = readJson(d.filePath("comparison.json"));
+    QVERIFY(c["passed"].toBool());
+    QCOMPARE(int(c["b"].toObject()["overrides"].toArray().size()), 2);
+    // --set applies to both runs, --compare to B alone; --duration too.
+    const Result s = run({"--headless", kScene, "--quiet", "--out", d.path(), "--duration", "1",
+                          "--set", "tasks[1].path.speed=0.12", "--compare", "tasks[0].gain=25"});
+    QVERIFY2(s.code == 0, qPrintable(s.err));
+    QCOMPARE(readJson(d.filePath("a/summary.json"))["steps"].toInt(), 200);
+    QCOMPARE(readJson(d.filePath("b/summary.json"))["steps"].toInt(), 200);
+    const QJsonArray ob = readJson(d.filePath("b/summary.json"))["overrides"].toArray();
+    QVERIFY(ob.contains(QJsonValue("tasks[1].path.speed=0.12")) && ob.contains(QJsonValue("tasks[0].gain=25")));
+    QVERIFY(!readJson(d.filePath("a/summary.json"))["overrides"].toArray().contains(QJsonValue("tasks[0].gain=25")));
+  }
+
+  void compareBadInputExits2NamingIt() {
+    QTemporaryDir d;
+    Result r = run({"--headless", kScene, "--out", d.path(), "--compare", "tasks[1].gian=2"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("--compare tasks[1].gian"), qPrintable(r.err));
+    QVERIFY(!QFile::exists(d.filePath("comparison.json")));
+    QVERIFY(!QFile::exists(d.filePath("a/trajectory.csv")));
+    r = run({"--headless", kScene, "--out", d.path(), "--compare", "faults[4].time=1"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("faults[4]"), qPrintable(r.err));
+    r = run({"--headless", kScene, "--compare", "controller.solver=fastest"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("controller.solver"), qPrintable(r.err));
+    r = run({"--headless", kScene, "--compare", "novalue"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("PATH=VALUE"), qPrintable(r.err));
+    r = run({"--headless", kScene, "--comparison", "obstacle task off"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("suggests no comparisons"), qPrintable(r.err));
+    r = run({"--headless", kScene, "--compare", "tasks[0].gain=25", "--sweep", "tasks[1].gain=1,2",
+             "--out", d.path()});
+    QCOMPARE(r.code, 2);
+    QVERIFY(r.err.contains("--sweep"));
+    QVERIFY(!QFile::exists(d.filePath("sweep.csv")));
+  }
+
+  void compareFiguresArePairedPngAndSvg() {
+    QTemporaryDir d;
+    const QString figs = d.filePath("figs");
+    const Result r = run({"--headless", kScene, "--quiet", "--figures", figs, "--duration", "1",
+                          "--compare", "tasks[2].enabled=false"});
+    QVERIFY2(r.code == 0 || r.code == 1, qPrintable(r.err));
+    for (const char* stem : {"compare_configuration", "compare_errors", "compare_joint_positions",
+                             "compare_joint_velocities", "compare_relative_manipulability",
+                             "compare_scale_factor"}) {
+      const QString png = figs + "/" + stem + ".png";
+      QImage img(png);
+      QVERIFY2(!img.isNull(), qPrintable(png));
+      QSet<QRgb> colours;
+      for (int y = 0; y < img.height() && colours.size() < 10; y += 7)
+        for (int x = 0; x < img.width(); x += 7) colours.insert(img.pixel(x, y));
+      QVERIFY2(colours.size() > 2, qPrintable(png + " is blank"));
+      const QByteArray svg = readAll(figs + "/" + stem + ".svg");
+      QVERIFY2(svg.contains("</svg>"), stem);
+      // The legend names both runs.
+      QVERIFY2(svg.contains("A: sim.duration=1"), stem);
+      QVERIFY2(svg.contains("B: tasks[2].enabled=false"), stem);
+    }
+  }
+
   void exportAndReplayBaxter() {
     QTemporaryDir d;
     const QString csv = d.filePath("baxter.csv");
@@ -265,6 +391,34 @@ class TestHeadless : public QObject {
     r = run({"--headless", "--replay", d.filePath("none.csv"), "--robot", "baxter"});
     QCOMPARE(r.code, 2);
     QVERIFY(r.err.contains("none.csv"));
+  }
+
+  // Issue 13: Baxter Case II's lesson says w1 crosses its limit while its export said
+  // "within the limits". Both are true of different limits; export and replay now name
+  // both: the robot's (a violation refuses, not here) and the scene's task limits (w1, the
+  // scene's A6, crossed by about 0.026 rad; w0, A5, kept).
+  void exportAndReplayReportTaskLimits() {
+    QTemporaryDir d;
+    const QString scene = QStringLiteral(DAL_SCENES_DIR) + "/baxter_circle_case_II.json";
+    const QString csv = d.filePath("case_II.csv");
+    Result r = run({"--headless", scene, "--export", "baxter-csv", "--out", csv});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    QVERIFY2(r.out.contains("within the robot's limits"), qPrintable(r.out));
+    QVERIFY2(r.out.contains("task limits (the scene's joint-limit task"), qPrintable(r.out));
+    QVERIFY2(r.out.contains("INFO task limit left_w0 (scene A5) [") && r.out.contains("rad: kept"), qPrintable(r.out));
+    const QRegularExpression w1("INFO task limit left_w1 \\(scene A6\\) \\[[^]]*, 0\\.75\\] rad: crossed, above the "
+                                "upper limit by up to (0\\.0[0-9]+) rad");
+    const QRegularExpressionMatch m = w1.match(r.out);
+    QVERIFY2(m.hasMatch(), qPrintable(r.out));
+    QVERIFY2(std::abs(m.captured(1).toDouble() - 0.026) < 0.002, qPrintable(m.captured(1)));
+    // Replay with the scene: the robot's check as before, plus the same task-limit lines.
+    r = run({"--headless", scene, "--replay", csv, "--robot", "baxter"});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    QVERIFY(r.out.contains("PASS limits"));
+    QVERIFY2(w1.match(r.out).hasMatch(), qPrintable(r.out));
+    // Without a scene the replay knows no task limits and says nothing of them.
+    r = run({"--headless", "--replay", csv, "--robot", "baxter"});
+    QVERIFY(!r.out.contains("task limit"));
   }
 
   void exportRefusesAndValidates() {

@@ -11,7 +11,7 @@ function(dal_add_widget_test name)
              COMMAND ${DAL_XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:widgets_${name}>)
     # Keep the tests' autosaves out of the user's own recovery file.
     set_tests_properties(widgets_${name} PROPERTIES LABELS widgets TIMEOUT 600
-                         ENVIRONMENT "DAL_RECOVERY_FILE=${CMAKE_CURRENT_BINARY_DIR}/recovery_${name}.json")
+                         ENVIRONMENT "DAL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery_${name}")
   endif()
 endfunction()
 
@@ -27,3 +27,6 @@ dal_add_widget_test(test_recovery)
 dal_add_widget_test(test_view3d)
 dal_add_widget_test(test_gl_host)
 dal_add_widget_test(test_classroom)
+dal_add_widget_test(test_small_screen)
+# GUI input soak: one minute in the test command; DAL_SOAK_SECONDS=3600 for the hour (README).
+dal_add_widget_test(soak_gui)

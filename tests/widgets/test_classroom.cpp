@@ -124,8 +124,9 @@ class TestClassroom : public QObject {
     QVERIFY(openWindow(w, preset("sns_example")));
     const std::vector<Sample> h = headless(preset("sns_example"), 2);
     const Scene& s = w.document()->scene();
-    // Q1: the first step starts at rest (v_Ad(0) = 0, e = 0): dq = 0, nothing saturated, as
-    // the headless run gives; Q2: the second step saturates the joints the headless run does.
+    // Q1: the first step already commands the path's speed at t = 0 (the worked example
+    // (3.22)-(3.24)), so joints saturate on it, the ones the headless run saturates; Q2: the
+    // second step too.
     for (int step = 0; step < 2; ++step) {
       QTest::keyClick(&w, Qt::Key_S);
       showJoints(w);
@@ -137,7 +138,7 @@ class TestClassroom : public QObject {
         saturated += h[step].saturated[k];
         QCOMPARE(cell(w, r, JointTablePanel::Dq).toDouble() + 1, std::round(h[step].dq(k) * 1e4) / 1e4 + 1);
       }
-      QCOMPARE(saturated > 0, step == 1);
+      QVERIFY2(saturated > 0, qPrintable(QString("step %1").arg(step + 1)));
     }
     // Q3: s of the step in the level table equals the headless s.
     w.nullSpace()->refresh();
