@@ -91,7 +91,7 @@ std::string describeDegraded(unsigned f) {
   static const std::pair<unsigned, const char*> kWords[] = {
       {kSingular, "singular"},  {kDamped, "damped"},         {kScaled, "scaled"},
       {kSupervisorRaised, "raised"}, {kInfeasible, "infeasible"}, {kNonFinite, "non-finite"},
-      {kFaultClipped, "fault-clipped"}, {kOverspeed, "over-speed"}};
+      {kFaultClipped, "fault-clipped"}, {kOverspeed, "over-speed"}, {kGraspLost, "grasp-lost"}};
   std::string s;
   for (const auto& [bit, word] : kWords)
     if (f & bit) s += (s.empty() ? "" : " ") + std::string(word);
@@ -869,6 +869,7 @@ void Controller::step(const ControlInput& in, StepReport& out) {
     const int pr = positionRows(space_);
     out.rel_pos_error = out.e_R.head(pr).norm();
     out.rel_ori_error = out.e_R.tail(out.e_R.size() - pr).norm();
+    if (out.rel_pos_error > kGraspPosTolerance || out.rel_ori_error > kGraspOriTolerance) out.degraded |= kGraspLost;
   }
   if (jl_level_ >= 0) coupledRedundancy(out);  // the supervisor's coupled budget
   updateSupervisor(out);

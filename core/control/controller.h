@@ -29,7 +29,15 @@ enum Degraded : unsigned {
   kNonFinite = 1u << 5,         ///< non-finite input or result; zero velocity commanded
   kFaultClipped = 1u << 6,      ///< a faulty joint could not give the commanded velocity
   kOverspeed = 1u << 7,         ///< a commanded rate exceeds its bound (only SNS bounds them)
+  kGraspLost = 1u << 8,         ///< the relative error e_R exceeds the grasp tolerance below:
+                                ///< the object is no longer held, whatever caused it
 };
+
+/// Grasp tolerance of kGraspLost: a relative pose error beyond this no longer holds an
+/// object. Every preset stays below it (the identity-wrench drift of 5.1 reaches 4.9 mm);
+/// unbounded rates on a far target (Euler's (2.27) residual) go past it.
+constexpr double kGraspPosTolerance = 0.01;  ///< m
+constexpr double kGraspOriTolerance = 0.05;  ///< rad
 
 struct LevelReport {
   // Every step:

@@ -299,7 +299,7 @@ class SoakGui : public QObject {
     // 2 to 30 s a preset: a minute visits each once, an hour cycles through all about 5 times
     // (so memory is compared cycle to cycle).
     const double per_preset = std::clamp(seconds / presets.size(), 2.0, 30.0);
-    long long bursts = 0, checked_steps = 0, exact_steps = 0;
+    long long bursts = 0, checked_steps = 0, exact_steps = 0, grasp_lost_samples = 0;
     double max_latency_ms = 0, max_e_exact = 0, max_ratio = 0;
     int cycle = 0;
     std::printf("soak: %.0f s, seed %u, %d presets, %d events a burst, RSS after warm-up %.1f MB\n", seconds, seed,
@@ -350,6 +350,14 @@ class SoakGui : public QObject {
         const auto& smp = sim->samples();
         size_t k0 = smp.size();
         while (k0 > 0 && smp[k0 - 1].t > last_t) --k0;
+        // Never silently: a sample past the grasp tolerance says so (kGraspLost, "grasp-lost").
+        for (size_t k = k0; k < smp.size(); ++k)
+          if (smp[k].rel_pos_error > kGraspPosTolerance) {
+            ++grasp_lost_samples;
+            QVERIFY2(smp[k].degraded & kGraspLost,
+                     qPrintable(QString("%1 t=%2: e_R %3 m without the grasp-lost flag")
+                                    .arg(QFileInfo(preset).fileName()).arg(smp[k].t).arg(smp[k].rel_pos_error)));
+          }
         if (rel_top && relativeOnTop(sim->scene())) {
           const double c = eulerConstant(*sim);
           const double dt = sim->scene().dt;
@@ -377,8 +385,8 @@ class SoakGui : public QObject {
     std::printf("soak: %.0f s, %lld bursts, %d events, %d dialogs and %d popups answered, %d full cycles\n",
                 clock.elapsed() / 1000.0, bursts, soak.events, soak.dialogs, soak.popups, cycle);
     std::printf("soak: grasp: %lld step pairs with the relative task on top, %lld exact; max e_R on them "
-                "%.3g m; max growth / (|dq|_1 dt)^2 %.3g m\n",
-                checked_steps, exact_steps, max_e_exact, max_ratio);
+                "%.3g m; max growth / (|dq|_1 dt)^2 %.3g m; %lld samples flagged grasp-lost\n",
+                checked_steps, exact_steps, max_e_exact, max_ratio, grasp_lost_samples);
     std::printf("soak: longest answer %.1f ms; RSS %.1f MB after warm-up, %.1f MB max, %.1f MB at the end\n",
                 max_latency_ms, rss0, rss_max, rss1);
     // Each preset's recorded run (SimRunner::kRecordLimit samples) and caches reach their
