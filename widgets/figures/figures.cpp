@@ -612,99 +612,176 @@ Panel configurationPanel(const Scene& sc, const std::vector<Sample>& s) {
   return p;
 }
 
-}  // namespace
+// Line style per run when two runs share a panel; the colour names the joint or quantity.
+constexpr Qt::PenStyle kRunStyle[2] = {Qt::SolidLine, Qt::DashLine};
 
-std::vector<std::string> renderRunFigures(const Scene& sc, const std::vector<Sample>& s,
-                                          const std::string& dir) {
-  if (s.empty()) throw Error("figures: the run recorded no samples");
-  if (sc.arms.empty()) throw Error("figures: the scene has no arms");
+/// Legend rows for the two runs' line styles, in colour c.
+std::vector<LegendEntry> runLegend(const std::vector<const FigureRun*>& runs, QColor c) {
+  std::vector<LegendEntry> out;
+  for (size_t k = 0; k < runs.size() && k < 2; ++k) out.push_back({runs[k]->label, c, kRunStyle[k], 1.6, false});
+  return out;
+}
+
+/// Adds a horizontal reference line unless one of the same colour already sits at y (two
+/// runs usually share their limits; a changed one shows as a second line), naming it once.
+void addReference(Panel& p, double t0, double t1, double y, QColor c, Qt::PenStyle st,
+                  const std::string& label) {
+  if (!std::isfinite(y)) return;
+  for (const Line& l : p.lines)
+    if (l.pts.size() == 2 && l.color == c && l.pts[0].y() == y) return;
+  bool named = false;
+  for (const Line& l : p.lines) named |= l.label == label;
+  p.lines.push_back(hline(t0, t1, y, c, st, named ? "" : label));
+}
+
+/// The figures of one run (renderRunFigures) or of two runs drawn together
+/// (renderCompareFigures, stems prefixed compare_): the same quantities, one trace per run
+/// in every panel, the line style naming the run when there are two.
+std::vector<std::string> renderFigureSet(const std::vector<const FigureRun*>& runs, const std::string& dir) {
+  for (const FigureRun* r : runs) {
+    if (!r->scene || !r->samples || r->samples->empty())
+      throw Error("figures: " + (r->label.empty() ? std::string("the run") : r->label) + " recorded no samples");
+    if (r->scene->arms.empty()) throw Error("figures: the scene has no arms");
+  }
+  const bool paired = runs.size() > 1;
+  const int nr = static_cast<int>(runs.size());
+  const Scene& sa = *runs[0]->scene;
   const std::string base = dir.empty() ? std::string(".") : dir;
-  const std::string name = sc.name.empty() ? std::string("scene") : sc.name;
-  const auto idx = decimate(s.size());
-  const double t0 = s.front().t, t1 = s.back().t;
-  const int na = static_cast<int>(sc.arms.size());
-  const int n = sc.dof();
-  const TaskSpec* jl = enabledTask(sc, TaskType::JointLimits);
+  const std::string name = sa.name.empty() ? std::string("scene") : sa.name;
+  const std::string prefix = paired ? "compare_" : "", two = paired ? ", two runs" : "";
+  // Thresholds dotted when paired: there a dash names run B.
+  const Qt::PenStyle ref = paired ? Qt::DotLine : Qt::DashLine;
+  std::vector<std::vector<size_t>> idx(runs.size());
+  double t0 = 0, t1 = 0;
+  for (int k = 0; k < nr; ++k) {
+    const auto& s = *runs[k]->samples;
+    idx[k] = decimate(s.size());
+    t0 = k == 0 ? s.front().t : std::min(t0, s.front().t);
+    t1 = k == 0 ? s.back().t : std::max(t1, s.back().t);
+  }
   std::vector<std::string> written;
   auto writeOne = [&](const std::string& stem, const Figure& f) {
-    writeFigure(f, base + "/" + stem);
-    written.push_back(stem);
+    writeFigure(f, base + "/" + prefix + stem);
+    written.push_back(prefix + stem);
+  };
+  // One line per run of the quantity g in colour c: styled per run when paired, else `style`.
+  auto each = [&](Panel& p, const std::function<double(const Sample&, int run)>& g, QColor c,
+                  const std::string& label, const std::function<bool(int run)>& has = {},
+                  Qt::PenStyle style = Qt::SolidLine) {
+    for (int k = 0; k < nr; ++k) {
+      if (has && !has(k)) continue;
+      Line l = series(*runs[k]->samples, idx[k], [&](const Sample& x) { return g(x, k); }, c,
+                      k == 0 ? label : "");
+      l.style = paired ? kRunStyle[k] : style;
+      p.lines.push_back(std::move(l));
+    }
+    if (paired && p.extra_legend.empty()) p.extra_legend = runLegend(runs, c);
+  };
+  const int na = static_cast<int>(sa.arms.size());
+  auto jointOf = [&](int run, int arm, int j) -> int {  // index into q, or -1 if the run lacks it
+    const Scene& s = *runs[run]->scene;
+    if (arm >= static_cast<int>(s.arms.size()) || j >= s.arms[arm].model.dof()) return -1;
+    return arm == 0 ? j : s.arms[0].model.dof() + j;
   };
 
   {
     Figure f;
-    f.title = name + ": configuration";
-    f.width = 1000;
+    f.title = name + ": configuration" + (paired ? ", " + runs[0]->label + " | " + runs[1]->label : "");
+    f.cols = nr;
+    f.width = paired ? 1700 : 1000;
     f.panel_height = 760;
-    f.panels.push_back(configurationPanel(sc, s));
+    for (const FigureRun* r : runs) {
+      Panel p = configurationPanel(*r->scene, *r->samples);
+      if (paired) p.title = r->label;
+      f.panels.push_back(std::move(p));
+    }
     writeOne("configuration", f);
   }
 
-  // Joint positions against limits.
-  {
+  // Joint positions against the model's limits and the joint-limit task's q_L, q_T;
+  // joint velocities against the bounds in force (a fault lowers them, 6.4).
+  auto jointFigure = [&](const std::string& what, const std::string& ylabel, bool positions) {
     Figure f;
-    f.title = name + ": joint positions";
-    f.cols = gridCols(n);
+    f.title = name + ": joint " + what + two;
+    f.cols = gridCols(sa.dof());
     f.panel_height = 240;
-    for (int a = 0, i = 0; a < na; ++a)
-      for (int j = 0; j < sc.arms[a].model.dof(); ++j, ++i) {
-        const JointSpec& js = sc.arms[a].model.joints[j];
+    for (int arm = 0, i = 0; arm < na; ++arm)
+      for (int j = 0; j < sa.arms[arm].model.dof(); ++j, ++i) {
+        const JointSpec& ja = sa.arms[arm].model.joints[j];
         Panel p;
-        p.title = "joint " + jointLabel(sc, a, j) + (js.name.empty() ? "" : " (" + js.name + ")");
+        p.title = "joint " + jointLabel(sa, arm, j) + (positions && !ja.name.empty() ? " (" + ja.name + ")" : "");
         p.xlabel = "t [s]";
-        p.ylabel = "q [rad]";
-        p.lines.push_back(series(s, idx, [i](const Sample& x) { return x.q(i); }, paletteColor(0),
-                                 "q_" + jointLabel(sc, a, j)));
-        if (!js.continuous && std::isfinite(js.lower))
-          p.lines.push_back(hline(t0, t1, js.lower, QColor(90, 90, 90), Qt::SolidLine, "joint limit"));
-        if (!js.continuous && std::isfinite(js.upper))
-          p.lines.push_back(hline(t0, t1, js.upper, QColor(90, 90, 90), Qt::SolidLine, ""));
-        if (jl)
-          for (const CriticalJoint& c : jl->joints)
-            if (c.arm == a && c.joint == j) {
-              p.lines.push_back(hline(t0, t1, c.limit_lower, kLimitColor, Qt::DashLine, "q_L"));
-              p.lines.push_back(hline(t0, t1, c.limit_upper, kLimitColor, Qt::DashLine, ""));
-              p.lines.push_back(hline(t0, t1, c.threshold_lower, kThresholdColor, Qt::DashLine, "q_T"));
-              p.lines.push_back(hline(t0, t1, c.threshold_upper, kThresholdColor, Qt::DashLine, ""));
-            }
-        f.panels.push_back(std::move(p));
-      }
-    writeOne("joint_positions", f);
-  }
-
-  // Joint velocities against the bounds in force (a fault lowers them, 6.4).
-  {
-    Figure f;
-    f.title = name + ": joint velocities";
-    f.cols = gridCols(n);
-    f.panel_height = 240;
-    for (int a = 0, i = 0; a < na; ++a)
-      for (int j = 0; j < sc.arms[a].model.dof(); ++j, ++i) {
-        Panel p;
-        p.title = "joint " + jointLabel(sc, a, j);
-        p.xlabel = "t [s]";
-        p.ylabel = "dq [rad/s]";
-        p.lines.push_back(series(s, idx, [i](const Sample& x) { return x.dq(i); }, paletteColor(0),
-                                 "dq_" + jointLabel(sc, a, j)));
-        auto bound = [i](const Sample& x, bool up) {
-          const VecN& b = up ? x.upper : x.lower;
-          return i < b.size() && std::isfinite(b(i)) ? b(i) : kNaN;
+        p.ylabel = ylabel;
+        auto value = [&](const Sample& x, int run) {
+          const int n = jointOf(run, arm, j);
+          const VecN& v = positions ? x.q : x.dq;
+          return n >= 0 && n < v.size() ? v(n) : kNaN;
         };
-        Line up = series(s, idx, [&](const Sample& x) { return bound(x, true); }, kLimitColor, "bound");
-        Line lo = series(s, idx, [&](const Sample& x) { return bound(x, false); }, kLimitColor, "");
-        up.style = lo.style = Qt::DashLine;
-        up.width = lo.width = 1.3;
-        p.lines.push_back(up);
-        p.lines.push_back(lo);
+        each(p, value, paletteColor(i), (positions ? "q_" : "dq_") + jointLabel(sa, arm, j),
+             [&](int run) { return jointOf(run, arm, j) >= 0; });
+        for (int k = 0; k < nr; ++k) {
+          const int n = jointOf(k, arm, j);
+          if (n < 0) continue;
+          const Scene& s = *runs[k]->scene;
+          if (positions) {
+            const JointSpec& js = s.arms[arm].model.joints[j];
+            if (!js.continuous) {
+              addReference(p, t0, t1, js.lower, QColor(90, 90, 90), Qt::SolidLine, "joint limit");
+              addReference(p, t0, t1, js.upper, QColor(90, 90, 90), Qt::SolidLine, "joint limit");
+            }
+            if (const TaskSpec* jl = enabledTask(s, TaskType::JointLimits))
+              for (const CriticalJoint& cj : jl->joints)
+                if (cj.arm == arm && cj.joint == j) {
+                  addReference(p, t0, t1, cj.limit_lower, kLimitColor, ref, "q_L");
+                  addReference(p, t0, t1, cj.limit_upper, kLimitColor, ref, "q_L");
+                  addReference(p, t0, t1, cj.threshold_lower, kThresholdColor, ref, "q_T");
+                  addReference(p, t0, t1, cj.threshold_upper, kThresholdColor, ref, "q_T");
+                }
+          } else {
+            auto bound = [n](const Sample& x, bool up) {
+              const VecN& v = up ? x.upper : x.lower;
+              return n < v.size() && std::isfinite(v(n)) ? v(n) : kNaN;
+            };
+            for (bool up : {true, false}) {
+              Line l = series(*runs[k]->samples, idx[k], [&](const Sample& x) { return bound(x, up); },
+                              kLimitColor, up && k == 0 ? "bound" : "");
+              l.style = paired ? kRunStyle[k] : Qt::DashLine;
+              l.width = 1.3;
+              p.lines.push_back(std::move(l));
+            }
+          }
+        }
+        p.legend = !paired || f.panels.empty();  // paired: the same runs in every panel
+        if (!p.legend) p.extra_legend.clear();
         f.panels.push_back(std::move(p));
       }
-    writeOne("joint_velocities", f);
-  }
+    writeOne("joint_" + what, f);
+  };
+  jointFigure("positions", "q [rad]", true);
+  jointFigure("velocities", "dq [rad/s]", false);
+
+  // Minimum obstacle distance against d_T (5.4-5.6): its own figure for one run, a panel of
+  // the errors figure (the thesis's side-by-side quantities) for two.
+  auto distancePanel = [&]() {
+    Panel p;
+    p.title = "closest link-obstacle distance (surface to surface)";
+    p.xlabel = "t [s]";
+    p.ylabel = "d [m]";
+    each(p, [](const Sample& x, int) { return std::isfinite(x.min_distance) ? x.min_distance : kNaN; },
+         paletteColor(0), paired ? "" : "d_min");
+    for (const FigureRun* r : runs)
+      if (const TaskSpec* ob = enabledTask(*r->scene, TaskType::Obstacle))
+        addReference(p, t0, t1, ob->threshold, kThresholdColor, ref, "d_T");
+    addReference(p, t0, t1, 0.0, kLimitColor, Qt::SolidLine, "contact");
+    return p;
+  };
+  bool obstacles = false;
+  for (const FigureRun* r : runs) obstacles |= !r->scene->obstacles.empty();
 
   // Errors: relative pose (4.10) and path.
   {
     Figure f;
-    f.title = name + ": task errors";
+    f.title = name + ": task errors" + two;
     f.panel_height = 260;
     f.width = 1000;
     auto errPanel = [&](const std::string& title, const std::string& ylabel,
@@ -713,12 +790,12 @@ std::vector<std::string> renderRunFigures(const Scene& sc, const std::vector<Sam
       p.title = title;
       p.xlabel = "t [s]";
       p.ylabel = ylabel;
-      p.lines.push_back(series(s, idx, g, c, ""));
+      each(p, [&](const Sample& x, int) { return g(x); }, c, "");
       p.logy = wantsLog(p.lines);
       if (!p.logy) p.ymin = 0;
       f.panels.push_back(std::move(p));
     };
-    if (sc.dualArm()) {
+    if (sa.dualArm()) {
       errPanel("relative position error |e_R,p|", "error [m]",
                [](const Sample& x) { return x.rel_pos_error; }, paletteColor(0));
       errPanel("relative orientation error |e_R,o|", "error [rad]",
@@ -726,46 +803,38 @@ std::vector<std::string> renderRunFigures(const Scene& sc, const std::vector<Sam
     }
     errPanel("path error |p_Ad - p_Ae|", "error [m]", [](const Sample& x) { return x.path_error; },
              paletteColor(2));
+    if (paired && obstacles) f.panels.push_back(distancePanel());
     writeOne("errors", f);
   }
-
-  // Minimum obstacle distance against d_T (5.4-5.6).
-  if (!sc.obstacles.empty()) {
+  if (!paired && obstacles) {
     Figure f;
     f.title = name + ": minimum obstacle distance";
     f.width = 1000;
     f.panel_height = 420;
-    Panel p;
-    p.title = "closest link-obstacle distance (surface to surface)";
-    p.xlabel = "t [s]";
-    p.ylabel = "d [m]";
-    p.lines.push_back(series(s, idx,
-                             [](const Sample& x) { return std::isfinite(x.min_distance) ? x.min_distance : kNaN; },
-                             paletteColor(0), "d_min"));
-    if (const TaskSpec* ob = enabledTask(sc, TaskType::Obstacle))
-      p.lines.push_back(hline(t0, t1, ob->threshold, kThresholdColor, Qt::DashLine, "d_T"));
-    p.lines.push_back(hline(t0, t1, 0.0, kLimitColor, Qt::SolidLine, "contact"));
-    f.panels.push_back(std::move(p));
+    f.panels.push_back(distancePanel());
     writeOne("obstacle_distance", f);
   }
 
-  // Relative manipulability r_i (6.2).
+  // Relative manipulability r_i (6.2); one run: arm B dashed.
   {
     Figure f;
-    f.title = name + ": relative manipulability";
+    f.title = name + ": relative manipulability" + two;
     f.width = 1000;
     f.panel_height = 460;
     Panel p;
     p.title = "relative manipulability of each joint";
     p.xlabel = "t [s]";
     p.ylabel = "r_i [-]";
-    for (int a = 0, i = 0; a < na; ++a)
-      for (int j = 0; j < sc.arms[a].model.dof(); ++j, ++i) {
-        Line l = series(s, idx, [i](const Sample& x) { return i < x.r.size() ? x.r(i) : kNaN; },
-                        paletteColor(i), "r_" + jointLabel(sc, a, j));
-        if (a == 1) l.style = Qt::DashLine;
-        p.lines.push_back(std::move(l));
-      }
+    if (paired) p.extra_legend = runLegend(runs, Qt::black);
+    for (int arm = 0, i = 0; arm < na; ++arm)
+      for (int j = 0; j < sa.arms[arm].model.dof(); ++j, ++i)
+        each(p,
+             [&](const Sample& x, int run) {
+               const int n = jointOf(run, arm, j);
+               return n >= 0 && n < x.r.size() ? x.r(n) : kNaN;
+             },
+             paletteColor(i), "r_" + jointLabel(sa, arm, j), [&](int run) { return jointOf(run, arm, j) >= 0; },
+             arm == 1 ? Qt::DashLine : Qt::SolidLine);
     f.panels.push_back(std::move(p));
     writeOne("relative_manipulability", f);
   }
@@ -773,20 +842,33 @@ std::vector<std::string> renderRunFigures(const Scene& sc, const std::vector<Sam
   // SNS scale factor (3.21).
   {
     Figure f;
-    f.title = name + ": task scale factor";
+    f.title = name + ": task scale factor" + two;
     f.width = 1000;
     f.panel_height = 380;
     Panel p;
     p.title = "smallest SNS scale factor over the levels";
     p.xlabel = "t [s]";
     p.ylabel = "s [-]";
-    p.lines.push_back(series(s, idx, [](const Sample& x) { return x.s; }, paletteColor(0), "s"));
+    each(p, [](const Sample& x, int) { return x.s; }, paletteColor(0), paired ? "" : "s");
     p.ymin = 0;
     p.ymax = 1.05;
     f.panels.push_back(std::move(p));
     writeOne("scale_factor", f);
   }
   return written;
+}
+
+}  // namespace
+
+std::vector<std::string> renderRunFigures(const Scene& sc, const std::vector<Sample>& s,
+                                          const std::string& dir) {
+  const FigureRun run{&sc, &s, ""};
+  return renderFigureSet({&run}, dir);
+}
+
+std::vector<std::string> renderCompareFigures(const FigureRun& a, const FigureRun& b,
+                                              const std::string& dir) {
+  return renderFigureSet({&a, &b}, dir);
 }
 
 void renderSweepFigure(const SweepFigure& fig, const std::string& stem) {
@@ -815,240 +897,6 @@ void renderSweepFigure(const SweepFigure& fig, const std::string& stem) {
   }
   if (f.panels.empty()) throw Error(stem + ": sweep figure has no panels");
   writeFigure(f, stem);
-}
-
-namespace {
-
-// Paired figures (issue 15): the colour says which joint or quantity, the style which run.
-constexpr Qt::PenStyle kRunStyle[2] = {Qt::SolidLine, Qt::DashLine};
-
-/// Legend rows for the two runs' line styles, in black (the colours name the joints).
-std::vector<LegendEntry> runLegend(const FigureRun* const runs[2]) {
-  std::vector<LegendEntry> out;
-  for (int k = 0; k < 2; ++k) out.push_back({runs[k]->label, Qt::black, kRunStyle[k], 1.6, false});
-  return out;
-}
-
-/// Adds a horizontal reference line unless one of the same colour already sits at y (the
-/// runs usually share their limits; a changed one shows as a second line).
-void addReference(Panel& p, double t0, double t1, double y, QColor c, Qt::PenStyle st,
-                  const std::string& label) {
-  if (!std::isfinite(y)) return;
-  for (const Line& l : p.lines)
-    if (l.pts.size() == 2 && l.color == c && l.pts[0].y() == y) return;
-  bool named = false;
-  for (const Line& l : p.lines) named |= l.label == label;
-  p.lines.push_back(hline(t0, t1, y, c, st, named ? "" : label));
-}
-
-}  // namespace
-
-std::vector<std::string> renderCompareFigures(const FigureRun& a, const FigureRun& b,
-                                              const std::string& dir) {
-  const FigureRun* const runs[2] = {&a, &b};
-  for (const FigureRun* r : runs) {
-    if (!r->scene || !r->samples || r->samples->empty())
-      throw Error("figures: " + (r->label.empty() ? std::string("a run") : r->label) +
-                  " recorded no samples");
-    if (r->scene->arms.empty()) throw Error("figures: the scene has no arms");
-  }
-  const Scene& sa = *a.scene;
-  const std::string base = dir.empty() ? std::string(".") : dir;
-  const std::string name = sa.name.empty() ? std::string("scene") : sa.name;
-  std::vector<size_t> idx[2];
-  double t0 = 0, t1 = 0;
-  for (int k = 0; k < 2; ++k) {
-    const auto& s = *runs[k]->samples;
-    idx[k] = decimate(s.size());
-    t0 = k == 0 ? s.front().t : std::min(t0, s.front().t);
-    t1 = k == 0 ? s.back().t : std::max(t1, s.back().t);
-  }
-  std::vector<std::string> written;
-  auto writeOne = [&](const std::string& stem, const Figure& f) {
-    writeFigure(f, base + "/" + stem);
-    written.push_back(stem);
-  };
-  // One line per run of the quantity g, in colour c, styled per run.
-  auto both = [&](Panel& p, const std::function<double(const Sample&, int run)>& g, QColor c,
-                  const std::string& label, const std::function<bool(int run)>& has = {}) {
-    for (int k = 0; k < 2; ++k) {
-      if (has && !has(k)) continue;
-      Line l = series(*runs[k]->samples, idx[k], [&](const Sample& x) { return g(x, k); }, c,
-                      k == 0 ? label : "");
-      l.style = kRunStyle[k];
-      p.lines.push_back(std::move(l));
-    }
-  };
-
-  {
-    Figure f;
-    f.title = name + ": configuration, " + a.label + " | " + b.label;
-    f.cols = 2;
-    f.width = 1700;
-    f.panel_height = 760;
-    for (const FigureRun* r : runs) {
-      Panel p = configurationPanel(*r->scene, *r->samples);
-      p.title = r->label;
-      f.panels.push_back(std::move(p));
-    }
-    writeOne("compare_configuration", f);
-  }
-
-  // Errors: relative pose (4.10), path, and the obstacle distance (5.4-5.6), the thesis's
-  // side-by-side quantities in one figure.
-  {
-    Figure f;
-    f.title = name + ": task errors, two runs";
-    f.panel_height = 260;
-    f.width = 1000;
-    auto errPanel = [&](const std::string& title, const std::string& ylabel,
-                        const std::function<double(const Sample&)>& g, QColor c) {
-      Panel p;
-      p.title = title;
-      p.xlabel = "t [s]";
-      p.ylabel = ylabel;
-      both(p, [&](const Sample& x, int) { return g(x); }, c, "");
-      p.extra_legend = runLegend(runs);
-      for (size_t k = 0; k < 2 && k < p.lines.size(); ++k) p.extra_legend[k].color = c;
-      p.logy = wantsLog(p.lines);
-      if (!p.logy) p.ymin = 0;
-      f.panels.push_back(std::move(p));
-    };
-    if (sa.dualArm()) {
-      errPanel("relative position error |e_R,p|", "error [m]",
-               [](const Sample& x) { return x.rel_pos_error; }, paletteColor(0));
-      errPanel("relative orientation error |e_R,o|", "error [rad]",
-               [](const Sample& x) { return x.rel_ori_error; }, paletteColor(1));
-    }
-    errPanel("path error |p_Ad - p_Ae|", "error [m]", [](const Sample& x) { return x.path_error; },
-             paletteColor(2));
-    if (!sa.obstacles.empty() || !b.scene->obstacles.empty()) {
-      Panel p;
-      p.title = "closest link-obstacle distance (surface to surface)";
-      p.xlabel = "t [s]";
-      p.ylabel = "d [m]";
-      both(p, [](const Sample& x, int) { return std::isfinite(x.min_distance) ? x.min_distance : kNaN; },
-           paletteColor(0), "");
-      p.extra_legend = runLegend(runs);
-      for (int k = 0; k < 2; ++k) {
-        p.extra_legend[k].color = paletteColor(0);
-        if (const TaskSpec* ob = enabledTask(*runs[k]->scene, TaskType::Obstacle))
-          addReference(p, t0, t1, ob->threshold, kThresholdColor, Qt::DotLine, "d_T");
-      }
-      addReference(p, t0, t1, 0.0, kLimitColor, Qt::SolidLine, "contact");
-      f.panels.push_back(std::move(p));
-    }
-    writeOne("compare_errors", f);
-  }
-
-  const int na = static_cast<int>(sa.arms.size());
-  auto jointOf = [&](int run, int arm, int j) -> int {  // index into q, or -1 if absent
-    const Scene& s = *runs[run]->scene;
-    if (arm >= static_cast<int>(s.arms.size()) || j >= s.arms[arm].model.dof()) return -1;
-    return arm == 0 ? j : s.arms[0].model.dof() + j;
-  };
-  auto jointFigure = [&](const std::string& what, const std::string& ylabel, bool positions) {
-    Figure f;
-    f.title = name + ": joint " + what + ", two runs";
-    f.cols = gridCols(sa.dof());
-    f.panel_height = 240;
-    for (int arm = 0, i = 0; arm < na; ++arm)
-      for (int j = 0; j < sa.arms[arm].model.dof(); ++j, ++i) {
-        Panel p;
-        p.title = "joint " + jointLabel(sa, arm, j);
-        p.xlabel = "t [s]";
-        p.ylabel = ylabel;
-        const QColor c = paletteColor(i);
-        auto value = [&](const Sample& x, int run) {
-          const int n = jointOf(run, arm, j);
-          const VecN& v = positions ? x.q : x.dq;
-          return n >= 0 && n < v.size() ? v(n) : kNaN;
-        };
-        both(p, value, c, (positions ? "q_" : "dq_") + jointLabel(sa, arm, j),
-             [&](int run) { return jointOf(run, arm, j) >= 0; });
-        for (int k = 0; k < 2; ++k) {
-          const int n = jointOf(k, arm, j);
-          if (n < 0) continue;
-          const Scene& s = *runs[k]->scene;
-          if (positions) {
-            const JointSpec& js = s.arms[arm].model.joints[j];
-            if (!js.continuous) {
-              addReference(p, t0, t1, js.lower, QColor(90, 90, 90), Qt::SolidLine, "joint limit");
-              addReference(p, t0, t1, js.upper, QColor(90, 90, 90), Qt::SolidLine, "joint limit");
-            }
-            if (const TaskSpec* jl = enabledTask(s, TaskType::JointLimits))
-              for (const CriticalJoint& cj : jl->joints)
-                if (cj.arm == arm && cj.joint == j) {
-                  addReference(p, t0, t1, cj.limit_lower, kLimitColor, Qt::DotLine, "q_L");
-                  addReference(p, t0, t1, cj.limit_upper, kLimitColor, Qt::DotLine, "q_L");
-                  addReference(p, t0, t1, cj.threshold_lower, kThresholdColor, Qt::DotLine, "q_T");
-                  addReference(p, t0, t1, cj.threshold_upper, kThresholdColor, Qt::DotLine, "q_T");
-                }
-          } else {
-            // The bounds in force (faults lower them, 6.4), per run in the run's style.
-            auto bound = [n](const Sample& x, bool up) {
-              const VecN& v = up ? x.upper : x.lower;
-              return n < v.size() && std::isfinite(v(n)) ? v(n) : kNaN;
-            };
-            for (bool up : {true, false}) {
-              Line l = series(*runs[k]->samples, idx[k], [&](const Sample& x) { return bound(x, up); },
-                              kLimitColor, up && k == 0 ? "bound" : "");
-              l.style = kRunStyle[k];
-              l.width = 1.1;
-              p.lines.push_back(std::move(l));
-            }
-          }
-        }
-        p.legend = f.panels.empty();  // the same runs in every panel
-        if (p.legend) p.extra_legend = runLegend(runs);
-        f.panels.push_back(std::move(p));
-      }
-    writeOne("compare_joint_" + what, f);
-  };
-  jointFigure("positions", "q [rad]", true);
-  jointFigure("velocities", "dq [rad/s]", false);
-
-  {
-    Figure f;
-    f.title = name + ": relative manipulability, two runs";
-    f.width = 1000;
-    f.panel_height = 460;
-    Panel p;
-    p.title = "relative manipulability of each joint";
-    p.xlabel = "t [s]";
-    p.ylabel = "r_i [-]";
-    p.extra_legend = runLegend(runs);
-    for (int arm = 0, i = 0; arm < na; ++arm)
-      for (int j = 0; j < sa.arms[arm].model.dof(); ++j, ++i)
-        both(p,
-             [&](const Sample& x, int run) {
-               const int n = jointOf(run, arm, j);
-               return n >= 0 && n < x.r.size() ? x.r(n) : kNaN;
-             },
-             paletteColor(i), "r_" + jointLabel(sa, arm, j),
-             [&](int run) { return jointOf(run, arm, j) >= 0; });
-    f.panels.push_back(std::move(p));
-    writeOne("compare_relative_manipulability", f);
-  }
-
-  {
-    Figure f;
-    f.title = name + ": task scale factor, two runs";
-    f.width = 1000;
-    f.panel_height = 380;
-    Panel p;
-    p.title = "smallest SNS scale factor over the levels";
-    p.xlabel = "t [s]";
-    p.ylabel = "s [-]";
-    both(p, [](const Sample& x, int) { return x.s; }, paletteColor(0), "");
-    p.extra_legend = runLegend(runs);
-    for (auto& e : p.extra_legend) e.color = paletteColor(0);
-    p.ymin = 0;
-    p.ymax = 1.05;
-    f.panels.push_back(std::move(p));
-    writeOne("compare_scale_factor", f);
-  }
-  return written;
 }
 
 }  // namespace dal
