@@ -12,6 +12,7 @@
 #include "core/io/hardware.h"
 #include "core/kinematics/chain.h"
 #include "core/kinematics/planar_subchain.h"
+#include "tests/common/chain_checks.h"
 #include "tests/common/error_text.h"
 
 using namespace dal;
@@ -22,14 +23,7 @@ namespace {
 const std::string kRobots = DAL_ROBOTS_DIR;
 const std::string kData = DAL_TEST_DATA_DIR;
 
-std::vector<double> randomQ(const RobotModel& m, std::mt19937& rng) {
-  std::vector<double> q(m.dof());
-  for (int i = 0; i < m.dof(); ++i) {
-    const JointSpec& j = m.joints[i];
-    q[i] = std::uniform_real_distribution<double>(j.continuous ? -M_PI : j.lower, j.continuous ? M_PI : j.upper)(rng);
-  }
-  return q;
-}
+using dal::testing::randomQ;
 
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
@@ -97,25 +91,7 @@ class TestUrdf : public QObject {
     // The default tip is the longer branch's leaf (5 movable joints against 1).
     QCOMPARE(importUrdf(kData + "/urdf/odd_axes.urdf").dof(), 5);
     std::mt19937 rng(7);
-    ChainData d, dp, dm;
-    double worst = 0;
-    const double h = 1e-6;
-    for (int t = 0; t < 200; ++t) {
-      const auto q = randomQ(m, rng);
-      kinematics(m, Pose::Identity(), q.data(), d);
-      for (int i = 0; i < m.dof(); ++i) {
-        auto qp = q, qm = q;
-        qp[i] += h;
-        qm[i] -= h;
-        forwardKinematics(m, Pose::Identity(), qp.data(), dp);
-        forwardKinematics(m, Pose::Identity(), qm.data(), dm);
-        const Vec3 v = (dp.ee.translation() - dm.ee.translation()) / (2 * h);
-        const Eigen::AngleAxisd aa(dp.ee.linear() * dm.ee.linear().transpose());
-        const Vec3 w = aa.angle() * aa.axis() / (2 * h);
-        worst = std::max({worst, (v - d.J.col(i).head<3>()).cwiseAbs().maxCoeff(),
-                          (w - d.J.col(i).tail<3>()).cwiseAbs().maxCoeff()});
-      }
-    }
+    const double worst = dal::testing::finiteDifferenceJacobianError(m, rng, 200);
     qInfo("odd_axes: finite differences max |dJ| %.2e", worst);
     QVERIFY(worst < 1e-6);
     // Visuals: base box, l1 cylinder, the mesh as its bounding cylinder (0.6 long after the

@@ -18,31 +18,7 @@ using namespace dal;
 namespace {
 using dal::testing::kdlChain;
 using dal::testing::toKdl;
-
-Pose fromKdl(const KDL::Frame& F) {
-  Pose T = Pose::Identity();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) T.linear()(r, c) = F.M(r, c);
-    T.translation()(r) = F.p(r);
-  }
-  return T;
-}
-
-std::vector<double> randomQ(const RobotModel& m, std::mt19937& rng) {
-  std::vector<double> q(m.dof());
-  for (int i = 0; i < m.dof(); ++i) {
-    const JointSpec& j = m.joints[i];
-    const double lo = j.continuous ? -M_PI : j.lower, hi = j.continuous ? M_PI : j.upper;
-    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
-  }
-  return q;
-}
-
-/// Rotation vector of R_a R_b^T (small for nearby rotations).
-Vec3 rotationDifference(const Mat3& Ra, const Mat3& Rb) {
-  const Eigen::AngleAxisd aa(Ra * Rb.transpose());
-  return aa.angle() * aa.axis();
-}
+using dal::testing::randomQ;
 
 }  // namespace
 
@@ -55,23 +31,7 @@ class TestKdlCrosscheck : public QObject {
       const RobotModel m = loadRobotModel(id);
       const KDL::Chain chain = kdlChain(m);
       QCOMPARE(int(chain.getNrOfJoints()), m.dof());
-      KDL::ChainFkSolverPos_recursive fk(chain);
-      KDL::ChainJntToJacSolver jac(chain);
-      KDL::JntArray q(m.dof());
-      KDL::Frame F;
-      KDL::Jacobian J(m.dof());
-      ChainData d;
-      double maxPose = 0, maxJac = 0;
-      for (int trial = 0; trial < 200; ++trial) {
-        const auto qv = randomQ(m, rng);
-        for (int i = 0; i < m.dof(); ++i) q(i) = qv[i];
-        QCOMPARE(fk.JntToCart(q, F), 0);
-        QCOMPARE(jac.JntToJac(q, J), 0);
-        kinematics(m, Pose::Identity(), qv.data(), d);
-        maxPose = std::max(maxPose, (fromKdl(F).matrix() - d.ee.matrix()).cwiseAbs().maxCoeff());
-        // KDL's twist rows are [v; omega] like ours.
-        maxJac = std::max(maxJac, (J.data - Eigen::MatrixXd(d.J)).cwiseAbs().maxCoeff());
-      }
+      const auto [maxPose, maxJac] = dal::testing::kdlDifference(m, chain, rng, 200);
       qInfo("%-20s KDL max |dT| %.2e, max |dJ| %.2e", id.c_str(), maxPose, maxJac);
       QVERIFY2(maxPose < 1e-9 && maxJac < 1e-9, id.c_str());
     }
@@ -82,23 +42,7 @@ class TestKdlCrosscheck : public QObject {
     const double h = 1e-6;
     for (const std::string& id : knownRobots()) {
       const RobotModel m = loadRobotModel(id);
-      ChainData d, dp, dm;
-      double maxErr = 0;
-      for (int trial = 0; trial < 200; ++trial) {
-        const auto q = randomQ(m, rng);
-        kinematics(m, Pose::Identity(), q.data(), d);
-        for (int i = 0; i < m.dof(); ++i) {
-          auto qp = q, qm = q;
-          qp[i] += h;
-          qm[i] -= h;
-          forwardKinematics(m, Pose::Identity(), qp.data(), dp);
-          forwardKinematics(m, Pose::Identity(), qm.data(), dm);
-          const Vec3 v = (dp.ee.translation() - dm.ee.translation()) / (2 * h);
-          const Vec3 w = rotationDifference(dp.ee.linear(), dm.ee.linear()) / (2 * h);
-          maxErr = std::max({maxErr, (v - d.J.col(i).head<3>()).cwiseAbs().maxCoeff(),
-                             (w - d.J.col(i).tail<3>()).cwiseAbs().maxCoeff()});
-        }
-      }
+      const double maxErr = dal::testing::finiteDifferenceJacobianError(m, rng, 200, h);
       qInfo("%-20s finite differences max |dJ| %.2e", id.c_str(), maxErr);
       QVERIFY2(maxErr < 1e-6, id.c_str());
     }

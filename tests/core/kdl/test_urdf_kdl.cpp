@@ -15,6 +15,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/urdf_io.h"
 #include "core/kinematics/chain.h"
+#include "tests/common/kdl_chain.h"
 
 using namespace dal;
 
@@ -60,29 +61,7 @@ class TestUrdfKdl : public QObject {
       KDL::Chain chain;
       QVERIFY(tree.getChain(a.base, a.tip, chain));
       QCOMPARE(int(chain.getNrOfJoints()), m.dof());
-      KDL::ChainFkSolverPos_recursive fk(chain);
-      KDL::ChainJntToJacSolver jac(chain);
-      KDL::JntArray q(m.dof());
-      KDL::Frame F;
-      KDL::Jacobian J(m.dof());
-      ChainData d;
-      double maxPose = 0, maxJac = 0;
-      for (int t = 0; t < 300; ++t) {
-        std::vector<double> qv(m.dof());
-        for (int i = 0; i < m.dof(); ++i) {
-          const JointSpec& j = m.joints[i];
-          qv[i] = std::uniform_real_distribution<double>(j.continuous ? -M_PI : j.lower, j.continuous ? M_PI : j.upper)(rng);
-          q(i) = qv[i];
-        }
-        QCOMPARE(fk.JntToCart(q, F), 0);
-        QCOMPARE(jac.JntToJac(q, J), 0);
-        kinematics(m, Pose::Identity(), qv.data(), d);
-        for (int r = 0; r < 3; ++r) {
-          maxPose = std::max(maxPose, std::abs(F.p(r) - d.ee.translation()(r)));
-          for (int c = 0; c < 3; ++c) maxPose = std::max(maxPose, std::abs(F.M(r, c) - d.ee.linear()(r, c)));
-        }
-        maxJac = std::max(maxJac, (J.data - Eigen::MatrixXd(d.J)).cwiseAbs().maxCoeff());
-      }
+      const auto [maxPose, maxJac] = dal::testing::kdlDifference(m, chain, rng, 300);
       const std::string label = std::filesystem::path(a.file).filename().string() + " " + a.base + " -> " + a.tip;
       qInfo("%-44s %2d joints: kdl_parser max |dT| %.2e, max |dJ| %.2e", label.c_str(), m.dof(), maxPose, maxJac);
       QVERIFY2(maxPose < 1e-12 && maxJac < 1e-12, label.c_str());
