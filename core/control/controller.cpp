@@ -488,14 +488,14 @@ void Controller::velocity(const LevelFactor& f, const VecT& b, VecN& y) const { 
 // already be zero on saturated joints (W u = u).
 void Controller::projectSuccessive(int k, VecN& u) const {
   if (!lv_[k].task) return;
-  const MatNT& B = fa_[k].B;
+  const MatNT& B = F().fa[k].B;
   if (B.cols()) u.noalias() -= B * (B.transpose() * u);
 }
 
-// Augmented projector after the rows held in the first `cols` columns of Qaug_:
+// Augmented projector after the rows held in the first `cols` columns of F().Qaug:
 // P u = W u - Q Q^T u (u zero on saturated joints).
 void Controller::projectStrict(int cols, VecN& u) const {
-  if (cols) u.noalias() -= Qaug_.leftCols(cols) * (Qaug_.leftCols(cols).transpose() * u);
+  if (cols) u.noalias() -= F().Qaug.leftCols(cols) * (F().Qaug.leftCols(cols).transpose() * u);
 }
 
 // (5.16): the joint-limit level right below the absolute level passes the absolute level's
@@ -506,26 +506,39 @@ bool Controller::limitBelowAbsolute(int k) const {
   return lv_[k].jl && k == jl_level_ && abs_level_ >= 0 && k == abs_level_ + 1;
 }
 void Controller::limitCombination(const MatN& P_X, const VecN& v, VecN& out) const {
-  const MatN I_free = wmask_.asDiagonal();
+  const MatN I_free = F().wmask.asDiagonal();
   MatN M;
   supervisedProjector(P_X, I_free, limit_raised_, raised_now_, scene_.controller.limit_form, M);
   out.noalias() = M * v;
 }
 void Controller::successiveProjector(int k, MatN& P) const {
-  P = wmask_.asDiagonal();
-  const MatNT& B = fa_[k].B;
+  P = F().wmask.asDiagonal();
+  const MatNT& B = F().fa[k].B;
   if (lv_[k].task && B.cols()) P.noalias() -= B * B.transpose();
 }
 void Controller::strictProjector(int cols, MatN& P) const {
-  P = wmask_.asDiagonal();
-  if (cols) P.noalias() -= Qaug_.leftCols(cols) * Qaug_.leftCols(cols).transpose();
+  P = F().wmask.asDiagonal();
+  if (cols) P.noalias() -= F().Qaug.leftCols(cols) * F().Qaug.leftCols(cols).transpose();
 }
 
-void Controller::terms(const std::array<bool, kMaxDof>& free, const VecN& dqN, SnsTerms& t) {
-  wmask_.resize(n_);
-  for (int i = 0; i < n_; ++i) wmask_(i) = free[i] ? 1.0 : 0.0;
-  if (scene_.controller.hierarchy == Hierarchy::Successive) termsSuccessive(dqN, t);
-  else termsStrict(dqN, t);
+bool Controller::terms(const std::array<bool, kMaxDof>& free, const VecN& dqN, SnsTerms& t, int upto,
+                       const std::array<int, kMaxLevels>* base) {
+  if (cur_ == best_) cur_ = 1 - best_;  // never overwrite the kept set's factorisations
+  F().wmask.resize(n_);
+  for (int i = 0; i < n_; ++i) F().wmask(i) = free[i] ? 1.0 : 0.0;
+  if (scene_.controller.hierarchy == Hierarchy::Successive) return termsSuccessive(dqN, t, upto, base);
+  return termsStrict(dqN, t, upto, base);
+}
+
+// Before factoring level k's reduced rows JW: with fewer nonzero columns than rows a level
+// of full row rank has lost it for sure, so when the SNS only needs to know that (a level up
+// to `upto`, 6.18), no factorisation (nor the SVD a rank-deficient one would take) is spent.
+bool Controller::rankLost(int k, const MatTN& JW, int upto, const std::array<int, kMaxLevels>* base) const {
+  const int m = static_cast<int>(JW.rows());
+  if (!base || k > upto || (*base)[k] < m) return false;
+  int cols = 0;
+  for (int i = 0; i < n_ && cols < m; ++i) cols += !JW.col(i).isZero(0);
+  return cols < m;
 }
 
 // Successive form (3.26, 4.15, 5.12) with the SNS reduction of (6.16)-(6.19):
@@ -533,38 +546,43 @@ void Controller::terms(const std::array<bool, kMaxDof>& free, const VecN& dqN, S
 //   P_k = W - (J_k' W)^+ (J_k' W), J_k' the rows lower levels must respect (P_ab, 4.16).
 // Joint-space velocities (q_H, 6.14) enter W-masked at their level, inside P_k. Composed
 // inside-out, one column per scale: dq = c + sum_k s_k a_k.
-void Controller::termsSuccessive(const VecN& dqN, SnsTerms& t) {
+bool Controller::termsSuccessive(const VecN& dqN, SnsTerms& t, int upto, const std::array<int, kMaxLevels>* base) {
   const double tol = scene_.controller.rank_tolerance;
   MatTN JW;
   for (int k = 0; k < L_; ++k) {
     const TaskLevel& lv = lv_[k];
-    LevelFactor& f = fa_[k];
+    LevelFactor& f = F().fa[k];
     f.vel.rank = 0;
     f.vel.damped = false;
+    t.rank[k] = 0;
     if (!lv.task) continue;
-    JW = lv.J_vel * wmask_.asDiagonal();
+    JW = lv.J_vel * F().wmask.asDiagonal();
+    if (rankLost(k, JW, upto, base)) return false;
     factorVelocity(JW, f);
-    const int m = static_cast<int>(lv.J_vel.rows()), extra = static_cast<int>(lv.J_proj.rows()) - m;
-    bool done = false;
+    // The SNS keeps a level's exact rank: a damped inverse no longer meets it exactly.
+    t.rank[k] = f.vel.rank - (f.vel.damped ? 1 : 0);
+    if (base && k <= upto && t.rank[k] < (*base)[k]) return false;
+    const int extra = static_cast<int>(lv.J_proj.rows() - lv.J_vel.rows());
     if (extra == 0) {
       f.B = f.vel.basis;  // same rows: the velocity's factorisation already spans them
-      done = true;
-    } else if (f.vel.rank == m) {
+    } else {
       // J_proj = [J_vel; J_extra] (the slave's rows of P_ab, 4.16): the velocity's basis
-      // plus a basis of what the extra rows add, when that part certifies full rank.
+      // (rank r) plus a basis of what the extra rows add to it, by QR when that part
+      // certifies full rank, else by its own (small) SVD; never the SVD of all the rows.
       const MatNT& Q = f.vel.basis;
-      JW = lv.J_proj.bottomRows(extra) * wmask_.asDiagonal();
-      JW.noalias() -= (JW * Q) * Q.transpose();
+      const int r = static_cast<int>(Q.cols());
+      JW = lv.J_proj.bottomRows(extra) * F().wmask.asDiagonal();
+      if (r) JW.noalias() -= (JW * Q) * Q.transpose();
       if (extra_.factor(JW) && extra_.certifies(tol)) {
-        f.B.resize(n_, m + extra);
-        f.B.leftCols(m) = Q;
+        f.B.resize(n_, r + extra);
         f.B.rightCols(extra) = extra_.Q;
-        done = true;
+      } else {
+        MatNT Bx;
+        const int add = rowSpaceBasis(JW, tol, Bx);
+        f.B.resize(n_, r + add);
+        f.B.rightCols(add) = Bx;
       }
-    }
-    if (!done) {
-      JW = lv.J_proj * wmask_.asDiagonal();
-      rowSpaceBasis(JW, tol, f.B);
+      f.B.leftCols(r) = Q;
     }
   }
   const int C = L_ + 1;
@@ -573,46 +591,43 @@ void Controller::termsSuccessive(const VecN& dqN, SnsTerms& t) {
   VecT r;
   for (int k = L_ - 1; k >= 0; --k) {
     const TaskLevel& lv = lv_[k];
-    if (lv.js) U.col(1 + k) += lv.v_js.cwiseProduct(wmask_);
-    if (lv.jl && !limitBelowAbsolute(k)) U.col(1 + k) += lv.v_jl.cwiseProduct(wmask_);
+    if (lv.js) U.col(1 + k) += lv.v_js.cwiseProduct(F().wmask);
+    if (lv.jl && !limitBelowAbsolute(k)) U.col(1 + k) += lv.v_jl.cwiseProduct(F().wmask);
     if (lv.task) {
       for (int c = 0; c < C; ++c) {
         u = U.col(c);
         projectSuccessive(k, u);
         U.col(c) = u;
       }
-      velocity(fa_[k], lv.x_vel, y);
+      velocity(F().fa[k], lv.x_vel, y);
       U.col(1 + k) += y;
       r.noalias() = -(lv.J_vel * dqN);
-      velocity(fa_[k], r, y);
+      velocity(F().fa[k], r, y);
       U.col(0) += y;
     }
     if (k == abs_level_ && jl_level_ == k + 1 && limitBelowAbsolute(k + 1)) {
       // (5.16) in the successive form: P_R (C + B P_AB) v, P_R applied by the levels above.
       MatN P_abs;
       successiveProjector(k, P_abs);
-      limitCombination(P_abs, lv_[k + 1].v_jl.cwiseProduct(wmask_), u);
+      limitCombination(P_abs, lv_[k + 1].v_jl.cwiseProduct(F().wmask), u);
       U.col(2 + k) += u;
     }
   }
   t.c = dqN + U.col(0);
-  for (int k = 0; k < L_; ++k) {
-    t.a[k] = U.col(1 + k);
-    // The SNS keeps a level's exact rank: a damped inverse no longer meets it exactly.
-    t.rank[k] = fa_[k].vel.rank - (fa_[k].vel.damped ? 1 : 0);
-  }
+  for (int k = 0; k < L_; ++k) t.a[k] = U.col(1 + k);
+  return true;
 }
 
 // Strict form (Siciliano-Slotine; the recursive reading of 4.15 / 5.12 with augmented
 // projectors): dq_k = dq_k-1 + (J_k P_k-1)^+ (s_k x_k - J_k dq_k-1),
 //   P_k = W - Q_k Q_k^T,  Q_k an orthonormal basis of the rows of [J_1; ...; J_k] W,
 // grown by the part of each level's rows that P_k-1 leaves (J_k P_k-1 = J_k W - J_k Q Q^T).
-void Controller::termsStrict(const VecN& dqN, SnsTerms& t) {
+bool Controller::termsStrict(const VecN& dqN, SnsTerms& t, int upto, const std::array<int, kMaxLevels>* base) {
   const double tol = scene_.controller.rank_tolerance;
   const int C = L_ + 1;
   MatNC D = MatNC::Zero(n_, C);
   D.col(0) = dqN;
-  Qaug_.resize(n_, n_);
+  F().Qaug.resize(n_, n_);
   int cols = 0, cols_before_abs = 0;
   MatTN JP;
   MatNT B;
@@ -620,14 +635,18 @@ void Controller::termsStrict(const VecN& dqN, SnsTerms& t) {
   VecT r;
   for (int k = 0; k < L_; ++k) {
     const TaskLevel& lv = lv_[k];
-    LevelFactor& f = fa_[k];
+    LevelFactor& f = F().fa[k];
     f.vel.rank = 0;
     f.vel.damped = false;
+    t.rank[k] = 0;
     if (lv.task) {
       if (k == abs_level_) cols_before_abs = cols;
-      JP = lv.J_vel * wmask_.asDiagonal();
-      if (cols) JP.noalias() -= (lv.J_vel * Qaug_.leftCols(cols)) * Qaug_.leftCols(cols).transpose();
+      JP = lv.J_vel * F().wmask.asDiagonal();
+      if (rankLost(k, JP, upto, base)) return false;  // rank(J_k W P_k-1) <= rank(J_k W)
+      if (cols) JP.noalias() -= (lv.J_vel * F().Qaug.leftCols(cols)) * F().Qaug.leftCols(cols).transpose();
       factorVelocity(JP, f);
+      t.rank[k] = f.vel.rank - (f.vel.damped ? 1 : 0);
+      if (base && k <= upto && t.rank[k] < (*base)[k]) return false;
       for (int c = 0; c < C; ++c) {
         r.noalias() = -(lv.J_vel * D.col(c));
         if (c == 1 + k) r += lv.x_vel;
@@ -639,17 +658,17 @@ void Controller::termsStrict(const VecN& dqN, SnsTerms& t) {
         B = f.vel.basis;
         add = f.vel.rank;
       } else {
-        JP = lv.J_proj * wmask_.asDiagonal();
-        if (cols) JP.noalias() -= (lv.J_proj * Qaug_.leftCols(cols)) * Qaug_.leftCols(cols).transpose();
+        JP = lv.J_proj * F().wmask.asDiagonal();
+        if (cols) JP.noalias() -= (lv.J_proj * F().Qaug.leftCols(cols)) * F().Qaug.leftCols(cols).transpose();
         add = rowSpaceBasis(JP, tol, B);
       }
       // One reorthogonalisation keeps Q orthonormal to round-off over the levels.
-      if (cols) B.noalias() -= Qaug_.leftCols(cols) * (Qaug_.leftCols(cols).transpose() * B);
-      for (int j = 0; j < add && cols < n_; ++j) Qaug_.col(cols++) = B.col(j).normalized();
+      if (cols) B.noalias() -= F().Qaug.leftCols(cols) * (F().Qaug.leftCols(cols).transpose() * B);
+      for (int j = 0; j < add && cols < n_; ++j) F().Qaug.col(cols++) = B.col(j).normalized();
     }
     f.q1 = cols;
     if (lv.js) {
-      u = lv.v_js.cwiseProduct(wmask_);
+      u = lv.v_js.cwiseProduct(F().wmask);
       projectStrict(cols, u);
       D.col(1 + k) += u;
     }
@@ -659,21 +678,19 @@ void Controller::termsStrict(const VecN& dqN, SnsTerms& t) {
         // bounded by the projector in force before it.
         MatN P_X;
         strictProjector(cols, P_X);
-        limitCombination(P_X, lv.v_jl.cwiseProduct(wmask_), u);
+        limitCombination(P_X, lv.v_jl.cwiseProduct(F().wmask), u);
         projectStrict(cols_before_abs, u);
         D.col(1 + k) += u;
       } else {
-        u = lv.v_jl.cwiseProduct(wmask_);
+        u = lv.v_jl.cwiseProduct(F().wmask);
         projectStrict(cols, u);
         D.col(1 + k) += u;
       }
     }
   }
   t.c = D.col(0);
-  for (int k = 0; k < L_; ++k) {
-    t.a[k] = D.col(1 + k);
-    t.rank[k] = fa_[k].vel.rank - (fa_[k].vel.damped ? 1 : 0);
-  }
+  for (int k = 0; k < L_; ++k) t.a[k] = D.col(1 + k);
+  return true;
 }
 
 // ------------------------------------------------------------------ teaching quantities
@@ -685,13 +702,13 @@ void Controller::teachSuccessive(StepReport& out) const {
   for (int k = 0; k < L_; ++k) {
     const TaskLevel& lv = lv_[k];
     w[k].setZero(n_);
-    if (lv.js) w[k] += s_[k] * lv.v_js.cwiseProduct(wmask_);
-    if (lv.jl && !limitBelowAbsolute(k)) w[k] += s_[k] * lv.v_jl.cwiseProduct(wmask_);
+    if (lv.js) w[k] += s_[k] * lv.v_js.cwiseProduct(F().wmask);
+    if (lv.jl && !limitBelowAbsolute(k)) w[k] += s_[k] * lv.v_jl.cwiseProduct(F().wmask);
     if (lv.task) {
       projectSuccessive(k, w[k]);
       r = s_[k] * lv.x_vel;
       r.noalias() -= lv.J_vel * dqN_;
-      velocity(fa_[k], r, y);
+      velocity(F().fa[k], r, y);
       w[k] += y;
     }
   }
@@ -702,7 +719,7 @@ void Controller::teachSuccessive(StepReport& out) const {
     if (limitBelowAbsolute(k)) {  // k = abs + 1: (5.16) below the absolute level
       MatN P_abs;
       successiveProjector(abs_level_, P_abs);
-      limitCombination(P_abs, s_[k] * lv_[k].v_jl.cwiseProduct(wmask_), v_nr);
+      limitCombination(P_abs, s_[k] * lv_[k].v_jl.cwiseProduct(F().wmask), v_nr);
       projectSuccessive(abs_level_, c);
       c += v_nr;
       top = abs_level_ - 1;
@@ -718,7 +735,7 @@ void Controller::teachSuccessive(StepReport& out) const {
     if (k == abs_level_ && k + 1 < L_ && limitBelowAbsolute(k + 1)) {
       MatN P_abs;
       successiveProjector(k, P_abs);
-      limitCombination(P_abs, s_[k + 1] * lv_[k + 1].v_jl.cwiseProduct(wmask_), v_nr);
+      limitCombination(P_abs, s_[k + 1] * lv_[k + 1].v_jl.cwiseProduct(F().wmask), v_nr);
       u += v_nr;
     }
     if (lv_[k].task) {
@@ -730,8 +747,8 @@ void Controller::teachSuccessive(StepReport& out) const {
   MatN Pc = MatN::Identity(n_, n_);
   for (int k = 0; k < L_; ++k) {
     if (lv_[k].task) {
-      Pc = Pc * wmask_.asDiagonal();
-      const MatNT& B = fa_[k].B;
+      Pc = Pc * F().wmask.asDiagonal();
+      const MatNT& B = F().fa[k].B;
       if (B.cols()) Pc.noalias() -= (Pc * B) * B.transpose();
     }
     out.level[k].null_rank = pivotedQRRank(Pc, 1e-9);
@@ -747,16 +764,16 @@ void Controller::teachStrict(StepReport& out) const {
   int cols_before_abs = 0;
   for (int k = 0; k < L_; ++k) {
     const TaskLevel& lv = lv_[k];
-    const int cols = fa_[k].q1, cols_prev = k ? fa_[k - 1].q1 : 0;
+    const int cols = F().fa[k].q1, cols_prev = k ? F().fa[k - 1].q1 : 0;
     if (k == abs_level_) cols_before_abs = cols_prev;
     VecN c = VecN::Zero(n_);
     if (lv.task) {
       r = s_[k] * lv.x_vel;
       r.noalias() -= lv.J_vel * dq;
-      velocity(fa_[k], r, c);
+      velocity(F().fa[k], r, c);
     }
     if (lv.js) {
-      u = s_[k] * lv.v_js.cwiseProduct(wmask_);
+      u = s_[k] * lv.v_js.cwiseProduct(F().wmask);
       projectStrict(cols, u);
       c += u;
     }
@@ -764,11 +781,11 @@ void Controller::teachStrict(StepReport& out) const {
       if (limitBelowAbsolute(k)) {
         MatN P_X;
         strictProjector(cols, P_X);
-        limitCombination(P_X, s_[k] * lv.v_jl.cwiseProduct(wmask_), u);
+        limitCombination(P_X, s_[k] * lv.v_jl.cwiseProduct(F().wmask), u);
         projectStrict(cols_before_abs, u);
         c += u;
       } else {
-        u = s_[k] * lv.v_jl.cwiseProduct(wmask_);
+        u = s_[k] * lv.v_jl.cwiseProduct(F().wmask);
         projectStrict(cols, u);
         c += u;
       }
@@ -777,8 +794,8 @@ void Controller::teachStrict(StepReport& out) const {
     out.level[k].contribution = c;
     out.level[k].null_rank = free_count - cols;  // P_k = W - Q_k Q_k^T exactly
     if (k == 0) {
-      out.P_R = wmask_.asDiagonal();
-      if (cols) out.P_R.noalias() -= Qaug_.leftCols(cols) * Qaug_.leftCols(cols).transpose();
+      out.P_R = F().wmask.asDiagonal();
+      if (cols) out.P_R.noalias() -= F().Qaug.leftCols(cols) * F().Qaug.leftCols(cols).transpose();
     }
   }
   for (int k = 0; k < L_; ++k)
@@ -817,7 +834,7 @@ void Controller::report(StepReport& out) const {
       shared |= (limit_raised_[i] || raised_now_[i]) && lv_[abs_level_ + 1].v_jl(i) != 0;
   for (int k = 0; k < L_; ++k) {
     LevelReport& r = out.level[k];
-    r.exact = lv_[k].task && s_[k] > 0 && fa_[k].vel.rank == r.rows && fa_[k].vel.exact &&
+    r.exact = lv_[k].task && s_[k] > 0 && F().fa[k].vel.rank == r.rows && F().fa[k].vel.exact &&
               !(shared && k == abs_level_);
   }
 }
@@ -880,13 +897,13 @@ void Controller::step(const ControlInput& in, StepReport& out) {
   const auto& ctl = scene_.controller;
   if (ctl.solver == Solver::DLS) out.degraded |= kDamped;
   if (ctl.solver != Solver::SNS) {
-    terms(free_, dqN_, terms_);
+    terms(free_, dqN_, terms_, -1, nullptr);
     out.dq = terms_.c;
     for (int k = 0; k < L_; ++k) out.dq += terms_.a[k];
   } else {
     if (ctl.fault_column_always && in.faulty) {
       // Faulty joints run at their reduced bound in the direction the plain solution asks.
-      terms(free_, dqN_, terms_);
+      terms(free_, dqN_, terms_, -1, nullptr);
       VecN dq0 = terms_.c;
       for (int k = 0; k < L_; ++k) dq0 += terms_.a[k];
       for (int i = 0; i < n_; ++i)
@@ -915,12 +932,12 @@ void Controller::step(const ControlInput& in, StepReport& out) {
     r.priority = lv.priority;
     r.tasks = lv.tasks;
     r.rows = static_cast<int>(lv.J_vel.rows());
-    r.rank = fa_[k].vel.rank;
+    r.rank = F().fa[k].vel.rank;
     r.s = s_[k];
     if (ctl.solver != Solver::SNS) r.infeasible = false;
     r.sns_first = r.sns_count = 0;
     if (lv.task && r.rank < r.rows) out.degraded |= kSingular;
-    if (fa_[k].vel.damped && ctl.solver != Solver::DLS) out.degraded |= kDamped | kSingular;
+    if (F().fa[k].vel.damped && ctl.solver != Solver::DLS) out.degraded |= kDamped | kSingular;
   }
   for (int i = 0; i < out.sns.count; ++i) {
     LevelReport& r = out.level[out.sns.level[i]];

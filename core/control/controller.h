@@ -175,9 +175,13 @@ class Controller : private SnsStack {
   // SnsStack: the hierarchy's command for a saturation set, dq = c + sum_k s_k a_k.
   int levels() const override { return L_; }
   bool hasTask(int k) const override { return lv_[k].task; }
-  void terms(const std::array<bool, kMaxDof>& free, const VecN& dqN, SnsTerms& t) override;
-  void termsSuccessive(const VecN& dqN, SnsTerms& t);
-  void termsStrict(const VecN& dqN, SnsTerms& t);
+  bool terms(const std::array<bool, kMaxDof>& free, const VecN& dqN, SnsTerms& t, int upto,
+             const std::array<int, kMaxLevels>* base) override;
+  void keep() override { best_ = cur_; }
+  void recall() override { cur_ = best_; }
+  bool termsSuccessive(const VecN& dqN, SnsTerms& t, int upto, const std::array<int, kMaxLevels>* base);
+  bool termsStrict(const VecN& dqN, SnsTerms& t, int upto, const std::array<int, kMaxLevels>* base);
+  bool rankLost(int k, const MatTN& JW, int upto, const std::array<int, kMaxLevels>* base) const;
   void factorVelocity(const MatTN& J, LevelFactor& f) const;
   void velocity(const LevelFactor& f, const VecT& b, VecN& y) const;
   void projectSuccessive(int k, VecN& u) const;
@@ -211,10 +215,20 @@ class Controller : private SnsStack {
   std::array<bool, kMaxDof> raised_now_{};    ///< raised by the supervisor this step (5.17)
   // The last step's saturation set, scales and factorisations (report() reads them).
   std::array<bool, kMaxDof> free_{};
-  VecN dqN_, wmask_;
+  VecN dqN_;
   std::array<double, kMaxLevels> s_{};
-  std::array<LevelFactor, kMaxLevels> fa_{};
-  MatN Qaug_;                     ///< strict: orthonormal rows of [J_1; ...; J_k] W
+  /// The factorisations of one saturation set. Two buffers: the SNS keeps the best set's
+  /// in one while it tries further saturations in the other, so going back to it costs no
+  /// factorisation (keep / recall).
+  struct Factors {
+    std::array<LevelFactor, kMaxLevels> fa{};
+    MatN Qaug;                    ///< strict: orthonormal rows of [J_1; ...; J_k] W
+    VecN wmask;                   ///< W: 1 on the free joints, 0 on the saturated ones
+  };
+  std::array<Factors, 2> buf_{};
+  int cur_ = 0, best_ = 0;
+  Factors& F() { return buf_[cur_]; }
+  const Factors& F() const { return buf_[cur_]; }
   ThinQR extra_;                  ///< scratch: the projector rows beyond the velocity rows
   SnsTerms terms_;
 };

@@ -71,14 +71,17 @@ SnsResult snsStack(SnsStack& h, const VecN& lower, const VecN& upper, std::array
     trace->count = 0;
     trace->truncated = false;
   }
-  h.terms(free, dqN, t);
+  h.terms(free, dqN, t, -1, nullptr);
   const std::array<int, kMaxLevels> base = t.rank;  // ranks before this run saturates anything
   VecN part(n), b(n), dqN_best(n);
+  SnsTerms t_best;  // the terms of the best set: restoring it needs no new factorisation
   bool done = false;
   for (int k = 0; k < L && !done; ++k) {
     double s_best = -1;
     std::array<bool, kMaxDof> free_best = free;
     dqN_best = dqN;
+    t_best = t;
+    h.keep();
     for (;;) {
       // (6.16) as printed: the saturation decision reads the whole command.
       compose(t, s, L - 1, dq);
@@ -96,6 +99,8 @@ SnsResult snsStack(SnsStack& h, const VecN& lower, const VecN& upper, std::array
         s_best = ts;
         free_best = free;
         dqN_best = dqN;
+        t_best = t;
+        h.keep();
       }
       bool restore = !h.hasTask(k) || j < 0;
       if (!restore) {
@@ -107,8 +112,9 @@ SnsResult snsStack(SnsStack& h, const VecN& lower, const VecN& upper, std::array
         dqN(j) = std::min(upper(j), std::max(lower(j), target));
         if (trace && trace->count > 0) trace->saturated_joint[trace->count - 1] = j;
         ++res.iterations;
-        h.terms(free, dqN, t);
-        for (int l = 0; l <= k; ++l) restore |= h.hasTask(l) && t.rank[l] < base[l];
+        // A level up to k that loses rank ends the search: the stack may stop there.
+        restore = !h.terms(free, dqN, t, k, &base);
+        for (int l = 0; l <= k && !restore; ++l) restore |= h.hasTask(l) && t.rank[l] < base[l];
       }
       if (restore) {  // no further saturation keeps the levels up to k: scale level k
         free = free_best;
@@ -118,7 +124,8 @@ SnsResult snsStack(SnsStack& h, const VecN& lower, const VecN& upper, std::array
           res.infeasible[k] = true;
           res.feasible = false;
         }
-        h.terms(free, dqN, t);
+        t = t_best;
+        h.recall();
         compose(t, s, L - 1, dq);
         record(trace, k, dq, s[k]);
         break;
@@ -145,11 +152,19 @@ class SingleTask final : public SnsStack {
   SingleTask(const MatTN& J, const VecT& x, double tol) : J_(J), x_(x), tol_(tol) {}
   int levels() const override { return 1; }
   bool hasTask(int) const override { return true; }
-  void terms(const std::array<bool, kMaxDof>& free, const VecN& dqN, SnsTerms& t) override {
-    const int n = static_cast<int>(J_.cols());
+  bool terms(const std::array<bool, kMaxDof>& free, const VecN& dqN, SnsTerms& t, int upto,
+             const std::array<int, kMaxLevels>* base) override {
+    const int n = static_cast<int>(J_.cols()), m = static_cast<int>(J_.rows());
     JW_ = J_;
-    for (int i = 0; i < n; ++i)
+    int cols = 0;  // nonzero columns of J W: fewer than m rows cannot keep full row rank
+    for (int i = 0; i < n; ++i) {
       if (!free[i]) JW_.col(i).setZero();
+      else cols += !JW_.col(i).isZero(0);
+    }
+    if (base && upto >= 0 && (*base)[0] == m && cols < m) {
+      t.rank[0] = cols;
+      return false;
+    }
     const VecT r = -(J_ * dqN);
     VecN y;
     if (qr_.factor(JW_) && qr_.certifies(tol_)) {
@@ -162,6 +177,7 @@ class SingleTask final : public SnsStack {
       y.noalias() = Jp_ * r;
     }
     t.c = dqN + y;
+    return true;
   }
 
  private:

@@ -34,7 +34,15 @@ class SnsStack {
   virtual bool hasTask(int k) const = 0;
   /// The terms for this saturation set. A task level whose rank is kept must meet its
   /// scaled task exactly for every s, and no level may move a joint outside `free`.
-  virtual void terms(const std::array<bool, kMaxDof>& free, const VecN& dqN, SnsTerms& t) = 0;
+  /// With `base`, the stack may stop as soon as a task level l <= upto has rank[l] < base[l]
+  /// (the SNS then restores the best set without reading t): it returns false, t unfinished.
+  virtual bool terms(const std::array<bool, kMaxDof>& free, const VecN& dqN, SnsTerms& t, int upto,
+                     const std::array<int, kMaxLevels>* base) = 0;
+  /// The SNS remembers the set of the last complete terms() call as the best so far (keep)
+  /// and returns to it (recall) instead of computing its terms again: a stack that holds
+  /// factorisations of the set (for its report) keeps them too, e.g. in a second buffer.
+  virtual void keep() {}
+  virtual void recall() {}
 };
 
 /// Every intermediate solution of one SNS run, for teaching: entry i is the whole command
