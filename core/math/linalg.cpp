@@ -10,17 +10,55 @@ namespace dal {
 
 namespace {
 using SVD = Eigen::JacobiSVD<MatTN, Eigen::ColPivHouseholderQRPreconditioner>;
+
+// The SVD of J without its zero columns (saturated joints, the other arm's joints): the
+// same singular values and U, V's rows of the dropped columns zero, at a fraction of the
+// cost on the SNS's reduced Jacobians. k = min(m, nonzero columns) values, descending.
+struct CompactSvd {
+  int k = 0;
+  VecT S;
+  MatTT U;  // m x k
+  MatNT V;  // n x k
+  void compute(const MatTN& J, bool uv) {
+    const int m = static_cast<int>(J.rows()), n = static_cast<int>(J.cols());
+    std::array<int, kMaxDof> idx;
+    int c = 0;
+    for (int i = 0; i < n; ++i)
+      if (!J.col(i).isZero(0)) idx[c++] = i;
+    k = std::min(m, c);
+    V.setZero(n, k);
+    if (k == 0) {
+      S.resize(0);
+      U.setZero(m, 0);
+      return;
+    }
+    MatTN Jc(m, c);
+    for (int j = 0; j < c; ++j) Jc.col(j) = J.col(idx[j]);
+    SVD svd(Jc, uv ? Eigen::ComputeFullU | Eigen::ComputeFullV : 0);
+    S = svd.singularValues().head(k);
+    if (!uv) return;
+    U = svd.matrixU().leftCols(k);
+    for (int j = 0; j < c; ++j) V.row(idx[j]) = svd.matrixV().row(j).head(k);
+  }
+};
 }  // namespace
 
 bool ThinQR::factor(const MatTN& J) {
   m = static_cast<int>(J.rows());
-  const int n = static_cast<int>(J.cols());
+  const int nJ = static_cast<int>(J.cols());
   rinv_fro2 = 0;
-  if (m == 0 || m > n) {
+  // Zero columns of J (saturated joints, the other arm's joints) give zero rows of Q: only
+  // the n nonzero ones are factored, then Q's rows are put back in place.
+  std::array<int, kMaxDof> idx;
+  int n = 0;
+  for (int i = 0; i < nJ; ++i)
+    if (!J.col(i).isZero(0)) idx[n++] = i;
+  if (m == 0 || m > n) {  // fewer nonzero columns than rows: not of full row rank
     m = 0;
     return false;
   }
-  MatNT A = J.transpose();  // Householder vectors below the diagonal, R above
+  MatNT A(n, m);  // J^T without its zero rows: Householder vectors below the diagonal, R above
+  for (int r = 0; r < n; ++r) A.row(r) = J.col(idx[r]).transpose();
   std::array<double, kMaxTaskRows> tau;
   for (int k = 0; k < m; ++k) {
     double tail = 0;
@@ -62,18 +100,20 @@ bool ThinQR::factor(const MatTN& J) {
     }
   // Q = H_0 ... H_{m-1} [I; 0], accumulated backwards: H_k touches rows k.. and only the
   // columns j >= k are nonzero there at that point.
-  Q.setZero(n, m);
-  for (int i = 0; i < m; ++i) Q(i, i) = 1;
+  MatNT Qc = MatNT::Zero(n, m);
+  for (int i = 0; i < m; ++i) Qc(i, i) = 1;
   for (int k = m - 1; k >= 0; --k) {
     if (tau[k] == 0) continue;
     for (int j = k; j < m; ++j) {
-      double w = Q(k, j);
-      for (int i = k + 1; i < n; ++i) w += A(i, k) * Q(i, j);
+      double w = Qc(k, j);
+      for (int i = k + 1; i < n; ++i) w += A(i, k) * Qc(i, j);
       w *= tau[k];
-      Q(k, j) -= w;
-      for (int i = k + 1; i < n; ++i) Q(i, j) -= w * A(i, k);
+      Qc(k, j) -= w;
+      for (int i = k + 1; i < n; ++i) Qc(i, j) -= w * A(i, k);
     }
   }
+  Q.setZero(nJ, m);
+  for (int r = 0; r < n; ++r) Q.row(idx[r]) = Qc.row(r);
   return true;
 }
 
@@ -98,11 +138,11 @@ int rowSpaceBasis(const MatTN& J, double tol, MatNT& B) {
   }
   B.resize(n, 0);
   if (J.rows() == 0) return 0;
-  SVD svd(J, Eigen::ComputeFullV);
-  const auto& S = svd.singularValues();
+  CompactSvd svd;
+  svd.compute(J, true);
   int r = 0;
-  while (r < S.size() && S(r) > tol) ++r;
-  B = svd.matrixV().leftCols(r);
+  while (r < svd.k && svd.S(r) > tol) ++r;
+  B = svd.V.leftCols(r);
   return r;
 }
 
@@ -110,10 +150,10 @@ int taskRank(const MatTN& J, double tol) {
   if (J.rows() == 0) return 0;
   ThinQR qr;
   if (qr.factor(J) && qr.certifies(tol)) return qr.m;
-  SVD svd(J);
-  const auto& S = svd.singularValues();
+  CompactSvd svd;
+  svd.compute(J, false);
   int r = 0;
-  for (int i = 0; i < S.size(); ++i) r += S(i) > tol;
+  for (int i = 0; i < svd.k; ++i) r += svd.S(i) > tol;
   return r;
 }
 
@@ -157,23 +197,24 @@ void LevelInverse::compute(const MatTN& J, bool use_dls, double k, double tol) {
   // Rank-deficient or not certified: one SVD gives the rank, the truncated pseudo-inverse,
   // the basis and sigma_min; the damped inverse V diag(sigma / (sigma^2 + lambda^2)) U^T
   // is the DLS inverse (3.11) written in the same factors.
-  SVD svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const auto& S = svd.singularValues();
+  CompactSvd svd;
+  svd.compute(J, true);
+  const VecT& S = svd.S;
   rank = 0;
-  while (rank < S.size() && S(rank) > tol) ++rank;
-  basis = svd.matrixV().leftCols(rank);
+  while (rank < svd.k && S(rank) > tol) ++rank;
+  basis = svd.V.leftCols(rank);
   J_inv.setZero(n, m);
   double fro2 = 0;
   for (int i = 0; i < rank; ++i) fro2 += 1.0 / (S(i) * S(i));
-  const double smin = S(S.size() - 1);
+  // Fewer nonzero columns than min(m, n): the dropped singular values are zero.
+  const double smin = svd.k < std::min(m, n) ? 0.0 : S(svd.k - 1);
   if (rank == 0 || fro2 * kSigmaDamp * kSigmaDamp <= 1.0 || smin >= kSigmaDamp) {
-    for (int i = 0; i < rank; ++i)
-      J_inv.noalias() += (svd.matrixV().col(i) / S(i)) * svd.matrixU().col(i).transpose();
+    for (int i = 0; i < rank; ++i) J_inv.noalias() += (svd.V.col(i) / S(i)) * svd.U.col(i).transpose();
     return;
   }
   const double q = smin / kSigmaDamp, lambda2 = kLambdaMax * kLambdaMax * (1.0 - q * q);
-  for (int i = 0; i < S.size(); ++i)
-    J_inv.noalias() += (svd.matrixV().col(i) * (S(i) / (S(i) * S(i) + lambda2))) * svd.matrixU().col(i).transpose();
+  for (int i = 0; i < svd.k; ++i)
+    J_inv.noalias() += (svd.V.col(i) * (S(i) / (S(i) * S(i) + lambda2))) * svd.U.col(i).transpose();
   damped = true;
 }
 
@@ -197,12 +238,12 @@ int pinv(const MatTN& J, double tol, MatNT& J_pinv) {
     return m;
   }
   J_pinv.setZero(n, m);
-  SVD svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const auto& S = svd.singularValues();
+  CompactSvd svd;
+  svd.compute(J, true);
   int rank = 0;
-  for (int i = 0; i < S.size(); ++i) {
-    if (S(i) <= tol) break;
-    J_pinv.noalias() += (svd.matrixV().col(i) / S(i)) * svd.matrixU().col(i).transpose();
+  for (int i = 0; i < svd.k; ++i) {
+    if (svd.S(i) <= tol) break;
+    J_pinv.noalias() += (svd.V.col(i) / svd.S(i)) * svd.U.col(i).transpose();
     ++rank;
   }
   return rank;
