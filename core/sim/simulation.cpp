@@ -12,15 +12,27 @@ namespace dal {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-void maxInto(Metrics& m, const std::string& k, double v) {
-  auto it = m.find(k);
-  if (it == m.end()) m[k] = v;
-  else if (v > it->second) it->second = v;
+// A metric slot: the first value creates it, later ones replace it if larger (smaller).
+template <class A>
+void maxInto(A& a, double v) {
+  if (!a.set || v > a.v) a.v = v;
+  a.set = true;
 }
-void minInto(Metrics& m, const std::string& k, double v) {
-  auto it = m.find(k);
-  if (it == m.end()) m[k] = v;
-  else if (v < it->second) it->second = v;
+template <class A>
+void minInto(A& a, double v) {
+  if (!a.set || v < a.v) a.v = v;
+  a.set = true;
+}
+template <class A>
+void setTo(A& a, double v) {
+  a.v = v;
+  a.set = true;
+}
+template <class A>
+void addTo(A& a, double v) {  // as map[k] += v: created at 0
+  if (!a.set) a.v = 0;
+  a.v += v;
+  a.set = true;
 }
 std::string jointLabel(const Scene& s, int a, int j) {
   return s.arms[a].name + std::to_string(j + 1);
@@ -81,6 +93,7 @@ void Simulation::reset() {
     if (steps < 2e6) samples_.reserve(static_cast<size_t>(steps) + 2);
   }
   acc_.clear();
+  metricTable();
   wall_s_ = 0;
   report_ = StepReport{};
   evaluated_ = false;
@@ -109,6 +122,44 @@ void Simulation::setScene(const Scene& scene) {
         world_->setObstacleCenter(static_cast<int>(i), scene.obstacles[i].center);
   }
   faults_ = scene_.faults;
+  metricTable();
+}
+
+void Simulation::metricTable() {
+  // Slot names as the metrics map spells them; kept values survive (a live edit keeps the
+  // running metrics), new slots start unset.
+  static const char* kGlobal[kGlobalMetrics] = {
+      "max_relative_position_error", "max_relative_orientation_error", "max_path_error", "final_path_error",
+      "sum_path_error", "recorded", "min_obstacle_distance", "min_task_scaling", "velocity_bound_violations",
+      "joint_limit_violations", "max_joint_limit_violation", "max_velocity_bound_excess", "raised_steps",
+      "degraded_steps"};
+  static const char* kJoint[kJointMetrics] = {"max_q_",   "min_q_",   "max_abs_dq_", "final_r_", "fault_r_",
+                                              "final_q_", "max_joint_limit_violation_", "max_null_diag_critical_"};
+  const int n = scene_.dof();
+  const size_t slots = kGlobalMetrics + static_cast<size_t>(kJointMetrics) * n;
+  if (acc_.size() != slots) acc_.assign(slots, Acc{});
+  acc_names_.assign(kGlobal, kGlobal + kGlobalMetrics);
+  limit_lo_.assign(n, 0);
+  limit_hi_.assign(n, 0);
+  const TaskSpec* jl = scene_.findTask(TaskType::JointLimits);
+  for (int a = 0, i = 0; a < static_cast<int>(scene_.arms.size()); ++a) {
+    const RobotModel& m = scene_.arms[a].model;
+    for (int j = 0; j < m.dof(); ++j, ++i) {
+      const std::string lab = jointLabel(scene_, a, j);
+      for (const char* pre : kJoint) acc_names_.push_back(pre + lab);
+      // Limits: the model's, tightened by the joint-limit task's q_L (Tables 5.1, 5.4, 5.6).
+      double lo = m.joints[j].continuous ? -kInf : m.joints[j].lower;
+      double hi = m.joints[j].continuous ? kInf : m.joints[j].upper;
+      if (jl)
+        for (const CriticalJoint& c : jl->joints)
+          if (c.arm == a && c.joint == j) {
+            lo = std::max(lo, c.limit_lower);
+            hi = std::min(hi, c.limit_upper);
+          }
+      limit_lo_[i] = lo;
+      limit_hi_[i] = hi;
+    }
+  }
 }
 
 void Simulation::setTarget(const Vec3& p) {
@@ -159,7 +210,8 @@ void Simulation::faultBounds(double t, VecN& lower, VecN& upper,
 }
 
 void Simulation::evaluate() {
-  const auto t0 = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point t0 = timing_ ? Clock::now() : Clock::time_point{};
   const int n = scene_.dof();
   std::array<bool, kMaxDof> faulty;
   faultBounds(t_, lower_, upper_, faulty);
@@ -186,14 +238,15 @@ void Simulation::evaluate() {
     }
   record();
   evaluated_ = true;
-  wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (timing_) wall_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 void Simulation::step() {
   // The state at t is evaluated (and recorded) once: by this step, or already by run()'s
   // final sample when the simulation goes on after a run.
   if (!evaluated_) evaluate();
-  const auto t0 = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point t0 = timing_ ? Clock::now() : Clock::time_point{};
   q_ += dq_exec_ * scene_.dt;  // Euler (2.27)
   t_ = (steps_ + 1) * scene_.dt;  // no accumulated round-off in time
   ++steps_;
@@ -204,7 +257,7 @@ void Simulation::step() {
                       q_.data() + (a ? scene_.arms[0].model.dof() : 0), ch[a]);
   world_->syncArms(ch.data(), static_cast<int>(scene_.arms.size()));
   world_->step(scene_.dt);
-  wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (timing_) wall_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 void Simulation::record() {
@@ -234,20 +287,20 @@ void Simulation::record() {
   s.upper = r.upper;
 
   // Running metrics.
-  maxInto(acc_, "max_relative_position_error", s.rel_pos_error);
-  maxInto(acc_, "max_relative_orientation_error", s.rel_ori_error);
-  maxInto(acc_, "max_path_error", s.path_error);
-  acc_["final_path_error"] = s.path_error;
-  acc_["sum_path_error"] += s.path_error;
-  acc_["recorded"] += 1;
-  minInto(acc_, "min_obstacle_distance", s.min_distance);
-  minInto(acc_, "min_task_scaling", s.s);
-  acc_["velocity_bound_violations"] += 0;
-  acc_["joint_limit_violations"] += 0;
-  maxInto(acc_, "max_joint_limit_violation", 0);
-  maxInto(acc_, "max_velocity_bound_excess", 0);
-  acc_["raised_steps"] += 0;
-  acc_["degraded_steps"] += s.degraded != 0 ? 1 : 0;
+  maxInto(acc(kMaxRelPos), s.rel_pos_error);
+  maxInto(acc(kMaxRelOri), s.rel_ori_error);
+  maxInto(acc(kMaxPath), s.path_error);
+  setTo(acc(kFinalPath), s.path_error);
+  addTo(acc(kSumPath), s.path_error);
+  addTo(acc(kRecorded), 1);
+  minInto(acc(kMinObstacle), s.min_distance);
+  minInto(acc(kMinScaling), s.s);
+  addTo(acc(kVelViolations), 0);
+  addTo(acc(kJlViolations), 0);
+  maxInto(acc(kMaxJlViolation), 0);
+  maxInto(acc(kMaxVelExcess), 0);
+  addTo(acc(kRaisedSteps), 0);
+  addTo(acc(kDegradedSteps), s.degraded != 0 ? 1 : 0);
   bool raised = false;
   // The first sample at or after the earliest fault's time holds r_i(q(t_f)): the
   // configuration the fault meets, the x of Figures 6.3-6.4 (section 6.5.1).
@@ -258,44 +311,32 @@ void Simulation::record() {
     at_fault = tf <= s.t + 1e-12;
     fault_r_taken_ = at_fault;
   }
-  const TaskSpec* jl = scene_.findTask(TaskType::JointLimits);
   for (int a = 0, i = 0; a < static_cast<int>(scene_.arms.size()); ++a) {
-    const RobotModel& m = scene_.arms[a].model;
-    for (int j = 0; j < m.dof(); ++j, ++i) {
-      const std::string lab = jointLabel(scene_, a, j);
-      maxInto(acc_, "max_q_" + lab, s.q(i));
-      minInto(acc_, "min_q_" + lab, s.q(i));
-      maxInto(acc_, "max_abs_dq_" + lab, std::abs(s.dq(i)));
-      acc_["final_r_" + lab] = s.r(i);
-      if (at_fault) acc_["fault_r_" + lab] = s.r(i);
-      acc_["final_q_" + lab] = s.q(i);
-      // Limits: the model's, tightened by the joint-limit task's q_L (Tables 5.1, 5.4, 5.6).
-      double lo = m.joints[j].continuous ? -kInf : m.joints[j].lower;
-      double hi = m.joints[j].continuous ? kInf : m.joints[j].upper;
-      if (jl)
-        for (const CriticalJoint& c : jl->joints)
-          if (c.arm == a && c.joint == j) {
-            lo = std::max(lo, c.limit_lower);
-            hi = std::min(hi, c.limit_upper);
-          }
-      const double ex = std::max(lo - s.q(i), s.q(i) - hi);
+    const int na = scene_.arms[a].model.dof();
+    for (int j = 0; j < na; ++j, ++i) {
+      maxInto(acc(i, kMaxQ), s.q(i));
+      minInto(acc(i, kMinQ), s.q(i));
+      maxInto(acc(i, kMaxAbsDq), std::abs(s.dq(i)));
+      setTo(acc(i, kFinalR), s.r(i));
+      if (at_fault) setTo(acc(i, kFaultR), s.r(i));
+      setTo(acc(i, kFinalQ), s.q(i));
+      const double ex = std::max(limit_lo_[i] - s.q(i), s.q(i) - limit_hi_[i]);
       if (ex > 1e-9) {
-        acc_["joint_limit_violations"] += 1;
-        maxInto(acc_, "max_joint_limit_violation", ex);
-        maxInto(acc_, "max_joint_limit_violation_" + lab, ex);
+        addTo(acc(kJlViolations), 1);
+        maxInto(acc(kMaxJlViolation), ex);
+        maxInto(acc(i, kMaxJlViolationJ), ex);
       }
       const double vex = std::max(s.lower(i) - s.dq(i), s.dq(i) - s.upper(i));
       if (vex > 1e-9) {
-        acc_["velocity_bound_violations"] += 1;
-        maxInto(acc_, "max_velocity_bound_excess", vex);
+        addTo(acc(kVelViolations), 1);
+        maxInto(acc(kMaxVelExcess), vex);
       }
       raised |= s.raised[i];
       // (P_X)_jj while the joint is critical: the self-motion its avoidance can use (5.17).
-      if (r.critical[i] && j < r.arm[a].P_diag.size())
-        maxInto(acc_, "max_null_diag_critical_" + lab, r.arm[a].P_diag(j));
+      if (r.critical[i] && j < r.arm[a].P_diag.size()) maxInto(acc(i, kMaxNullDiagCritical), r.arm[a].P_diag(j));
     }
   }
-  if (raised) acc_["raised_steps"] += 1;
+  if (raised) addTo(acc(kRaisedSteps), 1);
   if (record_limit_ > 0 && samples_.size() >= record_limit_)
     samples_.erase(samples_.begin(), samples_.begin() + static_cast<long>(samples_.size() / 4));
   samples_.push_back(std::move(s));
@@ -305,11 +346,25 @@ void Simulation::run(double duration, const std::function<void(double)>& progres
   const double T = duration > 0 ? duration : scene_.duration;
   const long total = std::lround(T / scene_.dt);
   const long every = std::max(1L, total / 100);
+  // One clock reading around the loop instead of two per step (a clock read costs about as
+  // much as a planar step's SNS); progress() time is left out as before.
+  using Clock = std::chrono::steady_clock;
+  struct Untimed {  // restored also when progress() throws (a cancelled run)
+    bool& on;
+    ~Untimed() { on = true; }
+  } untimed{timing_};
+  timing_ = false;
+  Clock::time_point t0 = Clock::now();
   for (long k = 0; k < total; ++k) {
     step();
-    if (progress && (k % every == 0 || k + 1 == total)) progress(t_);
+    if (progress && (k % every == 0 || k + 1 == total)) {
+      wall_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
+      progress(t_);
+      t0 = Clock::now();
+    }
   }
   finish();
+  wall_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 void Simulation::finish() {
@@ -319,12 +374,14 @@ void Simulation::finish() {
 }
 
 Metrics Simulation::metrics() const {
-  Metrics m = acc_;
+  Metrics m;
+  for (size_t i = 0; i < acc_.size(); ++i)
+    if (acc_[i].set) m[acc_names_[i]] = acc_[i].v;
   m["steps"] = steps_;
   m["dt"] = scene_.dt;
   m["contacts"] = world_->contactEvents() - contact_events_start_;
-  const double recorded = acc_.count("recorded") ? acc_.at("recorded") : 0;
-  m["mean_path_error"] = recorded > 0 && acc_.count("sum_path_error") ? acc_.at("sum_path_error") / recorded : 0;
+  const double recorded = acc_[kRecorded].set ? acc_[kRecorded].v : 0;
+  m["mean_path_error"] = recorded > 0 && acc_[kSumPath].set ? acc_[kSumPath].v / recorded : 0;
   m.erase("recorded");
   m.erase("sum_path_error");
   m["wall_time_s"] = wall_s_;

@@ -93,8 +93,26 @@ class Simulation {
   size_t record_limit_ = 0;
   bool report_on_ = true;
   double wall_s_ = 0;
-  // Running metrics (over all steps, also when samples are trimmed)
-  Metrics acc_;
+  // Running metrics (over all steps, also when samples are trimmed), in slots whose names
+  // are built once per scene (metricTable), so recording a step builds no string.
+  struct Acc {
+    double v = 0;
+    bool set = false;  ///< the metric exists (some are only there once they happen)
+  };
+  enum GlobalMetric : int {
+    kMaxRelPos, kMaxRelOri, kMaxPath, kFinalPath, kSumPath, kRecorded, kMinObstacle, kMinScaling,
+    kVelViolations, kJlViolations, kMaxJlViolation, kMaxVelExcess, kRaisedSteps, kDegradedSteps, kGlobalMetrics
+  };
+  enum JointMetric : int {
+    kMaxQ, kMinQ, kMaxAbsDq, kFinalR, kFaultR, kFinalQ, kMaxJlViolationJ, kMaxNullDiagCritical, kJointMetrics
+  };
+  void metricTable();  ///< names and joint limits of the slots, from scene_
+  Acc& acc(int g) { return acc_[g]; }
+  Acc& acc(int joint, int m) { return acc_[kGlobalMetrics + kJointMetrics * joint + m]; }
+  std::vector<Acc> acc_;
+  std::vector<std::string> acc_names_;
+  std::vector<double> limit_lo_, limit_hi_;  ///< per joint: model limits tightened by q_L
+  bool timing_ = true;                       ///< step()/evaluate() time themselves (run() times its loop)
   int contact_events_start_ = 0;
 };
 
