@@ -586,7 +586,12 @@ void World::step(double dt) {
     for (int g = 0; g < nlinks; ++g) driveKinematic(w.links[g].body, w.links[g].target_p, w.links[g].target_angle, dt);
     if (w.has_object) driveKinematic(w.object_body, w.object_p, w.object_angle, dt);
   }
-  w.world->Step(float(dt), 8, 3);
+  // Only movable (dynamic) obstacles make Box2D's step do anything the snap below does not
+  // undo: kinematic links make no contacts with static bodies nor with each other. Without
+  // them the step (and its profiling timers, a clock read each) is skipped.
+  bool dynamic = !w.synced;
+  for (int j = 0; j < w.obstacle_count && !dynamic; ++j) dynamic = w.obstacles[j].movable;
+  if (dynamic) w.world->Step(float(dt), 8, 3);
   if (w.synced) {
     for (int g = 0; g < nlinks; ++g) snapKinematic(w.links[g].body, w.links[g].target_p, w.links[g].target_angle);
     if (w.has_object) snapKinematic(w.object_body, w.object_p, w.object_angle);
