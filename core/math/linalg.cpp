@@ -41,6 +41,49 @@ struct CompactSvd {
     for (int j = 0; j < c; ++j) V.row(idx[j]) = svd.matrixV().row(j).head(k);
   }
 };
+
+// A J with fewer nonzero columns c than rows (a level that lost row rank to saturation):
+// the thin QR of those columns, Jc = Q R (m x c), certifies sigma_min > tol like ThinQR.
+// Then rank(J) = c, the row space is spanned by the unit vectors of those joints and
+// J^+ = R^-1 Q^T on their rows: the truncated-SVD answer (3.10) without the SVD.
+struct TallQR {
+  ThinQR qr;
+  std::array<int, kMaxDof> idx;
+  int c = 0;
+  bool factor(const MatTN& J, double tol) {
+    const int m = static_cast<int>(J.rows()), n = static_cast<int>(J.cols());
+    c = 0;
+    for (int i = 0; i < n; ++i)
+      if (!J.col(i).isZero(0)) idx[c++] = i;
+    if (c == 0 || c >= m) return false;
+    MatTN JcT(c, m);  // ThinQR factors the transpose of what it is given
+    for (int j = 0; j < c; ++j) JcT.row(j) = J.col(idx[j]).transpose();
+    return qr.factor(JcT) && qr.certifies(tol);
+  }
+  void basis(int n, MatNT& B) const {
+    B.setZero(n, c);
+    for (int j = 0; j < c; ++j) B(idx[j], j) = 1;
+  }
+  /// J^+ (n x m), or with lambda2 > 0 the damped (J^T J + lambda^2 I)^-1 J^T (3.11).
+  void inverse(int n, double lambda2, MatNT& J_inv) const {
+    const int m = static_cast<int>(qr.Q.rows());
+    MatTT X;  // c x m
+    if (lambda2 > 0) {
+      // Jc = Q R: (R^T R + lambda^2 I)^-1 R^T Q^T.
+      MatTT G(c, c);
+      G.noalias() = qr.R.transpose() * qr.R;
+      G.diagonal().array() += lambda2;
+      MatTT Rt = qr.R.transpose();
+      Eigen::LLT<MatTT>(G).solveInPlace(Rt);
+      X.noalias() = Rt * qr.Q.transpose();
+    } else {
+      X = qr.Q.transpose();
+      qr.R.triangularView<Eigen::Upper>().solveInPlace(X);
+    }
+    J_inv.setZero(n, m);
+    for (int j = 0; j < c; ++j) J_inv.row(idx[j]) = X.row(j);
+  }
+};
 }  // namespace
 
 bool ThinQR::factor(const MatTN& J) {
@@ -138,6 +181,11 @@ int rowSpaceBasis(const MatTN& J, double tol, MatNT& B) {
   }
   B.resize(n, 0);
   if (J.rows() == 0) return 0;
+  TallQR tall;
+  if (tall.factor(J, tol)) {
+    tall.basis(n, B);
+    return tall.c;
+  }
   CompactSvd svd;
   svd.compute(J, true);
   int r = 0;
@@ -150,6 +198,8 @@ int taskRank(const MatTN& J, double tol) {
   if (J.rows() == 0) return 0;
   ThinQR qr;
   if (qr.factor(J) && qr.certifies(tol)) return qr.m;
+  TallQR tall;
+  if (tall.factor(J, tol)) return tall.c;
   CompactSvd svd;
   svd.compute(J, false);
   int r = 0;
@@ -194,6 +244,17 @@ void LevelInverse::compute(const MatTN& J, bool use_dls, double k, double tol) {
     damped = true;
     return;
   }
+  // Fewer nonzero columns than rows, independent: rank c, and sigma_min counts as 0 below
+  // (the dropped singular values), so damping acts unless |J^+|_F rules it out.
+  TallQR tall;
+  if (tall.factor(J, tol)) {
+    rank = tall.c;
+    tall.basis(n, basis);
+    const bool undamped = tall.qr.rinv_fro2 * kSigmaDamp * kSigmaDamp <= 1.0;
+    tall.inverse(n, undamped ? 0.0 : kLambdaMax * kLambdaMax, J_inv);
+    damped = !undamped;
+    return;
+  }
   // Rank-deficient or not certified: one SVD gives the rank, the truncated pseudo-inverse,
   // the basis and sigma_min; the damped inverse V diag(sigma / (sigma^2 + lambda^2)) U^T
   // is the DLS inverse (3.11) written in the same factors.
@@ -236,6 +297,11 @@ int pinv(const MatTN& J, double tol, MatNT& J_pinv) {
     qr.R.triangularView<Eigen::Upper>().solveInPlace(Ri);
     J_pinv.noalias() = qr.Q * Ri.transpose();
     return m;
+  }
+  TallQR tall;
+  if (tall.factor(J, tol)) {
+    tall.inverse(n, 0.0, J_pinv);
+    return tall.c;
   }
   J_pinv.setZero(n, m);
   CompactSvd svd;
