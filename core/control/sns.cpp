@@ -54,6 +54,15 @@ void record(SnsTrace* tr, int level, const VecN& dq, double s) {
   tr->s[tr->count++] = s;
 }
 
+// The terms of the first L levels (the others are unused).
+void copyTerms(const SnsTerms& from, int L, SnsTerms& to) {
+  to.c = from.c;
+  for (int k = 0; k < L; ++k) {
+    to.a[k] = from.a[k];
+    to.rank[k] = from.rank[k];
+  }
+}
+
 // dq = c + sum_{j <= upto} s_j a_j  (levels below `upto` left out when upto < L - 1).
 void compose(const SnsTerms& t, const std::array<double, kMaxLevels>& s, int upto, VecN& dq) {
   dq = t.c;
@@ -80,7 +89,7 @@ SnsResult snsStack(SnsStack& h, const VecN& lower, const VecN& upper, std::array
     double s_best = -1;
     std::array<bool, kMaxDof> free_best = free;
     dqN_best = dqN;
-    t_best = t;
+    copyTerms(t, L, t_best);
     h.keep();
     for (;;) {
       // (6.16) as printed: the saturation decision reads the whole command.
@@ -99,7 +108,7 @@ SnsResult snsStack(SnsStack& h, const VecN& lower, const VecN& upper, std::array
         s_best = ts;
         free_best = free;
         dqN_best = dqN;
-        t_best = t;
+        copyTerms(t, L, t_best);
         h.keep();
       }
       bool restore = !h.hasTask(k) || j < 0;
@@ -124,7 +133,7 @@ SnsResult snsStack(SnsStack& h, const VecN& lower, const VecN& upper, std::array
           res.infeasible[k] = true;
           res.feasible = false;
         }
-        t = t_best;
+        copyTerms(t_best, L, t);
         h.recall();
         compose(t, s, L - 1, dq);
         record(trace, k, dq, s[k]);

@@ -86,6 +86,26 @@ struct TallQR {
 };
 }  // namespace
 
+namespace {
+// Dot product and update of short contiguous columns (n <= kMaxDof), four partial sums:
+// at these sizes Eigen's dynamic-size kernels spend more on set-up than on the flops.
+inline double dotN(const double* a, const double* b, int n) {
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+    s2 += a[i + 2] * b[i + 2];
+    s3 += a[i + 3] * b[i + 3];
+  }
+  for (; i < n; ++i) s0 += a[i] * b[i];
+  return (s0 + s1) + (s2 + s3);
+}
+inline void axpyN(double* y, double a, const double* x, int n) {
+  for (int i = 0; i < n; ++i) y[i] += a * x[i];
+}
+}  // namespace
+
 bool ThinQR::factor(const MatTN& J) {
   m = static_cast<int>(J.rows());
   const int nJ = static_cast<int>(J.cols());
@@ -100,63 +120,52 @@ bool ThinQR::factor(const MatTN& J) {
     m = 0;
     return false;
   }
-  MatNT A(n, m);  // J^T without its zero rows: Householder vectors below the diagonal, R above
-  for (int r = 0; r < n; ++r) A.row(r) = J.col(idx[r]).transpose();
-  std::array<double, kMaxTaskRows> tau;
-  for (int k = 0; k < m; ++k) {
-    double tail = 0;
-    for (int i = k + 1; i < n; ++i) tail += A(i, k) * A(i, k);
-    const double c0 = A(k, k);
-    if (tail == 0) {  // already triangular in this column
-      tau[k] = 0;
-      continue;
-    }
-    const double beta = -std::copysign(std::sqrt(c0 * c0 + tail), c0);
-    tau[k] = (beta - c0) / beta;
-    const double inv = 1.0 / (c0 - beta);
-    for (int i = k + 1; i < n; ++i) A(i, k) *= inv;
-    A(k, k) = beta;
-    for (int j = k + 1; j < m; ++j) {
-      double w = A(k, j);
-      for (int i = k + 1; i < n; ++i) w += A(i, k) * A(i, j);
-      w *= tau[k];
-      A(k, j) -= w;
-      for (int i = k + 1; i < n; ++i) A(i, j) -= w * A(i, k);
-    }
+  const bool whole = n == nJ;
+  MatNT Qbuf;
+  MatNT& A = whole ? Q : Qbuf;  // no zero rows to put back: Q is formed in place
+  if (whole) A = J.transpose();
+  else {
+    A.resize(n, m);
+    for (int r = 0; r < n; ++r) A.row(r) = J.col(idx[r]).transpose();
   }
+  // Classical Gram-Schmidt with one reorthogonalisation (CGS2) on the rows of J: each row
+  // loses its components along the earlier q's twice, which keeps Q orthonormal to
+  // round-off as Householder does (for any J the certificate below accepts, kappa << 1/eps),
+  // at half the flops of Householder plus forming Q, and with Q formed in place.
   R.setZero(m, m);
-  for (int j = 0; j < m; ++j)
-    for (int i = 0; i <= j; ++i) R(i, j) = A(i, j);
-  for (int i = 0; i < m; ++i)
-    if (R(i, i) == 0) {
+  std::array<double, kMaxTaskRows> r, dinv;
+  for (int i = 0; i < m; ++i) {
+    double* v = &A(0, i);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int p = 0; p < i; ++p) r[p] = dotN(&A(0, p), v, n);
+      for (int p = 0; p < i; ++p) {
+        axpyN(v, -r[p], &A(0, p), n);
+        R(p, i) += r[p];
+      }
+    }
+    const double norm = std::sqrt(dotN(v, v, n));
+    if (!(norm > 0)) {  // dependent rows (or non-finite): no full row rank
       m = 0;
       return false;
     }
-  // |R^-1|_F^2, column by column of the upper-triangular inverse.
+    R(i, i) = norm;
+    const double inv = dinv[i] = 1.0 / norm;
+    for (int k = 0; k < n; ++k) v[k] *= inv;
+  }
+  // |R^-1|_F^2, column by column of the upper-triangular inverse (R's diagonal is the
+  // rows' norms, already inverted above).
   std::array<double, kMaxTaskRows> col;
   for (int c = 0; c < m; ++c)
     for (int i = c; i >= 0; --i) {
       double v = i == c ? 1.0 : 0.0;
       for (int k = i + 1; k <= c; ++k) v -= R(i, k) * col[k];
-      col[i] = v / R(i, i);
+      col[i] = v * dinv[i];
       rinv_fro2 += col[i] * col[i];
     }
-  // Q = H_0 ... H_{m-1} [I; 0], accumulated backwards: H_k touches rows k.. and only the
-  // columns j >= k are nonzero there at that point.
-  MatNT Qc = MatNT::Zero(n, m);
-  for (int i = 0; i < m; ++i) Qc(i, i) = 1;
-  for (int k = m - 1; k >= 0; --k) {
-    if (tau[k] == 0) continue;
-    for (int j = k; j < m; ++j) {
-      double w = Qc(k, j);
-      for (int i = k + 1; i < n; ++i) w += A(i, k) * Qc(i, j);
-      w *= tau[k];
-      Qc(k, j) -= w;
-      for (int i = k + 1; i < n; ++i) Qc(i, j) -= w * A(i, k);
-    }
+  if (!whole) {
+    Q.setZero(nJ, m);
+    for (int k = 0; k < n; ++k) Q.row(idx[k]) = Qbuf.row(k);
   }
-  Q.setZero(nJ, m);
-  for (int r = 0; r < n; ++r) Q.row(idx[r]) = Qc.row(r);
   return true;
 }
 
