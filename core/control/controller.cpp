@@ -442,13 +442,17 @@ void Controller::updateSupervisor(StepReport& out) {
 
 // ------------------------------------------------------------------ redundancy per arm
 // rank(P_X) = n_X - rank(J_X) per arm (5.15): the supervisor's budget and rule (5.14).
-void Controller::armRedundancy(StepReport& out) const {
+void Controller::armRedundancy(StepReport& out, bool rank) const {
   for (int a = 0; a < arms_; ++a) {
     ArmReport& ar = out.arm[a];
     const int na = a ? nB_ : nA_;
+    ar.n = na;
+    if (!rank) {  // sizes only
+      ar.task_rows = (scene_.arms[a].orientation_specified ? poseRows(space_) : positionRows(space_));
+      continue;
+    }
     MatTN Jt;
     taskRows(space_, chain_[a].J, scene_.arms[a].orientation_specified, Jt, 0, na);
-    ar.n = na;
     ar.task_rows = static_cast<int>(Jt.rows());
     MatNT B;  // P_X = I - B B^T, B an orthonormal basis of J_X's row space
     ar.dr = na - rowSpaceBasis(Jt, scene_.controller.rank_tolerance, B);
@@ -825,7 +829,10 @@ void Controller::report(StepReport& out) const {
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxDof> Jpos = J_R.topRows(pr);
     ellipse(Jpos, out.rel_ellipse_axes, out.rel_ellipse_dirs, pr);
   }
-  if (jl_level_ < 0) coupledRedundancy(out);  // else the step computed it for the supervisor
+  if (jl_level_ < 0) {  // else the step computed them for the supervisor
+    armRedundancy(out, true);
+    coupledRedundancy(out);
+  }
   if (scene_.controller.hierarchy == Hierarchy::Successive) teachSuccessive(out);
   else teachStrict(out);
   bool shared = false;  // (5.16): raised joints share the absolute level's priority
@@ -880,8 +887,8 @@ void Controller::step(const ControlInput& in, StepReport& out) {
   // Kinematics of both arms.
   for (int a = 0; a < arms_; ++a)
     kinematics(scene_.arms[a].model, scene_.arms[a].base, in.q + (a ? nA_ : 0), chain_[a]);
-  armRedundancy(out);
   buildLevels(in, out);
+  armRedundancy(out, jl_level_ >= 0);  // the supervisor's budget; else report() fills dr
   if (arms_ == 2) {
     const int pr = positionRows(space_);
     out.rel_pos_error = out.e_R.head(pr).norm();

@@ -170,7 +170,7 @@ class Controller : private SnsStack {
   using MatNC = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxLevels + 1>;
 
   void buildLevels(const ControlInput& in, StepReport& out);
-  void armRedundancy(StepReport& out) const;
+  void armRedundancy(StepReport& out, bool rank) const;
   void coupledRedundancy(StepReport& out) const;
   // SnsStack: the hierarchy's command for a saturation set, dq = c + sum_k s_k a_k.
   int levels() const override { return L_; }
