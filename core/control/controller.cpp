@@ -493,14 +493,12 @@ void Controller::velocity(const LevelFactor& f, const VecT& b, VecN& y) const { 
 void Controller::projectSuccessive(int k, VecN& u) const {
   if (!lv_[k].task) return;
   const MatNT& B = F().fa[k].B;
-  if (B.cols()) u.noalias() -= B * (B.transpose() * u);
+  projectOut(B, static_cast<int>(B.cols()), u.data());
 }
 
 // Augmented projector after the rows held in the first `cols` columns of F().Qaug:
 // P u = W u - Q Q^T u (u zero on saturated joints).
-void Controller::projectStrict(int cols, VecN& u) const {
-  if (cols) u.noalias() -= F().Qaug.leftCols(cols) * (F().Qaug.leftCols(cols).transpose() * u);
-}
+void Controller::projectStrict(int cols, VecN& u) const { projectOut(F().Qaug, cols, u.data()); }
 
 // (5.16): the joint-limit level right below the absolute level passes the absolute level's
 // projector P_X as supervisedProjector combines it with the identity for the raised joints
@@ -598,11 +596,10 @@ bool Controller::termsSuccessive(const VecN& dqN, SnsTerms& t, int upto, const s
     if (lv.js) U.col(1 + k) += lv.v_js.cwiseProduct(F().wmask);
     if (lv.jl && !limitBelowAbsolute(k)) U.col(1 + k) += lv.v_jl.cwiseProduct(F().wmask);
     if (lv.task) {
-      for (int c = 0; c < C; ++c) {
-        u = U.col(c);
-        projectSuccessive(k, u);
-        U.col(c) = u;
-      }
+      // Columns of levels above k are still zero here (they are filled later).
+      const MatNT& B = F().fa[k].B;
+      for (int c = 0; c < C; ++c)
+        if (c == 0 || c > k) projectOut(B, static_cast<int>(B.cols()), &U(0, c));
       velocity(F().fa[k], lv.x_vel, y);
       U.col(1 + k) += y;
       r.noalias() = -(lv.J_vel * dqN);

@@ -106,6 +106,12 @@ inline void axpyN(double* y, double a, const double* x, int n) {
 }
 }  // namespace
 
+void projectOut(const double* B, int ld, int cols, double* u, int n) {
+  std::array<double, kMaxDof> r;
+  for (int c = 0; c < cols; ++c) r[c] = dotN(B + c * ld, u, n);
+  for (int c = 0; c < cols; ++c) axpyN(u, -r[c], B + c * ld, n);
+}
+
 bool ThinQR::factor(const MatTN& J) {
   m = static_cast<int>(J.rows());
   const int nJ = static_cast<int>(J.cols());
@@ -178,7 +184,7 @@ void ThinQR::solve(const VecT& b, VecN& y) const {
   }
   const int n = static_cast<int>(Q.rows());
   y.setZero(n);
-  for (int j = 0; j < m; ++j) y += z[j] * Q.col(j);
+  for (int j = 0; j < m; ++j) axpyN(y.data(), z[j], Q.data() + j * n, n);
 }
 
 int rowSpaceBasis(const MatTN& J, double tol, MatNT& B) {

@@ -29,6 +29,15 @@ struct ThinQR {
   void solve(const VecT& b, VecN& y) const;
 };
 
+/// u -= B (B^T u) for the first `cols` orthonormal columns of B (n rows, column-major with
+/// leading dimension ld): the projection onto their orthogonal complement, in place. Plain
+/// loops: at these sizes Eigen's dynamic-size kernels spend more on set-up than on flops.
+void projectOut(const double* B, int ld, int cols, double* u, int n);
+template <class M>
+void projectOut(const M& B, int cols, double* u) {
+  projectOut(B.data(), static_cast<int>(B.rows()), cols, u, static_cast<int>(B.rows()));
+}
+
 /// Orthonormal basis (columns of B, n x rank) of the row space of J, singular values <= tol
 /// dropped: from the QR when it certifies full row rank, else from the SVD. Returns rank.
 int rowSpaceBasis(const MatTN& J, double tol, MatNT& B);
