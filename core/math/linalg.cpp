@@ -242,8 +242,14 @@ void LevelInverse::compute(const MatTN& J, bool use_dls, double k, double tol) {
     basis = qr.Q;
     // |J^+|_F = |R^-1|_F >= 1 / sigma_min: the cheap test that rules damping out.
     double smin = kSigmaDamp;
-    if (qr.rinv_fro2 * kSigmaDamp * kSigmaDamp > 1.0)
-      smin = Eigen::JacobiSVD<MatTT>(qr.R).singularValues()(m - 1);  // sigma(J) = sigma(R)
+    if (qr.rinv_fro2 * kSigmaDamp * kSigmaDamp > 1.0) {
+      // |R^-1|_2 <= sqrt(|R^-1|_1 |R^-1|_inf): a second cheap test before the SVD of R.
+      MatTT Ri = MatTT::Identity(m, m);
+      qr.R.triangularView<Eigen::Upper>().solveInPlace(Ri);
+      const double n1 = Ri.cwiseAbs().colwise().sum().maxCoeff(), ninf = Ri.cwiseAbs().rowwise().sum().maxCoeff();
+      if (n1 * ninf * kSigmaDamp * kSigmaDamp > 1.0)
+        smin = Eigen::JacobiSVD<MatTT>(qr.R).singularValues()(m - 1);  // sigma(J) = sigma(R)
+    }
     if (smin >= kSigmaDamp) {
       exact = true;
       return;
