@@ -174,11 +174,19 @@ class SingleTask final : public SnsStack {
       t.rank[0] = cols;
       return false;
     }
-    const VecT r = -(J_ * dqN);
+    // r = -J dq_N: only the saturated joints run (dq_N is zero on the free ones).
+    VecT r = VecT::Zero(m);
+    bool moving = false;
+    for (int i = 0; i < n; ++i)
+      if (!free[i] && dqN(i) != 0) {
+        r.noalias() -= dqN(i) * J_.col(i);
+        moving = true;
+      }
     VecN y;
     if (qr_.factor(JW_) && qr_.certifies(tol_)) {
       qr_.solve(x_, t.a[0]);
-      qr_.solve(r, y);
+      if (moving) qr_.solve(r, y);
+      else y.setZero(n);
       t.rank[0] = qr_.m;
     } else {
       t.rank[0] = pinv(JW_, tol_, Jp_);
