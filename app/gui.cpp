@@ -29,7 +29,9 @@ int runGui(int argc, char** argv) {
   QCommandLineOption size("size", "Window size WxH (default 1280x800).", "WxH", "1280x800");
   QCommandLineOption play("play", "Start playing at once.");
   QCommandLineOption present("presentation", "Start in presentation mode (F5).");
-  cl.addOptions({shot, frames, size, play, present});
+  QCommandLineOption compare("comparison", "Start in compare mode with the scene's comparison N (1-based) or LABEL.",
+                             "N|LABEL");
+  cl.addOptions({shot, frames, size, play, present, compare});
   cl.process(app);
 
   MainWindow w;
@@ -42,6 +44,21 @@ int runGui(int argc, char** argv) {
   else
     w.start(scene);  // opens the scene, then offers back what a crash left unsaved
   if (cl.isSet(present)) w.setPresentation(true);
+  if (cl.isSet(compare)) {
+    const QString key = cl.value(compare);
+    const auto& cs = w.document()->scene().comparisons;
+    bool num = false;
+    const int n = key.toInt(&num);
+    int found = -1;
+    for (int i = 0; i < static_cast<int>(cs.size()); ++i)
+      if ((num && n == i + 1) || QString::fromStdString(cs[i].label) == key) found = i;
+    if (found < 0) {
+      std::fprintf(stderr, "--comparison %s: the scene has no such comparison (%d suggested)\n",
+                   key.toLocal8Bit().constData(), static_cast<int>(cs.size()));
+      return 2;
+    }
+    w.compareWith(cs[found]);
+  }
 
   if (cl.isSet(shot)) {
     const QString file = cl.value(shot);

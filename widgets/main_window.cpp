@@ -136,6 +136,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   null_ = new NullSpacePanel(doc_, runner_, view_);
   plots_ = new PlotsPanel(doc_, runner_);
   lesson_ = new LessonPanel(doc_);
+  connect(lesson_, &LessonPanel::compareRequested, this, [this](int i) {
+    const auto& cs = doc_->scene().comparisons;
+    if (i >= 0 && i < static_cast<int>(cs.size())) compareWith(cs[i]);
+  });
   joints_ = new JointTablePanel(doc_, runner_);
   replay_ = new ReplayPanel(view3d_);
   auto* dTasks = dock(tr("Task stack"), tasks_, Qt::LeftDockWidgetArea);
@@ -587,6 +591,12 @@ void MainWindow::buildMenus() {
     ends->addAction(a);
     connect(a, &QAction::triggered, this, [this, m = mode] { runner_->setEndMode(m); });
   }
+  // Compare mode (issue 15): the scene's suggested comparisons, overrides of one's own, off.
+  sim->addSeparator();
+  compare_menu_ = sim->addMenu(tr("&Compare with"));
+  compare_menu_->setToolTipsVisible(true);
+  connect(compare_menu_, &QMenu::aboutToShow, this, &MainWindow::updateCompareMenu);
+  updateCompareMenu();
   sim->setToolTipsVisible(true);
   tb->addAction(play_action_);
   tb->addAction(step);
@@ -663,6 +673,59 @@ void MainWindow::buildMenus() {
   });
   view->addSeparator();
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
+}
+
+void MainWindow::updateCompareMenu() {
+  compare_menu_->clear();
+  const Scene& s = doc_->scene();
+  for (size_t i = 0; i < s.comparisons.size(); ++i) {
+    const Comparison c = s.comparisons[i];
+    QAction* a = compare_menu_->addAction(QString::fromStdString(c.label), this, [this, c] { compareWith(c); });
+    a->setToolTip(QString::fromStdString(overridesLabel(c.set)));
+    a->setObjectName(QStringLiteral("compare%1").arg(i));
+  }
+  if (!s.comparisons.empty()) compare_menu_->addSeparator();
+  QAction* own = compare_menu_->addAction(tr("Other overrides..."), this, [this] {
+    bool ok = false;
+    const QString text = QInputDialog::getText(
+        this, tr("Compare with"),
+        tr("Run B: this scene with the values below (paths as in headless --set), separated by ';'\n"
+           "e.g. controller.solver=pinv; tasks[2].enabled=false"),
+        QLineEdit::Normal, {}, &ok);
+    if (!ok || text.trimmed().isEmpty()) return;
+    QString why;
+    if (const auto c = parseOverrides(text, &why)) compareWith(*c);
+    else statusBar()->showMessage(tr("Compare: %1").arg(why), 8000);
+  });
+  own->setObjectName("compareOther");
+  QAction* off = compare_menu_->addAction(tr("Stop comparing"), runner_, &SimRunner::stopComparing);
+  off->setObjectName("compareOff");
+  off->setEnabled(runner_->comparison() != nullptr);
+}
+
+std::optional<Comparison> MainWindow::parseOverrides(const QString& text, QString* error) {
+  Comparison c;
+  for (const QString& part : text.split(';', Qt::SkipEmptyParts)) {
+    const QString p = part.trimmed();
+    const int eq = p.indexOf('=');
+    if (eq <= 0) {
+      if (error) *error = tr("'%1' is not PATH=VALUE").arg(p);
+      return std::nullopt;
+    }
+    c.set.emplace_back(p.left(eq).trimmed().toStdString(), p.mid(eq + 1).trimmed().toStdString());
+  }
+  if (c.set.empty()) {
+    if (error) *error = tr("no PATH=VALUE given");
+    return std::nullopt;
+  }
+  c.label = overridesLabel(c.set);
+  return c;
+}
+
+bool MainWindow::compareWith(const Comparison& c) {
+  if (!runner_->setComparison(c)) return false;  // the reason went to the status bar
+  statusBar()->showMessage(tr("Comparing: A is the scene, %1; both restart at t = 0").arg(runner_->labelB()), 8000);
+  return true;
 }
 
 void MainWindow::updatePresetsMenu() {

@@ -2,6 +2,7 @@
 // Main window: the scene view in the centre, docks for the task stack, controller, faults,
 // null space, plots and lesson; menus for files, presets, simulation and view.
 #include <QMainWindow>
+#include <optional>
 #include <QPointer>
 #include <vector>
 #include <memory>
@@ -46,6 +47,13 @@ class MainWindow : public QMainWindow {
   /// Every scenes/*.json found (DAL_SCENES_DIR, or scenes/ beside the binary).
   static QStringList presetFiles();
   static QString scenesDir();
+
+  /// Compare mode (issue 15): runs `c` (a comparison of the scene, or overrides of one's
+  /// own) beside the scene in lockstep, both from t = 0; false with the reason in the status
+  /// bar when the variant is refused.
+  bool compareWith(const Comparison& c);
+  /// Overrides typed as "PATH=VALUE; PATH=VALUE" (the paths of headless --set), or an error.
+  static std::optional<Comparison> parseOverrides(const QString& text, QString* error);
 
   /// Scene view to PNG (or SVG by the extension; the 3D view writes PNG only).
   bool exportScene(const QString& path);
@@ -117,6 +125,7 @@ class MainWindow : public QMainWindow {
   void addRecent(const QString& path);
   void updateRecentMenu();
   void updatePresetsMenu();
+  void updateCompareMenu();
   void updateTitle();
   /// Before the scene is replaced or the window closes: true if there are no unsaved
   /// edits or the user saved them or chose Discard; Save is the default button (Return
@@ -151,7 +160,7 @@ class MainWindow : public QMainWindow {
   bool saved_status_visible_ = true;
   QStringList present_docks_{QStringLiteral("Plots")};
   QAction* present_action_ = nullptr;
-  QMenu *recent_menu_ = nullptr, *presets_menu_ = nullptr;
+  QMenu *recent_menu_ = nullptr, *presets_menu_ = nullptr, *compare_menu_ = nullptr;
   QLabel *frame_label_, *status_label_;
   QAction* play_action_ = nullptr;
   double ui_scale_ = 1;

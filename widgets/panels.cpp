@@ -1,6 +1,7 @@
 #include "widgets/panels.h"
 
 #include <QCoreApplication>
+#include <QDesktopServices>
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -8,9 +9,12 @@
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QPainter>
+#include <QTextDocumentFragment>
+#include <QUrl>
 #include <QVBoxLayout>
 
 #include "core/control/null_space.h"
+#include "core/io/scene_io.h"
 #include "widgets/scene_view.h"
 
 namespace dal {
@@ -639,6 +643,12 @@ void NullSpacePanel::updateSelfMotion() {
 // ---------------------------------------------------------------- LessonPanel
 LessonPanel::LessonPanel(Document* doc, QWidget* parent) : QTextBrowser(parent), doc_(doc) {
   setOpenExternalLinks(true);
+  // The lesson's comparisons open compare mode with one click (compare:N links).
+  setOpenLinks(false);
+  connect(this, &QTextBrowser::anchorClicked, this, [this](const QUrl& u) {
+    if (u.scheme() == "compare") emit compareRequested(u.path().toInt());
+    else if (u.scheme() == "http" || u.scheme() == "https") QDesktopServices::openUrl(u);
+  });
   setToolTip(tr("What this scene shows, the equations behind it, and what to try"));
   connect(doc_, &Document::changed, this, [this](Document::Changes w) {
     if (w == Document::Everything) load();
@@ -669,18 +679,29 @@ void LessonPanel::load() {
   // A lesson named after the scene itself, else the scene's lesson id (shared by variants).
   QString file = lessonFile(QString::fromStdString(s.name));
   if (file.isEmpty() && !s.lesson.empty()) file = lessonFile(QString::fromStdString(s.lesson));
+  // The scene's own comparisons, each a link that runs it beside this one (issue 15).
+  QString compare;
+  if (!s.comparisons.empty()) {
+    compare = "\n\n## " + tr("Compare") + "\n\n" +
+              tr("Run a variant of this scene beside it, in lockstep (Simulation > Compare with):") + "\n";
+    for (size_t i = 0; i < s.comparisons.size(); ++i)
+      compare += QString("\n- [%1](compare:%2) (%3)")
+                     .arg(QString::fromStdString(s.comparisons[i].label))
+                     .arg(i)
+                     .arg(QString::fromStdString(overridesLabel(s.comparisons[i].set)));
+  }
   QFile f(file);
   if (!file.isEmpty() && f.open(QIODevice::ReadOnly)) {
     const QString text = QString::fromUtf8(f.readAll());
-    if (file.endsWith(".md")) setMarkdown(text);
-    else setHtml(text);
+    if (file.endsWith(".md")) setMarkdown(text + compare);
+    else setHtml(text + (compare.isEmpty() ? QString() : QTextDocumentFragment::fromMarkdown(compare).toHtml()));
     return;
   }
   // No lesson file: show what the scene says about itself.
   QString md = "# " + QString::fromStdString(s.title.empty() ? s.name : s.title) + "\n\n" +
                QString::fromStdString(s.description) + "\n";
   for (const std::string& n : s.notes) md += "\n- " + QString::fromStdString(n);
-  setMarkdown(md);
+  setMarkdown(md + compare);
 }
 
 }  // namespace dal

@@ -153,6 +153,10 @@ class LessonPanel : public QTextBrowser {
   /// File of a lesson id, empty if none.
   static QString lessonFile(const QString& id);
 
+ signals:
+  /// A click on one of the scene's suggested comparisons (index into Scene::comparisons).
+  void compareRequested(int index);
+
  private:
   void load();
   Document* doc_;

@@ -98,44 +98,66 @@ int PlotChart::pointCount() const {
   return n;
 }
 
+std::vector<PlotSeries> PlotChart::seriesB() const {
+  // Compare mode: B's traces of the same quantity (not its reference lines: A's limits,
+  // bounds and d_T are drawn once; B's own ones are in its scene).
+  std::vector<PlotSeries> out;
+  if (const Simulation* b = runner_->simB())
+    for (PlotSeries& c : quantityInfo(q_).series(b->scene()))
+      if (!c.reference) out.push_back(std::move(c));
+  return out;
+}
+
 void PlotChart::refresh(double t_cursor) {
   const Simulation* sim = runner_->sim();
   if (!sim) return;
   const auto& S = sim->samples();
+  const Simulation* simB = runner_->simB();
   const std::vector<PlotSeries> cs = quantityInfo(q_).series(doc_->scene());
-  // (Re)create the series when the set of curves changed.
-  if (cs.size() != series_.size()) {
+  const std::vector<PlotSeries> csB = seriesB();
+  const size_t nA = cs.size();
+  // (Re)create the series when the set of curves changed (another quantity, compare on/off).
+  if (nA + csB.size() != series_.size() || compared_ != (simB != nullptr)) {
     setQuantity(q_);
-    for (size_t k = 0; k < cs.size(); ++k) {
+    compared_ = simB != nullptr;
+    for (size_t k = 0; k < nA + csB.size(); ++k) {
+      const bool b = k >= nA;
+      const PlotSeries& c = b ? csB[k - nA] : cs[k];
       auto* ls = new QLineSeries;
-      ls->setName(cs[k].name);
-      const int col = cs[k].color >= 0 ? cs[k].color : static_cast<int>(k);
-      // Traces solid and wide; reference lines (limits, bounds, d_T) thin, dashed, lighter.
+      ls->setName(b ? tr("%1 (B)").arg(c.name) : c.name);
+      const int col = c.color >= 0 ? c.color : static_cast<int>(b ? k - nA : k);
+      // Traces solid and wide; reference lines (limits, bounds, d_T) thin, dashed, lighter;
+      // run B's traces in the same colour as A's, dotted.
       QColor pc = kJointColors[col % 10];
-      if (cs[k].reference) pc.setAlpha(150);
-      QPen pen(pc, cs[k].reference ? 1 : 2);
-      if (cs[k].reference) pen.setStyle(Qt::DashLine);
+      if (c.reference) pc.setAlpha(150);
+      QPen pen(pc, c.reference ? 1 : 2);
+      if (c.reference) pen.setStyle(Qt::DashLine);
+      if (b) pen.setStyle(Qt::DotLine), pen.setWidthF(2.4);
       ls->setPen(pen);
       chart()->addSeries(ls);
       ls->attachAxis(ax_);
       ls->attachAxis(ay_);
       series_.push_back(ls);
     }
-    // Reference lines stay out of the legend (the title says what the dashes are); a long
-    // legend (Baxter's 14 joints) goes below the plot, where it wraps instead of being cut.
+    // Reference lines and B's traces stay out of the legend (the title says what the
+    // dashes and dots are); a long legend (Baxter's 14 joints) goes below the plot, where
+    // it wraps instead of being cut.
     int traces = 0;
     const auto markers = chart()->legend()->markers();
     for (QLegendMarker* m : markers) {
       m->setVisible(m->series() != cursor_ && m->series() != pin_line_);
-      for (size_t k = 0; k < cs.size(); ++k)
+      for (size_t k = 0; k < series_.size(); ++k)
         if (m->series() == series_[k]) {
-          if (cs[k].reference) m->setVisible(false);
+          if (k >= nA || cs[k].reference) m->setVisible(false);
           else ++traces;
         }
     }
     chart()->legend()->setAlignment(traces > 8 ? Qt::AlignBottom : Qt::AlignRight);
+    QString title = plotName(q_);
     const QString ref = quantityInfo(q_).reference;
-    chart()->setTitle(ref.isEmpty() ? plotName(q_) : QString("%1 (%2)").arg(plotName(q_), ref));
+    if (!ref.isEmpty()) title += QString(" (%1)").arg(ref);
+    if (simB) title += tr("; dotted: %1").arg(runner_->labelB());
+    chart()->setTitle(title);
   }
   if (S.empty()) {
     for (QLineSeries* s : series_) s->clear();
@@ -146,28 +168,28 @@ void PlotChart::refresh(double t_cursor) {
   const double t0 = S.front().t, t1 = std::max(S.back().t, t0 + 1e-6);
   // Decimation: one min and one max per two pixel columns (keeps the peaks).
   const int cols = std::max(50, static_cast<int>(chart()->plotArea().width()) / 2);
-  const size_t N = S.size();
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  std::vector<QList<QPointF>> all(cs.size());
-  for (size_t k = 0; k < cs.size(); ++k) {
-    QList<QPointF>& pts = all[k];
-    if (cs[k].reference && q_ != PlotQuantity::JointVelocities) {
-      const double v = cs[k].value(S.front());
+  auto points = [&](const std::vector<Sample>& R, const PlotSeries& c) {
+    QList<QPointF> pts;
+    const size_t N = R.size();
+    if (N == 0) return pts;
+    if (c.reference && q_ != PlotQuantity::JointVelocities) {
+      const double v = c.value(R.front());
       pts << QPointF(t0, v) << QPointF(t1, v);
     } else if (N <= static_cast<size_t>(2 * cols)) {
-      for (const Sample& x : S) pts << QPointF(x.t, cs[k].value(x));
+      for (const Sample& x : R) pts << QPointF(x.t, c.value(x));
     } else {
-      for (int c = 0; c < cols; ++c) {
-        const size_t a = N * c / cols, b = N * (c + 1) / cols;
+      for (int k = 0; k < cols; ++k) {
+        const size_t a = N * k / cols, b = N * (k + 1) / cols;
         size_t imin = a, imax = a;
-        double vmin = cs[k].value(S[a]), vmax = vmin;
+        double vmin = c.value(R[a]), vmax = vmin;
         for (size_t i = a + 1; i < b; ++i) {
-          const double v = cs[k].value(S[i]);
+          const double v = c.value(R[i]);
           if (v < vmin) vmin = v, imin = i;
           if (v > vmax) vmax = v, imax = i;
         }
-        if (imin <= imax) pts << QPointF(S[imin].t, vmin) << QPointF(S[imax].t, vmax);
-        else pts << QPointF(S[imax].t, vmax) << QPointF(S[imin].t, vmin);
+        if (imin <= imax) pts << QPointF(R[imin].t, vmin) << QPointF(R[imax].t, vmax);
+        else pts << QPointF(R[imax].t, vmax) << QPointF(R[imin].t, vmin);
       }
     }
     for (const QPointF& p : pts)
@@ -175,7 +197,12 @@ void PlotChart::refresh(double t_cursor) {
         lo = std::min(lo, p.y());
         hi = std::max(hi, p.y());
       }
-  }
+    return pts;
+  };
+  std::vector<QList<QPointF>> all;
+  all.reserve(series_.size());
+  for (const PlotSeries& c : cs) all.push_back(points(S, c));
+  for (const PlotSeries& c : csB) all.push_back(points(simB->samples(), c));
   if (!std::isfinite(lo)) lo = 0, hi = 1;
   if (hi - lo < 1e-12) hi = lo + std::max(1e-9, std::abs(lo) * 0.1), lo -= (hi - lo);
   const double pad = 0.05 * (hi - lo);
@@ -187,9 +214,9 @@ void PlotChart::refresh(double t_cursor) {
   pin_line_->clear();
   ax_->setRange(t0, t1);
   ay_->setRange(lo - pad, hi + pad);
-  for (size_t k = 0; k < cs.size(); ++k) {
+  for (size_t k = 0; k < series_.size() && k < all.size(); ++k) {
     series_[k]->replace(all[k]);
-    series_[k]->setPointsVisible(N < 3);  // a run of one step is a point, not an empty chart
+    series_[k]->setPointsVisible(all[k].size() < 3);  // one step is a point, not an empty chart
   }
   cursor_->replace(QList<QPointF>{{t_cursor, lo - pad}, {t_cursor, hi + pad}});
   if (std::isfinite(pin_t_)) pin_line_->replace(QList<QPointF>{{pin_t_, lo - pad}, {pin_t_, hi + pad}});
@@ -209,6 +236,20 @@ QString PlotChart::readoutAt(double t) const {
   for (const PlotSeries& c : cs)
     if (!c.reference || q_ == PlotQuantity::JointVelocities || q_ == PlotQuantity::MinDistance)
       parts << QString("%1 = %2").arg(c.name, QString::number(c.value(x), 'g', 5));
+  // Compare mode: B's values at the same instant, and B - A where both have the series.
+  if (const Simulation* b = runner_->simB()) {
+    const int k = sampleNear(b->samples(), x.t);
+    if (k >= 0) {
+      const Sample& y = b->samples()[k];
+      for (const PlotSeries& c : seriesB()) {
+        QString part = QString("%1 (B) = %2").arg(c.name, QString::number(c.value(y), 'g', 5));
+        for (const PlotSeries& a : cs)
+          if (a.name == c.name && !a.reference)
+            part += tr(" (B - A %1)").arg(QString::number(c.value(y) - a.value(x), 'g', 3));
+        parts << part;
+      }
+    }
+  }
   const QString head = std::isfinite(pin_t_) && std::abs(t - pin_t_) < 1e-12 ? tr("pinned t = %1 s") : tr("t = %1 s");
   return head.arg(x.t, 0, 'f', 3) + ": " + parts.join(", ");
 }
@@ -356,6 +397,11 @@ PlotsPanel::PlotsPanel(Document* doc, SimRunner* runner, QWidget* parent)
   connect(runner_, &SimRunner::sceneRebuilt, this, [this] {
     for (auto* c : charts_) c->setQuantity(c->quantity());
     dirty_ = true;
+  });
+  connect(runner_, &SimRunner::comparisonChanged, this, [this] {
+    for (auto* c : charts_) c->setQuantity(c->quantity());
+    dirty_ = true;
+    refresh();
   });
   connect(doc_, &Document::changed, this, [this](Document::Changes w) {
     if (w == Document::Everything) {

@@ -54,6 +54,7 @@ class PlotChart : public QChartView {
 
  private:
   void showReadout(double t);
+  std::vector<PlotSeries> seriesB() const;
   double timeAt(const QPointF& pos) const;
   SimRunner* runner_;
   Document* doc_;
@@ -61,6 +62,7 @@ class PlotChart : public QChartView {
   QValueAxis *ax_, *ay_;
   QLineSeries *cursor_, *pin_line_;
   std::vector<QLineSeries*> series_;
+  bool compared_ = false;  ///< the series include run B's (compare mode)
   QLabel* readout_ = nullptr;
   double pin_t_ = std::numeric_limits<double>::quiet_NaN();
   double hover_t_ = std::numeric_limits<double>::quiet_NaN();

@@ -64,7 +64,30 @@ QStringList readoutLines(const Scene& s, const SimRunner& runner) {
   }
   if (const std::string d = describeDegraded(x ? x->degraded : r->degraded); !d.empty())
     lines << QObject::tr("degraded: %1").arg(QString::fromStdString(d));
+  if (const QString b = readoutLineB(s, runner, path); !b.isEmpty()) lines << b;
   return lines;
+}
+
+QString readoutLineB(const Scene& s, const SimRunner& runner, double path_a) {
+  const Simulation* b = runner.simB();
+  if (!b) return {};
+  // The sample of B at the time under the cursor, or B's live report.
+  const Sample* x = scrubbedSample(runner) ? runner.sampleB(runner.scrubIndex()) : nullptr;
+  const StepReport* r = (!x && b->steps() > 0) ? &b->report() : nullptr;
+  if (!x && !r) return QObject::tr("B: not started");
+  const double e_p = x ? x->rel_pos_error : r->rel_pos_error, path = x ? x->path_error : r->path_error;
+  const double sc = x ? x->s : r->s;
+  QString l = QObject::tr("B: |e_R| = %1 mm   path error = %2 mm (B - A %3 mm)   s = %4")
+                  .arg(1000 * e_p, 0, 'g', 3).arg(1000 * path, 0, 'g', 3)
+                  .arg(1000 * (path - path_a), 0, 'g', 3).arg(sc, 0, 'f', 3);
+  if (!s.obstacles.empty() || !b->scene().obstacles.empty()) {
+    const ObstacleDistance& cd = r && r->closest.valid ? r->closest : b->world().closest();
+    const double d = x ? x->min_distance : (cd.valid ? cd.distance : INFINITY);
+    if (std::isfinite(d)) l += QObject::tr("   d = %1 mm").arg(1000 * d, 0, 'f', 1);
+  }
+  if (const std::string d = describeDegraded(x ? x->degraded : r->degraded); !d.empty())
+    l += QObject::tr("   degraded: %1").arg(QString::fromStdString(d));
+  return l;
 }
 
 }  // namespace dal

@@ -20,4 +20,9 @@ QString runStateText(const SimRunner& runner);
 /// threshold zones, the obstacle distance and contacts, degraded flags.
 QStringList readoutLines(const Scene& s, const SimRunner& runner);
 
+/// Compare mode: run B's line at the same instant (its grasp and path error, the path
+/// error's B - A against A's `path_a`, s, the obstacle distance, degraded flags); empty
+/// when not comparing.
+QString readoutLineB(const Scene& s, const SimRunner& runner, double path_a);
+
 }  // namespace dal

@@ -21,6 +21,7 @@ namespace {
 const QColor kBg(250, 250, 247);
 const QColor kGridMinor(232, 232, 228), kGridMajor(205, 205, 200);
 const QColor kArmColor[2] = {QColor(40, 90, 170), QColor(190, 90, 30)};
+const QColor kRunBColor(140, 60, 170, 120);  // compare mode: run B's arms
 const QColor kTarget(200, 30, 60), kPath(120, 120, 120);
 const QColor kObstacle(90, 90, 95), kMovable(120, 100, 70);
 
@@ -109,8 +110,8 @@ void SceneView::fitScene() {
   update();
 }
 
-void SceneView::chainsAt(const VecN& q, std::array<ChainData, 2>& ch) const {
-  const Scene& s = doc_->scene();
+void SceneView::chainsAt(const VecN& q, std::array<ChainData, 2>& ch, const Scene* scene) const {
+  const Scene& s = scene ? *scene : doc_->scene();
   int off = 0;
   for (size_t a = 0; a < s.arms.size() && a < 2; ++a) {
     forwardKinematics(s.arms[a].model, s.arms[a].base, q.data() + off, ch[a]);
@@ -169,12 +170,39 @@ void SceneView::paintScene(QPainter& p) {
       drawArms(p, g, QColor(60, 150, 90, 50), QColor(60, 150, 90, 70), false);
     if (preview_) drawArms(p, *preview_, QColor(40, 160, 80, 150), QColor(20, 110, 50, 200), false);
   }
+  if (const Simulation* b = runner_->simB()) {
+    // Run B under A, in its own colour, at the same instant (the scrubbed one too).
+    const Sample* xb = scrub ? runner_->sampleB(runner_->scrubIndex()) : nullptr;
+    drawArms(p, xb ? xb->q : b->q(), kRunBColor, kRunBColor.darker(130), false, &b->scene());
+  }
   if (s.object) drawObject(p, ch);
   drawArms(p, q, QColor(), QColor(), true);
   if (r && ov_.limits) drawLimits(p, ch, q, *r);
   if (r && ov_.ellipses) drawEllipses(p, ch, *r);
   if (r && ov_.r_bars) drawRBars(p, ch, *r);
   if (ov_.hud) drawHud(p, r, scrub);
+  if (runner_->simB()) drawCompareLegend(p);
+}
+
+void SceneView::drawCompareLegend(QPainter& p) {
+  // Which drawing is which run: A solid in the arms' colours, B translucent violet.
+  p.setFont(labelFont(9));
+  const QFontMetrics fm(p.font());
+  const QStringList rows = {tr("A: the scene as it is (solid arms)"), runner_->labelB()};
+  int wmax = 0;
+  for (const QString& r : rows) wmax = std::max(wmax, fm.horizontalAdvance(r));
+  const int lh = fm.height();
+  const QRectF box(8, height() - 2 * lh - 40, wmax + 48, 2 * lh + 12);
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor(255, 255, 255, 215));
+  p.drawRoundedRect(box, 4, 4);
+  for (int i = 0; i < 2; ++i) {
+    const double y = box.top() + 6 + i * lh + lh / 2.0;
+    p.setPen(QPen(i == 0 ? kArmColor[0] : kRunBColor, 5, Qt::SolidLine, Qt::RoundCap));
+    p.drawLine(QPointF(box.left() + 8, y), QPointF(box.left() + 30, y));
+    p.setPen(QColor(30, 30, 30));
+    p.drawText(QPointF(box.left() + 38, y + fm.ascent() / 2.0 - 1), rows[i]);
+  }
 }
 
 void SceneView::drawGrid(QPainter& p) {
@@ -343,10 +371,11 @@ void SceneView::drawObstacles(QPainter& p, const StepReport* r) {
   }
 }
 
-void SceneView::drawArms(QPainter& p, const VecN& q, const QColor& link, const QColor& joint, bool solid) {
-  const Scene& s = doc_->scene();
+void SceneView::drawArms(QPainter& p, const VecN& q, const QColor& link, const QColor& joint, bool solid,
+                         const Scene* scene) {
+  const Scene& s = scene ? *scene : doc_->scene();
   std::array<ChainData, 2> ch;
-  chainsAt(q, ch);
+  chainsAt(q, ch, &s);
   for (size_t a = 0; a < s.arms.size() && a < 2; ++a) {
     const RobotModel& m = s.arms[a].model;
     const ChainData& d = ch[a];

@@ -92,13 +92,16 @@ class SceneView : public GlHost {
   void drawGrid(QPainter& p);
   void drawPath(QPainter& p, const StepReport* r);
   void drawObstacles(QPainter& p, const StepReport* r);
-  void drawArms(QPainter& p, const VecN& q, const QColor& link, const QColor& joint, bool solid);
+  /// The arms at q; `scene` gives the arms' models (run B's in compare mode), default the document's.
+  void drawArms(QPainter& p, const VecN& q, const QColor& link, const QColor& joint, bool solid,
+                const Scene* scene = nullptr);
+  void drawCompareLegend(QPainter& p);
   void drawObject(QPainter& p, const std::array<ChainData, 2>& ch);
   void drawLimits(QPainter& p, const std::array<ChainData, 2>& ch, const VecN& q, const StepReport& r);
   void drawEllipses(QPainter& p, const std::array<ChainData, 2>& ch, const StepReport& r);
   void drawRBars(QPainter& p, const std::array<ChainData, 2>& ch, const StepReport& r);
   void drawHud(QPainter& p, const StepReport* r, const Sample* scrub);
-  void chainsAt(const VecN& q, std::array<ChainData, 2>& ch) const;
+  void chainsAt(const VecN& q, std::array<ChainData, 2>& ch, const Scene* scene = nullptr) const;
   Vec3 targetPoint() const;
   QFont labelFont(double pt = 9) const;
 

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/io/scene_io.h"
+#include "widgets/quantities.h"
+
 namespace dal {
 
 SimRunner::SimRunner(Document* doc, QObject* parent) : QObject(parent), doc_(doc) {
@@ -40,21 +43,89 @@ void SimRunner::rebuild() {
     // The whole run to its duration, so a long scene (110 s at 2 ms) can be read to its end.
     const Scene& s = doc_->scene();
     const double steps = s.dt > 0 ? std::ceil(s.duration / s.dt) + 2 : 0;
-    sim_->setRecordLimit(std::max<size_t>(kRecordLimit, steps < 5e6 ? static_cast<size_t>(steps) : 0));
+    record_limit_ = std::max<size_t>(kRecordLimit, steps < 5e6 ? static_cast<size_t>(steps) : 0);
+    sim_->setRecordLimit(record_limit_);
   } catch (const std::exception& e) {
     sim_.reset();
     error_ = QString::fromStdString(e.what());
     emit editRefused(error_);
   }
+  if (cmp_ && sim_) rebuildB();
   acc_ = 0;
   setFinished(false);
   emit sceneRebuilt();
   emit stepped();
 }
 
+bool SimRunner::rebuildB() {
+  try {
+    simB_ = std::make_unique<Simulation>(variantOf(doc_->scene(), *cmp_, doc_->scene().name));
+    simB_->setRecordLimit(record_limit_);
+  } catch (const std::exception& e) {
+    simB_.reset();
+    cmp_.reset();
+    emit editRefused(tr("Compare: %1").arg(QString::fromStdString(e.what())));
+    emit comparisonChanged();
+    return false;
+  }
+  emit comparisonChanged();
+  return true;
+}
+
+bool SimRunner::setComparison(const Comparison& c) {
+  if (!sim_) return false;
+  const std::optional<Comparison> before = cmp_;
+  cmp_ = c;
+  setPlaying(false);
+  // Both runs from t = 0 on the same clock.
+  rebuild();
+  if (!simB_) {
+    cmp_ = before;  // refused: keep what was compared before, if anything
+    if (cmp_) rebuild();
+    return false;
+  }
+  return true;
+}
+
+void SimRunner::stopComparing() {
+  if (!cmp_) return;
+  cmp_.reset();
+  simB_.reset();
+  emit comparisonChanged();
+  emit stepped();
+}
+
+QString SimRunner::labelB() const {
+  if (!cmp_) return {};
+  const QString over = QString::fromStdString(overridesLabel(cmp_->set));
+  const QString label = QString::fromStdString(cmp_->label);
+  if (label.isEmpty() || label == over) return tr("B: %1").arg(over);
+  return tr("B: %1 (%2)").arg(label, over);
+}
+
+const Sample* SimRunner::sampleB(int i) const {
+  if (!sim_ || !simB_ || i < 0 || i >= static_cast<int>(sim_->samples().size())) return nullptr;
+  const int k = sampleNear(simB_->samples(), sim_->samples()[i].t);
+  return k >= 0 ? &simB_->samples()[k] : nullptr;
+}
+
+void SimRunner::stepBoth(int n) {
+  for (int k = 0; k < n; ++k) {
+    sim_->step();
+    if (simB_)
+      while (simB_->t() < sim_->t() - 1e-9 * sim_->scene().dt) simB_->step();
+  }
+}
+
 void SimRunner::onDocChanged(Document::Changes what) {
   // Arms (bases, q0) define the initial grasp: restart. Everything else is a live edit.
   if (!sim_ || (what & Document::Arms) || what == Document::Everything) {
+    // Another scene (opened, imported, recovered): its comparison is not this one's.
+    if (what == Document::Everything && cmp_) {
+      cmp_.reset();
+      simB_.reset();
+      emit comparisonChanged();
+    }
     rebuild();
     return;
   }
@@ -64,6 +135,14 @@ void SimRunner::onDocChanged(Document::Changes what) {
   } catch (const std::exception& e) {
     error_ = QString::fromStdString(e.what());
     emit editRefused(error_);
+  }
+  if (simB_) {
+    // The same edit, with the comparison's overrides on top (B keeps its own state).
+    try {
+      simB_->setScene(variantOf(doc_->scene(), *cmp_, doc_->scene().name));
+    } catch (const std::exception& e) {
+      emit editRefused(tr("Compare, run B: %1").arg(QString::fromStdString(e.what())));
+    }
   }
   emit stepped();
 }
@@ -117,13 +196,14 @@ void SimRunner::tick() {
     n = stepsToEnd();
     end = true;
   }
-  for (int k = 0; k < n; ++k) sim_->step();
+  stepBoth(n);
   if (end && end_mode_ == EndMode::Loop) {
     rebuild();  // emits stepped; playing goes on from t = 0
     return;
   }
   if (end) {
     sim_->finish();  // the state reached at T is the run's last sample, as headless
+    if (simB_) simB_->finish();
     playing_ = false;
     acc_ = 0;
     emit stepped();
@@ -139,7 +219,7 @@ void SimRunner::stepOnce() {
   setPlaying(false);
   setScrubIndex(-1);
   setFinished(false);  // an explicit step goes on past the duration
-  sim_->step();
+  stepBoth(1);
   emit stepped();
 }
 
@@ -147,7 +227,7 @@ void SimRunner::settle(double seconds) {
   if (!sim_) return;
   setScrubIndex(-1);
   const int n = std::min(max_steps_, static_cast<int>(std::lround(seconds / sim_->scene().dt)));
-  for (int k = 0; k < n; ++k) sim_->step();
+  stepBoth(n);
   emit stepped();
 }
 

@@ -7,6 +7,7 @@
 #include <QObject>
 #include <QTimer>
 #include <memory>
+#include <optional>
 
 #include "core/sim/simulation.h"
 #include "widgets/document.h"
@@ -46,6 +47,21 @@ class SimRunner : public QObject {
   /// Last error of a live edit the simulation refused (empty if none).
   const QString& lastError() const { return error_; }
 
+  /// Compare mode (issue 15): a second run B, the document's scene with a comparison's
+  /// overrides (the same paths as headless --compare), stepped in lockstep with A on one
+  /// clock; every document edit (a target drag, an obstacle move, a switch) reaches both,
+  /// each run keeping its own state. Null when not comparing.
+  const Simulation* simB() const { return simB_.get(); }
+  const Comparison* comparison() const { return cmp_ ? &*cmp_ : nullptr; }
+  /// Legend text of B: "B: <label> (<overrides>)".
+  QString labelB() const;
+  /// Starts comparing from t = 0 (both runs restart). A variant that cannot be built (a bad
+  /// override path, a value the scene refuses) is refused with editRefused(why): false.
+  bool setComparison(const Comparison& c);
+  void stopComparing();
+  /// B's recorded sample at the time of A's sample i (the scrub cursor), or null.
+  const Sample* sampleB(int i) const;
+
  public slots:
   void setPlaying(bool on);
   void togglePlaying() { setPlaying(!playing_); }
@@ -74,17 +90,27 @@ class SimRunner : public QObject {
   void sceneRebuilt();     ///< new Simulation (reset or new scene)
   void scrubChanged(int);
   void editRefused(const QString& why);
+  void comparisonChanged();  ///< compare mode started, stopped, or its run B rebuilt
 
  private:
   void onDocChanged(Document::Changes what);
   void tick();
   void rebuild();
+  /// Builds B from the document's scene and the comparison; false (and compare mode off)
+  /// when the variant is refused.
+  bool rebuildB();
+  /// n steps of A, each followed by the steps of B that bring it to A's time (the runs may
+  /// have different dt).
+  void stepBoth(int n);
   void setFinished(bool on);
   /// Steps left before t reaches the scene's duration (0 when there).
   int stepsToEnd() const;
 
   Document* doc_;
   std::unique_ptr<Simulation> sim_;
+  std::optional<Comparison> cmp_;
+  std::unique_ptr<Simulation> simB_;
+  size_t record_limit_ = kRecordLimit;  ///< both runs keep the same samples
   QTimer timer_;
   QTimer panel_timer_;
   bool panels_stale_ = false;  ///< stepped since the last panelsDue()

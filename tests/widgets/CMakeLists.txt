@@ -27,6 +27,7 @@ dal_add_widget_test(test_recovery)
 dal_add_widget_test(test_view3d)
 dal_add_widget_test(test_gl_host)
 dal_add_widget_test(test_classroom)
+dal_add_widget_test(test_compare)
 dal_add_widget_test(test_small_screen)
 # GUI input soak: one minute in the test command; DAL_SOAK_SECONDS=3600 for the hour (README).
 dal_add_widget_test(soak_gui)

@@ -1,0 +1,193 @@
+// Compare mode (issue 15): a scene's suggested comparison opened by QTest input (the
+// Simulation > Compare with menu, the lesson's link), both runs followed to the duration in
+// lockstep, B checked bit for bit against a headless run of the same variant, the
+// read-out's B line and the plot read-out's B values against that run, a target drag that
+// moves both runs' targets, and a bad override refused with the path named.
+#include <QMenuBar>
+#include <QRegularExpression>
+#include <QStatusBar>
+#include <QtTest>
+
+#include "core/io/scene_io.h"
+#include "widget_test_util.h"
+#include "widgets/main_window.h"
+#include "widgets/panels.h"
+#include "widgets/plots.h"
+#include "widgets/quantities.h"
+#include "widgets/scene_view.h"
+
+using namespace dal;
+using dal::test::openWindow;
+
+namespace {
+
+QString preset(const QString& name) { return MainWindow::scenesDir() + "/" + name + ".json"; }
+
+/// The first number after `key` in `text`; NaN if absent.
+double numberAfter(const QString& text, const QString& key) {
+  const int i = text.indexOf(key);
+  if (i < 0) return NAN;
+  static const QRegularExpression num("[-+]?(\\d+\\.?\\d*|\\.\\d+)([eE][-+]?\\d+)?");
+  const auto m = num.match(text, i + key.size());
+  return m.hasMatch() ? m.captured(0).toDouble() : NAN;
+}
+
+/// The Simulation > Compare with submenu.
+QMenu* compareMenu(MainWindow& w) {
+  for (QAction* top : w.menuBar()->actions())
+    if (top->menu() && top->text().remove('&') == "Simulation")
+      for (QAction* a : top->menu()->actions())
+        if (a->menu() && a->text().remove('&') == "Compare with") return a->menu();
+  return nullptr;
+}
+
+/// Opens the submenu and clicks the entry named `object` in it.
+bool clickCompareEntry(MainWindow& w, const QString& object) {
+  QMenu* m = compareMenu(w);
+  if (!m) return false;
+  m->popup(w.mapToGlobal(QPoint(200, 60)));  // aboutToShow lists the scene's comparisons
+  if (!QTest::qWaitForWindowExposed(m)) return false;
+  QAction* a = m->findChild<QAction*>(object);
+  if (!a) {
+    for (QAction* x : m->actions())
+      if (x->objectName() == object) a = x;
+  }
+  if (!a || !a->isEnabled()) {
+    m->close();
+    return false;
+  }
+  QTest::mouseClick(m, Qt::LeftButton, {}, m->actionGeometry(a).center());
+  QTest::qWait(50);
+  return true;
+}
+
+/// ] four times (10x), Space, and waits until both runs stop at the duration.
+bool playToEnd(MainWindow& w, int timeout_ms = 60000) {
+  for (int i = 0; i < 4; ++i) QTest::keyClick(&w, Qt::Key_BracketRight);
+  QTest::keyClick(&w, Qt::Key_Space);
+  if (!w.runner()->playing()) return false;
+  QElapsedTimer c;
+  c.start();
+  while (w.runner()->playing() && c.elapsed() < timeout_ms) QTest::qWait(20);
+  QTest::qWait(250);
+  return !w.runner()->playing();
+}
+
+/// The variant run headless, as `--headless SCENE --comparison N` runs it.
+std::vector<Sample> headlessB(const QString& file, int comparison) {
+  const LoadResult r = loadScene(file.toStdString());
+  Simulation h(variantOf(r.scene, r.scene.comparisons.at(comparison), r.scene.name));
+  h.run();
+  return h.samples();
+}
+
+}  // namespace
+
+class TestCompare : public QObject {
+  Q_OBJECT
+ private slots:
+  void initTestCase() { QCoreApplication::setOrganizationName("DualArmLabTest"); }
+
+  void menuOpensTheLessonsComparisonAndBothRunInLockstep() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("obstacle_wheelchair")));
+    const Scene& s = w.document()->scene();
+    QVERIFY(!s.comparisons.empty());
+    QVERIFY(!w.runner()->simB());
+    QVERIFY(clickCompareEntry(w, "compare0"));
+    const Simulation* b = w.runner()->simB();
+    QVERIFY(b);
+    QVERIFY(w.runner()->labelB().contains(QString::fromStdString(s.comparisons[0].label)));
+    // The variant is what the comparison says: here the obstacle task off.
+    QCOMPARE(b->scene(), variantOf(s, s.comparisons[0], s.name));
+    QVERIFY(playToEnd(w));
+    // Both stop at the duration, on the same clock; B equals the headless variant bit for bit.
+    const std::vector<Sample> h = headlessB(preset("obstacle_wheelchair"), 0);
+    QCOMPARE(b->samples().size(), h.size());
+    QCOMPARE(w.runner()->sim()->samples().size(), h.size());
+    for (size_t k = 0; k < h.size(); ++k) {
+      QCOMPARE(b->samples()[k].t, h[k].t);
+      QVERIFY2(b->samples()[k].q == h[k].q, qPrintable(QString("sample %1").arg(k)));
+    }
+    // What a student reads: the overlay's B line gives B's path error and obstacle distance
+    // at T (B drives through the bottle: d < 0), and B - A.
+    const QString ro = w.view()->readoutText();
+    const QString lineB = ro.split('\n').filter(QRegularExpression("^B: ")).value(0);
+    QVERIFY2(!lineB.isEmpty(), qPrintable(ro));
+    QCOMPARE(numberAfter(lineB, "path error ="), QString::number(1000 * h.back().path_error, 'g', 3).toDouble());
+    QCOMPARE(numberAfter(lineB, "d ="), std::round(h.back().min_distance * 1e4) / 10);
+    QVERIFY(h.back().min_distance < 0);
+    const double dA = w.runner()->sim()->samples().back().path_error;
+    QCOMPARE(numberAfter(lineB, "B - A"), QString::number(1000 * (h.back().path_error - dA), 'g', 3).toDouble());
+    // Each plot draws B's traces too, and its read-out at a time gives B's value there.
+    PlotChart* c = w.plots()->chart(1);
+    QCOMPARE(c->quantity(), PlotQuantity::MinDistance);
+    c->refresh(0);
+    QVERIFY(c->chart()->title().contains("dotted"));
+    const QString pr = c->readoutAt(3.0);
+    const Sample& y = h[sampleNear(h, 3.0)];
+    QVERIFY2(pr.contains("(B)"), qPrintable(pr));
+    QCOMPARE(numberAfter(pr, "d [m] (B) ="), QString::number(y.min_distance, 'g', 5).toDouble());
+    // Scrubbing moves both: the read-out's B line is B's recorded sample at that time.
+    w.runner()->setScrubIndex(static_cast<int>(h.size() / 2));
+    const Sample& m = h[sampleNear(h, w.runner()->sim()->samples()[h.size() / 2].t)];
+    const QString lineBs = w.view()->readoutText().split('\n').filter(QRegularExpression("^B: ")).value(0);
+    QCOMPARE(numberAfter(lineBs, "path error ="), QString::number(1000 * m.path_error, 'g', 3).toDouble());
+    // Stop comparing: one run again.
+    QVERIFY(clickCompareEntry(w, "compareOff"));
+    QVERIFY(!w.runner()->simB());
+  }
+
+  void lessonLinkOpensItAndADragMovesBothTargets() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("obstacle_wheelchair")));
+    // The lesson lists the scene's comparisons as links; its signal is what a click emits.
+    LessonPanel* lesson = w.findChild<LessonPanel*>();
+    QVERIFY(lesson);
+    QVERIFY(lesson->toPlainText().contains(QString::fromStdString(w.document()->scene().comparisons[0].label)));
+    emit lesson->anchorClicked(QUrl("compare:0"));
+    QVERIFY(w.runner()->simB());
+    for (int i = 0; i < 5; ++i) QTest::keyClick(&w, Qt::Key_S);
+    QCOMPARE(w.runner()->simB()->steps(), w.runner()->sim()->steps());
+    // Drag the target: both scenes hold the dragged point, each run moves on its own.
+    SceneView* v = w.view();
+    const QPoint p0 = v->toScreen(w.runner()->sim()->report().p_Ad).toPoint();
+    const QPoint p1 = p0 + QPoint(30, -15);
+    QTest::mousePress(v, Qt::LeftButton, {}, p0);
+    for (int k = 1; k <= 6; ++k) QTest::mouseMove(v, p0 + (p1 - p0) * k / 6);
+    QTest::mouseRelease(v, Qt::LeftButton, {}, p1);
+    const int abs = w.document()->absoluteTask();
+    const Path& pa = w.runner()->sim()->scene().tasks[abs].path;
+    const Path& pb = w.runner()->simB()->scene().tasks[abs].path;
+    QVERIFY(!pa.points.empty() && !pb.points.empty());
+    QVERIFY((pa.points[0] - v->toWorld(p1)).norm() < 1e-9);
+    QVERIFY((pb.points[0] - pa.points[0]).norm() < 1e-12);
+    // B keeps its own overrides through the edit (the obstacle task still off).
+    QCOMPARE(w.runner()->simB()->scene(), variantOf(w.document()->scene(), w.document()->scene().comparisons[0],
+                                                    w.document()->scene().name));
+    QCOMPARE(w.runner()->simB()->steps(), w.runner()->sim()->steps());
+  }
+
+  void badOverrideIsRefusedNamingThePath() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("obstacle_wheelchair")));
+    QString why;
+    QVERIFY(!MainWindow::parseOverrides("controller.solver", &why));
+    QVERIFY(why.contains("PATH=VALUE"));
+    const auto c = MainWindow::parseOverrides("tasks[9].gain=2", &why);
+    QVERIFY(c);
+    QVERIFY(!w.compareWith(*c));
+    QVERIFY(!w.runner()->simB());
+    QVERIFY2(w.statusBar()->currentMessage().contains("tasks[9]"), qPrintable(w.statusBar()->currentMessage()));
+    // A good one of one's own works: SNS against pinv.
+    const auto d = MainWindow::parseOverrides("controller.solver=pinv", &why);
+    QVERIFY(d && w.compareWith(*d));
+    QCOMPARE(w.runner()->simB()->scene().controller.solver, Solver::Pinv);
+    // Another scene ends the comparison (it was this scene's).
+    QVERIFY(w.openFile(preset("sns_example")));
+    QVERIFY(!w.runner()->simB());
+  }
+};
+
+QTEST_MAIN(TestCompare)
+#include "test_compare.moc"
