@@ -29,6 +29,7 @@
 #include <QScreen>
 #include <QScrollArea>
 #include <QSettings>
+#include <QStandardPaths>
 #include <QStackedWidget>
 #include <QStatusBar>
 #include <QSvgGenerator>
@@ -137,6 +138,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   plots_ = new PlotsPanel(doc_, runner_);
   lesson_ = new LessonPanel(doc_);
   joints_ = new JointTablePanel(doc_, runner_);
+  sns_ = new SnsIterationsPanel(doc_, runner_);
   replay_ = new ReplayPanel(view3d_);
   auto* dTasks = dock(tr("Task stack"), tasks_, Qt::LeftDockWidgetArea);
   auto* dCtl = dock(tr("Controller"), controller_, Qt::LeftDockWidgetArea);
@@ -146,7 +148,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   auto* dPlots = dock(tr("Plots"), plots_, Qt::BottomDockWidgetArea);
   auto* dReplay = dock(tr("Replay"), replay_, Qt::RightDockWidgetArea);
   auto* dJoints = dock(tr("Joints"), joints_, Qt::BottomDockWidgetArea);
+  auto* dSns = dock(tr("SNS iterations"), sns_, Qt::BottomDockWidgetArea);
   tabifyDockWidget(dPlots, dJoints);
+  tabifyDockWidget(dJoints, dSns);
   dPlots->raise();
   tabifyDockWidget(dCtl, dFault);
   dCtl->raise();
@@ -218,6 +222,28 @@ QString MainWindow::scenesDir() {
   return QStringLiteral(DAL_SCENES_DIR);
 }
 
+namespace {
+bool inShippedScenes(const QString& dir) {
+  return QDir(dir).canonicalPath() == QDir(MainWindow::scenesDir()).canonicalPath();
+}
+}  // namespace
+
+QString MainWindow::userScenesDir() {
+  // A preset saved back into scenes/ would be overwritten by the next install, and a student's
+  // edits would mix with the shipped presets: the user's scenes get a folder of their own.
+  const QString last = QSettings().value("scenes/userDir").toString();
+  if (!last.isEmpty() && QDir(last).exists() && !inShippedScenes(last)) return last;
+  const QString docs = QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation);
+  const QString d = (docs.isEmpty() ? QDir::homePath() : docs) + "/DualArmLab";
+  QDir().mkpath(d);
+  return d;
+}
+
+QString MainWindow::saveAsStartPath() const {
+  const QString name = doc_->filePath().isEmpty() ? QStringLiteral("scene.json") : QFileInfo(doc_->filePath()).fileName();
+  return userScenesDir() + "/" + name;
+}
+
 QStringList MainWindow::presetFiles() {
   QStringList out;
   const QDir d(scenesDir());
@@ -279,6 +305,8 @@ bool MainWindow::saveFile(const QString& path) {
   try {
     doc_->save(path);
     addRecent(path);
+    const QString dir = QFileInfo(path).absolutePath();
+    if (!inShippedScenes(dir)) QSettings().setValue("scenes/userDir", dir);  // Save As starts here next time
     return true;
   } catch (const std::exception& e) {
     QMessageBox::critical(this, tr("Cannot save scene"),
@@ -705,7 +733,7 @@ void MainWindow::updateTitle() {
 
 bool MainWindow::saveOrAsk(bool choose) {
   if (!choose && !doc_->filePath().isEmpty()) return saveFile(doc_->filePath());
-  const QString f = QFileDialog::getSaveFileName(this, tr("Save scene"), doc_->filePath(), tr("Scenes (*.json)"));
+  const QString f = QFileDialog::getSaveFileName(this, tr("Save scene"), saveAsStartPath(), tr("Scenes (*.json)"));
   return !f.isEmpty() && saveFile(f);
 }
 

@@ -15,6 +15,7 @@
 #include "widgets/replay_panel.h"
 #include "widgets/scene_view.h"
 #include "widgets/sim_runner.h"
+#include "widgets/sns_panel.h"
 #include "widgets/view3d.h"
 
 class QDockWidget;
@@ -46,6 +47,11 @@ class MainWindow : public QMainWindow {
   /// Every scenes/*.json found (DAL_SCENES_DIR, or scenes/ beside the binary).
   static QStringList presetFiles();
   static QString scenesDir();
+  /// Where Save As starts: the folder of the last save (QSettings "scenes/userDir"), else
+  /// Documents/DualArmLab (created); never the shipped scenes/ folder.
+  static QString userScenesDir();
+  /// The file Save As proposes: userScenesDir() / the scene's file name (or scene.json).
+  QString saveAsStartPath() const;
 
   /// Scene view to PNG (or SVG by the extension; the 3D view writes PNG only).
   bool exportScene(const QString& path);
@@ -72,6 +78,7 @@ class MainWindow : public QMainWindow {
   NullSpacePanel* nullSpace() { return null_; }
   PlotsPanel* plots() { return plots_; }
   JointTablePanel* jointTable() { return joints_; }
+  SnsIterationsPanel* snsIterations() { return sns_; }
   LessonPanel* lesson() { return lesson_; }
 
   /// Crash recovery: while the scene has unsaved edits it is written every few seconds to
@@ -141,6 +148,7 @@ class MainWindow : public QMainWindow {
   NullSpacePanel* null_;
   PlotsPanel* plots_;
   JointTablePanel* joints_;
+  SnsIterationsPanel* sns_;
   LessonPanel* lesson_;
   // Presentation mode: what leaving it restores.
   bool presenting_ = false;

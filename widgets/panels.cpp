@@ -11,6 +11,8 @@
 #include <QVBoxLayout>
 
 #include "core/control/null_space.h"
+#include "widgets/quantities.h"
+#include "widgets/readout.h"
 #include "widgets/scene_view.h"
 
 namespace dal {
@@ -27,6 +29,14 @@ QString taskName(TaskType t) {
     case TaskType::Orientation: return QObject::tr("Orientation");
   }
   return {};
+}
+
+QString levelTaskNames(const Scene& s, unsigned tasks) {
+  QStringList names;
+  for (const TaskSpec& t : s.tasks)
+    if (tasks & (1u << static_cast<int>(t.type))) names << taskName(t.type);
+  names.removeDuplicates();
+  return names.join(", ");
 }
 
 namespace {
@@ -477,6 +487,12 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
   // changing text does not re-lay out the dock (and repaint the bars) at every tick.
   redundancy_->setMinimumHeight(redundancy_->fontMetrics().lineSpacing() * 5);
   lay->addWidget(redundancy_);
+  share_ = new QLabel(this);
+  share_->setWordWrap(true);
+  share_->setToolTip(quantityInfo(PlotQuantity::AbsoluteShare).equation +
+                     tr(". The same quantity can be plotted (Absolute task share)."));
+  share_->setMinimumHeight(share_->fontMetrics().lineSpacing() * 3);  // no re-layout per tick
+  lay->addWidget(share_);
   auto* row = new QHBoxLayout;
   direction_ = new QSpinBox(this);
   direction_->setPrefix(tr("direction "));
@@ -519,6 +535,19 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
     if (dirty_ && isVisible()) refresh();
   });
   connect(runner_, &SimRunner::sceneRebuilt, this, [this] { refresh(); });
+  connect(runner_, &SimRunner::scrubChanged, this, [this] { updateShare(); });
+}
+
+void NullSpacePanel::updateShare() {
+  const Simulation* sim = runner_->sim();
+  const Sample* x = scrubbedSample(*runner_);
+  const bool live = !x;
+  if (!x && sim && !sim->samples().empty()) x = &sim->samples().back();
+  QString t = x && sim ? absoluteShareText(sim->scene(), *x) : QString();
+  if (!t.isEmpty())
+    t += live ? tr("\n(live, t = %1 s, s = %2)").arg(x->t, 0, 'f', 3).arg(x->s, 0, 'f', 3)
+              : tr("\n(recorded t = %1 s, s = %2)").arg(x->t, 0, 'f', 3).arg(x->s, 0, 'f', 3);
+  share_->setText(t);
 }
 
 void NullSpacePanel::showEvent(QShowEvent* e) {
@@ -536,16 +565,12 @@ void NullSpacePanel::refresh() {
   levels_->setRowCount(r.levels);
   for (int k = 0; k < r.levels; ++k) {
     const LevelReport& L = r.level[k];
-    QStringList names;
-    for (const TaskSpec& t : s.tasks)
-      if (L.tasks & (1u << static_cast<int>(t.type))) names << taskName(t.type);
-    names.removeDuplicates();
     // A joint-space level (obstacle gradient 5.6, joint limits 5.9) adds a joint velocity,
     // not task rows: say so instead of a bare 0 next to a k_a that is not 0.
     const bool obstacle = L.tasks & (1u << static_cast<int>(TaskType::Obstacle));
     QString rows = QString::number(L.rows);
     if (L.rows == 0) rows = obstacle ? tr("0 (joint space, k_a = %1)").arg(r.k_a, 0, 'g', 3) : tr("0 (joint space)");
-    const QString cells[5] = {QString("%1: %2").arg(L.priority).arg(names.join(", ")), rows,
+    const QString cells[5] = {QString("%1: %2").arg(L.priority).arg(levelTaskNames(s, L.tasks)), rows,
                               QString::number(L.rank), QString::number(L.null_rank), QString::number(L.s, 'f', 3)};
     const QString tips[5] = {
         tr("Priority and the tasks of this level"),
@@ -588,6 +613,7 @@ void NullSpacePanel::refresh() {
   }
   redundancy_->setToolTip(why.isEmpty() ? redundancy_tip_ : redundancy_tip_ + "\n\n" + why);
   redundancy_->setText(sim->steps() ? text : tr("Step the simulation to fill the table."));
+  updateShare();
   updateSelfMotion();
 }
 

@@ -24,6 +24,8 @@ class SceneView;
 
 /// Human name of a task type.
 QString taskName(TaskType t);
+/// "Relative (grasp), Absolute (path)": the scene's tasks in a level (LevelReport::tasks bits).
+QString levelTaskNames(const Scene& s, unsigned tasks);
 
 /// Task stack: enabled, priority (up/down), gain and the type's own parameter, live.
 class TaskPanel : public QWidget {
@@ -120,9 +122,12 @@ class NullSpacePanel : public QWidget {
   /// Joint configuration the slider shows (empty when none).
   const VecN& previewQ() const { return preview_q_; }
   double previewError() const { return preview_err_; }
+  /// The absolute task's share (absoluteShareText) of the sample the timeline shows.
+  QLabel* shareLabel() { return share_; }
 
  private:
   void updateSelfMotion();
+  void updateShare();
   Document* doc_;
   SimRunner* runner_;
   SceneView* view_;
@@ -130,6 +135,7 @@ class NullSpacePanel : public QWidget {
   QTableWidget* levels_;
   QLabel* redundancy_;
   QString redundancy_tip_;
+  QLabel* share_;
   QSpinBox* direction_;
   QSlider* slider_;
   QLabel* motion_label_;

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+
+#include "core/control/task_share.h"
 
 namespace dal {
 
@@ -93,6 +96,18 @@ std::vector<QuantityInfo> build() {
                    out.push_back({QString::fromStdString(s.arms[1].name), [](const Sample& x) { return x.manipulability_B; }});
                  return out;
                }});
+  c.push_back({PlotQuantity::AbsoluteShare, QObject::tr("Absolute task share (5.2)"), "",
+               QObject::tr("Component of J_A dq along the asked xdot_Ad + K e_A, over its length (position rows): 1 = "
+                           "the absolute task in full. Below 1 with s = 1: the projection into the higher levels' "
+                           "null space (3.26, 4.15) holds it back, not SNS"),
+               QObject::tr("dashed: 1 = in full"),
+               [](const Scene& s) { return s.findTask(TaskType::Absolute) != nullptr; },
+               [](const Scene& s) {
+                 auto sc = std::make_shared<const Scene>(s);  // one copy shared by the reader
+                 return Series{{QObject::tr("share"),
+                                [sc](const Sample& x) { return absoluteTaskShare(*sc, x.t, x.q, x.dq).share; }},
+                               {QObject::tr("in full"), [](const Sample&) { return 1.0; }, true}};
+               }});
   return c;
 }
 }  // namespace
@@ -103,6 +118,13 @@ const QuantityInfo& quantityInfo(PlotQuantity q) {
 }
 
 QString plotName(PlotQuantity q) { return quantityInfo(q).title; }
+
+QString absoluteShareText(const Scene& s, const Sample& x) {
+  const AbsoluteTaskShare a = absoluteTaskShare(s, x.t, x.q, x.dq);
+  if (!a.valid) return {};
+  return QObject::tr("absolute task (5.2): J_A dq gives %1 % of xdot_A + K e_A (%2 of %3 m/s)")
+      .arg(100 * a.share, 0, 'f', 1).arg(a.delivered, 0, 'f', 3).arg(a.asked, 0, 'f', 3);
+}
 
 int sampleNear(const std::vector<Sample>& S, double t) {
   if (S.empty()) return -1;

@@ -13,9 +13,10 @@
 namespace dal {
 
 enum class PlotQuantity {
-  RelativeError, PathError, JointPositions, JointVelocities, MinDistance, Scale, RelManip, Manipulability
+  RelativeError, PathError, JointPositions, JointVelocities, MinDistance, Scale, RelManip, Manipulability,
+  AbsoluteShare
 };
-constexpr int kPlotQuantities = static_cast<int>(PlotQuantity::Manipulability) + 1;
+constexpr int kPlotQuantities = static_cast<int>(PlotQuantity::AbsoluteShare) + 1;
 
 struct PlotSeries {
   QString name;                               ///< legend / read-out / CSV column name
@@ -39,6 +40,12 @@ const QuantityInfo& quantityInfo(PlotQuantity q);
 QString plotName(PlotQuantity q);
 /// "A1", "B3": arm name and joint number of joint i of the equivalent manipulator.
 QString jointLabel(const Scene& s, int i);
+
+/// What share of the absolute task's velocity (5.2) the command of sample x delivers:
+/// "J_A dq gives 61 % of xdot_A + K e_A (0.19 of 0.31 m/s)"; empty without an absolute task.
+/// The successive projection (3.26) can hold it below 1 while s = 1 (a path lag SNS does
+/// not cause).
+QString absoluteShareText(const Scene& s, const Sample& x);
 
 /// Index of the sample nearest to time t (samples are in time order); -1 if none.
 int sampleNear(const std::vector<Sample>& S, double t);

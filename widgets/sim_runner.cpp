@@ -47,6 +47,7 @@ void SimRunner::rebuild() {
     emit editRefused(error_);
   }
   acc_ = 0;
+  sns_log_.clear();
   setFinished(false);
   emit sceneRebuilt();
   emit stepped();
@@ -117,13 +118,14 @@ void SimRunner::tick() {
     n = stepsToEnd();
     end = true;
   }
-  for (int k = 0; k < n; ++k) sim_->step();
+  advance(n);
   if (end && end_mode_ == EndMode::Loop) {
     rebuild();  // emits stepped; playing goes on from t = 0
     return;
   }
   if (end) {
     sim_->finish();  // the state reached at T is the run's last sample, as headless
+    logSns();
     playing_ = false;
     acc_ = 0;
     emit stepped();
@@ -139,7 +141,7 @@ void SimRunner::stepOnce() {
   setPlaying(false);
   setScrubIndex(-1);
   setFinished(false);  // an explicit step goes on past the duration
-  sim_->step();
+  advance(1);
   emit stepped();
 }
 
@@ -147,8 +149,45 @@ void SimRunner::settle(double seconds) {
   if (!sim_) return;
   setScrubIndex(-1);
   const int n = std::min(max_steps_, static_cast<int>(std::lround(seconds / sim_->scene().dt)));
-  for (int k = 0; k < n; ++k) sim_->step();
+  advance(n);
   emit stepped();
+}
+
+void SimRunner::advance(int n) {
+  for (int k = 0; k < n; ++k) {
+    sim_->step();
+    logSns();
+  }
+}
+
+void SimRunner::logSns() {
+  // The report is that of the sample recorded last; a step after finish() records none.
+  const StepReport& r = sim_->report();
+  if (sim_->samples().empty() || (!sns_log_.empty() && r.t <= sns_log_.back().t)) return;
+  SnsSteps e;
+  e.t = r.t;
+  e.n = r.n > 0 ? r.n : static_cast<int>(r.dq.size());
+  e.truncated = r.sns.truncated;
+  e.levels = r.levels;
+  for (int k = 0; k < r.levels && k < kMaxLevels; ++k) e.tasks[k] = r.level[k].tasks;
+  const int c = r.sns.count;
+  if (c > 0) {
+    e.level.assign(r.sns.level.begin(), r.sns.level.begin() + c);
+    e.joint.assign(r.sns.saturated_joint.begin(), r.sns.saturated_joint.begin() + c);
+    e.s.assign(r.sns.s.begin(), r.sns.s.begin() + c);
+    e.dq.resize(static_cast<size_t>(c) * e.n);
+    for (int i = 0; i < c; ++i)
+      for (int j = 0; j < e.n; ++j) e.dq[static_cast<size_t>(i) * e.n + j] = j < r.sns.dq[i].size() ? r.sns.dq[i](j) : 0.0;
+  }
+  sns_log_.push_back(std::move(e));
+  // Past the duration (EndMode::Continue) the samples are trimmed from the front: so is this.
+  while (sns_log_.size() > std::max<size_t>(sim_->samples().size(), 1)) sns_log_.pop_front();
+}
+
+const SnsSteps* SimRunner::snsAt(double t) const {
+  const auto it = std::lower_bound(sns_log_.begin(), sns_log_.end(), t - 1e-9,
+                                   [](const SnsSteps& e, double v) { return e.t < v; });
+  return it != sns_log_.end() && std::abs(it->t - t) < 1e-9 ? &*it : nullptr;
 }
 
 void SimRunner::reset() { rebuild(); }

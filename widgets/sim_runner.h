@@ -6,12 +6,30 @@
 #include <QElapsedTimer>
 #include <QObject>
 #include <QTimer>
+#include <deque>
 #include <memory>
+#include <vector>
 
 #include "core/sim/simulation.h"
 #include "widgets/document.h"
 
 namespace dal {
+
+/// The SNS iterations of one step (StepReport::sns), kept compactly beside its recorded
+/// Sample (which does not keep them): only the entries the step had, so a step without
+/// saturation costs a time stamp. Entry i: the level being saturated, the whole command
+/// after solution i (n values), the joint saturated next (-1: none) and the level's s.
+struct SnsSteps {
+  double t = 0;
+  int n = 0;
+  bool truncated = false;       ///< the solver took more iterations than SnsTrace keeps
+  int levels = 0;
+  std::array<unsigned, kMaxLevels> tasks{};  ///< task bits of each level (LevelReport::tasks)
+  std::vector<int> level, joint;
+  std::vector<double> s, dq;    ///< dq row i = entries [i n, (i + 1) n)
+  int count() const { return static_cast<int>(level.size()); }
+  double dqAt(int i, int j) const { return dq[static_cast<size_t>(i) * n + j]; }
+};
 
 class SimRunner : public QObject {
   Q_OBJECT
@@ -42,6 +60,11 @@ class SimRunner : public QObject {
   /// Scrubbing: index into sim()->samples() shown instead of the live state (-1 = live).
   int scrubIndex() const { return scrub_; }
   void setScrubIndex(int i);
+
+  /// The SNS iterations of the step recorded at time t (the sample's t), null if not kept.
+  const SnsSteps* snsAt(double t) const;
+  /// Those of the last step (live), null before the first.
+  const SnsSteps* snsLast() const { return sns_log_.empty() ? nullptr : &sns_log_.back(); }
 
   /// Last error of a live edit the simulation refused (empty if none).
   const QString& lastError() const { return error_; }
@@ -82,6 +105,9 @@ class SimRunner : public QObject {
   void setFinished(bool on);
   /// Steps left before t reaches the scene's duration (0 when there).
   int stepsToEnd() const;
+  /// n steps of the simulation, each step's SNS iterations logged (the only way it steps).
+  void advance(int n);
+  void logSns();
 
   Document* doc_;
   std::unique_ptr<Simulation> sim_;
@@ -100,6 +126,7 @@ class SimRunner : public QObject {
   int max_steps_ = 400;
   int scrub_ = -1;
   QString error_;
+  std::deque<SnsSteps> sns_log_;  ///< one per recorded sample, in time order
 };
 
 }  // namespace dal

@@ -30,3 +30,4 @@ dal_add_widget_test(test_classroom)
 dal_add_widget_test(test_small_screen)
 # GUI input soak: one minute in the test command; DAL_SOAK_SECONDS=3600 for the hour (README).
 dal_add_widget_test(soak_gui)
+dal_add_widget_test(test_teaching)
