@@ -143,6 +143,7 @@ void SceneView::paintGL() {
 void SceneView::paintScene(QPainter& p) {
   p.setRenderHint(QPainter::Antialiasing);
   p.fillRect(rect(), kBg);
+  labels_.reset(rect());
   const Scene& s = doc_->scene();
   const Simulation* sim = runner_->sim();
   if (ov_.grid) drawGrid(p);
@@ -175,6 +176,7 @@ void SceneView::paintScene(QPainter& p) {
   if (r && ov_.ellipses) drawEllipses(p, ch, *r);
   if (r && ov_.r_bars) drawRBars(p, ch, *r);
   if (ov_.hud) drawHud(p, r, scrub);
+  labels_.draw(p);
 }
 
 void SceneView::drawGrid(QPainter& p) {
@@ -209,6 +211,8 @@ void SceneView::drawGrid(QPainter& p) {
   p.setPen(QPen(QColor(80, 80, 80), 2));
   p.drawLine(b0, b0 + QPointF(bar_px, 0));
   p.drawText(b0 + QPointF(0, -5), QString::number(bar_m, 'g', 3) + " m");
+  const QFontMetricsF fm(p.font());
+  labels_.block(QRectF(b0.x(), b0.y() - 5 - fm.ascent(), std::max(bar_px, fm.horizontalAdvance("0.000 m")), fm.ascent() + 8));
 }
 
 QString SceneView::readoutText() const { return readoutLines(doc_->scene(), *runner_).join('\n'); }
@@ -263,8 +267,7 @@ void SceneView::drawPath(QPainter& p, const StepReport* r) {
   p.drawEllipse(c, 9, 9);
   p.drawLine(c - QPointF(13, 0), c + QPointF(13, 0));
   p.drawLine(c - QPointF(0, 13), c + QPointF(0, 13));
-  p.setFont(labelFont(8));
-  p.drawText(c + QPointF(12, -10), tr("target"));
+  labels_.add(tr("target"), labelFont(8), kTarget, c, QPointF(12, -10));
 }
 
 void SceneView::drawObstacles(QPainter& p, const StepReport* r) {
@@ -308,10 +311,8 @@ void SceneView::drawObstacles(QPainter& p, const StepReport* r) {
       }
     }
     if (!o.name.empty()) {
-      p.setPen(QColor(60, 60, 60));
-      p.setFont(labelFont(8));
-      p.drawText(sc + QPointF(-20, -(o.shape == Shape::Circle ? o.radius : 0.5 * o.height) * scale_ - 6),
-                 QString::fromStdString(o.name));
+      const QPointF top = sc - QPointF(0, (o.shape == Shape::Circle ? o.radius : 0.5 * o.height) * scale_);
+      labels_.add(QString::fromStdString(o.name), labelFont(8), QColor(60, 60, 60), top, QPointF(-20, -6));
     }
   }
   if (!ov_.obstacle) return;
@@ -329,10 +330,11 @@ void SceneView::drawObstacles(QPainter& p, const StepReport* r) {
     p.setBrush(p.pen().color());
     p.drawEllipse(toScreen(cd.point_arm), 3, 3);
     p.drawEllipse(toScreen(cd.point_obstacle), 3, 3);
-    p.setFont(labelFont(8));
-    QString label = QString("d = %1 m").arg(cd.distance, 0, 'f', 3);
+    // Millimetres, as the read-out says them (one unit for distances in both views).
+    QString label = QString("d = %1 mm").arg(1000 * cd.distance, 0, 'f', 1);
     if (r && r->k_a > 0) label += QString("  k_a = %1").arg(r->k_a, 0, 'g', 3);
-    p.drawText(0.5 * (toScreen(cd.point_arm) + toScreen(cd.point_obstacle)) + QPointF(8, 4), label);
+    labels_.add(label, labelFont(8), p.pen().color(), 0.5 * (toScreen(cd.point_arm) + toScreen(cd.point_obstacle)),
+                QPointF(8, 4));
   }
   // Contacts: a flash ring, larger the step a contact begins.
   for (int i = 0; i < w.contactCount(); ++i) {
@@ -382,11 +384,10 @@ void SceneView::drawArms(QPainter& p, const VecN& q, const QColor& link, const Q
       p.drawLine(e, toScreen(xa));
       p.setBrush(lc);
       p.drawEllipse(e, 4, 4);
-      p.setFont(labelFont(9));
-      p.setPen(lc.darker(150));
       const QPointF b = toScreen(s.arms[a].base.translation());
-      p.drawText(b + QPointF(-30, 34), QString::fromStdString(s.arms[a].name) +
-                                           (static_cast<int>(a) == s.master && s.dualArm() ? tr(" (master)") : QString()));
+      labels_.add(QString::fromStdString(s.arms[a].name) +
+                      (static_cast<int>(a) == s.master && s.dualArm() ? tr(" (master)") : QString()),
+                  labelFont(9), lc.darker(150), b, QPointF(-30, 34));
     }
   }
 }
@@ -472,8 +473,8 @@ void SceneView::drawLimits(QPainter& p, const std::array<ChainData, 2>& ch, cons
         p.setPen(QPen(r.raised[i] ? QColor(170, 0, 200) : QColor(220, 30, 30), r.raised[i] ? 3.5 : 2.5));
         p.setBrush(Qt::NoBrush);
         p.drawEllipse(c, 8, 8);
-        p.setFont(labelFont(8));
-        p.drawText(c + QPointF(10, 16), QString("w=%1%2").arg(w, 0, 'f', 2).arg(r.raised[i] ? tr(" raised") : QString()));
+        labels_.add(QString("w=%1%2").arg(w, 0, 'f', 2).arg(r.raised[i] ? tr(" raised") : QString()), labelFont(8),
+                    p.pen().color(), c, QPointF(10, 16));
       }
     }
   }
@@ -503,9 +504,7 @@ void SceneView::drawEllipses(QPainter& p, const std::array<ChainData, 2>& ch, co
     p.setBrush(QColor(col.red(), col.green(), col.blue(), 28));
     p.drawEllipse(QPointF(0, 0), k * axes(0) * scale_, std::max(1.0, k * axes(1) * scale_));
     p.restore();
-    p.setPen(col.darker(130));
-    p.setFont(labelFont(8));
-    p.drawText(sc + QPointF(10, 18), label);
+    labels_.add(label, labelFont(8), col.darker(130), sc, QPointF(10, 18));
   };
   for (int a = 0; a < r.arms && a < static_cast<int>(s.arms.size()); ++a)
     ellipse(ch[a].ee.translation(), r.arm[a].ellipse_axes, r.arm[a].ellipse_dirs, kArmColor[a],
@@ -544,7 +543,9 @@ void SceneView::drawHud(QPainter& p, const StepReport* r, const Sample*) {
   for (const QString& l : lines) wmax = std::max(wmax, fm.horizontalAdvance(l));
   p.setPen(Qt::NoPen);
   p.setBrush(QColor(255, 255, 255, 210));
-  p.drawRoundedRect(QRectF(8, 8, wmax + 16, lh * lines.size() + 10), 4, 4);
+  const QRectF box(8, 8, wmax + 16, lh * lines.size() + 10);
+  p.drawRoundedRect(box, 4, 4);
+  labels_.block(box);
   p.setPen(QColor(30, 30, 30));
   for (int i = 0; i < lines.size(); ++i) p.drawText(QPointF(16, 8 + 5 + fm.ascent() + i * lh), lines[i]);
   // SNS scale factor s as a gauge (3.21): full = 1, the task is not scaled.
@@ -558,7 +559,12 @@ void SceneView::drawHud(QPainter& p, const StepReport* r, const Sample*) {
     p.drawRect(QRectF(g.left(), g.bottom() - g.height() * sv, g.width(), g.height() * sv));
     p.setPen(QColor(30, 30, 30));
     p.setFont(labelFont(8));
-    p.drawText(QPointF(g.left() - 12, g.bottom() + 14), QString("s=%1").arg(r->s, 0, 'f', 2));
+    const QString st = QString("s=%1").arg(r->s, 0, 'f', 2);
+    const QFontMetricsF fm8(p.font());
+    // Inside the view at any text size (at presentation size it ran off the right edge).
+    const double sx = std::min(g.left() - 12, width() - fm8.horizontalAdvance(st) - 4);
+    p.drawText(QPointF(sx, g.bottom() + 4 + fm8.ascent()), st);
+    labels_.block(g.united(QRectF(sx, g.bottom(), fm8.horizontalAdvance(st), fm8.height() + 4)));
   }
 }
 

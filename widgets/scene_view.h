@@ -10,6 +10,7 @@
 #include "core/sim/simulation.h"
 #include "widgets/document.h"
 #include "widgets/gl_host.h"
+#include "widgets/label_layout.h"
 #include "widgets/sim_runner.h"
 
 namespace dal {
@@ -62,6 +63,9 @@ class SceneView : public GlHost {
 
   /// The read-out the view draws (top left), one line per row.
   QString readoutText() const;
+  /// The scene labels of the last paint, as placed (no two overlap), and what they avoid
+  /// (the read-out box, the s gauge).
+  const LabelLayout& labelLayout() const { return labels_; }
   /// Whether the closest-pair line and contact rings are drawn now (live and fresh).
   bool showsLiveContacts() const;
   int selectedObstacle() const { return sel_obstacle_; }
@@ -108,6 +112,7 @@ class SceneView : public GlHost {
   double scale_ = 150;          ///< pixels per metre
   Vec3 centre_ = Vec3::Zero();  ///< world point at the widget centre
   double font_scale_ = 1;
+  LabelLayout labels_;  ///< filled while painting, placed and drawn last
   bool fitted_ = false;
   // Interaction
   Hit drag_;

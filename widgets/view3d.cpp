@@ -609,19 +609,39 @@ void View3D::paintHud(QPainter& p) {
   p.setFont(f);
   const QFontMetrics fm(f);
   const QStringList lines = hudLines();
+  labels_.reset(rect());
+  // The read-out and the help line stay where they are; the scene labels go around them.
   int y = 8 + fm.ascent();
   for (const QString& l : lines) {
     drawLabel(p, f, QPointF(10, y), l, QColor(30, 30, 35));
+    labels_.block(QRectF(9, y - fm.ascent() - 1, fm.horizontalAdvance(l) + 4, fm.height() + 2));
     y += fm.height();
+  }
+  const QString help = tr("drag target: task plane   drag: orbit   right drag: pan   wheel: zoom");
+  drawLabel(p, f, QPointF(10, height() - 8), help, QColor(90, 90, 95));
+  labels_.block(QRectF(9, height() - 8 - fm.ascent() - 1, fm.horizontalAdvance(help) + 4, fm.height() + 2));
+  const Scene& s = doc_->scene();
+  if (!replay_ && runner_->sim()) {
+    // Arm names at the bases, as the 2D view writes them.
+    for (size_t a = 0; a < s.arms.size() && a < 2; ++a) {
+      QPointF b;
+      if (project(s.arms[a].base.translation(), b))
+        labels_.add(QString::fromStdString(s.arms[a].name) +
+                        (static_cast<int>(a) == s.master && s.dualArm() ? tr(" (master)") : QString()),
+                    f, QColor(40, 40, 45), b, QPointF(-20, 24));
+    }
   }
   if (!replay_ && doc_->absoluteTask() >= 0) {
     QPointF t;
-    if (project(targetPoint(), t)) {
-      drawLabel(p, f, t + QPointF(10, -8), tr("target"), kTarget);
-    }
+    if (project(targetPoint(), t)) labels_.add(tr("target"), f, kTarget, t, QPointF(10, -8));
   }
-  drawLabel(p, f, QPointF(10, height() - 8), tr("drag target: task plane   drag: orbit   right drag: pan   wheel: zoom"),
-            QColor(90, 90, 95));
+  labels_.draw(p, [](QPainter& q, const LabelLayout::Label& l) {
+    // A light box under the text: the halo alone was lost over the dark Baxter and Jaco links.
+    q.setPen(Qt::NoPen);
+    q.setBrush(QColor(255, 255, 255, 190));
+    q.drawRoundedRect(l.rect, 2, 2);
+    drawLabel(q, l.font, l.baseline, l.text, l.color);
+  });
 }
 
 // ---------------------------------------------------------------- mouse

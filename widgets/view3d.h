@@ -47,6 +47,8 @@ class View3D : public GlHost, protected QOpenGLFunctions {
   void fitScene();
   /// The read-out drawn top left (the same lines as the 2D view's, after the scene title).
   QString readoutText() const;
+  /// The labels of the last frame as placed (no two overlap) and the read-out they avoid.
+  const LabelLayout& labelLayout() const { return labels_; }
   // Camera (orbit about `centre`): yaw about world z, pitch above the horizon, distance.
   double yaw() const { return yaw_; }
   double pitch() const { return pitch_; }
@@ -122,6 +124,7 @@ class View3D : public GlHost, protected QOpenGLFunctions {
   QMatrix4x4 vp_;
   QElapsedTimer clock_;
   std::vector<double> frame_ms_;
+  LabelLayout labels_;
 };
 
 }  // namespace dal

@@ -3,6 +3,7 @@
 // task's share of its velocity (why the fast fault scene lags with s = 1), scene labels
 // that do not overlap, and Save As into the user's own scenes folder.
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QLineEdit>
 #include <QTemporaryDir>
 #include <functional>
@@ -39,6 +40,21 @@ void compareTrace(MainWindow& w, const SnsTrace& t, const Scene& s) {
       QCOMPARE(snsCell(w, i, SnsIterationsPanel::kFirstJoint + j), QString::number(t.dq[i](j), 'f', 4));
   }
 }
+/// Why the labels of the view's last frame are not cleanly placed ("" when they are): two
+/// labels overlap, a label covers the read-out or the gauge, or leaves the view.
+QString labelClash(const LabelLayout& L, const QRectF& view) {
+  const auto& ls = L.labels();
+  for (size_t i = 0; i < ls.size(); ++i) {
+    const QRectF a = ls[i].rect.adjusted(0.5, 0.5, -0.5, -0.5);
+    if (!view.contains(a)) return QString("'%1' leaves the view").arg(ls[i].text);
+    for (size_t j = i + 1; j < ls.size(); ++j)
+      if (a.intersects(ls[j].rect)) return QString("'%1' overlaps '%2'").arg(ls[i].text, ls[j].text);
+    for (const QRectF& b : L.blocks())
+      if (a.intersects(b)) return QString("'%1' covers the read-out or gauge").arg(ls[i].text);
+  }
+  return {};
+}
+
 /// Runs `answer` on the file dialog once it is up (polled: the dialog is modal).
 void answerFileDialog(std::function<void(QFileDialog*)> answer) {
   auto* poll = new QTimer;
@@ -149,6 +165,33 @@ class TestTeaching : public QObject {
     const int k = sampleNear(h, numberAfter(r, "t ="));
     QVERIFY(k >= 0);
     QCOMPARE(numberAfter(r, "share ="), QString::number(absoluteTaskShare(s, h[k].t, h[k].q, h[k].dq).share, 'g', 5).toDouble());
+  }
+
+  // ---- Scene labels do not overlap, at 1x and at the larger text of a projector
+  void sceneLabelsNeverOverlap() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("sns_example")));
+    int checked = 0;
+    for (const QString& f : MainWindow::presetFiles()) {
+      QVERIFY(w.openFile(f));
+      for (int i = 0; i < 30; ++i) QTest::keyClick(&w, Qt::Key_S);  // reports: ellipses, w_i, d
+      for (int zoom = 0; zoom < 2; ++zoom) {
+        if (zoom)
+          for (int k = 0; k < 4; ++k) QTest::keyClick(&w, Qt::Key_Plus, Qt::ControlModifier);
+        QTest::qWait(60);
+        GlHost* v = w.is3D() ? static_cast<GlHost*>(w.view3d()) : static_cast<GlHost*>(w.view());
+        v->grabFramebuffer();  // paints a frame now
+        const LabelLayout& L = w.is3D() ? w.view3d()->labelLayout() : w.view()->labelLayout();
+        const QString why = labelClash(L, QRectF(QPointF(0, 0), QSizeF(v->size())));
+        QVERIFY2(why.isEmpty(), qPrintable(QString("%1 at text x%2: %3").arg(QFileInfo(f).baseName()).arg(w.uiScale()).arg(why)));
+        QVERIFY(!L.labels().empty());
+        ++checked;
+      }
+      QVERIFY(w.uiScale() > 1.5);
+      QTest::keyClick(&w, Qt::Key_0, Qt::ControlModifier);
+      QCOMPARE(w.uiScale(), 1.0);
+    }
+    QVERIFY(checked >= 2 * 20);
   }
 
   // ---- Save As goes to the user's scenes folder, remembered
