@@ -477,7 +477,7 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
   levels_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   levels_->setToolTip(tr("Per level: task rows, rank of the level's Jacobian, rank of the projector "
                          "after it (the remaining redundancy, 3.14) and the SNS scale s (3.21): a live Table 5.2"));
-  lay->addWidget(levels_, 2);
+  lay->addWidget(levels_);
   redundancy_ = new QLabel(this);
   redundancy_->setWordWrap(true);
   redundancy_tip_ = tr("dr = rank P_X of each arm (5.15): the redundancy of the arm's own absolute task; "
@@ -592,6 +592,12 @@ void NullSpacePanel::refresh() {
       it->setToolTip(tips[c]);
     }
   }
+  // The table as tall as its rows: the dock's height goes to the lines below it (the
+  // redundancy note, the absolute task's share), not to empty rows.
+  const int table_h = levels_->horizontalHeader()->sizeHint().height() +
+                      std::max(levels_->verticalHeader()->length(), levels_->verticalHeader()->defaultSectionSize()) +
+                      2 * levels_->frameWidth() + 2;
+  if (levels_->height() != table_h) levels_->setFixedHeight(table_h);
   QStringList red;
   for (int a = 0; a < r.arms && a < static_cast<int>(s.arms.size()); ++a)
     red << tr("%1: n = %2, task rows %3, dr = %4").arg(QString::fromStdString(s.arms[a].name))

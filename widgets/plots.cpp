@@ -133,7 +133,12 @@ void PlotChart::refresh(double t_cursor) {
           else ++traces;
         }
     }
-    chart()->legend()->setAlignment(traces > 8 ? Qt::AlignBottom : Qt::AlignRight);
+    const bool below = traces > 8;
+    chart()->legend()->setAlignment(below ? Qt::AlignBottom : Qt::AlignRight);
+    // With the legend below, the axis title's line is what the time labels lack (they were
+    // elided to "..." at 1280x800): the unit goes into the labels instead.
+    ax_->setTitleVisible(!below);
+    ax_->setLabelFormat(below ? "%.3g s" : "%.3g");
     const QString ref = quantityInfo(q_).reference;
     chart()->setTitle(ref.isEmpty() ? plotName(q_) : QString("%1 (%2)").arg(plotName(q_), ref));
   }
