@@ -491,7 +491,6 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
   share_->setWordWrap(true);
   share_->setToolTip(quantityInfo(PlotQuantity::AbsoluteShare).equation +
                      tr(". The same quantity can be plotted (Absolute task share)."));
-  share_->setMinimumHeight(share_->fontMetrics().lineSpacing() * 3);  // no re-layout per tick
   lay->addWidget(share_);
   auto* row = new QHBoxLayout;
   direction_ = new QSpinBox(this);
@@ -547,6 +546,10 @@ void NullSpacePanel::updateShare() {
   if (!t.isEmpty())
     t += live ? tr("\n(live, t = %1 s, s = %2)").arg(x->t, 0, 'f', 3).arg(x->s, 0, 'f', 3)
               : tr("\n(recorded t = %1 s, s = %2)").arg(x->t, 0, 'f', 3).arg(x->s, 0, 'f', 3);
+  // A fixed height (four lines of the current font): a text that re-wraps every tick would
+  // re-lay out the dock and repaint all of it 10 times a second.
+  const int h = share_->fontMetrics().lineSpacing() * 4;
+  if (share_->minimumHeight() != h) share_->setFixedHeight(h);
   share_->setText(t);
 }
 

@@ -23,7 +23,7 @@ SnsIterationsPanel::SnsIterationsPanel(Document* doc, SimRunner* runner, QWidget
   table_->verticalHeader()->hide();
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
-  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Interactive);
   lay->addWidget(table_, 1);
   auto mark = [this] {
     dirty_ = true;
@@ -48,10 +48,15 @@ void SnsIterationsPanel::refresh() {
   const int n = s.dof();
   const Sample* x = scrubbedSample(*runner_);
   const SnsSteps* e = x ? runner_->snsAt(x->t) : runner_->snsLast();
+  // The header only when the joints change: relabelling re-lays out the whole table.
   QStringList head{tr("Level"), tr("Iteration"), tr("then saturates"), tr("s")};
   for (int j = 0; j < n; ++j) head << tr("dq %1").arg(jointLabel(s, j));
-  table_->setColumnCount(kFirstJoint + n);
-  table_->setHorizontalHeaderLabels(head);
+  const bool new_head = head != head_;
+  if (new_head) {
+    head_ = head;
+    table_->setColumnCount(kFirstJoint + n);
+    table_->setHorizontalHeaderLabels(head);
+  }
   const QString tips[kFirstJoint] = {
       tr("Priority level being saturated (level 1 = highest)"),
       tr("Solution number within the level: 0 is the unsaturated solution (3.22), each next one has one more "
@@ -59,11 +64,14 @@ void SnsIterationsPanel::refresh() {
       tr("The joint the search fixes at its bound after this solution (the one that limits s most); '-' "
          "when none: the level is within the bounds, or this is its scaled solution"),
       tr("The level's scale factor in this solution (3.21): 1 = the task in full")};
-  for (int c = 0; c < kFirstJoint; ++c) table_->horizontalHeaderItem(c)->setToolTip(tips[c]);
-  for (int j = 0; j < n; ++j)
-    table_->horizontalHeaderItem(kFirstJoint + j)->setToolTip(
-        tr("Whole command dq_%1 after this solution, rad/s; bold: the joint is at its bound").arg(jointLabel(s, j)));
+  if (new_head) {
+    for (int c = 0; c < kFirstJoint; ++c) table_->horizontalHeaderItem(c)->setToolTip(tips[c]);
+    for (int j = 0; j < n; ++j)
+      table_->horizontalHeaderItem(kFirstJoint + j)->setToolTip(
+          tr("Whole command dq_%1 after this solution, rad/s; bold: the joint is at its bound").arg(jointLabel(s, j)));
+  }
   const int rows = e ? e->count() : 0;
+  const bool new_rows = rows != table_->rowCount();
   table_->setRowCount(rows);
   std::vector<bool> fixed(n, false);
   int prev_level = -1, it_in_level = 0;
@@ -86,6 +94,9 @@ void SnsIterationsPanel::refresh() {
     // Saturated joints stay saturated for every later solution and every lower level.
     if (e->joint[i] >= 0 && e->joint[i] < n) fixed[e->joint[i]] = true;
   }
+  // Column widths follow the contents when the table's shape changes, not at every step
+  // (resizing to contents on every change re-laid out the dock 10 times a second).
+  if (new_head || new_rows) table_->resizeColumnsToContents();
   QString when;
   if (x)
     when = e ? tr("recorded step t = %1 s").arg(x->t, 0, 'f', 3) : tr("recorded t = %1 s: not logged").arg(x->t, 0, 'f', 3);
@@ -104,6 +115,9 @@ void SnsIterationsPanel::refresh() {
                          : tr("%1 solutions, saturated in this order: %2").arg(rows).arg(sat.join(", "));
     if (e->truncated) what += tr(" (more iterations than kept)");
   }
+  // Three lines of the current font, fixed: a re-wrapping text would re-lay out the dock.
+  const int h = header_->fontMetrics().lineSpacing() * 3;
+  if (header_->minimumHeight() != h) header_->setFixedHeight(h);
   header_->setText(what.isEmpty() ? when : when + "   " + what);
 }
 

@@ -33,6 +33,7 @@ class SnsIterationsPanel : public QWidget {
   SimRunner* runner_;
   QLabel* header_;
   QTableWidget* table_;
+  QStringList head_;  ///< the column titles set
   bool dirty_ = true;
 };
 

@@ -1,5 +1,5 @@
 // Frame-time benchmark of the main window (prints figures, asserts nothing): 1280x800 with
-// every dock and every overlay on (the joint table beside the plots), the GUI's own process setup. Two measurements:
+// every dock and every overlay on (the joint table and the SNS iterations beside the plots), the GUI's own process setup. Two measurements:
 //  - driven: 300 frames back to back, each 1/60 s of simulated time and one repaint. A frame
 //    lasts from one new scene image on screen to the next (GlHost::frameSwapped after
 //    paintGL), so it holds the simulation, the QPainter scene, dock repaints (panels, plots)
@@ -98,10 +98,10 @@ void driven(QApplication& app, MainWindow& w, int frames, const char* label) {
   fc.swaps.push_back(fc.now());
   for (int f = 0; f < frames; ++f) {
     const double t0 = fc.now();
-    for (int k = 0; k < steps_per_frame; ++k) r->sim()->step();
-    sim.push_back(fc.now() - t0);
     const size_t n = fc.swaps.size();
-    emit r->stepped();
+    // Through the runner, as playing steps (it logs each step's SNS iterations for the dock).
+    r->settle(steps_per_frame * r->sim()->scene().dt);
+    sim.push_back(fc.now() - t0);
     w.view()->update();
     QElapsedTimer guard;  // should nothing repaint
     guard.start();
@@ -164,14 +164,19 @@ int main(int argc, char** argv) {
   w.show3D(false);  // the planar view is the one with the overlays
   Overlays all;     // every overlay on (the defaults), ghosts included
   w.view()->setOverlays(all);
-  // The joint table beside the plots (it is a tab behind them by default), so both repaint.
-  QDockWidget *plots_dock = nullptr, *joints_dock = nullptr;
+  // The joint table and the SNS iterations beside the plots (tabs behind them by default),
+  // so all three repaint.
+  QDockWidget *plots_dock = nullptr, *joints_dock = nullptr, *sns_dock = nullptr;
   for (QDockWidget* d : w.findChildren<QDockWidget*>()) {
     if (d->objectName() == "Plots") plots_dock = d;
     if (d->objectName() == "Joints") joints_dock = d;
+    if (d->objectName() == "SNS iterations") sns_dock = d;
   }
   if (plots_dock && joints_dock) w.splitDockWidget(plots_dock, joints_dock, Qt::Horizontal);
-  driven(app, w, frames, "main window with docks (plots and joint table side by side)");
+  if (joints_dock && sns_dock) w.splitDockWidget(joints_dock, sns_dock, Qt::Horizontal);
+  for (QDockWidget* d : {plots_dock, joints_dock, sns_dock})
+    if (!d || !d->isVisible()) std::printf("warning: dock %s not showing\n", d ? qPrintable(d->objectName()) : "?");
+  driven(app, w, frames, "main window with docks (plots, joint table and SNS iterations side by side)");
   live(app, w, 5);
   // Plots refresh cost (on the 10 Hz plot tick in the GUI).
   std::vector<double> plots;
