@@ -544,7 +544,8 @@ void NullSpacePanel::updateShare() {
   if (!x && sim && !sim->samples().empty()) x = &sim->samples().back();
   QString t = x && sim ? absoluteShareText(sim->scene(), *x) : QString();
   if (!t.isEmpty())
-    t += live ? tr("\n(live, t = %1 s, s = %2)").arg(x->t, 0, 'f', 3).arg(x->s, 0, 'f', 3)
+    // Live, the time is the read-out's (a time here would lag it by up to a panel tick).
+    t += live ? tr("\n(live, s = %1)").arg(x->s, 0, 'f', 3)
               : tr("\n(recorded t = %1 s, s = %2)").arg(x->t, 0, 'f', 3).arg(x->s, 0, 'f', 3);
   // A fixed height (four lines of the current font): a text that re-wraps every tick would
   // re-lay out the dock and repaint all of it 10 times a second.

@@ -1,6 +1,7 @@
 #include "widgets/plots.h"
 
 #include <QElapsedTimer>
+#include <QGraphicsLayout>
 #include <QHBoxLayout>
 #include <QMouseEvent>
 #include <QWheelEvent>
@@ -22,11 +23,16 @@ PlotChart::PlotChart(SimRunner* runner, Document* doc, PlotQuantity q, QWidget* 
     : QChartView(parent), runner_(runner), doc_(doc), q_(q) {
   auto* c = new QChart;
   c->setMargins(QMargins(4, 4, 4, 4));
+  c->layout()->setContentsMargins(0, 0, 0, 0);  // the chart's own frame margins: room for the axes
+  c->setBackgroundRoundness(0);
   c->legend()->setAlignment(Qt::AlignRight);
   ax_ = new QValueAxis;
   ay_ = new QValueAxis;
+  // The unit in the time labels, no axis title: the line it took is what the labels lacked in
+  // a 1280x800 Plots dock (they were elided to "...").
   ax_->setTitleText(tr("t [s]"));
-  ax_->setLabelFormat("%.3g");
+  ax_->setTitleVisible(false);
+  ax_->setLabelFormat("%.3g s");
   ay_->setLabelFormat("%.3g");
   c->addAxis(ax_, Qt::AlignBottom);
   c->addAxis(ay_, Qt::AlignLeft);
@@ -54,7 +60,9 @@ PlotChart::PlotChart(SimRunner* runner, Document* doc, PlotQuantity q, QWidget* 
   // scene's item pass ends in QGraphicsView::dispatchPendingUpdateRequests, which repaints
   // at once: two charts would cost two extra window repaints and flushes on every refresh.
   setViewportUpdateMode(QGraphicsView::NoViewportUpdate);
-  setMinimumHeight(160);
+  // Low enough that the timeline below the charts shows in the Plots dock at 1280x800 with
+  // the dock tabs (Plots, Joints, SNS iterations) under it; at 160 the dock scrolled it away.
+  setMinimumHeight(120);
   setQuantity(q);
 }
 
@@ -135,10 +143,6 @@ void PlotChart::refresh(double t_cursor) {
     }
     const bool below = traces > 8;
     chart()->legend()->setAlignment(below ? Qt::AlignBottom : Qt::AlignRight);
-    // With the legend below, the axis title's line is what the time labels lack (they were
-    // elided to "..." at 1280x800): the unit goes into the labels instead.
-    ax_->setTitleVisible(!below);
-    ax_->setLabelFormat(below ? "%.3g s" : "%.3g");
     const QString ref = quantityInfo(q_).reference;
     chart()->setTitle(ref.isEmpty() ? plotName(q_) : QString("%1 (%2)").arg(plotName(q_), ref));
   }

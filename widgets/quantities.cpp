@@ -99,7 +99,9 @@ std::vector<QuantityInfo> build() {
   c.push_back({PlotQuantity::AbsoluteShare, QObject::tr("Absolute task share (5.2)"), "",
                QObject::tr("Component of J_A dq along the asked xdot_Ad + K e_A, over its length (position rows): 1 = "
                            "the absolute task in full. Below 1 with s = 1: the projection into the higher levels' "
-                           "null space (3.26, 4.15) holds it back, not SNS"),
+                           "null space (3.26, 4.15) holds it back, not SNS. In the successive form the relative "
+                           "level's command moves the master too; a steady path error is where the feedback K e_A "
+                           "cancels that, so the share can stay low, even negative, while the path error is small"),
                QObject::tr("dashed: 1 = in full"),
                [](const Scene& s) { return s.findTask(TaskType::Absolute) != nullptr; },
                [](const Scene& s) {

@@ -159,7 +159,14 @@ class TestTeaching : public QObject {
         lag = std::max(lag, x.path_error);
       }
     QVERIFY2(worst < 0.9 && lag > 0.05, qPrintable(QString("share %1, lag %2 m").arg(worst).arg(lag)));
-    // Q8: plotted, the hover read-out gives the share at the hovered time.
+    // Q8: the pseudo-inverse with the absolute task alone delivers it in full (share = 1 at
+    // every step): the measure itself is right.
+    const Scene pinv = loadScene(preset("sns_example_pinv").toStdString()).scene;
+    for (const Sample& x : headless(preset("sns_example_pinv"))) {
+      const double v = absoluteTaskShare(pinv, x.t, x.q, x.dq).share;
+      QVERIFY2(std::abs(v - 1) < 1e-9, qPrintable(QString("t = %1: share %2").arg(x.t).arg(v)));
+    }
+    // Q9: plotted, the hover read-out gives the share at the hovered time.
     pick(w, 1, PlotQuantity::AbsoluteShare);
     const QString r = hover(w, 1, 7.0);
     const int k = sampleNear(h, numberAfter(r, "t ="));
