@@ -1,6 +1,7 @@
 #include "widgets/plots.h"
 
 #include <QElapsedTimer>
+#include <QFontMetricsF>
 #include <QGraphicsLayout>
 #include <QHBoxLayout>
 #include <QMouseEvent>
@@ -8,6 +9,7 @@
 #include <QVBoxLayout>
 #include <QtCharts/QChart>
 #include <QtCharts/QLegendMarker>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -194,6 +196,11 @@ void PlotChart::refresh(double t_cursor) {
   for (QLineSeries* ls : series_) ls->clear();
   cursor_->clear();
   pin_line_->clear();
+  // As many value labels as the plot's height holds: a short plot (legend below, 14 joints)
+  // had five labels crowded into "..." each.
+  const double label_h = QFontMetricsF(ay_->labelsFont()).height();
+  const int ticks = std::clamp(static_cast<int>(chart()->plotArea().height() / (2 * label_h)) + 1, 2, 5);
+  if (ay_->tickCount() != ticks) ay_->setTickCount(ticks);
   ax_->setRange(t0, t1);
   ay_->setRange(lo - pad, hi + pad);
   for (size_t k = 0; k < cs.size(); ++k) {
