@@ -477,6 +477,11 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
   levels_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   levels_->setToolTip(tr("Per level: task rows, rank of the level's Jacobian, rank of the projector "
                          "after it (the remaining redundancy, 3.14) and the SNS scale s (3.21): a live Table 5.2"));
+  // Four levels tall, fixed (more scroll): the dock's height goes to the lines below (the
+  // redundancy note, the absolute task's share), not to empty rows, and a new level count
+  // does not re-lay out the dock.
+  levels_->setFixedHeight(levels_->horizontalHeader()->sizeHint().height() +
+                          4 * levels_->verticalHeader()->defaultSectionSize() + 2 * levels_->frameWidth() + 2);
   lay->addWidget(levels_);
   redundancy_ = new QLabel(this);
   redundancy_->setWordWrap(true);
@@ -491,6 +496,7 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
   share_->setWordWrap(true);
   share_->setToolTip(quantityInfo(PlotQuantity::AbsoluteShare).equation +
                      tr(". The same quantity can be plotted (Absolute task share)."));
+  share_->setFixedHeight(share_->fontMetrics().lineSpacing() * 4);
   lay->addWidget(share_);
   auto* row = new QHBoxLayout;
   direction_ = new QSpinBox(this);
@@ -596,12 +602,6 @@ void NullSpacePanel::refresh() {
       it->setToolTip(tips[c]);
     }
   }
-  // The table as tall as its rows: the dock's height goes to the lines below it (the
-  // redundancy note, the absolute task's share), not to empty rows.
-  const int table_h = levels_->horizontalHeader()->sizeHint().height() +
-                      std::max(levels_->verticalHeader()->length(), levels_->verticalHeader()->defaultSectionSize()) +
-                      2 * levels_->frameWidth() + 2;
-  if (levels_->height() != table_h) levels_->setFixedHeight(table_h);
   QStringList red;
   for (int a = 0; a < r.arms && a < static_cast<int>(s.arms.size()); ++a)
     red << tr("%1: n = %2, task rows %3, dr = %4").arg(QString::fromStdString(s.arms[a].name))

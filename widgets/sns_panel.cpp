@@ -18,6 +18,7 @@ SnsIterationsPanel::SnsIterationsPanel(Document* doc, SimRunner* runner, QWidget
                          "the task solved again with the others, until the command is within the bounds or the "
                          "level would lose rank; then the level is scaled by s. One task: rows (3.22), (3.23), "
                          "(3.24) of section 3.2.4; a stack of levels: (6.16)-(6.19)."));
+  header_->setFixedHeight(header_->fontMetrics().lineSpacing() * 3);
   lay->addWidget(header_);
   table_ = new QTableWidget(0, kFirstJoint, this);
   table_->verticalHeader()->hide();
