@@ -102,6 +102,36 @@ void SceneView::fitScene() {
     box.extend(Eigen::Vector2d(b.x() + reach, b.y() + reach));
   }
   for (const Obstacle& o : s.obstacles) box.extend(o.center.head<2>());
+  // The arms as they start and the path: an arm that hangs below its base (the planar
+  // Baxter box) ran off the bottom of the view with the reach box alone.
+  double reach_max = 0;
+  for (const ArmSpec& a : s.arms) {
+    double reach = a.model.tool.translation().norm();
+    for (const DHRow& r : a.model.dh) reach += std::hypot(r.a, r.d);
+    reach_max = std::max(reach_max, reach);
+  }
+  // Room around them for the held object, the ellipses and their labels.
+  const Eigen::Vector2d pad = Eigen::Vector2d::Constant(0.2 * reach_max);
+  auto extend = [&](const Vec3& p) {
+    box.extend(p.head<2>() - pad);
+    box.extend(p.head<2>() + pad);
+  };
+  VecN q0(s.dof());
+  for (size_t a = 0, i = 0; a < s.arms.size(); ++a)
+    for (double v : s.arms[a].q0) q0(static_cast<int>(i++)) = v;
+  std::array<ChainData, 2> ch;
+  chainsAt(q0, ch);
+  for (size_t a = 0; a < s.arms.size() && a < 2; ++a) {
+    for (int j = 0; j <= ch[a].n; ++j) extend(ch[a].frames[j].translation());
+    extend(ch[a].ee.translation());
+  }
+  if (const TaskSpec* abs = s.findTask(TaskType::Absolute)) {
+    const Path& P = abs->path;
+    if (P.kind == Path::Kind::Line) extend(P.from), extend(P.to);
+    if (P.kind == Path::Kind::Circle)
+      extend(P.center - Vec3(P.radius, P.radius, 0)), extend(P.center + Vec3(P.radius, P.radius, 0));
+    for (const Vec3& w : P.points) extend(w);
+  }
   const Eigen::Vector2d c = box.center(), d = box.sizes();
   centre_ = Vec3(c.x(), c.y(), 0);
   scale_ = std::min(width() / std::max(0.1, d.x() * 1.1), height() / std::max(0.1, d.y() * 1.1));

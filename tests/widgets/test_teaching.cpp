@@ -201,6 +201,24 @@ class TestTeaching : public QObject {
     QVERIFY(checked >= 2 * 20);
   }
 
+  // ---- One unit for distances: the 2D scene label says mm, as both read-outs do
+  void sceneDistanceLabelInMillimetres() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("obstacle_wheelchair")));
+    for (int i = 0; i < 10; ++i) QTest::keyClick(&w, Qt::Key_S);
+    w.view()->grabFramebuffer();
+    Simulation h(loadScene(preset("obstacle_wheelchair").toStdString()).scene);
+    for (int i = 0; i < 10; ++i) h.step();
+    QVERIFY(h.report().closest.valid);
+    const double mm = std::round(h.report().closest.distance * 1e4) / 10;
+    QString label;
+    for (const LabelLayout::Label& l : w.view()->labelLayout().labels())
+      if (l.text.startsWith("d = ")) label = l.text;
+    QVERIFY2(label.contains(" mm") && !label.contains(" m "), qPrintable(label));
+    QCOMPARE(numberAfter(label, "d ="), mm);
+    QCOMPARE(numberAfter(w.view()->readoutText(), "closest obstacle d ="), mm);
+  }
+
   // ---- Save As goes to the user's scenes folder, remembered
   void saveAsStartsInTheUserScenesFolder() {
     QSettings().remove("scenes/userDir");
