@@ -1,12 +1,15 @@
 #include "widgets/plots.h"
 
 #include <QElapsedTimer>
+#include <QFontMetricsF>
+#include <QGraphicsLayout>
 #include <QHBoxLayout>
 #include <QMouseEvent>
 #include <QWheelEvent>
 #include <QVBoxLayout>
 #include <QtCharts/QChart>
 #include <QtCharts/QLegendMarker>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -22,11 +25,16 @@ PlotChart::PlotChart(SimRunner* runner, Document* doc, PlotQuantity q, QWidget* 
     : QChartView(parent), runner_(runner), doc_(doc), q_(q) {
   auto* c = new QChart;
   c->setMargins(QMargins(4, 4, 4, 4));
+  c->layout()->setContentsMargins(0, 0, 0, 0);  // the chart's own frame margins: room for the axes
+  c->setBackgroundRoundness(0);
   c->legend()->setAlignment(Qt::AlignRight);
   ax_ = new QValueAxis;
   ay_ = new QValueAxis;
+  // The unit in the time labels, no axis title: the line it took is what the labels lacked in
+  // a 1280x800 Plots dock (they were elided to "...").
   ax_->setTitleText(tr("t [s]"));
-  ax_->setLabelFormat("%.3g");
+  ax_->setTitleVisible(false);
+  ax_->setLabelFormat("%.3g s");
   ay_->setLabelFormat("%.3g");
   c->addAxis(ax_, Qt::AlignBottom);
   c->addAxis(ay_, Qt::AlignLeft);
@@ -54,7 +62,9 @@ PlotChart::PlotChart(SimRunner* runner, Document* doc, PlotQuantity q, QWidget* 
   // scene's item pass ends in QGraphicsView::dispatchPendingUpdateRequests, which repaints
   // at once: two charts would cost two extra window repaints and flushes on every refresh.
   setViewportUpdateMode(QGraphicsView::NoViewportUpdate);
-  setMinimumHeight(160);
+  // Low enough that the timeline below the charts shows in the Plots dock at 1280x800 with
+  // the dock tabs (Plots, Joints, SNS iterations) under it; at 160 the dock scrolled it away.
+  setMinimumHeight(120);
   setQuantity(q);
 }
 
@@ -152,7 +162,8 @@ void PlotChart::refresh(double t_cursor) {
           else ++traces;
         }
     }
-    chart()->legend()->setAlignment(traces > 8 ? Qt::AlignBottom : Qt::AlignRight);
+    const bool below = traces > 8;
+    chart()->legend()->setAlignment(below ? Qt::AlignBottom : Qt::AlignRight);
     QString title = plotName(q_);
     const QString ref = quantityInfo(q_).reference;
     if (!ref.isEmpty()) title += QString(" (%1)").arg(ref);
@@ -212,6 +223,11 @@ void PlotChart::refresh(double t_cursor) {
   for (QLineSeries* ls : series_) ls->clear();
   cursor_->clear();
   pin_line_->clear();
+  // As many value labels as the plot's height holds: a short plot (legend below, 14 joints)
+  // had five labels crowded into "..." each.
+  const double label_h = QFontMetricsF(ay_->labelsFont()).height();
+  const int ticks = std::clamp(static_cast<int>(chart()->plotArea().height() / (2 * label_h)) + 1, 2, 5);
+  if (ay_->tickCount() != ticks) ay_->setTickCount(ticks);
   ax_->setRange(t0, t1);
   ay_->setRange(lo - pad, hi + pad);
   for (size_t k = 0; k < series_.size() && k < all.size(); ++k) {
