@@ -7,7 +7,9 @@
 // (6.16): a command the plain pseudo-inverse keeps within bounds is not saturated.
 #include <QtTest>
 
+#include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <random>
 
 #include "core/control/controller.h"
@@ -78,6 +80,15 @@ Scene preset(const std::string& name) {
 }
 }  // namespace
 
+// Simulated seconds per preset: the whole duration, unless DAL_SNS_EXACT_SECONDS caps it
+// (the asan test preset does: under ASan every step of the 110 s joint-limit runs took most
+// of half an hour on a loaded machine).
+double presetSeconds() {
+  const char* e = std::getenv("DAL_SNS_EXACT_SECONDS");
+  const double v = e ? std::atof(e) : 0;
+  return v > 0 ? v : std::numeric_limits<double>::infinity();
+}
+
 class TestSnsExact : public QObject {
   Q_OBJECT
  private slots:
@@ -87,7 +98,7 @@ class TestSnsExact : public QObject {
       const Scene s = loadScene(e.path().string()).scene;
       Simulation sim(s);
       Worst w;
-      const int steps = static_cast<int>(std::lround(s.duration / s.dt));
+      const int steps = static_cast<int>(std::lround(std::min(s.duration, presetSeconds()) / s.dt));
       for (int k = 0; k < steps; ++k) {
         sim.step();
         const QString bad = check(s, sim.controller(), sim.report(), w);
