@@ -9,6 +9,7 @@
 #include <QtTest>
 
 #include "core/io/scene_io.h"
+#include "classroom_util.h"
 #include "widget_test_util.h"
 #include "widgets/main_window.h"
 #include "widgets/panels.h"
@@ -17,20 +18,12 @@
 #include "widgets/scene_view.h"
 
 using namespace dal;
+using dal::test::numberAfter;
 using dal::test::openWindow;
+using dal::test::playToEnd;
+using dal::test::preset;
 
 namespace {
-
-QString preset(const QString& name) { return MainWindow::scenesDir() + "/" + name + ".json"; }
-
-/// The first number after `key` in `text`; NaN if absent.
-double numberAfter(const QString& text, const QString& key) {
-  const int i = text.indexOf(key);
-  if (i < 0) return NAN;
-  static const QRegularExpression num("[-+]?(\\d+\\.?\\d*|\\.\\d+)([eE][-+]?\\d+)?");
-  const auto m = num.match(text, i + key.size());
-  return m.hasMatch() ? m.captured(0).toDouble() : NAN;
-}
 
 /// The Simulation > Compare with submenu.
 QMenu* compareMenu(MainWindow& w) {
@@ -59,18 +52,6 @@ bool clickCompareEntry(MainWindow& w, const QString& object) {
   QTest::mouseClick(m, Qt::LeftButton, {}, m->actionGeometry(a).center());
   QTest::qWait(50);
   return true;
-}
-
-/// ] four times (10x), Space, and waits until both runs stop at the duration.
-bool playToEnd(MainWindow& w, int timeout_ms = 60000) {
-  for (int i = 0; i < 4; ++i) QTest::keyClick(&w, Qt::Key_BracketRight);
-  QTest::keyClick(&w, Qt::Key_Space);
-  if (!w.runner()->playing()) return false;
-  QElapsedTimer c;
-  c.start();
-  while (w.runner()->playing() && c.elapsed() < timeout_ms) QTest::qWait(20);
-  QTest::qWait(250);
-  return !w.runner()->playing();
 }
 
 /// The variant run headless, as `--headless SCENE --comparison N` runs it.
