@@ -185,6 +185,27 @@ int main(int argc, char** argv) {
     plots.push_back(w.plots()->lastRefreshMs());
   }
   report("  plots refresh (2 charts)", plots);
+  // Compare mode (issue 15): run B stepped beside A, drawn in the view and every plot.
+  Comparison cmp;
+  if (!w.document()->scene().comparisons.empty()) {
+    cmp = w.document()->scene().comparisons.front();
+  } else {
+    cmp.set = {{"controller.solver", "pinv"}};
+    cmp.label = "pinv";
+  }
+  if (w.compareWith(cmp)) {
+    driven(app, w, frames, qPrintable("compare mode, " + w.runner()->labelB() + ", same docks"));
+    live(app, w, 5);
+    plots.clear();
+    for (int i = 0; i < 30; ++i) {
+      w.plots()->refresh();
+      plots.push_back(w.plots()->lastRefreshMs());
+    }
+    report("  plots refresh (2 charts, A and B)", plots);
+    w.runner()->stopComparing();
+  } else {
+    std::printf("warning: compare mode refused\n");
+  }
   for (QDockWidget* d : w.findChildren<QDockWidget*>()) d->hide();
   for (int i = 0; i < 20; ++i) app.processEvents();
   driven(app, w, frames, "scene view alone");
