@@ -80,6 +80,10 @@ JointTablePanel::JointTablePanel(Document* doc, SimRunner* runner, QWidget* pare
     dirty_ = true;
     if (isVisible()) refresh();
   });
+  connect(runner_, &SimRunner::comparisonChanged, this, [this] {
+    dirty_ = true;
+    if (isVisible()) refresh();
+  });
 }
 
 void JointTablePanel::showEvent(QShowEvent* e) {
@@ -146,6 +150,7 @@ void JointTablePanel::refresh() {
       }
     }
   }
+  fillCompareColumns(x);
   table_->setSortingEnabled(true);
   table_->sortItems(sort_col, order);
   QStringList sums;
@@ -157,9 +162,42 @@ void JointTablePanel::refresh() {
   summary_->setText(tr("sum r_i^2 (6.3): %1   (%2)").arg(sums.join(", "), when));
 }
 
+void JointTablePanel::fillCompareColumns(const Sample* a) {
+  // Compare mode (issue 15): q and dq of run B at the same instant, and dq B - A.
+  const Simulation* b = runner_->simB();
+  const int cols = b ? kColumns + 3 : kColumns;
+  if (table_->columnCount() != cols) {
+    table_->setColumnCount(cols);
+    if (b) {
+      table_->setHorizontalHeaderItem(kColumns, new QTableWidgetItem(tr("q (B) [rad]")));
+      table_->setHorizontalHeaderItem(kColumns + 1, new QTableWidgetItem(tr("dq (B) [rad/s]")));
+      table_->setHorizontalHeaderItem(kColumns + 2, new QTableWidgetItem(tr("dq B - A [rad/s]")));
+      for (int c = kColumns; c < cols; ++c)
+        table_->horizontalHeaderItem(c)->setToolTip(tr("Run B (%1) at the same instant").arg(runner_->labelB()));
+    }
+  }
+  if (!b) return;
+  const Sample* y = scrubbedSample(*runner_) ? runner_->sampleB(runner_->scrubIndex())
+                    : b->samples().empty()   ? nullptr
+                                             : &b->samples().back();
+  for (int k = 0; k < table_->rowCount(); ++k) {
+    const int i = table_->item(k, Joint) ? table_->item(k, Joint)->data(Qt::UserRole).toInt() : k;
+    const bool have = y && i < y->q.size();
+    const double cells[3] = {have ? y->q(i) : NAN, have ? y->dq(i) : NAN,
+                             have && a && i < a->dq.size() ? y->dq(i) - a->dq(i) : NAN};
+    for (int c = 0; c < 3; ++c) {
+      QTableWidgetItem* it = table_->item(k, kColumns + c);
+      if (!it) table_->setItem(k, kColumns + c, it = new NumberItem);
+      it->setText(std::isfinite(cells[c]) ? num(cells[c]) : QString());
+      it->setData(Qt::UserRole, cells[c]);
+      it->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    }
+  }
+}
+
 QString JointTablePanel::copyText() const {
   QStringList head;
-  for (int c = 0; c < kColumns; ++c) head << table_->horizontalHeaderItem(c)->text();
+  for (int c = 0; c < table_->columnCount(); ++c) head << table_->horizontalHeaderItem(c)->text();
   QStringList lines{head.join('\t')};
   QList<int> rows;
   for (const QModelIndex& i : table_->selectionModel()->selectedRows()) rows << i.row();
@@ -168,7 +206,7 @@ QString JointTablePanel::copyText() const {
   std::sort(rows.begin(), rows.end());
   for (int r : rows) {
     QStringList cells;
-    for (int c = 0; c < kColumns; ++c) cells << (table_->item(r, c) ? table_->item(r, c)->text() : QString());
+    for (int c = 0; c < table_->columnCount(); ++c) cells << (table_->item(r, c) ? table_->item(r, c)->text() : QString());
     lines << cells.join('\t');
   }
   return lines.join('\n') + '\n';

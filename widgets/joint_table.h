@@ -4,7 +4,8 @@
 // w_i (5.9), r_i (6.2), limits q_L and thresholds q_T) and sum r_i^2 per arm (6.3) below.
 // It follows the timeline: the recorded sample under the cursor, or the last step when live.
 // Sortable by any column; Ctrl+C (or Copy) puts the selection (all rows if none) on the
-// clipboard as tab-separated text.
+// clipboard as tab-separated text. In compare mode three more columns give run B's q and
+// dq at the same instant and dq B - A.
 #include <QLabel>
 #include <QTableWidget>
 #include <QWidget>
@@ -33,6 +34,8 @@ class JointTablePanel : public QWidget {
 
  private:
   void rebuildRows();
+  /// Compare mode: B's q, dq and dq B - A beside A's columns (none when not comparing).
+  void fillCompareColumns(const Sample* a);
   Document* doc_;
   SimRunner* runner_;
   QTableWidget* table_;

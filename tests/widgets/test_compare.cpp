@@ -11,6 +11,7 @@
 #include "core/io/scene_io.h"
 #include "classroom_util.h"
 #include "widget_test_util.h"
+#include "widgets/joint_table.h"
 #include "widgets/main_window.h"
 #include "widgets/panels.h"
 #include "widgets/plots.h"
@@ -110,12 +111,30 @@ class TestCompare : public QObject {
     QVERIFY2(pr.contains("(B)"), qPrintable(pr));
     QCOMPARE(numberAfter(pr, "d [m] (B) ="), QString::number(y.min_distance, 'g', 5).toDouble());
     // Scrubbing moves both: the read-out's B line is B's recorded sample at that time.
-    w.runner()->setScrubIndex(static_cast<int>(h.size() / 2));
-    const Sample& m = h[sampleNear(h, w.runner()->sim()->samples()[h.size() / 2].t)];
+    dal::test::scrubTo(w, 0.5);  // the timeline's handle dragged to the middle
+    const int si = w.runner()->scrubIndex();
+    QVERIFY(si > 0);
+    const Sample& m = h[sampleNear(h, w.runner()->sim()->samples()[si].t)];
     const QString lineBs = w.view()->readoutText().split('\n').filter(QRegularExpression("^B: ")).value(0);
     QCOMPARE(numberAfter(lineBs, "path error ="), QString::number(1000 * m.path_error, 'g', 3).toDouble());
-    // Stop comparing: one run again.
+    // The joint table has B's q and dq and dq B - A at the scrubbed instant, per joint.
+    dal::test::showJoints(w);
+    const Sample& ma = w.runner()->sim()->samples()[si];
+    QTableWidget* jt = w.jointTable()->table();
+    QCOMPARE(jt->columnCount(), int(JointTablePanel::kColumns) + 3);
+    for (int i = 0; i < s.dof(); ++i) {
+      const QString name = QString("%1 %2").arg(QString::fromStdString(s.arms[i / 3].name),
+                                                QString::fromStdString(s.arms[i / 3].model.joints[i % 3].name));
+      const int r = dal::test::jointRow(w, name);
+      QVERIFY2(r >= 0, qPrintable(name));
+      QCOMPARE(dal::test::cell(w, r, JointTablePanel::kColumns), QString::number(m.q(i), 'f', 4));
+      QCOMPARE(dal::test::cell(w, r, JointTablePanel::kColumns + 1), QString::number(m.dq(i), 'f', 4));
+      QCOMPARE(dal::test::cell(w, r, JointTablePanel::kColumns + 2), QString::number(m.dq(i) - ma.dq(i), 'f', 4));
+    }
+    // Stop comparing: one run again, and the table loses B's columns.
     QVERIFY(clickCompareEntry(w, "compareOff"));
+    w.jointTable()->refresh();
+    QCOMPARE(jt->columnCount(), int(JointTablePanel::kColumns));
     QVERIFY(!w.runner()->simB());
   }
 
