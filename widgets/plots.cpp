@@ -115,7 +115,28 @@ std::vector<PlotSeries> PlotChart::seriesB() const {
   if (const Simulation* b = runner_->simB())
     for (PlotSeries& c : quantityInfo(q_).series(b->scene()))
       if (!c.reference) out.push_back(std::move(c));
-  return out;
+  if (!difference_ || !runner_->sim()) return out;
+  // B - A: each of B's traces minus A's trace of the same name at the same instant.
+  const std::vector<Sample>& SA = runner_->sim()->samples();
+  std::vector<PlotSeries> d;
+  for (const PlotSeries& c : out)
+    for (const PlotSeries& a : quantityInfo(q_).series(doc_->scene()))
+      if (a.name == c.name && !a.reference) {
+        PlotSeries x = c;
+        x.name = c.name + " B - A";
+        x.value = [bv = c.value, av = a.value, &SA](const Sample& y) {
+          const int i = sampleNear(SA, y.t);
+          return i >= 0 ? bv(y) - av(SA[i]) : NAN;
+        };
+        d.push_back(std::move(x));
+      }
+  return d;
+}
+
+void PlotChart::setDifference(bool on) {
+  if (on == difference_) return;
+  difference_ = on;
+  setQuantity(q_);  // the set of curves changes
 }
 
 void PlotChart::refresh(double t_cursor) {
@@ -123,7 +144,9 @@ void PlotChart::refresh(double t_cursor) {
   if (!sim) return;
   const auto& S = sim->samples();
   const Simulation* simB = runner_->simB();
-  const std::vector<PlotSeries> cs = quantityInfo(q_).series(doc_->scene());
+  // B - A alone when the difference is asked for (A's values would squash it).
+  const bool diff = difference_ && simB;
+  const std::vector<PlotSeries> cs = diff ? std::vector<PlotSeries>{} : quantityInfo(q_).series(doc_->scene());
   const std::vector<PlotSeries> csB = seriesB();
   const size_t nA = cs.size();
   // (Re)create the series when the set of curves changed (another quantity, compare on/off).
@@ -158,7 +181,7 @@ void PlotChart::refresh(double t_cursor) {
       m->setVisible(m->series() != cursor_ && m->series() != pin_line_);
       for (size_t k = 0; k < series_.size(); ++k)
         if (m->series() == series_[k]) {
-          if (k >= nA || cs[k].reference) m->setVisible(false);
+          if ((k >= nA && !diff) || (k < nA && cs[k].reference)) m->setVisible(false);
           else ++traces;
         }
     }
@@ -167,7 +190,8 @@ void PlotChart::refresh(double t_cursor) {
     QString title = plotName(q_);
     const QString ref = quantityInfo(q_).reference;
     if (!ref.isEmpty()) title += QString(" (%1)").arg(ref);
-    if (simB) title += tr("; dotted: %1").arg(runner_->labelB());
+    if (diff) title = tr("%1, B - A (%2)").arg(plotName(q_), runner_->labelB());
+    else if (simB) title += tr("; dotted: %1").arg(runner_->labelB());
     chart()->setTitle(title);
   }
   if (S.empty()) {
@@ -258,7 +282,7 @@ QString PlotChart::readoutAt(double t) const {
     if (k >= 0) {
       const Sample& y = b->samples()[k];
       for (const PlotSeries& c : seriesB()) {
-        QString part = QString("%1 (B) = %2").arg(c.name, QString::number(c.value(y), 'g', 5));
+        QString part = QString(difference_ ? "%1 = %2" : "%1 (B) = %2").arg(c.name, QString::number(c.value(y), 'g', 5));
         for (const PlotSeries& a : cs)
           if (a.name == c.name && !a.reference)
             part += tr(" (B - A %1)").arg(QString::number(c.value(y) - a.value(x), 'g', 3));
@@ -375,6 +399,19 @@ PlotsPanel::PlotsPanel(Document* doc, SimRunner* runner, QWidget* parent)
     pick_[i]->setToolTip(tr("Quantity shown in this chart (every value is a recorded Sample)"));
     row->addWidget(pick_[i]);
   }
+  difference_ = new QCheckBox(tr("B - A"), this);
+  difference_->setToolTip(tr("Compare mode: plot run B minus run A instead of both runs"));
+  difference_->setEnabled(false);
+  connect(difference_, &QCheckBox::toggled, this, [this](bool on) {
+    for (auto* c : charts_) c->setDifference(on);
+    dirty_ = true;
+    refresh();
+  });
+  connect(runner_, &SimRunner::comparisonChanged, difference_, [this] {
+    difference_->setEnabled(runner_->simB() != nullptr);
+    if (!runner_->simB()) difference_->setChecked(false);
+  });
+  row->addWidget(difference_);
   lay->addLayout(row);
   auto* charts = new QHBoxLayout;
   for (int i = 0; i < 2; ++i) {

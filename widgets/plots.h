@@ -5,6 +5,7 @@
 // costs, design notes). The timeline slider scrubs: the scene view then draws the recorded
 // state at that time. Hovering a chart reads the exact sample under the pointer (time and
 // each series' value); a click pins that time (a second click on the pin, or Esc, unpins).
+#include <QCheckBox>
 #include <QComboBox>
 #include <limits>
 #include <QLabel>
@@ -42,6 +43,8 @@ class PlotChart : public QChartView {
   /// Pins the sample nearest to t (NaN unpins).
   void pin(double t);
   double pinnedTime() const { return pin_t_; }
+  /// Compare mode: draw run B minus run A (per trace, same instant) instead of both runs.
+  void setDifference(bool on);
   /// The read-out for the sample nearest to t (what hovering at t shows).
   QString readoutAt(double t) const;
 
@@ -63,6 +66,7 @@ class PlotChart : public QChartView {
   QLineSeries *cursor_, *pin_line_;
   std::vector<QLineSeries*> series_;
   bool compared_ = false;  ///< the series include run B's (compare mode)
+  bool difference_ = false;  ///< B - A instead of both runs
   QLabel* readout_ = nullptr;
   double pin_t_ = std::numeric_limits<double>::quiet_NaN();
   double hover_t_ = std::numeric_limits<double>::quiet_NaN();
@@ -75,6 +79,7 @@ class PlotsPanel : public QWidget {
   PlotsPanel(Document* doc, SimRunner* runner, QWidget* parent = nullptr);
   PlotChart* chart(int i) { return charts_[i]; }
   QComboBox* picker(int i) { return pick_[i]; }
+  QCheckBox* difference() { return difference_; }
   void setFontScale(double s) {
     for (auto* c : charts_) c->setFontScale(s);
   }
@@ -93,6 +98,7 @@ class PlotsPanel : public QWidget {
   SimRunner* runner_;
   PlotChart* charts_[2];
   QComboBox* pick_[2];
+  QCheckBox* difference_ = nullptr;
   QSlider* timeline_;
   QLabel* time_label_;
   bool dirty_ = true;

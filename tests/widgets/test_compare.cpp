@@ -3,6 +3,7 @@
 // lockstep, B checked bit for bit against a headless run of the same variant, the
 // read-out's B line and the plot read-out's B values against that run, a target drag that
 // moves both runs' targets, and a bad override refused with the path named.
+#include <QCheckBox>
 #include <QMenuBar>
 #include <QRegularExpression>
 #include <QStatusBar>
@@ -110,6 +111,19 @@ class TestCompare : public QObject {
     const Sample& y = h[sampleNear(h, 3.0)];
     QVERIFY2(pr.contains("(B)"), qPrintable(pr));
     QCOMPARE(numberAfter(pr, "d [m] (B) ="), QString::number(y.min_distance, 'g', 5).toDouble());
+    // "B - A" draws the difference alone: B's distance minus A's at the same instant.
+    QCheckBox* diff = w.plots()->difference();
+    QVERIFY(diff->isEnabled());
+    QTest::mouseClick(diff, Qt::LeftButton, {}, QPoint(8, diff->height() / 2));
+    QVERIFY(diff->isChecked());
+    c->refresh(0);
+    QVERIFY2(c->chart()->title().contains("B - A"), qPrintable(c->chart()->title()));
+    const auto& SA = w.runner()->sim()->samples();
+    const double want = y.min_distance - SA[sampleNear(SA, y.t)].min_distance;
+    const QString prd = c->readoutAt(3.0);
+    QVERIFY2(std::abs(numberAfter(prd, "d [m] B - A =") - want) <= 1e-4 * std::max(1.0, std::abs(want)), qPrintable(prd));
+    QTest::mouseClick(diff, Qt::LeftButton, {}, QPoint(8, diff->height() / 2));
+    QVERIFY(!diff->isChecked());
     // Scrubbing moves both: the read-out's B line is B's recorded sample at that time.
     dal::test::scrubTo(w, 0.5);  // the timeline's handle dragged to the middle
     const int si = w.runner()->scrubIndex();
