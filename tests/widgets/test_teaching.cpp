@@ -2,6 +2,8 @@
 // widgets against a headless run: the SNS iterations of a step (3.22)-(3.24), the absolute
 // task's share of its velocity (why the fast fault scene lags with s = 1), scene labels
 // that do not overlap, and Save As into the user's own scenes folder.
+#include <QAbstractItemView>
+#include <QCompleter>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QLineEdit>
@@ -60,11 +62,16 @@ void answerFileDialog(std::function<void(QFileDialog*)> answer) {
   auto* poll = new QTimer;
   poll->setInterval(50);
   QObject::connect(poll, &QTimer::timeout, [poll, answer] {
-    auto* d = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
-    if (!d || !d->isVisible()) return;
+    // The visible file dialog, whether or not it is active yet (a loaded machine activates
+    // it late); the answer always closes it, so a failed check never leaves it open.
+    QFileDialog* d = nullptr;
+    for (QWidget* w : QApplication::topLevelWidgets())
+      if (auto* f = qobject_cast<QFileDialog*>(w); f && f->isVisible()) d = f;
+    if (!d) return;
     poll->stop();
     poll->deleteLater();
     answer(d);
+    if (d->isVisible()) d->reject();
   });
   poll->start();
 }
@@ -236,7 +243,10 @@ class TestTeaching : public QObject {
       QVERIFY(name);
       name->selectAll();
       QTest::keyClicks(name, mine.filePath("my_sns.json"));
-      QTest::keyClick(name, Qt::Key_Return);
+      // The dialog remembers earlier folders (QtProject.conf) and its completer may pop up
+      // over the name and take the Return: close it first, then accept what was typed.
+      if (name->completer() && name->completer()->popup()) name->completer()->popup()->hide();
+      QMetaObject::invokeMethod(d, "accept");
     });
     QTest::keyClick(&w, Qt::Key_S, Qt::ControlModifier | Qt::ShiftModifier);
     QCOMPARE(QDir(dir).canonicalPath(), QDir(docs).canonicalPath());
