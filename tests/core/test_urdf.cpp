@@ -150,14 +150,17 @@ class TestUrdf : public QObject {
   void planarFinderOnPublishedArms() {
     // UR5e: shoulder_lift, elbow and wrist_1 are parallel at any configuration; their links
     // move in planes 0.1333 m apart (d4), so the set comes as a parallel-plane candidate.
+    auto logCandidates = [](const char* robot, const RobotModel& m, const auto& found) {
+      for (const auto& k : found) {
+        std::string names;
+        for (int j : k.joints) names += m.joints[j].name + " ";
+        qInfo("%s: %s one plane %d offset %.4f", robot, names.c_str(), int(k.one_plane), k.plane_offset);
+      }
+    };
     const RobotModel ur = importUrdf(kRobots + "/ur5e.urdf");
     const auto c = findPlanarSubchains(ur, defaultHold(ur), "ur5e.urdf");
     QVERIFY(!c.empty());
-    for (const auto& k : c) {
-      std::string names;
-      for (int j : k.joints) names += ur.joints[j].name + " ";
-      qInfo("ur5e: %s one plane %d offset %.4f", names.c_str(), int(k.one_plane), k.plane_offset);
-    }
+    logCandidates("ur5e", ur, c);
     bool found = false;
     for (const auto& k : c)
       if (k.joints == std::vector<int>{1, 2, 3}) {
@@ -169,11 +172,7 @@ class TestUrdf : public QObject {
     const RobotModel panda = importUrdf(kRobots + "/panda.urdf");
     const auto p = findPlanarSubchains(panda, defaultHold(panda), "panda.urdf");
     QVERIFY(!p.empty());
-    for (const auto& k : p) {
-      std::string names;
-      for (int j : k.joints) names += panda.joints[j].name + " ";
-      qInfo("panda: %s one plane %d offset %.4f", names.c_str(), int(k.one_plane), k.plane_offset);
-    }
+    logCandidates("panda", panda, p);
     // Axes that are not parallel are refused by name.
     const std::string e = errorOf([&] { planarSubchain(panda, {0, 1}, defaultHold(panda), "panda.urdf"); });
     QVERIFY2(has(e, "panda_joint2") && has(e, "not parallel"), e.c_str());
