@@ -14,6 +14,7 @@
 #include <QVBoxLayout>
 
 #include "core/control/null_space.h"
+#include "core/control/task_table.h"
 #include "core/io/scene_io.h"
 #include "widgets/quantities.h"
 #include "widgets/readout.h"
@@ -21,19 +22,11 @@
 
 namespace dal {
 
-QString taskName(TaskType t) {
-  switch (t) {
-    case TaskType::Relative: return QObject::tr("Relative (grasp)");
-    case TaskType::Absolute: return QObject::tr("Absolute (path)");
-    case TaskType::Obstacle: return QObject::tr("Obstacle");
-    case TaskType::JointLimits: return QObject::tr("Joint limits");
-    case TaskType::Manipulability: return QObject::tr("Manipulability");
-    case TaskType::MidRange: return QObject::tr("Mid-range");
-    case TaskType::FaultTolerance: return QObject::tr("Fault tolerance");
-    case TaskType::Orientation: return QObject::tr("Orientation");
-  }
-  return {};
-}
+namespace {
+QString fromView(std::string_view v) { return QString::fromUtf8(v.data(), static_cast<qsizetype>(v.size())); }
+}  // namespace
+
+QString taskName(TaskType t) { return fromView(taskKind(t).label); }
 
 QString levelTaskNames(const Scene& s, unsigned tasks) {
   QStringList names;
@@ -44,19 +37,7 @@ QString levelTaskNames(const Scene& s, unsigned tasks) {
 }
 
 namespace {
-QString taskEquation(TaskType t) {
-  switch (t) {
-    case TaskType::Relative: return "J_R dq = xdot_R + K_R e_R  (4.7, 4.10)";
-    case TaskType::Absolute: return "master end-effector along the path, K = gain  (5.2)";
-    case TaskType::Obstacle: return "k_a grad d, active inside d_T  (5.4-5.6)";
-    case TaskType::JointLimits: return "repulsive H W (q_T - q), smooth activation  (5.9-5.11)";
-    case TaskType::Manipulability: return "gradient of sqrt(det J J^T)  (3.18)";
-    case TaskType::MidRange: return "gradient of the mid-range objective  (3.19)";
-    case TaskType::FaultTolerance: return "gradient of H toward the fault-tolerant configuration  (6.12-6.14)";
-    case TaskType::Orientation: return "master end-effector orientation alone (3.2.5)";
-  }
-  return {};
-}
+QString taskEquation(TaskType t) { return fromView(taskKind(t).equation); }
 const QColor kLevelColors[] = {QColor(70, 110, 200), QColor(220, 120, 40), QColor(60, 160, 90),
                                QColor(190, 60, 140), QColor(120, 120, 120), QColor(40, 170, 190),
                                QColor(180, 160, 40), QColor(120, 70, 40)};

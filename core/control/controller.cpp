@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/control/objectives.h"
+#include "core/control/task_table.h"
 #include "core/kinematics/relative.h"
 #include "core/math/linalg.h"
 
@@ -11,35 +12,6 @@ namespace dal {
 
 namespace {
 unsigned bit(TaskType t) { return 1u << static_cast<unsigned>(t); }
-
-void appendRows(MatTN& J, const MatTN& rows) {
-  const int r0 = static_cast<int>(J.rows());
-  MatTN tmp = J;
-  J.resize(r0 + rows.rows(), rows.cols());
-  if (r0) J.topRows(r0) = tmp;
-  J.bottomRows(rows.rows()) = rows;
-}
-void appendVec(VecT& x, const VecT& v) {
-  const int r0 = static_cast<int>(x.size());
-  VecT tmp = x;
-  x.resize(r0 + v.size());
-  if (r0) x.head(r0) = tmp;
-  x.tail(v.size()) = v;
-}
-
-// A task's rows go both into the level's velocity rows and its projector rows.
-void addTaskRows(TaskLevel& lv, const MatTN& J, const VecT& x) {
-  appendRows(lv.J_vel, J);
-  appendVec(lv.x_vel, x);
-  appendRows(lv.J_proj, J);
-}
-
-// Rotation from a rotation vector (axis * angle).
-Mat3 fromRotationVector(const Vec3& rv) {
-  return rv.norm() > 0 ? Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix()
-                       : Mat3::Identity();
-}
-
 }  // namespace
 
 // (5.16)-(5.17): the matrix the joint-limit velocities pass through below the absolute
@@ -107,13 +79,7 @@ void Controller::setScene(const Scene& scene) {
     int L = 0;
     for (const TaskSpec& t : scene.tasks) {
       if (!t.enabled) continue;
-      int r = 0;
-      const int m = scene.master;
-      if (t.type == TaskType::Relative && arms_ == 2) r = poseRows(space_);
-      if (t.type == TaskType::Absolute)
-        r = (scene.arms[m].orientation_specified ? poseRows(space_) : positionRows(space_)) +
-            (arms_ == 2 ? poseRows(space_) : 0);
-      if (t.type == TaskType::Orientation) r = orientationRows(space_);
+      const int r = taskKind(t.type).rows(scene, t);
       int k = 0;
       while (k < L && prio[k] != t.priority) ++k;
       if (k == L) {
@@ -144,39 +110,20 @@ void Controller::setScene(const Scene& scene) {
       } else {
         rel_d_ = Pose::Identity();
         rel_d_.translation() = Vec3(v[0], v[1], v[2]);
-        rel_d_.linear() = fromRotationVector(Vec3(v[3], v[4], v[5]));
+        rel_d_.linear() = rotationFromVector(Vec3(v[3], v[4], v[5]));
       }
     }
   }
 }
 
-// Rows of arm a's own task (position, plus orientation if asked), embedded in n columns.
-void Controller::armTaskRows(int a, bool orientation, MatTN& J) const {
-  taskRows(space_, chain_[a].J, orientation, J, a ? nA_ : 0, n_);
-}
-
-// Orientation rows of arm a and their desired velocity K e_o toward R_d (4.10, 2.29).
-void Controller::orientationTask(int a, const Mat3& R_d, double gain, MatTN& J, VecT& x) const {
-  MatTN full;
-  armTaskRows(a, true, full);
-  J = full.bottomRows(orientationRows(space_));
-  Pose D = Pose::Identity(), A = Pose::Identity();
-  D.linear() = R_d;
-  A.linear() = chain_[a].ee.linear();
-  VecT e;
-  poseError(space_, D, A, e);
-  x = gain * e.tail(orientationRows(space_));
-}
-
 void Controller::buildLevels(const ControlInput& in, StepReport& out) {
-  const int m = scene_.master, sl = 1 - m;
   const bool dual = arms_ == 2;
   // Sorted distinct priorities of enabled tasks.
   std::array<int, kMaxLevels> prio{};
   L_ = 0;
   for (const TaskSpec& t : scene_.tasks) {
     if (!t.enabled) continue;
-    if (!dual && t.type == TaskType::Relative) continue;
+    if (!dual && taskKind(t.type).two_arms) continue;
     bool seen = false;
     for (int k = 0; k < L_; ++k) seen |= prio[k] == t.priority;
     if (!seen && L_ < kMaxLevels) prio[L_++] = t.priority;
@@ -190,9 +137,9 @@ void Controller::buildLevels(const ControlInput& in, StepReport& out) {
   out.k_a = 0;
   out.closest = ObstacleDistance{};
 
-  MatTN rows;
   for (int k = 0; k < L_; ++k) {
     TaskLevel& lv = lv_[k];
+    TaskBuild b{scene_, space_, arms_, nA_, nB_, n_, chain_, rel_d_, R0_, q_opt_, in, out, lv};
     lv.priority = prio[k];
     lv.tasks = 0;
     lv.J_vel.resize(0, n_);
@@ -203,174 +150,12 @@ void Controller::buildLevels(const ControlInput& in, StepReport& out) {
     lv.task = lv.js = lv.jl = false;
     for (const TaskSpec& t : scene_.tasks) {
       if (!t.enabled || t.priority != prio[k]) continue;
-      if (!dual && t.type == TaskType::Relative) continue;
+      if (!dual && taskKind(t.type).two_arms) continue;
       lv.tasks |= bit(t.type);
-      switch (t.type) {
-        case TaskType::Relative: {
-          // xdot_R = 0 (rigid grasp) plus feedback K_R e_R (4.9).
-          MatTN J_R;
-          relativeJacobian(space_, chain_[m], chain_[sl], scene_.controller.wrench, J_R);
-          if (m == 1) {  // columns are ordered (master, slave); store them as (arm0, arm1)
-            MatTN tmp = J_R;
-            J_R.leftCols(nA_) = tmp.rightCols(nA_);
-            J_R.rightCols(nB_) = tmp.leftCols(nB_);
-          }
-          VecT e;
-          poseError(space_, rel_d_, relativePose(chain_[m], chain_[sl]), e);
-          out.e_R = e;
-          addTaskRows(lv, J_R, VecT(t.gain * e));
-          lv.task = true;
-          break;
-        }
-        case TaskType::Absolute: {
-          // Master end-effector along the path: ([J_A 0]^+ (xdot_d + K e)) (5.2).
-          const bool ori = scene_.arms[m].orientation_specified;
-          armTaskRows(m, ori, rows);
-          const Vec3 ep = in.p_Ad - chain_[m].ee.translation();
-          VecT x(rows.rows());
-          const int pr = positionRows(space_);
-          for (int i = 0; i < pr; ++i) x(i) = in.v_Ad(i) + t.gain * ep(i);
-          if (ori) {
-            MatTN o;
-            VecT xo;
-            orientationTask(m, R0_[m], t.gain, o, xo);
-            x.tail(xo.size()) = xo;
-          }
-          addTaskRows(lv, rows, x);
-          if (dual) {
-            const bool ori_s = scene_.arms[sl].orientation_specified;
-            if (scene_.controller.hierarchy == Hierarchy::Successive) {
-              // P_ab = blkdiag(P_A, P_B) (4.16): the slave's specified rows bound lower levels.
-              armTaskRows(sl, ori_s, rows);
-              appendRows(lv.J_proj, rows);
-            } else if (ori_s && !ori) {
-              // Strict form: the slave's position follows from the grasp, and so does its
-              // orientation when the master's is specified (rows that would only repeat
-              // level 1 and 2 numerically). Otherwise its specified orientation is a task
-              // row of its own (hold the initial orientation).
-              MatTN o;
-              VecT xo;
-              orientationTask(sl, R0_[sl], t.gain, o, xo);
-              addTaskRows(lv, o, xo);
-            }
-          }
-          abs_level_ = k;
-          lv.task = true;
-          out.path_error = ep.head(positionRows(space_)).norm();
-          break;
-        }
-        case TaskType::Orientation: {
-          Mat3 R_d = R0_[m];
-          const auto& v = t.orientation_target;
-          if (space_ == Space::Planar && v.size() == 1)
-            R_d = Eigen::AngleAxisd(v[0], Vec3::UnitZ()).toRotationMatrix();
-          else if (space_ == Space::Spatial && v.size() == 3)
-            R_d = fromRotationVector(Vec3(v[0], v[1], v[2]));
-          MatTN o;
-          VecT xo;
-          orientationTask(m, R_d, t.gain, o, xo);
-          addTaskRows(lv, o, xo);
-          lv.task = true;
-          break;
-        }
-        case TaskType::Obstacle: {
-          // Closest arm only (5.4, 5.5); gain falls linearly to 0 at d_T (5.6).
-          if (!in.world) break;
-          const ObstacleDistance& c = in.world->closest();
-          out.closest = c;
-          if (!c.valid || c.distance >= t.threshold) break;
-          const double k_a = (1.0 - c.distance / t.threshold) * t.gain;
-          out.k_a = k_a;
-          const Vec3 nrm = c.normal;  // d|w|/d(point_axis), valid also when penetrating
-          Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxArmDof> Jp;
-          pointJacobian(chain_[c.arm], c.link, c.point_axis, Jp);
-          const int off = c.arm ? nA_ : 0;
-          lv.v_js.segment(off, Jp.cols()) += k_a * (Jp.transpose() * nrm);  // k_a grad |w|
-          lv.js = true;
-          break;
-        }
-        case TaskType::JointLimits: {
-          // Repulsive velocity toward the nearest threshold, weighted by (5.11) (5.9, 5.10).
-          for (const CriticalJoint& cj : t.joints) {
-            const int i = (cj.arm ? nA_ : 0) + cj.joint;
-            const double q = in.q[i];
-            const double a_lo = q - cj.limit_lower, a_hi = cj.limit_upper - q;
-            double w = 0, qT = q, alpha = a_lo, beta = 0;
-            if (a_lo <= a_hi) {
-              beta = cj.threshold_lower - cj.limit_lower;
-              qT = cj.threshold_lower;
-            } else {
-              alpha = a_hi;
-              beta = cj.limit_upper - cj.threshold_upper;
-              qT = cj.threshold_upper;
-            }
-            w = activation(alpha, beta);
-            out.w(i) = w;
-            // Critical by the definition (alpha < beta, 5.2.1), not by w > 0: just inside
-            // the threshold (5.11) rounds to exactly 0 in double precision.
-            out.critical[i] = alpha < beta;
-            const double v = cj.h * w * (qT - q);
-            out.dq_limits(i) += v;
-            lv.v_jl(i) += v;
-          }
-          jl_level_ = k;
-          lv.jl = true;
-          break;
-        }
-        case TaskType::Manipulability: {
-          // Central differences of (3.18) on each selected arm's task rows.
-          for (int a = 0; a < arms_; ++a) {
-            if (!t.arms.empty() && std::find(t.arms.begin(), t.arms.end(), a) == t.arms.end()) continue;
-            const RobotModel& mdl = scene_.arms[a].model;
-            const int na = mdl.dof(), off = a ? nA_ : 0;
-            std::array<double, kMaxArmDof> qa;
-            for (int j = 0; j < na; ++j) qa[j] = in.q[off + j];
-            ChainData cd;
-            MatTN Jt;
-            for (int j = 0; j < na; ++j) {
-              const double h = 1e-6, q0 = qa[j];
-              double wpm[2];
-              for (int sgn = 0; sgn < 2; ++sgn) {
-                qa[j] = q0 + (sgn ? -h : h);
-                kinematics(mdl, scene_.arms[a].base, qa.data(), cd);
-                taskRows(space_, cd.J, scene_.arms[a].orientation_specified, Jt, 0, na);
-                wpm[sgn] = manipulability(Jt);
-              }
-              qa[j] = q0;
-              lv.v_js(off + j) += t.gain * (wpm[0] - wpm[1]) / (2 * h);
-            }
-          }
-          lv.js = true;
-          break;
-        }
-        case TaskType::MidRange: {
-          for (int a = 0; a < arms_; ++a) {
-            if (!t.arms.empty() && std::find(t.arms.begin(), t.arms.end(), a) == t.arms.end()) continue;
-            const int off = a ? nA_ : 0;
-            std::array<double, kMaxArmDof> g;
-            midRangeGradient(scene_.arms[a].model, in.q + off, g.data());
-            for (int j = 0; j < scene_.arms[a].model.dof(); ++j) lv.v_js(off + j) += t.gain * g[j];
-          }
-          lv.js = true;
-          break;
-        }
-        case TaskType::FaultTolerance: {
-          // grad H = -(q - q0) (6.12), toward the fault-tolerant configuration; off once a
-          // fault is active if the scene asks (section 6.4).
-          bool fault = false;
-          if (in.faulty)
-            for (int i = 0; i < n_; ++i) fault |= (*in.faulty)[i];
-          if (fault && scene_.controller.fault_gain_off) break;
-          for (int a = 0; a < arms_; ++a) {
-            if (!t.arms.empty() && std::find(t.arms.begin(), t.arms.end(), a) == t.arms.end()) continue;
-            const int off = a ? nA_ : 0, na = a ? nB_ : nA_;
-            for (int j = 0; j < na; ++j) lv.v_js(off + j) += -t.gain * (in.q[off + j] - q_opt_[a](j));
-          }
-          lv.js = true;
-          break;
-        }
-      }
+      taskKind(t.type).build(b, t);
     }
+    if (lv.tasks & bit(TaskType::Absolute)) abs_level_ = k;
+    if (lv.tasks & bit(TaskType::JointLimits)) jl_level_ = k;
   }
 }
 

@@ -148,6 +148,32 @@ struct TaskLevel {
   bool task = false, js = false, jl = false;
 };
 
+/// A step's view of the controller while it assembles its levels: what a task's builder
+/// (TaskKind::build, task_table.h) reads, and the level and report it writes.
+struct TaskBuild {
+  const Scene& scene;
+  Space space;
+  int arms, nA, nB, n;
+  const std::array<ChainData, 2>& chain;
+  const Pose& rel_d;                 ///< relative pose being held (4.9)
+  const std::array<Mat3, 2>& R0;     ///< initial end-effector orientations
+  const std::array<VecN, 2>& q_opt;  ///< fault-tolerant configuration per arm (6.12)
+  const ControlInput& in;
+  StepReport& out;
+  TaskLevel& lv;                     ///< the level being built
+  int offset(int a) const { return a ? nA : 0; }
+  int dof(int a) const { return a ? nB : nA; }
+  /// Rows of arm a's own task (position, plus orientation if asked), embedded in n columns.
+  void armRows(int a, bool orientation, MatTN& J) const;
+  /// Orientation rows of arm a and their desired velocity K e_o toward R_d (4.10, 2.29).
+  void orientationTask(int a, const Mat3& R_d, double gain, MatTN& J, VecT& x) const;
+  /// Appends task rows J with desired velocity x to the level, both to the rows it meets and
+  /// to the rows whose null space the lower levels keep.
+  void addTaskRows(const MatTN& J, const VecT& x);
+  /// Appends rows that only bound the lower levels (P_ab of 4.16).
+  void addProjectorRows(const MatTN& J);
+};
+
 class Controller : private SnsStack {
  public:
   /// Takes the scene's tasks, gains and controller settings; `q_init` (size n) fixes the
@@ -201,8 +227,6 @@ class Controller : private SnsStack {
   void teachSuccessive(StepReport& out) const;
   void teachStrict(StepReport& out) const;
   void updateSupervisor(StepReport& out);
-  void armTaskRows(int a, bool orientation, MatTN& J) const;
-  void orientationTask(int a, const Mat3& R_d, double gain, MatTN& J, VecT& x) const;
 
   Scene scene_;
   int n_ = 0, nA_ = 0, nB_ = 0, arms_ = 1;

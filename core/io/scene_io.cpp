@@ -11,6 +11,7 @@
 #include <sstream>
 #include <utility>
 
+#include "core/control/task_table.h"
 #include "core/io/atomic_file.h"
 #include "core/io/nesting.h"
 #include "core/io/robot_io.h"
@@ -33,11 +34,6 @@ struct Spelling {
   E value;
 };
 
-constexpr Spelling<TaskType> kTaskTypes[] = {
-    {"relative", TaskType::Relative},         {"absolute", TaskType::Absolute},
-    {"obstacle", TaskType::Obstacle},         {"joint_limits", TaskType::JointLimits},
-    {"manipulability", TaskType::Manipulability}, {"mid_range", TaskType::MidRange},
-    {"fault_tolerance", TaskType::FaultTolerance}, {"orientation", TaskType::Orientation}};
 constexpr Spelling<Shape> kShapes[] = {{"circle", Shape::Circle}, {"box", Shape::Box}};
 constexpr Spelling<Path::Kind> kPathKinds[] = {{"hold", Path::Kind::Hold},
                                                {"line", Path::Kind::Line},
@@ -500,66 +496,68 @@ CriticalJoint readCriticalJoint(Ctx& c, const json& j, const std::string& path) 
   return cj;
 }
 
+// The fields of each task type beyond type, priority, enabled and gain: one reader and one
+// writer per type, found through kTaskFields (after the writers).
+void readArms(Ctx& c, Obj& o, TaskSpec& t) {
+  if (const json* v = o.opt("arms")) t.arms = readInts(c, *v, o.at("arms"));
+}
+// "target": "initial" (the default) or an array of numbers; true when numbers were given.
+bool readTarget(Ctx& c, Obj& o, std::vector<double>& target) {
+  const json* v = o.opt("target");
+  if (!v) return false;
+  if (v->is_string()) {
+    if (v->get<std::string>() != "initial") c.fail(o.at("target"), " must be \"initial\" or an array of numbers");
+    return false;
+  }
+  target = readNumbers(c, *v, o.at("target"));
+  return true;
+}
+void readRelativeFields(Ctx& c, Obj& o, TaskSpec& t) {
+  if (readTarget(c, o, t.relative_target)) t.relative_from_initial = false;
+}
+void readAbsoluteFields(Ctx& c, Obj& o, TaskSpec& t) { t.path = readPath(c, o.req("path"), o.at("path")); }
+void readObstacleFields(Ctx& c, Obj& o, TaskSpec& t) {
+  readDouble(c, o, "threshold", t.threshold);
+  readArms(c, o, t);
+}
+void readJointLimitFields(Ctx& c, Obj& o, TaskSpec& t) {
+  readEnum(c, o, "rule", t.rule, kLimitRules);
+  if (const json* v = o.opt("joints")) {
+    for (size_t k = 0; k < readArray(c, *v, o.at("joints")).size(); ++k)
+      t.joints.push_back(readCriticalJoint(c, (*v)[k], idx(o.at("joints"), k)));
+  }
+}
+void readOrientationFields(Ctx& c, Obj& o, TaskSpec& t) { readTarget(c, o, t.orientation_target); }
+void readFaultToleranceFields(Ctx& c, Obj& o, TaskSpec& t) {
+  readArms(c, o, t);
+  if (const json* v = o.opt("q_opt")) {
+    for (size_t k = 0; k < readArray(c, *v, o.at("q_opt")).size(); ++k)
+      t.q_opt.push_back(readNumbers(c, (*v)[k], idx(o.at("q_opt"), k)));
+  }
+}
+
+struct TaskFields;
+const TaskFields& taskFields(TaskType t);
+void readFields(const TaskFields& f, Ctx& c, Obj& o, TaskSpec& t);
+
+TaskType readTaskType(Ctx& c, const json& v, const std::string& path) {
+  const std::string w = readString(c, v, path);
+  if (const TaskKind* k = taskKindByWord(w)) return k->type;
+  std::string choices;
+  for (const TaskKind& k : taskKinds()) choices += (choices.empty() ? "" : ", ") + std::string(k.word);
+  c.fail(path, ": \"" + w + "\" is not one of " + choices);
+}
+
 TaskSpec readTask(Ctx& c, const json& j, size_t i) {
   Obj o(c, j, idx("tasks", i));
   TaskSpec t;
-  t.type = readEnum(c, o.req("type"), o.at("type"), kTaskTypes);
+  t.type = readTaskType(c, o.req("type"), o.at("type"));
   if (const json* v = o.opt("priority")) t.priority = readInt(c, *v, o.at("priority"));
   readBool(c, o, "enabled", t.enabled);
   readDouble(c, o, "gain", t.gain);
-  const auto arms = [&] {
-    if (const json* v = o.opt("arms")) t.arms = readInts(c, *v, o.at("arms"));
-  };
-  switch (t.type) {
-    case TaskType::Relative:
-      if (const json* v = o.opt("target")) {
-        if (v->is_string()) {
-          if (v->get<std::string>() != "initial")
-            c.fail(o.at("target"), " must be \"initial\" or an array of numbers");
-        } else {
-          t.relative_from_initial = false;
-          t.relative_target = readNumbers(c, *v, o.at("target"));
-        }
-      }
-      break;
-    case TaskType::Absolute:
-      t.path = readPath(c, o.req("path"), o.at("path"));
-      break;
-    case TaskType::Obstacle:
-      readDouble(c, o, "threshold", t.threshold);
-      arms();
-      break;
-    case TaskType::JointLimits:
-      readEnum(c, o, "rule", t.rule, kLimitRules);
-      if (const json* v = o.opt("joints")) {
-        for (size_t k = 0; k < readArray(c, *v, o.at("joints")).size(); ++k)
-          t.joints.push_back(readCriticalJoint(c, (*v)[k], idx(o.at("joints"), k)));
-      }
-      break;
-    case TaskType::Manipulability:
-    case TaskType::MidRange:
-      arms();
-      break;
-    case TaskType::Orientation:
-      if (const json* v = o.opt("target")) {
-        if (v->is_string()) {
-          if (v->get<std::string>() != "initial")
-            c.fail(o.at("target"), " must be \"initial\" or an array of numbers");
-        } else {
-          t.orientation_target = readNumbers(c, *v, o.at("target"));
-        }
-      }
-      break;
-    case TaskType::FaultTolerance:
-      arms();
-      if (const json* v = o.opt("q_opt")) {
-        for (size_t k = 0; k < readArray(c, *v, o.at("q_opt")).size(); ++k)
-          t.q_opt.push_back(readNumbers(c, (*v)[k], idx(o.at("q_opt"), k)));
-      }
-      break;
-  }
+  readFields(taskFields(t.type), c, o, t);
   o.finish({"target", "path", "threshold", "rule", "joints", "arms", "q_opt"},
-           std::string("a ") + wordOf(kTaskTypes, t.type) + " task");
+           "a " + std::string(taskKind(t.type).word) + " task");
   return t;
 }
 
@@ -870,64 +868,80 @@ ojson writePath(const Path& p, Space space) {
   return j;
 }
 
+void writeArms(const TaskSpec& t, Space, ojson& j) {
+  if (!t.arms.empty()) j["arms"] = t.arms;
+}
+ojson writeTarget(const std::vector<double>& target, bool initial) {
+  return initial ? ojson("initial") : numbers(target);
+}
+void writeRelativeFields(const TaskSpec& t, Space, ojson& j) {
+  j["target"] = writeTarget(t.relative_target, t.relative_from_initial);
+}
+void writeAbsoluteFields(const TaskSpec& t, Space space, ojson& j) { j["path"] = writePath(t.path, space); }
+void writeObstacleFields(const TaskSpec& t, Space space, ojson& j) {
+  j["threshold"] = t.threshold;
+  writeArms(t, space, j);
+}
+void writeJointLimitFields(const TaskSpec& t, Space, ojson& j) {
+  j["rule"] = wordOf(kLimitRules, t.rule);
+  ojson joints = ojson::array();
+  for (const CriticalJoint& c : t.joints) {
+    ojson e = ojson::object();
+    e["arm"] = c.arm;
+    e["joint"] = c.joint;
+    e["limit"] = {c.limit_lower, c.limit_upper};
+    e["threshold"] = {c.threshold_lower, c.threshold_upper};
+    e["h"] = c.h;
+    e["k"] = c.k;
+    joints.push_back(e);
+  }
+  j["joints"] = joints;
+}
+void writeOrientationFields(const TaskSpec& t, Space, ojson& j) {
+  j["target"] = writeTarget(t.orientation_target, t.orientation_target.empty());
+}
+void writeFaultToleranceFields(const TaskSpec& t, Space space, ojson& j) {
+  writeArms(t, space, j);
+  if (!t.q_opt.empty()) {
+    ojson q = ojson::array();
+    for (const auto& v : t.q_opt) q.push_back(numbers(v));
+    j["q_opt"] = q;
+  }
+}
+
+// Each task type's reader and writer, in the order of TaskType (the task table's order).
+struct TaskFields {
+  TaskType type;
+  void (*read)(Ctx&, Obj&, TaskSpec&);
+  void (*write)(const TaskSpec&, Space, ojson&);
+};
+constexpr TaskFields kTaskFields[] = {
+    {TaskType::Relative, readRelativeFields, writeRelativeFields},
+    {TaskType::Absolute, readAbsoluteFields, writeAbsoluteFields},
+    {TaskType::Obstacle, readObstacleFields, writeObstacleFields},
+    {TaskType::JointLimits, readJointLimitFields, writeJointLimitFields},
+    {TaskType::Manipulability, readArms, writeArms},
+    {TaskType::MidRange, readArms, writeArms},
+    {TaskType::FaultTolerance, readFaultToleranceFields, writeFaultToleranceFields},
+    {TaskType::Orientation, readOrientationFields, writeOrientationFields},
+};
+static_assert(std::size(kTaskFields) == kTaskTypeCount, "a reader and a writer per TaskType");
+constexpr bool fieldsInEnumOrder() {
+  for (size_t i = 0; i < std::size(kTaskFields); ++i)
+    if (static_cast<size_t>(kTaskFields[i].type) != i) return false;
+  return true;
+}
+static_assert(fieldsInEnumOrder(), "kTaskFields must follow the order of TaskType");
+const TaskFields& taskFields(TaskType t) { return kTaskFields[static_cast<size_t>(t)]; }
+void readFields(const TaskFields& f, Ctx& c, Obj& o, TaskSpec& t) { f.read(c, o, t); }
+
 ojson writeTask(const TaskSpec& t, Space space) {
   ojson j = ojson::object();
-  j["type"] = wordOf(kTaskTypes, t.type);
+  j["type"] = std::string(taskKind(t.type).word);
   j["priority"] = t.priority;
   j["enabled"] = t.enabled;
   j["gain"] = t.gain;
-  const auto arms = [&] {
-    if (!t.arms.empty()) j["arms"] = t.arms;
-  };
-  switch (t.type) {
-    case TaskType::Relative:
-      if (t.relative_from_initial)
-        j["target"] = "initial";
-      else
-        j["target"] = numbers(t.relative_target);
-      break;
-    case TaskType::Absolute:
-      j["path"] = writePath(t.path, space);
-      break;
-    case TaskType::Obstacle:
-      j["threshold"] = t.threshold;
-      arms();
-      break;
-    case TaskType::JointLimits: {
-      j["rule"] = wordOf(kLimitRules, t.rule);
-      ojson joints = ojson::array();
-      for (const CriticalJoint& c : t.joints) {
-        ojson e = ojson::object();
-        e["arm"] = c.arm;
-        e["joint"] = c.joint;
-        e["limit"] = {c.limit_lower, c.limit_upper};
-        e["threshold"] = {c.threshold_lower, c.threshold_upper};
-        e["h"] = c.h;
-        e["k"] = c.k;
-        joints.push_back(e);
-      }
-      j["joints"] = joints;
-      break;
-    }
-    case TaskType::Manipulability:
-    case TaskType::MidRange:
-      arms();
-      break;
-    case TaskType::Orientation:
-      if (t.orientation_target.empty())
-        j["target"] = "initial";
-      else
-        j["target"] = numbers(t.orientation_target);
-      break;
-    case TaskType::FaultTolerance:
-      arms();
-      if (!t.q_opt.empty()) {
-        ojson q = ojson::array();
-        for (const auto& v : t.q_opt) q.push_back(numbers(v));
-        j["q_opt"] = q;
-      }
-      break;
-  }
+  taskFields(t.type).write(t, space, j);
   return j;
 }
 

@@ -49,4 +49,9 @@ void taskRows(Space space, const Jac6& J, bool orientation, MatTN& out, int col0
   for (int i = 0; i < r; ++i) out.row(i).segment(col0, J.cols()) = J.row(twistRow(space, i));
 }
 
+Mat3 rotationFromVector(const Vec3& rv) {
+  const double angle = rv.norm();
+  return angle > 0 ? Eigen::AngleAxisd(angle, rv / angle).toRotationMatrix() : Mat3::Identity();
+}
+
 }  // namespace dal

@@ -26,4 +26,7 @@ void poseError(Space space, const Pose& desired, const Pose& actual, VecT& e);
 /// orientation=false only the position rows are taken.
 void taskRows(Space space, const Jac6& J, bool orientation, MatTN& out, int col0, int ncols_total);
 
+/// Rotation of a rotation vector (axis times angle, rad); the identity for the zero vector.
+Mat3 rotationFromVector(const Vec3& rv);
+
 }  // namespace dal

@@ -105,6 +105,8 @@ enum class TaskType {
   FaultTolerance,  ///< gradient of H, toward the fault-tolerant configuration (6.12-6.14)
   Orientation      ///< master end-effector orientation alone (e.g. "third link horizontal", 3.2.5)
 };
+/// Number of task types (the entries of the task table, core/control/task_table.h).
+constexpr size_t kTaskTypeCount = static_cast<size_t>(TaskType::Orientation) + 1;
 
 /// One critical joint of the joint-limit task (one row of Tables 5.1, 5.4, 5.6).
 struct CriticalJoint {

@@ -13,6 +13,8 @@
 #include <map>
 #include <set>
 
+#include "core/control/controller.h"
+#include "core/control/task_table.h"
 #include "core/io/atomic_file.h"
 #include "core/io/robot_io.h"
 #include "core/io/scene_io.h"
@@ -474,6 +476,55 @@ class TestSceneIo : public QObject {
     const std::string out = dir.path().toStdString() + "/copy.json";
     saveScene(first.scene, out);
     QVERIFY(loadScene(out).scene == first.scene);
+  }
+
+  // The task table (core/control/task_table.h) is what the reader, the writer, the
+  // controller and the task panel read: every entry is found by its word, is written with
+  // it, reads back to the same task, and builds a level the controller can step.
+  void everyTaskTypeFromTheTable() {
+    const Scene good = loadScene(kGood).scene;
+    QCOMPARE(taskKinds().size(), kTaskTypeCount);
+    std::set<std::string_view> words;
+    for (const TaskKind& kind : taskKinds()) {
+      QVERIFY(words.insert(kind.word).second);
+      QCOMPARE(taskKindByWord(kind.word), &kind);
+      QCOMPARE(&taskKind(kind.type), &kind);
+      QVERIFY(!kind.label.empty() && !kind.equation.empty());
+      QVERIFY2(kind.equation.find('(') != std::string_view::npos, "the equation cites the thesis");
+
+      Scene s = good;
+      TaskSpec t;
+      t.type = kind.type;
+      t.priority = 9;  // a level of its own, below the scene's
+      t.gain = 0.25;
+      if (kind.type == TaskType::Absolute) t.path = s.findTask(TaskType::Absolute)->path;
+      s.tasks.push_back(t);
+      const std::string text = sceneToJson(s);
+      QVERIFY2(text.find("\"type\": \"" + std::string(kind.word) + "\"") != std::string::npos, text.c_str());
+      const LoadResult back = parseScene(text, "written");
+      QVERIFY2(back.scene == s, firstDifference(back.scene, s).c_str());
+
+      std::vector<double> q;
+      for (const auto& a : s.arms) q.insert(q.end(), a.q0.begin(), a.q0.end());
+      Controller ctl(s, q.data());
+      ControlInput in;
+      in.q = q.data();
+      StepReport out;
+      ctl.step(in, out);
+      QVERIFY2(out.dq.allFinite(), kind.word.data());
+      const LevelReport& last = out.level[out.levels - 1];
+      QCOMPARE(last.priority, 9);
+      QVERIFY(last.tasks & (1u << static_cast<unsigned>(kind.type)));
+      // rows() bounds what the level stacks (the absolute task's slave rows may only bound
+      // the lower levels), and a joint-space task stacks none.
+      QVERIFY(last.rows <= kind.rows(s, t));
+      QCOMPARE(last.rows > 0, kind.rows(s, t) > 0);
+    }
+    // An unknown word is refused with the table's words as the choices.
+    json j = goodJson();
+    j["tasks"][0]["type"] = "grasp";
+    const std::string msg = errorOf([&] { parseSceneJson(j, "mem.json"); });
+    for (const std::string_view w : words) QVERIFY2(msg.find(std::string(w)) != std::string::npos, msg.c_str());
   }
 
   void writerKeepsWhatTheUserWrote() {
