@@ -31,7 +31,8 @@ int runGui(int argc, char** argv) {
   QCommandLineOption present("presentation", "Start in presentation mode (F5).");
   QCommandLineOption compare("comparison", "Start in compare mode with the scene's comparison N (1-based) or LABEL.",
                              "N|LABEL");
-  cl.addOptions({shot, frames, size, play, present, compare});
+  QCommandLineOption split("split", "With --comparison: run A and run B side by side (View > Compare side by side).");
+  cl.addOptions({shot, frames, size, play, present, compare, split});
   cl.process(app);
 
   MainWindow w;
@@ -58,6 +59,7 @@ int runGui(int argc, char** argv) {
       return 2;
     }
     w.compareWith(cs[found]);
+    if (cl.isSet(split)) w.setCompareSplit(true);
   }
 
   if (cl.isSet(shot)) {
@@ -81,6 +83,7 @@ int runGui(int argc, char** argv) {
     QObject::connect(pump, &QTimer::timeout, &w, [&w] {
       w.view()->update();
       w.view3d()->update();
+      if (w.viewB()) w.viewB()->update();
     });
     pump->start(16);
   } else if (cl.isSet(play)) {

@@ -30,6 +30,7 @@
 #include <QScrollArea>
 #include <QSettings>
 #include <QStandardPaths>
+#include <QSplitter>
 #include <QStackedWidget>
 #include <QStatusBar>
 #include <QSvgGenerator>
@@ -109,7 +110,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   view3d_ = new View3D(doc_, runner_, this);
   view3d_->setOverlays(&view_->overlays());  // one set of switches for both views
   central_ = new QStackedWidget(this);
-  central_->addWidget(view_);
+  split_ = new QSplitter(Qt::Horizontal, this);
+  split_->setChildrenCollapsible(false);
+  split_->addWidget(view_);
+  central_->addWidget(split_);
   central_->addWidget(view3d_);
   setCentralWidget(central_);
   connect(view_, &SceneView::frameDrawn, this, &MainWindow::frameDrawn);
@@ -344,12 +348,14 @@ QImage MainWindow::grabWindowImage() {
   // QWidget::grab paints the widgets only; the scene view is a GL window of its own, so its
   // frame is laid over the place it occupies.
   QImage img = grab().toImage();
-  GlHost* v = is3D() ? static_cast<GlHost*>(view3d_) : static_cast<GlHost*>(view_);
-  const QImage frame = v->grabFramebuffer();
-  if (!frame.isNull()) {
-    QPainter p(&img);
-    p.drawImage(QRect(v->mapTo(this, QPoint(0, 0)), v->size()), frame);
+  std::vector<GlHost*> views{is3D() ? static_cast<GlHost*>(view3d_) : static_cast<GlHost*>(view_)};
+  if (!is3D() && compareSplit()) views.push_back(view_b_);
+  QPainter p(&img);
+  for (GlHost* v : views) {
+    const QImage frame = v->grabFramebuffer();
+    if (!frame.isNull()) p.drawImage(QRect(v->mapTo(this, QPoint(0, 0)), v->size()), frame);
   }
+  p.end();
   return img;
 }
 
@@ -384,7 +390,7 @@ void MainWindow::fitFrameLabel() {
 }
 
 void MainWindow::show3D(bool on) {
-  central_->setCurrentWidget(on ? static_cast<QWidget*>(view3d_) : static_cast<QWidget*>(view_));
+  central_->setCurrentWidget(on ? static_cast<QWidget*>(view3d_) : static_cast<QWidget*>(split_));
   if (view3d_action_) {
     const QSignalBlocker b(view3d_action_);
     view3d_action_->setChecked(on);
@@ -392,6 +398,37 @@ void MainWindow::show3D(bool on) {
 }
 
 bool MainWindow::is3D() const { return central_->currentWidget() == view3d_; }
+
+void MainWindow::setCompareSplit(bool on) {
+  on = on && runner_->simB();
+  if (on && !view_b_) {
+    view_b_ = new SceneView(doc_, runner_, split_);
+    view_b_->setShows(SceneView::Shows::RunB);
+    connect(view_b_, &SceneView::status, status_label_, &QLabel::setText);
+  }
+  if (view_b_) {
+    view_b_->setOverlays(view_->overlays());
+    view_b_->setFontScale(ui_scale_);
+    view_b_->setVisible(on);
+  }
+  view_->setShows(on ? SceneView::Shows::RunA : SceneView::Shows::Overlay);
+  if (split_action_) {
+    const QSignalBlocker b(split_action_);
+    split_action_->setChecked(on);
+  }
+  if (on) {
+    const int half = std::max(1, split_->width() / 2);
+    split_->setSizes({half, half});
+  }
+  // Each half fits the scene at its new width (after the splitter lays them out), so both
+  // show the same region at the same scale.
+  QTimer::singleShot(0, this, [this] {
+    view_->fitScene();
+    if (view_b_ && view_b_->isVisible()) view_b_->fitScene();
+  });
+}
+
+bool MainWindow::compareSplit() const { return view_b_ && view_b_->isVisible(); }
 
 ExportDialog* MainWindow::openExportDialog(bool exec) {
   runner_->setPlaying(false);
@@ -425,6 +462,7 @@ void MainWindow::setUiScale(double s) {
   QApplication::setFont(f);
   fitFrameLabel();
   view_->setFontScale(ui_scale_);
+  if (view_b_) view_b_->setFontScale(ui_scale_);
   view3d_->setFontScale(ui_scale_);
   plots_->setFontScale(ui_scale_);
   if (ui_scale_ == 1 && !normal_docks_.empty()) restoreNormalDocks();
@@ -646,6 +684,7 @@ void MainWindow::buildMenus() {
     connect(a, &QAction::toggled, this, [this, m](bool on) {
       view_->overlays().*m = on;
       view_->update();
+      if (view_b_) view_b_->setOverlays(view_->overlays());
       view3d_->update();
     });
   };
@@ -655,6 +694,17 @@ void MainWindow::buildMenus() {
   view3d_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_3));
   view3d_action_->setToolTip(tr("Shaded 3D view (orbit, pan, zoom; drag the target on the task plane)"));
   connect(view3d_action_, &QAction::toggled, this, &MainWindow::show3D);
+  split_action_ = view->addAction(tr("Compare side by side"));
+  split_action_->setObjectName("compareSplit");
+  split_action_->setCheckable(true);
+  split_action_->setEnabled(false);
+  split_action_->setToolTip(tr("Compare mode: run A and run B in two views side by side instead of overlaid "
+                               "(a drag in either moves both runs' targets and obstacles)"));
+  connect(split_action_, &QAction::toggled, this, &MainWindow::setCompareSplit);
+  connect(runner_, &SimRunner::comparisonChanged, this, [this] {
+    split_action_->setEnabled(runner_->simB() != nullptr);
+    if (!runner_->simB()) setCompareSplit(false);
+  });
   view->addSeparator();
   toggle(tr("Grid"), &Overlays::grid, tr("Metres grid"));
   toggle(tr("Manipulability ellipses"), &Overlays::ellipses, tr("Velocity ellipses of J J^T per arm (3.18) and of J_R (4.7)"));

@@ -24,6 +24,8 @@ class QLabel;
 class QMenu;
 class QStackedWidget;
 
+class QSplitter;
+
 namespace dal {
 
 class MainWindow : public QMainWindow {
@@ -72,6 +74,12 @@ class MainWindow : public QMainWindow {
   Document* document() { return doc_; }
   SimRunner* runner() { return runner_; }
   SceneView* view() { return view_; }
+  /// Compare mode, side by side (View > Compare side by side): view() draws run A alone
+  /// and this second view run B alone, in a splitter; null until first split.
+  SceneView* viewB() { return view_b_; }
+  /// On only while comparing; turns off when the comparison ends.
+  void setCompareSplit(bool on);
+  bool compareSplit() const;
   View3D* view3d() { return view3d_; }
   ReplayPanel* replayPanel() { return replay_; }
   /// Central view: the 3D one (spatial scenes and replays) or the planar one. Opening a
@@ -149,6 +157,9 @@ class MainWindow : public QMainWindow {
   SceneView* view_;
   View3D* view3d_;
   QStackedWidget* central_;
+  QSplitter* split_;             ///< the planar view, and run B's half when split
+  SceneView* view_b_ = nullptr;
+  QAction* split_action_ = nullptr;
   ReplayPanel* replay_;
   QAction* view3d_action_ = nullptr;
   TaskPanel* tasks_;

@@ -8,6 +8,7 @@
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <algorithm>
 #include <QPainter>
 #include <QTextDocumentFragment>
 #include <QUrl>
@@ -474,7 +475,7 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
   auto* lay = new QVBoxLayout(this);
   bars_ = new LevelBars(runner_, this);
   lay->addWidget(bars_, 2);
-  levels_ = new QTableWidget(0, 5, this);
+  levels_ = new QTableWidget(0, kLevelColumns, this);
   levels_->setHorizontalHeaderLabels({tr("Level"), tr("Rows"), tr("Rank"), tr("Null rank"), tr("s")});
   levels_->verticalHeader()->hide();
   levels_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
@@ -544,7 +545,11 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
     if (dirty_ && isVisible()) refresh();
   });
   connect(runner_, &SimRunner::sceneRebuilt, this, [this] { refresh(); });
-  connect(runner_, &SimRunner::scrubChanged, this, [this] { updateShare(); });
+  connect(runner_, &SimRunner::scrubChanged, this, [this] {
+    updateShare();
+    fillLevels();
+  });
+  connect(runner_, &SimRunner::comparisonChanged, this, [this] { fillLevels(); });
 }
 
 void NullSpacePanel::updateShare() {
@@ -576,36 +581,7 @@ void NullSpacePanel::refresh() {
   if (!sim) return;
   const StepReport& r = sim->report();
   const Scene& s = doc_->scene();
-  levels_->setRowCount(r.levels);
-  for (int k = 0; k < r.levels; ++k) {
-    const LevelReport& L = r.level[k];
-    // A joint-space level (obstacle gradient 5.6, joint limits 5.9) adds a joint velocity,
-    // not task rows: say so instead of a bare 0 next to a k_a that is not 0.
-    const bool obstacle = L.tasks & (1u << static_cast<int>(TaskType::Obstacle));
-    QString rows = QString::number(L.rows);
-    if (L.rows == 0) rows = obstacle ? tr("0 (joint space, k_a = %1)").arg(r.k_a, 0, 'g', 3) : tr("0 (joint space)");
-    const QString cells[5] = {QString("%1: %2").arg(L.priority).arg(levelTaskNames(s, L.tasks)), rows,
-                              QString::number(L.rank), QString::number(L.null_rank), QString::number(L.s, 'f', 3)};
-    const QString tips[5] = {
-        tr("Priority and the tasks of this level"),
-        L.rows ? tr("Task rows of the level's Jacobian")
-               : obstacle ? tr("The obstacle objective adds the joint velocity k_a J_p^T n (5.6) at this level: no task "
-                               "rows. k_a = (1 - d/d_T) k falls to 0 at d_T and is %1 now").arg(r.k_a, 0, 'g', 3)
-                          : tr("A joint-space objective (joint limits 5.9-5.11, manipulability): a joint velocity, no task rows"),
-        tr("Rank of the level's Jacobian after the levels above (3.14)"),
-        s.controller.hierarchy == Hierarchy::Successive
-            ? tr("Rank of the product of the projectors down to this level (3.26). In the successive form this "
-                 "product is not a projector: it can pass more directions than the levels together leave "
-                 "free, so it may exceed the coupled dr below")
-            : tr("Rank of the augmented projector down to this level (recursive form): the redundancy left"),
-        tr("SNS task scale factor of this level (3.21): 1 = met in full")};
-    for (int c = 0; c < 5; ++c) {
-      auto* it = levels_->item(k, c);
-      if (!it) levels_->setItem(k, c, it = new QTableWidgetItem);
-      it->setText(cells[c]);
-      it->setToolTip(tips[c]);
-    }
-  }
+  fillLevels();
   QStringList red;
   for (int a = 0; a < r.arms && a < static_cast<int>(s.arms.size()); ++a)
     red << tr("%1: n = %2, task rows %3, dr = %4").arg(QString::fromStdString(s.arms[a].name))
@@ -629,6 +605,107 @@ void NullSpacePanel::refresh() {
   redundancy_->setText(sim->steps() ? text : tr("Step the simulation to fill the table."));
   updateShare();
   updateSelfMotion();
+}
+
+void NullSpacePanel::fillLevels() {
+  const Simulation* sim = runner_->sim();
+  if (!sim) return;
+  const Scene& s = doc_->scene();
+  // The rows of the instant the timeline shows (the scrubbed sample, else the last step).
+  const Sample* xa = scrubbedSample(*runner_);
+  const SnsSteps* ea = xa ? runner_->snsAt(xa->t) : runner_->snsLast();
+  const Simulation* b = runner_->simB();
+  const SnsSteps* eb = nullptr;
+  if (b) {
+    const Sample* xb = xa ? runner_->sampleB(runner_->scrubIndex()) : nullptr;
+    eb = xa ? (xb ? runner_->snsAtB(xb->t) : nullptr) : runner_->snsLastB();
+  }
+  const int cols = b ? kLevelColumns + kCompareColumns : kLevelColumns;
+  if (levels_->columnCount() != cols) {
+    levels_->setColumnCount(cols);
+    QStringList head{tr("Level"), tr("Rows"), tr("Rank"), tr("Null rank"), tr("s")};
+    if (b)
+      head << tr("error") << tr("null rank (B)") << tr("s (B)") << tr("error (B)") << tr("null rank B - A")
+           << tr("s B - A") << tr("error B - A");
+    levels_->setHorizontalHeaderLabels(head);
+    // Twelve columns do not fit the dock stretched: sized to their text, scrolled sideways.
+    levels_->horizontalHeader()->setSectionResizeMode(b ? QHeaderView::ResizeToContents : QHeaderView::Stretch);
+  }
+  if (b)
+    for (int c = kLevelColumns; c < cols; ++c)
+      levels_->horizontalHeaderItem(c)->setToolTip(
+          c == kLevelColumns ? tr("Run A's task error |J_k dq_k - s_k x_k|_inf of the level (m/s or rad/s)")
+                             : tr("Run B (%1) at the same instant, level of the same priority; B - A: B's value "
+                                  "minus A's").arg(runner_->labelB()));
+  // Levels are matched by priority: a comparison may drop a level (a task off) or add one.
+  struct Line {
+    const LevelRow* a = nullptr;
+    const LevelRow* b = nullptr;
+  };
+  std::vector<Line> lines;
+  if (ea)
+    for (const LevelRow& L : ea->level_rows) lines.push_back({&L, nullptr});
+  if (eb)
+    for (const LevelRow& L : eb->level_rows) {
+      auto it = std::find_if(lines.begin(), lines.end(), [&](const Line& l) { return l.a && l.a->priority == L.priority; });
+      if (it != lines.end()) it->b = &L;
+      else lines.push_back({nullptr, &L});
+    }
+  levels_->setRowCount(static_cast<int>(lines.size()));
+  const double k_a = ea ? ea->k_a : 0;
+  auto err = [](double v) { return QString::number(v, 'g', 3); };
+  for (int k = 0; k < static_cast<int>(lines.size()); ++k) {
+    const LevelRow* A = lines[k].a;
+    const LevelRow* B = lines[k].b;
+    QString cells[kLevelColumns + kCompareColumns];
+    QString tips[kLevelColumns + kCompareColumns];
+    if (A) {
+      // A joint-space level (obstacle gradient 5.6, joint limits 5.9) adds a joint velocity,
+      // not task rows: say so instead of a bare 0 next to a k_a that is not 0.
+      const bool obstacle = A->tasks & (1u << static_cast<int>(TaskType::Obstacle));
+      QString rows = QString::number(A->rows);
+      if (A->rows == 0) rows = obstacle ? tr("0 (joint space, k_a = %1)").arg(k_a, 0, 'g', 3) : tr("0 (joint space)");
+      cells[0] = QString("%1: %2").arg(A->priority).arg(levelTaskNames(s, A->tasks));
+      cells[1] = rows;
+      cells[2] = QString::number(A->rank);
+      cells[3] = QString::number(A->null_rank);
+      cells[4] = QString::number(A->s, 'f', 3);
+      tips[1] = A->rows ? tr("Task rows of the level's Jacobian")
+                : obstacle ? tr("The obstacle objective adds the joint velocity k_a J_p^T n (5.6) at this level: no task "
+                                "rows. k_a = (1 - d/d_T) k falls to 0 at d_T and is %1 now").arg(k_a, 0, 'g', 3)
+                           : tr("A joint-space objective (joint limits 5.9-5.11, manipulability): a joint velocity, no task rows");
+    } else {
+      cells[0] = tr("%1: %2 (B only)").arg(B->priority).arg(levelTaskNames(b->scene(), B->tasks));
+      tips[1] = tr("Run B has this level, run A has none");
+    }
+    tips[0] = tr("Priority and the tasks of this level");
+    tips[2] = tr("Rank of the level's Jacobian after the levels above (3.14)");
+    tips[3] = s.controller.hierarchy == Hierarchy::Successive
+                  ? tr("Rank of the product of the projectors down to this level (3.26). In the successive form this "
+                       "product is not a projector: it can pass more directions than the levels together leave "
+                       "free, so it may exceed the coupled dr below")
+                  : tr("Rank of the augmented projector down to this level (recursive form): the redundancy left");
+    tips[4] = tr("SNS task scale factor of this level (3.21): 1 = met in full");
+    if (b) {
+      if (A) cells[5] = err(A->task_error);
+      if (B) {
+        cells[6] = QString::number(B->null_rank);
+        cells[7] = QString::number(B->s, 'f', 3);
+        cells[8] = err(B->task_error);
+      }
+      if (A && B) {
+        cells[9] = QString::number(B->null_rank - A->null_rank);
+        cells[10] = QString::number(B->s - A->s, 'f', 3);
+        cells[11] = err(B->task_error - A->task_error);
+      }
+    }
+    for (int c = 0; c < cols; ++c) {
+      auto* it = levels_->item(k, c);
+      if (!it) levels_->setItem(k, c, it = new QTableWidgetItem);
+      it->setText(cells[c]);
+      it->setToolTip(c < kLevelColumns ? tips[c] : levels_->horizontalHeaderItem(c)->toolTip());
+    }
+  }
 }
 
 void NullSpacePanel::updateSelfMotion() {

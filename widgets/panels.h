@@ -124,8 +124,14 @@ class NullSpacePanel : public QWidget {
   double previewError() const { return preview_err_; }
   /// The absolute task's share (absoluteShareText) of the sample the timeline shows.
   QLabel* shareLabel() { return share_; }
+  /// The per-level table: Level, Rows, Rank, Null rank, s of run A; in compare mode then A's
+  /// task error, B's null rank, s and error, and their B - A (kCompareColumns more).
+  QTableWidget* levelTable() { return levels_; }
+  static constexpr int kLevelColumns = 5, kCompareColumns = 7;
 
  private:
+  /// The per-level table at the instant the timeline shows (A, and B in compare mode).
+  void fillLevels();
   void updateSelfMotion();
   void updateShare();
   Document* doc_;

@@ -5,6 +5,7 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
+#include <QRegularExpression>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -17,11 +18,12 @@
 
 namespace dal {
 
+const QColor kRunBColor(140, 60, 170, 120);
+
 namespace {
 const QColor kBg(250, 250, 247);
 const QColor kGridMinor(232, 232, 228), kGridMajor(205, 205, 200);
 const QColor kArmColor[2] = {QColor(40, 90, 170), QColor(190, 90, 30)};
-const QColor kRunBColor(140, 60, 170, 120);  // compare mode: run B's arms
 const QColor kTarget(200, 30, 60), kPath(120, 120, 120);
 const QColor kObstacle(90, 90, 95), kMovable(120, 100, 70);
 
@@ -51,6 +53,7 @@ SceneView::SceneView(Document* doc, SimRunner* runner, QWidget* parent)
   connect(runner_, &SimRunner::scrubChanged, this, qOverload<>(&SceneView::update));
   connect(runner_, &SimRunner::playingChanged, this, qOverload<>(&SceneView::update));
   connect(runner_, &SimRunner::finishedChanged, this, qOverload<>(&SceneView::update));
+  connect(runner_, &SimRunner::comparisonChanged, this, qOverload<>(&SceneView::update));
   connect(runner_, &SimRunner::sceneRebuilt, this, [this] {
     obstacle_edit_step_ = -1;
     ghosts_.clear();
@@ -64,6 +67,22 @@ SceneView::SceneView(Document* doc, SimRunner* runner, QWidget* parent)
     if ((w & Document::Obstacles) && runner_->sim()) obstacle_edit_step_ = runner_->sim()->steps();
     update();
   });
+}
+
+void SceneView::setShows(Shows s) {
+  if (s == shows_) return;
+  shows_ = s;
+  update();
+}
+
+const Simulation* SceneView::shownSim() const {
+  return shows_ == Shows::RunB ? runner_->simB() : runner_->sim();
+}
+
+const Sample* SceneView::shownScrub() const {
+  const int i = runner_->scrubIndex();
+  if (shows_ == Shows::RunB) return i >= 0 ? runner_->sampleB(i) : nullptr;
+  return scrubbedSample(*runner_);
 }
 
 void SceneView::setGhosts(std::vector<VecN> ghosts, std::optional<VecN> preview) {
@@ -176,75 +195,84 @@ void SceneView::paintScene(QPainter& p) {
   p.fillRect(rect(), kBg);
   labels_.reset(rect());
   const Scene& s = doc_->scene();
-  const Simulation* sim = runner_->sim();
+  const Simulation* sim = shownSim();
   if (ov_.grid) drawGrid(p);
   if (!sim || s.arms.empty()) {
     p.setPen(Qt::darkRed);
     p.setFont(labelFont(11));
-    p.drawText(rect().adjusted(20, 20, -20, -20), Qt::AlignCenter | Qt::TextWordWrap,
-               tr("The scene cannot run:\n%1").arg(runner_->lastError()));
+    const QString why = shows_ == Shows::RunB && runner_->sim() ? tr("Not comparing: there is no run B.")
+                                                                : tr("The scene cannot run:\n%1").arg(runner_->lastError());
+    p.drawText(rect().adjusted(20, 20, -20, -20), Qt::AlignCenter | Qt::TextWordWrap, why);
     return;
   }
-  const Sample* scrub = nullptr;
-  if (runner_->scrubIndex() >= 0 && runner_->scrubIndex() < static_cast<int>(sim->samples().size()))
-    scrub = &sim->samples()[runner_->scrubIndex()];
+  const bool only_b = shows_ == Shows::RunB;
+  const Scene* run_scene = only_b ? &sim->scene() : nullptr;  // B's arms may carry B's overrides
+  const Sample* scrub = shownScrub();
   // The live report belongs to the live state; while scrubbing only the recorded q is drawn.
   const StepReport* r = (!scrub && sim->steps() > 0) ? &sim->report() : nullptr;
   const VecN q = scrub ? scrub->q : sim->q();
   std::array<ChainData, 2> ch;
-  chainsAt(q, ch);
+  chainsAt(q, ch, run_scene);
 
   drawPath(p, r);
   drawObstacles(p, r);
-  if (ov_.ghosts) {
+  if (ov_.ghosts && !only_b) {  // the ghosts are self-motions of A's configuration
     for (const VecN& g : ghosts_)
       drawArms(p, g, QColor(60, 150, 90, 50), QColor(60, 150, 90, 70), false);
     if (preview_) drawArms(p, *preview_, QColor(40, 160, 80, 150), QColor(20, 110, 50, 200), false);
   }
-  if (const Simulation* b = runner_->simB()) {
+  const Simulation* b = runner_->simB();
+  if (b && shows_ == Shows::Overlay) {
     // Run B under A, in its own colour, at the same instant (the scrubbed one too).
     const Sample* xb = scrub ? runner_->sampleB(runner_->scrubIndex()) : nullptr;
     drawArms(p, xb ? xb->q : b->q(), kRunBColor, kRunBColor.darker(130), false, &b->scene());
   }
   if (s.object) drawObject(p, ch);
-  drawArms(p, q, QColor(), QColor(), true);
+  // Alone in its half, B is drawn solid (bases, names, frames) in B's colour, opaque.
+  drawArms(p, q, only_b ? QColor(kRunBColor.rgb()) : QColor(), QColor(), true, run_scene);
   if (r && ov_.limits) drawLimits(p, ch, q, *r);
   if (r && ov_.ellipses) drawEllipses(p, ch, *r);
   if (r && ov_.r_bars) drawRBars(p, ch, *r);
   if (ov_.hud) drawHud(p, r, scrub);
-  if (runner_->simB()) labels_.block(compareLegendBox());  // scene labels keep off the legend
+  if (b) labels_.block(compareLegendBox());  // scene labels keep off the legend
   labels_.draw(p);
-  if (runner_->simB()) drawCompareLegend(p);
+  if (b) drawCompareLegend(p);
 }
 
-QStringList SceneView::compareLegendRows() const {
-  return {tr("A: the scene as it is (solid arms)"), runner_->labelB()};
+std::vector<std::pair<QColor, QString>> SceneView::compareLegendRows() const {
+  std::vector<std::pair<QColor, QString>> rows;
+  if (shows_ != Shows::RunB)
+    rows.emplace_back(kArmColor[0], shows_ == Shows::RunA ? tr("A: the scene as it is")
+                                                          : tr("A: the scene as it is (solid arms)"));
+  if (shows_ != Shows::RunA) rows.emplace_back(kRunBColor, runner_->labelB());
+  return rows;
 }
 
 QRectF SceneView::compareLegendBox() const {
   const QFontMetrics fm(labelFont(9));
+  const auto rows = compareLegendRows();
   int wmax = 0;
-  for (const QString& r : compareLegendRows()) wmax = std::max(wmax, fm.horizontalAdvance(r));
-  const int lh = fm.height();
-  return QRectF(8, height() - 2 * lh - 40, wmax + 48, 2 * lh + 12);
+  for (const auto& r : rows) wmax = std::max(wmax, fm.horizontalAdvance(r.second));
+  const int lh = fm.height(), n = static_cast<int>(rows.size());
+  return QRectF(8, height() - n * lh - 40, wmax + 48, n * lh + 12);
 }
 
 void SceneView::drawCompareLegend(QPainter& p) {
-  // Which drawing is which run: A solid in the arms' colours, B translucent violet.
+  // Which drawing is which run: A solid in the arms' colours, B violet (translucent overlaid).
   p.setFont(labelFont(9));
   const QFontMetrics fm(p.font());
-  const QStringList rows = compareLegendRows();
+  const auto rows = compareLegendRows();
   const int lh = fm.height();
   const QRectF box = compareLegendBox();
   p.setPen(Qt::NoPen);
   p.setBrush(QColor(255, 255, 255, 215));
   p.drawRoundedRect(box, 4, 4);
-  for (int i = 0; i < 2; ++i) {
+  for (size_t i = 0; i < rows.size(); ++i) {
     const double y = box.top() + 6 + i * lh + lh / 2.0;
-    p.setPen(QPen(i == 0 ? kArmColor[0] : kRunBColor, 5, Qt::SolidLine, Qt::RoundCap));
+    p.setPen(QPen(rows[i].first, 5, Qt::SolidLine, Qt::RoundCap));
     p.drawLine(QPointF(box.left() + 8, y), QPointF(box.left() + 30, y));
     p.setPen(QColor(30, 30, 30));
-    p.drawText(QPointF(box.left() + 38, y + fm.ascent() / 2.0 - 1), rows[i]);
+    p.drawText(QPointF(box.left() + 38, y + fm.ascent() / 2.0 - 1), rows[i].second);
   }
 }
 
@@ -284,7 +312,15 @@ void SceneView::drawGrid(QPainter& p) {
   labels_.block(QRectF(b0.x(), b0.y() - 5 - fm.ascent(), std::max(bar_px, fm.horizontalAdvance("0.000 m")), fm.ascent() + 8));
 }
 
-QString SceneView::readoutText() const { return readoutLines(doc_->scene(), *runner_).join('\n'); }
+QString SceneView::readoutText() const { return hudLines().join('\n'); }
+
+QStringList SceneView::hudLines() const {
+  QStringList lines = readoutLines(doc_->scene(), *runner_);
+  if (shows_ != Shows::RunB || lines.isEmpty()) return lines;
+  // B's half: the clock, then B's own line (A's lines are in the other half).
+  const QString b = lines.filter(QRegularExpression("^B: ")).value(0);
+  return {lines.front(), b.isEmpty() ? tr("B: not comparing") : b};
+}
 
 bool SceneView::showsLiveContacts() const {
   const Simulation* sim = runner_->sim();
@@ -341,7 +377,7 @@ void SceneView::drawPath(QPainter& p, const StepReport* r) {
 
 void SceneView::drawObstacles(QPainter& p, const StepReport* r) {
   const Scene& s = doc_->scene();
-  const Simulation* sim = runner_->sim();
+  const Simulation* sim = shownSim();
   const World& w = sim->world();
   const TaskSpec* ob = s.findTask(TaskType::Obstacle);
   for (size_t i = 0; i < s.obstacles.size(); ++i) {
@@ -422,7 +458,7 @@ void SceneView::drawArms(QPainter& p, const VecN& q, const QColor& link, const Q
   for (size_t a = 0; a < s.arms.size() && a < 2; ++a) {
     const RobotModel& m = s.arms[a].model;
     const ChainData& d = ch[a];
-    const QColor lc = solid ? kArmColor[a] : link;
+    const QColor lc = solid && !link.isValid() ? kArmColor[a] : link;
     const QColor jc = solid ? QColor(30, 30, 30) : joint;
     if (solid) {
       // Base: a hatched pedestal.
@@ -605,7 +641,7 @@ void SceneView::drawRBars(QPainter& p, const std::array<ChainData, 2>& ch, const
 }
 
 void SceneView::drawHud(QPainter& p, const StepReport* r, const Sample*) {
-  const QStringList lines = readoutLines(doc_->scene(), *runner_);
+  const QStringList lines = hudLines();
   p.setFont(labelFont(9));
   const QFontMetrics fm(p.font());
   const int lh = fm.height();

@@ -27,6 +27,9 @@ struct Overlays {
   bool hud = true;           ///< text read-out
 };
 
+/// Compare mode: run B's arms in both views (violet, translucent over run A).
+extern const QColor kRunBColor;
+
 /// Keeps multi-megabyte allocations in the heap (glibc; call once, before QApplication).
 /// Window-sized images (dock repaints, grabs, the 3D view's read-out) are otherwise served
 /// with fresh mmaps, each one faulting in every page again: with a QOpenGLWidget composing
@@ -38,6 +41,13 @@ class SceneView : public GlHost {
   Q_OBJECT
  public:
   SceneView(Document* doc, SimRunner* runner, QWidget* parent = nullptr);
+
+  /// What the view draws: run A with run B overlaid in compare mode (the default), or one
+  /// run alone (the two halves of the side-by-side split). Either way drags edit the
+  /// document, so they move both runs.
+  enum class Shows { Overlay, RunA, RunB };
+  void setShows(Shows s);
+  Shows shows() const { return shows_; }
 
   Overlays& overlays() { return ov_; }
   void setOverlays(const Overlays& o) { ov_ = o; update(); }
@@ -99,8 +109,15 @@ class SceneView : public GlHost {
   /// The arms at q; `scene` gives the arms' models (run B's in compare mode), default the document's.
   void drawArms(QPainter& p, const VecN& q, const QColor& link, const QColor& joint, bool solid,
                 const Scene* scene = nullptr);
+  /// The run this view draws as its own: run B in a split's B half, else A (null if none).
+  const Simulation* shownSim() const;
+  /// Its recorded sample at the timeline's cursor, null when live.
+  const Sample* shownScrub() const;
+  /// The read-out: A's lines (with B's line in compare mode), or the time and B's line.
+  QStringList hudLines() const;
   void drawCompareLegend(QPainter& p);
-  QStringList compareLegendRows() const;
+  /// Legend rows (colour, text) of the runs the view draws.
+  std::vector<std::pair<QColor, QString>> compareLegendRows() const;
   QRectF compareLegendBox() const;
   void drawObject(QPainter& p, const std::array<ChainData, 2>& ch);
   void drawLimits(QPainter& p, const std::array<ChainData, 2>& ch, const VecN& q, const StepReport& r);
@@ -114,6 +131,7 @@ class SceneView : public GlHost {
   Document* doc_;
   SimRunner* runner_;
   Overlays ov_;
+  Shows shows_ = Shows::Overlay;
   double scale_ = 150;          ///< pixels per metre
   Vec3 centre_ = Vec3::Zero();  ///< world point at the widget centre
   double font_scale_ = 1;

@@ -53,6 +53,7 @@ void SimRunner::rebuild() {
   if (cmp_ && sim_) rebuildB();
   acc_ = 0;
   sns_log_.clear();
+  sns_log_b_.clear();
   setFinished(false);
   emit sceneRebuilt();
   emit stepped();
@@ -92,6 +93,7 @@ void SimRunner::stopComparing() {
   if (!cmp_) return;
   cmp_.reset();
   simB_.reset();
+  sns_log_b_.clear();
   emit comparisonChanged();
   emit stepped();
 }
@@ -197,8 +199,11 @@ void SimRunner::tick() {
   }
   if (end) {
     sim_->finish();  // the state reached at T is the run's last sample, as headless
-    if (simB_) simB_->finish();
-    logSns();
+    logSns(*sim_, sns_log_);
+    if (simB_) {
+      simB_->finish();
+      logSns(*simB_, sns_log_b_);
+    }
     playing_ = false;
     acc_ = 0;
     emit stepped();
@@ -229,23 +234,31 @@ void SimRunner::settle(double seconds) {
 void SimRunner::advance(int n) {
   for (int k = 0; k < n; ++k) {
     sim_->step();
-    logSns();
+    logSns(*sim_, sns_log_);
     // Compare mode: B follows to A's time (the runs may have different dt).
     if (simB_)
-      while (simB_->t() < sim_->t() - 1e-9 * sim_->scene().dt) simB_->step();
+      while (simB_->t() < sim_->t() - 1e-9 * sim_->scene().dt) {
+        simB_->step();
+        logSns(*simB_, sns_log_b_);
+      }
   }
 }
 
-void SimRunner::logSns() {
+void SimRunner::logSns(const Simulation& sim, std::deque<SnsSteps>& log) {
   // The report is that of the sample recorded last; a step after finish() records none.
-  const StepReport& r = sim_->report();
-  if (sim_->samples().empty() || (!sns_log_.empty() && r.t <= sns_log_.back().t)) return;
+  const StepReport& r = sim.report();
+  if (sim.samples().empty() || (!log.empty() && r.t <= log.back().t)) return;
   SnsSteps e;
   e.t = r.t;
   e.n = r.n > 0 ? r.n : static_cast<int>(r.dq.size());
   e.truncated = r.sns.truncated;
-  e.levels = r.levels;
-  for (int k = 0; k < r.levels && k < kMaxLevels; ++k) e.tasks[k] = r.level[k].tasks;
+  e.levels = std::min(r.levels, kMaxLevels);
+  e.k_a = r.k_a;
+  e.level_rows.resize(e.levels);
+  for (int k = 0; k < e.levels; ++k) {
+    const LevelReport& L = r.level[k];
+    e.level_rows[k] = {L.priority, L.tasks, L.rows, L.rank, L.null_rank, L.s, L.task_error};
+  }
   const int c = r.sns.count;
   if (c > 0) {
     e.level.assign(r.sns.level.begin(), r.sns.level.begin() + c);
@@ -255,16 +268,19 @@ void SimRunner::logSns() {
     for (int i = 0; i < c; ++i)
       for (int j = 0; j < e.n; ++j) e.dq[static_cast<size_t>(i) * e.n + j] = j < r.sns.dq[i].size() ? r.sns.dq[i](j) : 0.0;
   }
-  sns_log_.push_back(std::move(e));
+  log.push_back(std::move(e));
   // Past the duration (EndMode::Continue) the samples are trimmed from the front: so is this.
-  while (sns_log_.size() > std::max<size_t>(sim_->samples().size(), 1)) sns_log_.pop_front();
+  while (log.size() > std::max<size_t>(sim.samples().size(), 1)) log.pop_front();
 }
 
-const SnsSteps* SimRunner::snsAt(double t) const {
-  const auto it = std::lower_bound(sns_log_.begin(), sns_log_.end(), t - 1e-9,
+const SnsSteps* SimRunner::snsIn(const std::deque<SnsSteps>& log, double t) {
+  const auto it = std::lower_bound(log.begin(), log.end(), t - 1e-9,
                                    [](const SnsSteps& e, double v) { return e.t < v; });
-  return it != sns_log_.end() && std::abs(it->t - t) < 1e-9 ? &*it : nullptr;
+  return it != log.end() && std::abs(it->t - t) < 1e-9 ? &*it : nullptr;
 }
+
+const SnsSteps* SimRunner::snsAt(double t) const { return snsIn(sns_log_, t); }
+const SnsSteps* SimRunner::snsAtB(double t) const { return simB_ ? snsIn(sns_log_b_, t) : nullptr; }
 
 void SimRunner::reset() { rebuild(); }
 

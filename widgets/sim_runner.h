@@ -16,16 +16,26 @@
 
 namespace dal {
 
-/// The SNS iterations of one step (StepReport::sns), kept compactly beside its recorded
-/// Sample (which does not keep them): only the entries the step had, so a step without
-/// saturation costs a time stamp. Entry i: the level being saturated, the whole command
-/// after solution i (n values), the joint saturated next (-1: none) and the level's s.
+/// One level's row of the null-space table at a recorded step (from its LevelReport).
+struct LevelRow {
+  int priority = 0;
+  unsigned tasks = 0;  ///< LevelReport::tasks bits
+  int rows = 0, rank = 0, null_rank = 0;
+  double s = 1, task_error = 0;
+};
+
+/// The SNS iterations and the levels of one step (StepReport::sns, ::level), kept compactly
+/// beside its recorded Sample (which does not keep them), so the panels can follow the
+/// timeline: only the entries the step had, so a step without saturation costs a time stamp
+/// and its level rows. Entry i: the level being saturated, the whole command after solution
+/// i (n values), the joint saturated next (-1: none) and the level's s.
 struct SnsSteps {
   double t = 0;
   int n = 0;
   bool truncated = false;       ///< the solver took more iterations than SnsTrace keeps
   int levels = 0;
-  std::array<unsigned, kMaxLevels> tasks{};  ///< task bits of each level (LevelReport::tasks)
+  std::vector<LevelRow> level_rows;  ///< one per level (levels of them)
+  double k_a = 0;                    ///< the obstacle gain at this step (5.6)
   std::vector<int> level, joint;
   std::vector<double> s, dq;    ///< dq row i = entries [i n, (i + 1) n)
   int count() const { return static_cast<int>(level.size()); }
@@ -66,6 +76,9 @@ class SimRunner : public QObject {
   const SnsSteps* snsAt(double t) const;
   /// Those of the last step (live), null before the first.
   const SnsSteps* snsLast() const { return sns_log_.empty() ? nullptr : &sns_log_.back(); }
+  /// The same for run B in compare mode (B's sample times; null when not comparing).
+  const SnsSteps* snsAtB(double t) const;
+  const SnsSteps* snsLastB() const { return sns_log_b_.empty() ? nullptr : &sns_log_b_.back(); }
 
   /// Last error of a live edit the simulation refused (empty if none).
   const QString& lastError() const { return error_; }
@@ -128,7 +141,9 @@ class SimRunner : public QObject {
   /// n steps of the simulation, each step's SNS iterations logged (the only way it steps);
   /// in compare mode each followed by the steps of B that bring it to A's time.
   void advance(int n);
-  void logSns();
+  /// Appends the step `sim` recorded last to `log` (once per sample; trimmed as its samples).
+  static void logSns(const Simulation& sim, std::deque<SnsSteps>& log);
+  static const SnsSteps* snsIn(const std::deque<SnsSteps>& log, double t);
 
   Document* doc_;
   std::unique_ptr<Simulation> sim_;
@@ -151,6 +166,7 @@ class SimRunner : public QObject {
   int scrub_ = -1;
   QString error_;
   std::deque<SnsSteps> sns_log_;  ///< one per recorded sample, in time order
+  std::deque<SnsSteps> sns_log_b_;  ///< the same for run B
 };
 
 }  // namespace dal

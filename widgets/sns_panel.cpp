@@ -79,7 +79,7 @@ void SnsIterationsPanel::refresh() {
   for (int i = 0; i < rows; ++i) {
     const int k = e->level[i];
     if (k != prev_level) it_in_level = 0, prev_level = k;
-    QStringList cells{QString("%1: %2").arg(k + 1).arg(k < e->levels ? levelTaskNames(s, e->tasks[k]) : QString()),
+    QStringList cells{QString("%1: %2").arg(k + 1).arg(k < e->levels ? levelTaskNames(s, e->level_rows[k].tasks) : QString()),
                       QString::number(it_in_level++), e->joint[i] >= 0 ? jointLabel(s, e->joint[i]) : QStringLiteral("-"),
                       QString::number(e->s[i], 'f', 3)};
     for (int j = 0; j < n; ++j) cells << QString::number(j < e->n ? e->dqAt(i, j) : 0.0, 'f', 4);

@@ -136,6 +136,7 @@ View3D::View3D(Document* doc, SimRunner* runner, QWidget* parent)
   connect(runner_, &SimRunner::scrubChanged, this, qOverload<>(&View3D::update));
   connect(runner_, &SimRunner::playingChanged, this, qOverload<>(&View3D::update));
   connect(runner_, &SimRunner::finishedChanged, this, qOverload<>(&View3D::update));
+  connect(runner_, &SimRunner::comparisonChanged, this, qOverload<>(&View3D::update));
   connect(doc_, &Document::changed, this, [this](Document::Changes w) {
     if (w == Document::Everything) fitted_ = false;
     update();
@@ -365,11 +366,11 @@ void View3D::drawGrid(double z) {
 }
 
 // An imported robot's URDF shapes, each on its chain frame (meshes come as bounding cylinders).
-void View3D::drawVisuals(const RobotModel& m, const ChainData& d) {
+void View3D::drawVisuals(const RobotModel& m, const ChainData& d, const QColor* tint) {
   for (const Visual& v : m.visuals) {
     if (v.body > d.n) continue;
     const Pose W = d.frames[v.body] * v.pose;
-    const QColor c = QColor::fromRgbF(v.rgb.x(), v.rgb.y(), v.rgb.z());
+    const QColor c = tint ? *tint : QColor::fromRgbF(v.rgb.x(), v.rgb.y(), v.rgb.z());
     switch (v.kind) {
       case Visual::Kind::Sphere:
         drawSphere(W.translation(), v.size.x(), c);
@@ -391,7 +392,7 @@ void View3D::drawVisuals(const RobotModel& m, const ChainData& d) {
 }
 
 void View3D::drawChain(const RobotModel& m, const Pose& base, const ChainData& d, const QColor& link,
-                       const std::vector<QColor>& joint_colours) {
+                       const std::vector<QColor>& joint_colours, const QColor* tint) {
   double reach = 0;
   for (int i = 0; i < m.dof(); ++i) reach += m.linkOffset(i).lpNorm<1>();
   const double r = std::clamp(0.035 * reach, 0.012, 0.045);
@@ -400,14 +401,33 @@ void View3D::drawChain(const RobotModel& m, const Pose& base, const ChainData& d
     for (int i = 0; i < d.n; ++i) drawCylinder(d.frames[i].translation(), d.frames[i + 1].translation(), r, link);
     drawCylinder(d.frames[d.n].translation(), d.ee.translation(), 0.7 * r, link.darker(120));
   }
-  drawVisuals(m, d);
+  drawVisuals(m, d, tint);
   // Joint i turns about frames[i].z: a short drum along that axis.
   for (int i = 0; i < d.n; ++i) {
     const Vec3 o = d.frames[i].translation(), z = d.frames[i].linear().col(2);
     drawCylinder(o - 1.6 * r * z, o + 1.6 * r * z, 1.45 * r,
-                 i < static_cast<int>(joint_colours.size()) ? joint_colours[i] : kJoint);
+                 tint ? *tint : i < static_cast<int>(joint_colours.size()) ? joint_colours[i] : kJoint);
   }
-  drawSphere(d.ee.translation(), 1.1 * r, link.darker(160));
+  drawSphere(d.ee.translation(), 1.1 * r, tint ? *tint : link.darker(160));
+}
+
+void View3D::drawRunB() {
+  const Simulation* b = runner_->simB();
+  if (!b) return;
+  // B's sample at the time under the cursor, else its live state (as the 2D view draws it).
+  const Sample* xb = runner_->scrubIndex() >= 0 ? runner_->sampleB(runner_->scrubIndex()) : nullptr;
+  const VecN& q = xb ? xb->q : b->q();
+  const Scene& s = b->scene();
+  std::array<ChainData, 2> ch;
+  int off = 0;
+  for (size_t a = 0; a < s.arms.size() && a < 2; ++a) {
+    const RobotModel& m = s.arms[a].model;
+    if (off + m.dof() > q.size()) return;
+    forwardKinematics(m, s.arms[a].base, q.data() + off, ch[a]);
+    drawChain(m, s.arms[a].base, ch[a], kRunBColor, {}, &kRunBColor);
+    off += m.dof();
+  }
+  if (s.dualArm()) drawCylinder(ch[0].ee.translation(), ch[1].ee.translation(), 0.012, kRunBColor);
 }
 
 void View3D::paintGL() {
@@ -531,6 +551,7 @@ void View3D::drawLive() {
   // come out see-through where the translucent layers are.
   glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
   glDepthMask(GL_FALSE);
+  drawRunB();  // behind A where A is nearer (A's depth is written), over it where B is
   if (r && ov.ellipses) {
     const double kScale = 0.25;  // as the 2D view: semi-axes in m/s per rad/s, drawn at 1/4
     for (int a = 0; a < r->arms && a < static_cast<int>(s.arms.size()); ++a)
@@ -597,6 +618,7 @@ QStringList View3D::hudLines() const {
     const Scene& s = doc_->scene();
     lines << QString::fromStdString(s.title.empty() ? s.name : s.title);
     lines << readoutLines(s, *runner_);  // the same lines as the 2D view, following the timeline
+    if (runner_->simB()) lines << tr("translucent violet arms = %1").arg(runner_->labelB());
   }
   return lines;
 }

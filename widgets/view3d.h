@@ -92,9 +92,12 @@ class View3D : public GlHost, protected QOpenGLFunctions {
   void drawEllipsoid(const Vec3& c, const Vec3& axes, const Mat3& dirs, const QColor& col);
   void drawLines(const std::vector<Vec3>& pts, const QColor& col, GLenum mode);
   /// `d`: the chain's frames from forwardKinematics (the caller keeps them for the object).
+  /// `tint`: every part in that colour instead of the model's own (run B in compare mode).
   void drawChain(const RobotModel& m, const Pose& base, const ChainData& d, const QColor& link,
-                 const std::vector<QColor>& joint_colours);
-  void drawVisuals(const RobotModel& m, const ChainData& d);
+                 const std::vector<QColor>& joint_colours, const QColor* tint = nullptr);
+  void drawVisuals(const RobotModel& m, const ChainData& d, const QColor* tint = nullptr);
+  /// Compare mode: run B's arms, translucent in kRunBColor, at the instant the timeline shows.
+  void drawRunB();
   void drawGrid(double z);
   void drawLive();
   void drawReplay();

@@ -18,6 +18,7 @@
 #include "widgets/plots.h"
 #include "widgets/quantities.h"
 #include "widgets/scene_view.h"
+#include "widgets/view3d.h"
 
 using namespace dal;
 using dal::test::numberAfter;
@@ -62,6 +63,65 @@ std::vector<Sample> headlessB(const QString& file, int comparison) {
   Simulation h(variantOf(r.scene, r.scene.comparisons.at(comparison), r.scene.name));
   h.run();
   return h.samples();
+}
+
+/// Opens `menu` (a top-level menu of the window, by its title) and clicks its action `object`.
+bool clickMenuAction(MainWindow& w, const QString& title, const QString& object) {
+  QMenu* m = nullptr;
+  for (QAction* top : w.menuBar()->actions())
+    if (top->menu() && top->text().remove('&') == title) m = top->menu();
+  if (!m) return false;
+  m->popup(w.mapToGlobal(QPoint(200, 60)));
+  if (!QTest::qWaitForWindowExposed(m)) return false;
+  QAction* a = nullptr;
+  for (QAction* x : m->actions())
+    if (x->objectName() == object) a = x;
+  if (!a || !a->isEnabled()) {
+    m->close();
+    return false;
+  }
+  QTest::mouseClick(m, Qt::LeftButton, {}, m->actionGeometry(a).center());
+  QTest::qWait(50);
+  return true;
+}
+
+/// The report of the step that recorded sample `i` of `scene` run headless (steps 0..i).
+StepReport reportAt(const Scene& scene, int i) {
+  Simulation h(scene);
+  for (int k = 0; k <= i; ++k) h.step();
+  return h.report();
+}
+
+/// The level of `r` with priority `p`, or null.
+const LevelReport* levelOf(const StepReport& r, int p) {
+  for (int k = 0; k < r.levels; ++k)
+    if (r.level[k].priority == p) return &r.level[k];
+  return nullptr;
+}
+
+/// Pixels that differ between `on` and `off` and are violet in `on` (red and blue over green,
+/// as kRunBColor blended over the view), and those that are violet in `on` at all.
+int violetChanged(const QImage& on, const QImage& off) {
+  int n = 0;
+  for (int y = 0; y < on.height(); ++y)
+    for (int x = 0; x < on.width(); ++x) {
+      const QColor c = on.pixelColor(x, y);
+      if (c == off.pixelColor(x, y)) continue;
+      if (c.red() - c.green() > 15 && c.blue() - c.green() > 25 && c.blue() >= c.red() - 10) ++n;
+    }
+  return n;
+}
+
+/// Pixels of the target's colour (kTarget, 200 30 60) within `r` px of `c`.
+int targetPixels(const QImage& img, QPointF c, int r) {
+  int n = 0;
+  for (int y = int(c.y()) - r; y <= int(c.y()) + r; ++y)
+    for (int x = int(c.x()) - r; x <= int(c.x()) + r; ++x) {
+      if (!img.rect().contains(x, y)) continue;
+      const QColor p = img.pixelColor(x, y);
+      if (p.red() > 150 && p.green() < 90 && p.blue() < 110 && p.red() - p.blue() > 80) ++n;
+    }
+  return n;
 }
 
 }  // namespace
@@ -200,6 +260,143 @@ class TestCompare : public QObject {
     // Another scene ends the comparison (it was this scene's).
     QVERIFY(w.openFile(preset("sns_example")));
     QVERIFY(!w.runner()->simB());
+  }
+
+  void levelTableShowsBAndBMinusAAtTheScrubbedInstant() {
+    // SNS against the plain pseudo-inverse: B's levels are never scaled (s = 1), A's are.
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("sns_example")));
+    QTableWidget* lv = w.nullSpace()->levelTable();
+    QCOMPARE(lv->columnCount(), NullSpacePanel::kLevelColumns);
+    QVERIFY(clickCompareEntry(w, "compare0"));
+    QVERIFY(playToEnd(w));
+    dal::test::raiseDockOf(w, w.nullSpace());
+    QCOMPARE(lv->columnCount(), NullSpacePanel::kLevelColumns + NullSpacePanel::kCompareColumns);
+    const Scene& s = w.document()->scene();
+    const Scene sb = variantOf(s, s.comparisons[0], s.name);
+    // Scrub to where A is scaled (s < 1): B - A of s is then not 0.
+    const auto& SA = w.runner()->sim()->samples();
+    size_t first = 0, last = 0;  // the first stretch of scaled samples
+    while (first < SA.size() && SA[first].s >= 0.99) ++first;
+    for (last = first; last + 1 < SA.size() && SA[last + 1].s < 0.99;) ++last;
+    QVERIFY2(first < SA.size(), "SNS scales the task somewhere in sns_example");
+    dal::test::scrubTo(w, 0.5 * (first + last) / double(SA.size() - 1));
+    const int ia = w.runner()->scrubIndex();
+    QVERIFY(ia > 0);
+    const Sample* yb = w.runner()->sampleB(ia);
+    QVERIFY(yb);
+    const int ib = sampleNear(w.runner()->simB()->samples(), yb->t);
+    // Each run's own report at that instant, from a headless run of it.
+    const StepReport ra = reportAt(s, ia), rb = reportAt(sb, ib);
+    QCOMPARE(ra.t, SA[ia].t);
+    QCOMPARE(rb.t, yb->t);
+    QCOMPARE(lv->rowCount(), ra.levels);
+    bool scaled = false;
+    for (int k = 0; k < lv->rowCount(); ++k) {
+      const int p = int(numberAfter(lv->item(k, 0)->text(), ""));
+      const LevelReport* A = levelOf(ra, p);
+      const LevelReport* B = levelOf(rb, p);
+      QVERIFY(A && B);
+      auto at = [&](int c) { return lv->item(k, c)->text(); };
+      QCOMPARE(at(3), QString::number(A->null_rank));
+      QCOMPARE(at(4), QString::number(A->s, 'f', 3));
+      QCOMPARE(at(5).toDouble(), QString::number(A->task_error, 'g', 3).toDouble());
+      QCOMPARE(at(6), QString::number(B->null_rank));
+      QCOMPARE(at(7), QString::number(B->s, 'f', 3));
+      QCOMPARE(at(8).toDouble(), QString::number(B->task_error, 'g', 3).toDouble());
+      QCOMPARE(at(9), QString::number(B->null_rank - A->null_rank));
+      QCOMPARE(at(10), QString::number(B->s - A->s, 'f', 3));
+      QVERIFY(std::abs(at(11).toDouble() - (B->task_error - A->task_error)) <=
+              5e-3 * std::abs(B->task_error - A->task_error) + 1e-15);
+      QCOMPARE(B->s, 1.0);  // the pseudo-inverse never scales
+      if (A->s < 0.99) scaled = true;
+    }
+    QVERIFY2(scaled, "the scrubbed instant has a scaled level in A");
+    // Back to live: the table shows the last step again; stop comparing drops B's columns.
+    QVERIFY(clickCompareEntry(w, "compareOff"));
+    QCOMPARE(lv->columnCount(), NullSpacePanel::kLevelColumns);
+  }
+
+  void view3dDrawsRunBInItsColour() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("obstacle_wheelchair")));
+    QTest::keyClick(&w, Qt::Key_3, Qt::ControlModifier);  // View > 3D view
+    QVERIFY(w.is3D());
+    QVERIFY(clickCompareEntry(w, "compare0"));
+    QVERIFY(playToEnd(w));
+    // B (obstacle task off) ends through the bottle, A around it: B's arms stand apart.
+    View3D* v = w.view3d();
+    QVERIFY(v->readoutText().contains("translucent violet arms = " + w.runner()->labelB()));
+    const QImage on = v->grabFramebuffer();
+    QVERIFY(!on.isNull());
+    QVERIFY(clickCompareEntry(w, "compareOff"));  // A's state is kept: only B's arms leave
+    QVERIFY(!v->readoutText().contains("translucent violet"));
+    const QImage off = v->grabFramebuffer();
+    QCOMPARE(on.size(), off.size());
+    const int n = violetChanged(on, off);
+    QVERIFY2(n > 300, qPrintable(QString("violet pixels only with B: %1").arg(n)));
+    // And nothing violet appears without B (the off frame against itself is the baseline).
+    QCOMPARE(violetChanged(off, off), 0);
+  }
+
+  void splitShowsTwoViewsAndADragInEitherMovesBoth() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("obstacle_wheelchair")));
+    // Off while not comparing.
+    QVERIFY(!clickMenuAction(w, "View", "compareSplit"));
+    QVERIFY(clickCompareEntry(w, "compare0"));
+    for (int i = 0; i < 5; ++i) QTest::keyClick(&w, Qt::Key_S);
+    QVERIFY(clickMenuAction(w, "View", "compareSplit"));
+    QTest::qWait(100);
+    SceneView* va = w.view();
+    SceneView* vb = w.viewB();
+    QVERIFY(vb && vb->isVisible() && w.compareSplit());
+    QCOMPARE(va->shows(), SceneView::Shows::RunA);
+    QCOMPARE(vb->shows(), SceneView::Shows::RunB);
+    QVERIFY(std::abs(va->width() - vb->width()) <= 8);
+    QVERIFY(vb->mapTo(&w, QPoint(0, 0)).x() > va->mapTo(&w, QPoint(0, 0)).x() + va->width() / 2);
+    // Each half reads its own run: A's lines in A's, B's line (with B - A) in B's.
+    QVERIFY(va->readoutText().contains("grasp error"));
+    const QString rb = vb->readoutText();
+    QVERIFY2(rb.split('\n').size() == 2 && rb.split('\n')[1].startsWith("B: "), qPrintable(rb));
+    QCOMPARE(numberAfter(rb, "path error ="),
+             QString::number(1000 * w.runner()->simB()->report().path_error, 'g', 3).toDouble());
+    // Drag the target in B's half: the document's target moves, so both runs' do.
+    const QPoint p0 = vb->toScreen(w.runner()->sim()->report().p_Ad).toPoint();
+    const QPoint p1 = p0 + QPoint(-40, 25);
+    QCOMPARE(targetPixels(va->grabFramebuffer(), va->toScreen(vb->toWorld(p1)), 4), 0);
+    QTest::mousePress(vb, Qt::LeftButton, {}, p0);
+    for (int k = 1; k <= 6; ++k) QTest::mouseMove(vb, p0 + (p1 - p0) * k / 6);
+    QTest::mouseRelease(vb, Qt::LeftButton, {}, p1);
+    const Vec3 goal = vb->toWorld(p1);
+    const int abs = w.document()->absoluteTask();
+    const Path& pa = w.runner()->sim()->scene().tasks[abs].path;
+    const Path& pb = w.runner()->simB()->scene().tasks[abs].path;
+    QVERIFY(!pa.points.empty() && !pb.points.empty());
+    QVERIFY((pa.points[0] - goal).norm() < 1e-9);
+    QVERIFY((pb.points[0] - goal).norm() < 1e-12);
+    QTest::keyClick(&w, Qt::Key_S);
+    QVERIFY((w.runner()->sim()->report().p_Ad - goal).norm() < 1e-9);
+    QVERIFY((w.runner()->simB()->report().p_Ad - goal).norm() < 1e-9);
+    // Both halves draw the target where it was dropped (the views share one scale and centre).
+    const QImage ga = va->grabFramebuffer(), gb = vb->grabFramebuffer();
+    QVERIFY(std::abs(va->pixelsPerMetre() - vb->pixelsPerMetre()) < 1e-9);
+    QVERIFY2(targetPixels(gb, vb->toScreen(goal), 4) > 4, "B's half draws the target at the drop");
+    QVERIFY2(targetPixels(ga, va->toScreen(goal), 4) > 4, "A's half draws the target at the drop");
+    // A drag in A's half moves both too.
+    const QPoint q0 = va->toScreen(goal).toPoint(), q1 = q0 + QPoint(30, 0);
+    QTest::mousePress(va, Qt::LeftButton, {}, q0);
+    for (int k = 1; k <= 4; ++k) QTest::mouseMove(va, q0 + (q1 - q0) * k / 4);
+    QTest::mouseRelease(va, Qt::LeftButton, {}, q1);
+    QVERIFY((w.runner()->simB()->scene().tasks[abs].path.points[0] - va->toWorld(q1)).norm() < 1e-12);
+    // Off again: one overlaid view; stopping the comparison ends the split too.
+    QVERIFY(clickMenuAction(w, "View", "compareSplit"));
+    QVERIFY(!vb->isVisible() && va->shows() == SceneView::Shows::Overlay);
+    QVERIFY(clickMenuAction(w, "View", "compareSplit"));
+    QVERIFY(w.compareSplit());
+    QVERIFY(clickCompareEntry(w, "compareOff"));
+    QVERIFY(!w.compareSplit());
+    QCOMPARE(va->shows(), SceneView::Shows::Overlay);
   }
 };
 
