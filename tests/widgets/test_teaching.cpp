@@ -241,11 +241,12 @@ class TestTeaching : public QObject {
       file = d->selectedFiles().value(0);
       auto* name = d->findChild<QLineEdit*>("fileNameEdit");
       QVERIFY(name);
-      name->selectAll();
-      QTest::keyClicks(name, mine.filePath("my_sns.json"));
-      // The dialog remembers earlier folders (QtProject.conf) and its completer may pop up
-      // over the name and take the Return: close it first, then accept what was typed.
-      if (name->completer() && name->completer()->popup()) name->completer()->popup()->hide();
+      // The name is set, not typed: under a loaded ctest -j2 the dialog's completer (it
+      // remembers earlier folders in QtProject.conf) rewrote typed text now and then, and the
+      // save went elsewhere. What this test checks is where the dialog starts and what is
+      // remembered, not the dialog's own typing.
+      name->setText(mine.filePath("my_sns.json"));  // setText does not start the completer
+      QCOMPARE(d->selectedFiles().value(0), mine.filePath("my_sns.json"));
       QMetaObject::invokeMethod(d, "accept");
     });
     QTest::keyClick(&w, Qt::Key_S, Qt::ControlModifier | Qt::ShiftModifier);
