@@ -328,6 +328,24 @@ bool Controller::rankLost(int k, const MatTN& JW, int upto, const std::array<int
   return cols < m;
 }
 
+// Level k has no factorisation yet for this saturation set.
+void Controller::clearLevel(int k, SnsTerms& t) {
+  F().fa[k].vel.rank = 0;
+  F().fa[k].vel.damped = false;
+  t.rank[k] = 0;
+}
+
+// Factors level k's reduced rows (W-masked; in the strict form also projected) and records
+// the rank the SNS must keep (6.18): a damped inverse no longer meets the level exactly, so
+// it counts one less. False when a level up to `upto` lost the rank it has in `base`.
+bool Controller::factorLevel(int k, const MatTN& J_reduced, SnsTerms& t, int upto,
+                             const std::array<int, kMaxLevels>* base) {
+  LevelFactor& f = F().fa[k];
+  factorVelocity(J_reduced, f);
+  t.rank[k] = f.vel.rank - (f.vel.damped ? 1 : 0);
+  return !(base && k <= upto && t.rank[k] < (*base)[k]);
+}
+
 // Successive form (3.26, 4.15, 5.12) with the SNS reduction of (6.16)-(6.19):
 //   dq = dq_N + v_1 + P_1 (v_2 + P_2 (v_3 + ...)),  v_k = (J_k W)^+ (s_k x_k - J_k dq_N),
 //   P_k = W - (J_k' W)^+ (J_k' W), J_k' the rows lower levels must respect (P_ab, 4.16).
@@ -339,16 +357,11 @@ bool Controller::termsSuccessive(const VecN& dqN, SnsTerms& t, int upto, const s
   for (int k = 0; k < L_; ++k) {
     const TaskLevel& lv = lv_[k];
     LevelFactor& f = F().fa[k];
-    f.vel.rank = 0;
-    f.vel.damped = false;
-    t.rank[k] = 0;
+    clearLevel(k, t);
     if (!lv.task) continue;
     JW = lv.J_vel * F().wmask.asDiagonal();
     if (rankLost(k, JW, upto, base)) return false;
-    factorVelocity(JW, f);
-    // The SNS keeps a level's exact rank: a damped inverse no longer meets it exactly.
-    t.rank[k] = f.vel.rank - (f.vel.damped ? 1 : 0);
-    if (base && k <= upto && t.rank[k] < (*base)[k]) return false;
+    if (!factorLevel(k, JW, t, upto, base)) return false;
     const int extra = static_cast<int>(lv.J_proj.rows() - lv.J_vel.rows());
     if (extra == 0) {
       f.B = f.vel.basis;  // same rows: the velocity's factorisation already spans them
@@ -385,6 +398,8 @@ bool Controller::termsSuccessive(const VecN& dqN, SnsTerms& t, int upto, const s
       const MatNT& B = F().fa[k].B;
       for (int c = 0; c < C; ++c)
         if (c == 0 || c > k) projectOut(B, static_cast<int>(B.cols()), &U(0, c));
+      // v_k = (J_k W)^+ (s_k x_k - J_k dq_N): the level's own term of (4.15) / (5.12), with
+      // W and dq_N of (6.17)-(6.18); the projections above are P_k of (6.19).
       velocity(F().fa[k], lv.x_vel, y);
       U.col(1 + k) += y;
       r.noalias() = -(lv.J_vel * dqN);
@@ -392,6 +407,7 @@ bool Controller::termsSuccessive(const VecN& dqN, SnsTerms& t, int upto, const s
       U.col(0) += y;
     }
     if (k == abs_level_ && jl_level_ == k + 1 && limitBelowAbsolute(k + 1)) {
+      // (5.17): the supervisor's raised joints enter through B and C here.
       // (5.16) in the successive form: P_R (C + B P_AB) v, P_R applied by the levels above.
       MatN P_abs;
       successiveProjector(k, P_abs);
@@ -399,7 +415,7 @@ bool Controller::termsSuccessive(const VecN& dqN, SnsTerms& t, int upto, const s
       U.col(2 + k) += u;
     }
   }
-  t.c = dqN + U.col(0);
+  t.c = dqN + U.col(0);  // dq_N + the saturated joints' share of (6.16)
   for (int k = 0; k < L_; ++k) t.a[k] = U.col(1 + k);
   return true;
 }
@@ -422,17 +438,15 @@ bool Controller::termsStrict(const VecN& dqN, SnsTerms& t, int upto, const std::
   for (int k = 0; k < L_; ++k) {
     const TaskLevel& lv = lv_[k];
     LevelFactor& f = F().fa[k];
-    f.vel.rank = 0;
-    f.vel.damped = false;
-    t.rank[k] = 0;
+    clearLevel(k, t);
     if (lv.task) {
       if (k == abs_level_) cols_before_abs = cols;
       JP = lv.J_vel * F().wmask.asDiagonal();
       if (rankLost(k, JP, upto, base)) return false;  // rank(J_k W P_k-1) <= rank(J_k W)
       if (cols) JP.noalias() -= (lv.J_vel * F().Qaug.leftCols(cols)) * F().Qaug.leftCols(cols).transpose();
-      factorVelocity(JP, f);
-      t.rank[k] = f.vel.rank - (f.vel.damped ? 1 : 0);
-      if (base && k <= upto && t.rank[k] < (*base)[k]) return false;
+      if (!factorLevel(k, JP, t, upto, base)) return false;
+      // dq_k = dq_k-1 + (J_k P_k-1)^+ (s_k x_k - J_k dq_k-1): the recursive (4.15) / (5.12)
+      // per scale column, P_k-1 with the W of (6.17).
       for (int c = 0; c < C; ++c) {
         r.noalias() = -(lv.J_vel * D.col(c));
         if (c == 1 + k) r += lv.x_vel;
@@ -460,7 +474,7 @@ bool Controller::termsStrict(const VecN& dqN, SnsTerms& t, int upto, const std::
     }
     if (lv.jl) {
       if (limitBelowAbsolute(k)) {
-        // (5.16) in the strict form: M built on the projector after the absolute level,
+        // (5.16)-(5.17) in the strict form: M built on the projector after the absolute level,
         // bounded by the projector in force before it.
         MatN P_X;
         strictProjector(cols, P_X);

@@ -216,6 +216,8 @@ class Controller : private SnsStack {
   bool termsSuccessive(const VecN& dqN, SnsTerms& t, int upto, const std::array<int, kMaxLevels>* base);
   bool termsStrict(const VecN& dqN, SnsTerms& t, int upto, const std::array<int, kMaxLevels>* base);
   bool rankLost(int k, const MatTN& JW, int upto, const std::array<int, kMaxLevels>* base) const;
+  void clearLevel(int k, SnsTerms& t);
+  bool factorLevel(int k, const MatTN& J_reduced, SnsTerms& t, int upto, const std::array<int, kMaxLevels>* base);
   void factorVelocity(const MatTN& J, LevelFactor& f) const;
   void velocity(const LevelFactor& f, const VecT& b, VecN& y) const;
   void projectSuccessive(int k, VecN& u) const;
