@@ -680,9 +680,15 @@ void Controller::step(const ControlInput& in, StepReport& out) {
     out.degraded |= kNonFinite;
     return;
   }
-  // Kinematics of both arms.
-  for (int a = 0; a < arms_; ++a)
-    kinematics(scene_.arms[a].model, scene_.arms[a].base, in.q + (a ? nA_ : 0), chain_[a]);
+  // Kinematics of both arms (the frames from the caller when it has them).
+  for (int a = 0; a < arms_; ++a) {
+    if (in.frames) {
+      chain_[a] = in.frames[a];
+      geometricJacobian(chain_[a]);
+    } else {
+      kinematics(scene_.arms[a].model, scene_.arms[a].base, in.q + (a ? nA_ : 0), chain_[a]);
+    }
+  }
   buildLevels(in, out);
   armRedundancy(out, jl_level_ >= 0);  // the supervisor's budget; else report() fills dr
   if (arms_ == 2) {

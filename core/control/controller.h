@@ -131,6 +131,10 @@ struct ControlInput {
   const VecN* upper = nullptr;
   const std::array<bool, kMaxDof>* faulty = nullptr;
   const World* world = nullptr;   ///< obstacle distances (planar scenes), may be null
+  /// Forward kinematics (frames, forwardKinematics) of each arm at exactly `q`, when the
+  /// caller has it (the simulation computes it for the world): the step then only adds the
+  /// Jacobians. Null: the step computes it.
+  const ChainData* frames = nullptr;
   /// Also compute the teaching quantities (StepReport::teaching). Off for sweeps and
   /// benchmarks: the command is the same either way.
   bool report = true;

@@ -82,6 +82,7 @@ void Simulation::reset() {
   steps_ = 0;
   faults_ = scene_.faults;
   controller_ = std::make_unique<Controller>(scene_, q_.data());
+  frames_q_.resize(0);
   world_ = std::make_unique<World>(scene_);
   std::array<ChainData, 2> ch;
   for (size_t a = 0; a < scene_.arms.size(); ++a) ch[a] = controller_->chain(static_cast<int>(a));
@@ -110,6 +111,7 @@ void Simulation::setScene(const Scene& scene) {
   controller_->setScene(scene);
   const Scene old = scene_;
   scene_ = scene;
+  frames_q_.resize(0);  // an edit may move a base or change a link
   // Obstacles edited in place move in the world; added/removed ones rebuild it.
   if (scene.obstacles.size() != old.obstacles.size() || scene.object != old.object) {
     world_ = std::make_unique<World>(scene_);
@@ -223,6 +225,7 @@ void Simulation::evaluate() {
   in.faulty = &faulty;
   in.world = world_.get();
   in.report = report_on_;
+  if (frames_q_.size() == n && frames_q_ == q_) in.frames = frames_.data();
   if (const TaskSpec* abs = scene_.findTask(TaskType::Absolute)) {
     evaluatePath(abs->path, t_, in.p_Ad, in.v_Ad);
   } else {
@@ -251,11 +254,11 @@ void Simulation::step() {
   t_ = (steps_ + 1) * scene_.dt;  // no accumulated round-off in time
   ++steps_;
   evaluated_ = false;
-  std::array<ChainData, 2> ch;
   for (size_t a = 0; a < scene_.arms.size(); ++a)
     forwardKinematics(scene_.arms[a].model, scene_.arms[a].base,
-                      q_.data() + (a ? scene_.arms[0].model.dof() : 0), ch[a]);
-  world_->syncArms(ch.data(), static_cast<int>(scene_.arms.size()));
+                      q_.data() + (a ? scene_.arms[0].model.dof() : 0), frames_[a]);
+  frames_q_ = q_;
+  world_->syncArms(frames_.data(), static_cast<int>(scene_.arms.size()));
   world_->step(scene_.dt);
   if (timing_) wall_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
 }

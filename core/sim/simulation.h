@@ -81,6 +81,10 @@ class Simulation {
   Scene scene_;
   std::unique_ptr<Controller> controller_;
   std::unique_ptr<World> world_;
+  /// The frames step() computed for the world, at q = frames_q_ with the current scene: the
+  /// next control step takes them instead of computing them again (empty: none).
+  std::array<ChainData, 2> frames_;
+  VecN frames_q_;
   std::vector<FaultSpec> faults_;
   VecN q_, q0_;
   double t_ = 0;

@@ -582,17 +582,20 @@ void World::step(double dt) {
     throw Error("world: step needs a finite dt > 0 (got " + std::to_string(dt) + ")");
   if (!w.planar) return;
   const int nlinks = w.linkCount();
-  if (w.synced) {
+  // Only movable (dynamic) obstacles make Box2D's step, or the link and object bodies' poses
+  // in it, matter: kinematic links make no contacts with static bodies nor with each other,
+  // and every distance and contact below is computed from the links' own segments. Without
+  // movable obstacles (fixed when the world is built) Box2D is left alone after the first
+  // pose; its step, its profiling timers and the broad-phase updates of moving the bodies
+  // were a tenth of a headless run.
+  bool dynamic = !w.synced;
+  for (int j = 0; j < w.obstacle_count && !dynamic; ++j) dynamic = w.obstacles[j].movable;
+  if (dynamic && w.synced) {
     for (int g = 0; g < nlinks; ++g) driveKinematic(w.links[g].body, w.links[g].target_p, w.links[g].target_angle, dt);
     if (w.has_object) driveKinematic(w.object_body, w.object_p, w.object_angle, dt);
   }
-  // Only movable (dynamic) obstacles make Box2D's step do anything the snap below does not
-  // undo: kinematic links make no contacts with static bodies nor with each other. Without
-  // them the step (and its profiling timers, a clock read each) is skipped.
-  bool dynamic = !w.synced;
-  for (int j = 0; j < w.obstacle_count && !dynamic; ++j) dynamic = w.obstacles[j].movable;
   if (dynamic) w.world->Step(float(dt), 8, 3);
-  if (w.synced) {
+  if (dynamic && w.synced) {
     for (int g = 0; g < nlinks; ++g) snapKinematic(w.links[g].body, w.links[g].target_p, w.links[g].target_angle);
     if (w.has_object) snapKinematic(w.object_body, w.object_p, w.object_angle);
   }
@@ -658,6 +661,11 @@ void World::step(double dt) {
         B.v[1] = lb.b;
         B.n = (lb.b - lb.a).norm() > 1e-12 ? 2 : 1;
         B.r = lb.half_width;
+        // Capsules whose boxes (segment box grown by the radius) are apart cannot touch:
+        // most link pairs end here, without Box2D's distance.
+        const Vec2 loA = la.a.cwiseMin(la.b).array() - A.r, hiA = la.a.cwiseMax(la.b).array() + A.r;
+        const Vec2 loB = lb.a.cwiseMin(lb.b).array() - B.r, hiB = lb.a.cwiseMax(lb.b).array() + B.r;
+        if ((loA.array() > hiB.array()).any() || (loB.array() > hiA.array()).any()) continue;
         const PairDistance d = capsuleDistance(A, B, 0.5 * (lb.a + lb.b));
         if (d.distance > 0) continue;
         w.arm_touching[i * kMaxArmDof + k] = 1;

@@ -311,7 +311,7 @@ void runSteps(benchmark::State& st, const std::string& key, const StepCase& c) {
   StepReport rep;
   double err = 0, bound = 0;
   int scaled = 0, calls = 0, levels = 0;
-  long inexact = 0;
+  long inexact = 0, sns_iterations = 0;
   std::array<double, 4> level_err{};
   size_t i = 0;
   std::array<ChainData, 2> ch;
@@ -354,11 +354,13 @@ void runSteps(benchmark::State& st, const std::string& key, const StepCase& c) {
       err = std::max(err, (J_R * rep.dq - x).cwiseAbs().maxCoeff());
     }
     scaled += rep.s < 1;
+    sns_iterations += rep.sns_iterations;
     ++calls;
     i = (i + 1) % kProblems;
   }
   st.counters["bound_excess"] = std::max(0.0, bound);
   st.counters["scaled_frac"] = double(scaled) / std::max(1, calls);
+  st.counters["sns_iter_mean"] = double(sns_iterations) / std::max(1, calls);  // saturations per step
   st.counters["inexact_levels"] = inexact;
   finish(st, key, t, err, "rel_task_err", std::max(0.0, bound), "bound_excess");
   Stats& r = results()[key];
