@@ -465,9 +465,10 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
                          "after it (the remaining redundancy, 3.14) and the SNS scale s (3.21): a live Table 5.2"));
   // Four levels tall, fixed (more scroll): the dock's height goes to the lines below (the
   // redundancy note, the absolute task's share), not to empty rows, and a new level count
-  // does not re-lay out the dock.
-  levels_->setFixedHeight(levels_->horizontalHeader()->sizeHint().height() +
-                          4 * levels_->verticalHeader()->defaultSectionSize() + 2 * levels_->frameWidth() + 2);
+  // does not re-lay out the dock (compare mode: see fillLevels).
+  row_height_ = levels_->verticalHeader()->defaultSectionSize();
+  levels_->setFixedHeight(levels_->horizontalHeader()->sizeHint().height() + 4 * row_height_ +
+                          2 * levels_->frameWidth() + 2);
   lay->addWidget(levels_);
   redundancy_ = new QLabel(this);
   redundancy_->setWordWrap(true);
@@ -601,23 +602,33 @@ void NullSpacePanel::fillLevels() {
     const Sample* xb = xa ? runner_->sampleB(runner_->scrubIndex()) : nullptr;
     eb = xa ? (xb ? runner_->snsAtB(xb->t) : nullptr) : runner_->snsLastB();
   }
-  const int cols = b ? kLevelColumns + kCompareColumns : kLevelColumns;
+  const int cols = b ? kCompareColumns : kLevelColumns;
   if (levels_->columnCount() != cols) {
+    levels_->clearSpans();
+    levels_->setRowCount(0);
     levels_->setColumnCount(cols);
-    QStringList head{tr("Level"), tr("Rows"), tr("Rank"), tr("Null rank"), tr("s")};
-    if (b)
-      head << tr("error") << tr("null rank (B)") << tr("s (B)") << tr("error (B)") << tr("null rank B - A")
-           << tr("s B - A") << tr("error B - A");
-    levels_->setHorizontalHeaderLabels(head);
-    // Twelve columns do not fit the dock stretched: sized to their text, scrolled sideways.
-    levels_->horizontalHeader()->setSectionResizeMode(b ? QHeaderView::ResizeToContents : QHeaderView::Stretch);
+    levels_->setHorizontalHeaderLabels(b ? QStringList{tr("Run"), tr("Rows"), tr("Rank"), tr("Null rank"), tr("s"), tr("error")}
+                                         : QStringList{tr("Level"), tr("Rows"), tr("Rank"), tr("Null rank"), tr("s")});
+    if (b) {
+      levels_->horizontalHeaderItem(0)->setToolTip(tr("Run A (the scene), run B (%1, violet) and B's value minus A's")
+                                                       .arg(runner_->labelB()));
+      levels_->horizontalHeaderItem(5)->setToolTip(tr("The level's task error |J_k dq_k - s_k x_k|_inf (m/s or rad/s)"));
+    }
+    // Numbers sized to their text, the error (the longest) takes the rest; the title rows span.
+    // The Run column is as wide as its own words: sized to contents it would take the
+    // spanning titles' width.
+    for (int c = 0; c < cols; ++c)
+      levels_->horizontalHeader()->setSectionResizeMode(
+          c, !b || c == cols - 1 ? QHeaderView::Stretch : c == 0 ? QHeaderView::Fixed : QHeaderView::ResizeToContents);
+    if (b) {
+      const QFontMetrics fm(levels_->font());
+      int run_w = levels_->horizontalHeader()->fontMetrics().horizontalAdvance(tr("Run"));
+      for (const QString& t : {tr("A"), tr("B"), tr("B - A")}) run_w = std::max(run_w, fm.horizontalAdvance(t));
+      levels_->setColumnWidth(0, run_w + 14);
+    }
+    // Compare mode stacks A, B and B - A under each level, so rows are compact.
+    levels_->verticalHeader()->setDefaultSectionSize(b ? levels_->fontMetrics().height() + 6 : row_height_);
   }
-  if (b)
-    for (int c = kLevelColumns; c < cols; ++c)
-      levels_->horizontalHeaderItem(c)->setToolTip(
-          c == kLevelColumns ? tr("Run A's task error |J_k dq_k - s_k x_k|_inf of the level (m/s or rad/s)")
-                             : tr("Run B (%1) at the same instant, level of the same priority; B - A: B's value "
-                                  "minus A's").arg(runner_->labelB()));
   // Levels are matched by priority: a comparison may drop a level (a task off) or add one.
   struct Line {
     const LevelRow* a = nullptr;
@@ -632,61 +643,88 @@ void NullSpacePanel::fillLevels() {
       if (it != lines.end()) it->b = &L;
       else lines.push_back({nullptr, &L});
     }
-  levels_->setRowCount(static_cast<int>(lines.size()));
+  if (b) levels_->clearSpans();  // the level titles' spans are set again below
   const double k_a = ea ? ea->k_a : 0;
-  auto err = [](double v) { return QString::number(v, 'g', 3); };
-  for (int k = 0; k < static_cast<int>(lines.size()); ++k) {
-    const LevelRow* A = lines[k].a;
-    const LevelRow* B = lines[k].b;
-    QString cells[kLevelColumns + kCompareColumns];
-    QString tips[kLevelColumns + kCompareColumns];
-    if (A) {
-      // A joint-space level (obstacle gradient 5.6, joint limits 5.9) adds a joint velocity,
-      // not task rows: say so instead of a bare 0 next to a k_a that is not 0.
-      const bool obstacle = A->tasks & (1u << static_cast<int>(TaskType::Obstacle));
-      QString rows = QString::number(A->rows);
-      if (A->rows == 0) rows = obstacle ? tr("0 (joint space, k_a = %1)").arg(k_a, 0, 'g', 3) : tr("0 (joint space)");
-      cells[0] = QString("%1: %2").arg(A->priority).arg(levelTaskNames(s, A->tasks));
-      cells[1] = rows;
-      cells[2] = QString::number(A->rank);
-      cells[3] = QString::number(A->null_rank);
-      cells[4] = QString::number(A->s, 'f', 3);
-      tips[1] = A->rows ? tr("Task rows of the level's Jacobian")
-                : obstacle ? tr("The obstacle objective adds the joint velocity k_a J_p^T n (5.6) at this level: no task "
-                                "rows. k_a = (1 - d/d_T) k falls to 0 at d_T and is %1 now").arg(k_a, 0, 'g', 3)
-                           : tr("A joint-space objective (joint limits 5.9-5.11, manipulability): a joint velocity, no task rows");
-    } else {
-      cells[0] = tr("%1: %2 (B only)").arg(B->priority).arg(levelTaskNames(b->scene(), B->tasks));
-      tips[1] = tr("Run B has this level, run A has none");
-    }
-    tips[0] = tr("Priority and the tasks of this level");
-    tips[2] = tr("Rank of the level's Jacobian after the levels above (3.14)");
-    tips[3] = s.controller.hierarchy == Hierarchy::Successive
-                  ? tr("Rank of the product of the projectors down to this level (3.26). In the successive form this "
-                       "product is not a projector: it can pass more directions than the levels together leave "
-                       "free, so it may exceed the coupled dr below")
-                  : tr("Rank of the augmented projector down to this level (recursive form): the redundancy left");
-    tips[4] = tr("SNS task scale factor of this level (3.21): 1 = met in full");
-    if (b) {
-      if (A) cells[5] = err(A->task_error);
-      if (B) {
-        cells[6] = QString::number(B->null_rank);
-        cells[7] = QString::number(B->s, 'f', 3);
-        cells[8] = err(B->task_error);
-      }
-      if (A && B) {
-        cells[9] = QString::number(B->null_rank - A->null_rank);
-        cells[10] = QString::number(B->s - A->s, 'f', 3);
-        cells[11] = err(B->task_error - A->task_error);
-      }
-    }
+  const QString tip_rank = tr("Rank of the level's Jacobian after the levels above (3.14)");
+  const QString tip_null =
+      s.controller.hierarchy == Hierarchy::Successive
+          ? tr("Rank of the product of the projectors down to this level (3.26). In the successive form this "
+               "product is not a projector: it can pass more directions than the levels together leave "
+               "free, so it may exceed the coupled dr below")
+          : tr("Rank of the augmented projector down to this level (recursive form): the redundancy left");
+  const QString tip_s = tr("SNS task scale factor of this level (3.21): 1 = met in full");
+  // One table row: its cells from column 0, its colour; every property set, as rows are reused.
+  int row = 0;
+  auto put = [&](const QStringList& cells, const QStringList& tips, const QColor& colour, bool bold) {
+    if (levels_->rowCount() <= row) levels_->setRowCount(row + 1);
     for (int c = 0; c < cols; ++c) {
-      auto* it = levels_->item(k, c);
-      if (!it) levels_->setItem(k, c, it = new QTableWidgetItem);
-      it->setText(cells[c]);
-      it->setToolTip(c < kLevelColumns ? tips[c] : levels_->horizontalHeaderItem(c)->toolTip());
+      auto* it = levels_->item(row, c);
+      if (!it) levels_->setItem(row, c, it = new QTableWidgetItem);
+      it->setText(cells.value(c));
+      it->setToolTip(tips.value(c));
+      it->setForeground(colour);
+      QFont f = levels_->font();
+      f.setBold(bold);
+      it->setFont(f);
     }
+    ++row;
+  };
+  // A joint-space level (obstacle gradient 5.6, joint limits 5.9) adds a joint velocity, not
+  // task rows: say so instead of a bare 0 next to a k_a that is not 0.
+  auto rowsText = [&](const LevelRow& L) {
+    if (L.rows) return QString::number(L.rows);
+    return (L.tasks & (1u << static_cast<int>(TaskType::Obstacle))) ? tr("0 (joint space, k_a = %1)").arg(k_a, 0, 'g', 3)
+                                                                    : tr("0 (joint space)");
+  };
+  auto rowsTip = [&](const LevelRow& L) {
+    if (L.rows) return tr("Task rows of the level's Jacobian");
+    if (L.tasks & (1u << static_cast<int>(TaskType::Obstacle)))
+      return tr("The obstacle objective adds the joint velocity k_a J_p^T n (5.6) at this level: no task rows. "
+                "k_a = (1 - d/d_T) k falls to 0 at d_T and is %1 now").arg(k_a, 0, 'g', 3);
+    return tr("A joint-space objective (joint limits 5.9-5.11, manipulability): a joint velocity, no task rows");
+  };
+  auto err = [](double v) { return QString::number(v, 'g', 3); };
+  auto values = [&](const LevelRow& L) {
+    return QStringList{QString::number(L.rows), QString::number(L.rank), QString::number(L.null_rank),
+                       QString::number(L.s, 'f', 3), err(L.task_error)};
+  };
+  const QString tip_level = tr("Priority and the tasks of this level");
+  for (const Line& l : lines) {
+    const LevelRow* A = l.a;
+    const LevelRow* B = l.b;
+    if (!b) {
+      put({QString("%1: %2").arg(A->priority).arg(levelTaskNames(s, A->tasks)), rowsText(*A), QString::number(A->rank),
+           QString::number(A->null_rank), QString::number(A->s, 'f', 3)},
+          {tip_level, rowsTip(*A), tip_rank, tip_null, tip_s}, palette().color(QPalette::Text), false);
+      continue;
+    }
+    // Compare mode: the level's name across the table, then a row per run and B - A, so each
+    // column holds one quantity and fits the dock.
+    const LevelRow& N = A ? *A : *B;
+    QString title = QString("%1: %2").arg(N.priority).arg(levelTaskNames(A ? s : b->scene(), N.tasks));
+    QStringList notes;  // short: the title has the table's width only
+    if (!N.rows)
+      notes << ((N.tasks & (1u << static_cast<int>(TaskType::Obstacle))) ? tr("k_a = %1").arg(k_a, 0, 'g', 3)
+                                                                         : tr("joint space"));
+    if (!A || !B) notes << (A ? tr("A only") : tr("B only"));
+    if (!notes.isEmpty()) title += QString(" (%1)").arg(notes.join("; "));
+    put({title}, {tip_level}, palette().color(QPalette::Text), true);
+    levels_->setSpan(row - 1, 0, 1, cols);  // once the row exists
+    const QStringList tips{QString(), rowsTip(N), tip_rank, tip_null, tip_s, levels_->horizontalHeaderItem(5)->toolTip()};
+    if (A) put(QStringList{tr("A")} + values(*A), tips, palette().color(QPalette::Text), false);
+    if (B) put(QStringList{tr("B")} + values(*B), tips, QColor(kRunBColor.rgb()), false);
+    if (A && B)
+      put({tr("B - A"), QString::number(B->rows - A->rows), QString::number(B->rank - A->rank),
+           QString::number(B->null_rank - A->null_rank), QString::number(B->s - A->s, 'f', 3),
+           err(B->task_error - A->task_error)},
+          QStringList(cols, tr("B's value minus A's at the same instant")), QColor(110, 110, 110), false);
   }
+  levels_->setRowCount(row);
+  // Compare mode: tall enough for three levels of four rows (more scroll); else four levels.
+  const int shown = b ? std::clamp(row, 4, 12) : 4;
+  const int h = levels_->horizontalHeader()->sizeHint().height() +
+                shown * levels_->verticalHeader()->defaultSectionSize() + 2 * levels_->frameWidth() + 2;
+  if (levels_->maximumHeight() != h) levels_->setFixedHeight(h);
 }
 
 void NullSpacePanel::updateSelfMotion() {

@@ -124,10 +124,12 @@ class NullSpacePanel : public QWidget {
   double previewError() const { return preview_err_; }
   /// The absolute task's share (absoluteShareText) of the sample the timeline shows.
   QLabel* shareLabel() { return share_; }
-  /// The per-level table: Level, Rows, Rank, Null rank, s of run A; in compare mode then A's
-  /// task error, B's null rank, s and error, and their B - A (kCompareColumns more).
+  /// The per-level table: Level, Rows, Rank, Null rank, s of run A. In compare mode each
+  /// level is a title row (spanning, "priority: tasks") and rows "A", "B" (violet) and
+  /// "B - A" (the last only when both runs have the level) of Run, Rows, Rank, Null rank, s,
+  /// error: six columns that fit the dock.
   QTableWidget* levelTable() { return levels_; }
-  static constexpr int kLevelColumns = 5, kCompareColumns = 7;
+  static constexpr int kLevelColumns = 5, kCompareColumns = 6;
 
  private:
   /// The per-level table at the instant the timeline shows (A, and B in compare mode).
@@ -139,6 +141,7 @@ class NullSpacePanel : public QWidget {
   SceneView* view_;
   LevelBars* bars_;
   QTableWidget* levels_;
+  int row_height_ = 0;  ///< the table's default row height (compare mode uses compact rows)
   QLabel* redundancy_;
   QString redundancy_tip_;
   QLabel* share_;

@@ -6,6 +6,8 @@
 #include <QCheckBox>
 #include <QMenuBar>
 #include <QRegularExpression>
+#include <QHeaderView>
+#include <QScrollBar>
 #include <QStatusBar>
 #include <QtTest>
 
@@ -122,6 +124,25 @@ int targetPixels(const QImage& img, QPointF c, int r) {
       if (p.red() > 150 && p.green() < 90 && p.blue() < 110 && p.red() - p.blue() > 80) ++n;
     }
   return n;
+}
+
+/// Why the level table is not readable whole (sideways scrolling, a cut cell, header or
+/// title), or empty.
+QString levelTableFits(QTableWidget* t) {
+  if (t->horizontalScrollBar()->maximum() > 0) return "scrolls sideways";
+  const QFontMetrics hf(t->horizontalHeader()->font());
+  for (int c = 0; c < t->columnCount(); ++c) {
+    const QString h = t->horizontalHeaderItem(c)->text();
+    if (hf.horizontalAdvance(h) + 6 > t->columnWidth(c)) return QString("header '%1' cut").arg(h);
+    for (int k = 0; k < t->rowCount(); ++k) {
+      if (!t->item(k, c)) continue;
+      const QFont f = t->item(k, c)->font();
+      const QString x = t->item(k, c)->text();
+      const int room = t->columnSpan(k, c) > 1 ? t->viewport()->width() : t->columnWidth(c);
+      if (QFontMetrics(f).horizontalAdvance(x) + 6 > room) return QString("'%1' in %2 px").arg(x).arg(room);
+    }
+  }
+  return {};
 }
 
 }  // namespace
@@ -271,7 +292,7 @@ class TestCompare : public QObject {
     QVERIFY(clickCompareEntry(w, "compare0"));
     QVERIFY(playToEnd(w));
     dal::test::raiseDockOf(w, w.nullSpace());
-    QCOMPARE(lv->columnCount(), NullSpacePanel::kLevelColumns + NullSpacePanel::kCompareColumns);
+    QCOMPARE(lv->columnCount(), NullSpacePanel::kCompareColumns);
     const Scene& s = w.document()->scene();
     const Scene sb = variantOf(s, s.comparisons[0], s.name);
     // Scrub to where A is scaled (s < 1): B - A of s is then not 0.
@@ -290,31 +311,72 @@ class TestCompare : public QObject {
     const StepReport ra = reportAt(s, ia), rb = reportAt(sb, ib);
     QCOMPARE(ra.t, SA[ia].t);
     QCOMPARE(rb.t, yb->t);
-    QCOMPARE(lv->rowCount(), ra.levels);
+    // Each level: its title across the table, then rows A, B (violet) and B - A.
     bool scaled = false;
-    for (int k = 0; k < lv->rowCount(); ++k) {
+    int levels = 0;
+    for (int k = 0; k < lv->rowCount(); k += 4, ++levels) {
+      QVERIFY(k + 3 < lv->rowCount());
+      QCOMPARE(lv->columnSpan(k, 0), lv->columnCount());
       const int p = int(numberAfter(lv->item(k, 0)->text(), ""));
       const LevelReport* A = levelOf(ra, p);
       const LevelReport* B = levelOf(rb, p);
       QVERIFY(A && B);
-      auto at = [&](int c) { return lv->item(k, c)->text(); };
-      QCOMPARE(at(3), QString::number(A->null_rank));
-      QCOMPARE(at(4), QString::number(A->s, 'f', 3));
-      QCOMPARE(at(5).toDouble(), QString::number(A->task_error, 'g', 3).toDouble());
-      QCOMPARE(at(6), QString::number(B->null_rank));
-      QCOMPARE(at(7), QString::number(B->s, 'f', 3));
-      QCOMPARE(at(8).toDouble(), QString::number(B->task_error, 'g', 3).toDouble());
-      QCOMPARE(at(9), QString::number(B->null_rank - A->null_rank));
-      QCOMPARE(at(10), QString::number(B->s - A->s, 'f', 3));
-      QVERIFY(std::abs(at(11).toDouble() - (B->task_error - A->task_error)) <=
+      auto at = [&](int r, int c) { return lv->item(k + r, c)->text(); };
+      QCOMPARE(at(1, 0), QString("A"));
+      QCOMPARE(at(2, 0), QString("B"));
+      QCOMPARE(at(3, 0), QString("B - A"));
+      QCOMPARE(lv->item(k + 2, 3)->foreground().color(), QColor(kRunBColor.rgb()));
+      for (int r = 1; r <= 2; ++r) {
+        const LevelReport* L = r == 1 ? A : B;
+        QCOMPARE(at(r, 1), QString::number(L->rows));
+        QCOMPARE(at(r, 2), QString::number(L->rank));
+        QCOMPARE(at(r, 3), QString::number(L->null_rank));
+        QCOMPARE(at(r, 4), QString::number(L->s, 'f', 3));
+        QCOMPARE(at(r, 5).toDouble(), QString::number(L->task_error, 'g', 3).toDouble());
+      }
+      QCOMPARE(at(3, 1), QString::number(B->rows - A->rows));
+      QCOMPARE(at(3, 2), QString::number(B->rank - A->rank));
+      QCOMPARE(at(3, 3), QString::number(B->null_rank - A->null_rank));
+      QCOMPARE(at(3, 4), QString::number(B->s - A->s, 'f', 3));
+      QVERIFY(std::abs(at(3, 5).toDouble() - (B->task_error - A->task_error)) <=
               5e-3 * std::abs(B->task_error - A->task_error) + 1e-15);
       QCOMPARE(B->s, 1.0);  // the pseudo-inverse never scales
       if (A->s < 0.99) scaled = true;
     }
+    QCOMPARE(levels, ra.levels);
+    QCOMPARE(levels, rb.levels);
+    // Readable in the default dock at 1280x800.
+    QApplication::processEvents();
+    QVERIFY2(levelTableFits(lv).isEmpty(), qPrintable(levelTableFits(lv)));
     QVERIFY2(scaled, "the scrubbed instant has a scaled level in A");
     // Back to live: the table shows the last step again; stop comparing drops B's columns.
     QVERIFY(clickCompareEntry(w, "compareOff"));
     QCOMPARE(lv->columnCount(), NullSpacePanel::kLevelColumns);
+  }
+
+  void levelTableFitsTheDockWithALevelOnlyARunHas() {
+    // The wheelchair's B turns the obstacle task off: three levels in A, two in B.
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("obstacle_wheelchair")));
+    QVERIFY(clickCompareEntry(w, "compare0"));
+    for (int i = 0; i < 5; ++i) QTest::keyClick(&w, Qt::Key_S);
+    dal::test::raiseDockOf(w, w.nullSpace());
+    w.nullSpace()->refresh();
+    QApplication::processEvents();
+    QTableWidget* lv = w.nullSpace()->levelTable();
+    const StepReport& ra = w.runner()->sim()->report();
+    const StepReport& rb = w.runner()->simB()->report();
+    QCOMPARE(ra.levels, rb.levels + 1);
+    QCOMPARE(lv->rowCount(), 4 * rb.levels + 2);  // title, A, B, B - A; the A-only level: title, A
+    const int last = lv->rowCount() - 2;
+    QCOMPARE(lv->columnSpan(last, 0), lv->columnCount());
+    const QString title = lv->item(last, 0)->text();
+    QVERIFY2(title.contains("Obstacle") && title.contains("A only"), qPrintable(title));
+    QCOMPARE(lv->item(last + 1, 0)->text(), QString("A"));
+    QCOMPARE(lv->item(last + 1, 3)->text(), QString::number(ra.level[ra.levels - 1].null_rank));
+    QVERIFY2(levelTableFits(lv).isEmpty(), qPrintable(levelTableFits(lv)));
+    // All of it shows without scrolling: the table is as tall as its rows.
+    QCOMPARE(lv->verticalScrollBar()->maximum(), 0);
   }
 
   void view3dDrawsRunBInItsColour() {
