@@ -25,6 +25,7 @@
 #include <QLocale>
 #include <QMessageBox>
 #include <QPainter>
+#include <functional>
 #include <QSaveFile>
 #include <QScreen>
 #include <QScrollArea>
@@ -329,19 +330,51 @@ bool MainWindow::exportScene(const QString& path) {
     const QImage img = view3d_->grabFramebuffer();
     return !img.isNull() && img.save(path);
   }
+  // Split: both halves side by side, as on screen (each names its run in its legend).
+  std::vector<SceneView*> views{view_};
+  if (compareSplit()) views.push_back(view_b_);
+  QSize size(0, 0);
+  for (SceneView* v : views) size = QSize(size.width() + v->width(), std::max(size.height(), v->height()));
+  auto paintAll = [&](QPainter& p, const std::function<void(QPainter&, SceneView*)>& one) {
+    int x = 0;
+    for (SceneView* v : views) {
+      p.save();
+      p.translate(x, 0);
+      p.setClipRect(v->rect());
+      one(p, v);
+      p.restore();
+      if (x > 0) {
+        p.setPen(QPen(QColor(120, 120, 120), 1));
+        p.drawLine(QPointF(x + 0.5, 0), QPointF(x + 0.5, size.height()));
+      }
+      x += v->width();
+    }
+  };
   if (path.endsWith(".svg", Qt::CaseInsensitive)) {
     QSvgGenerator gen;
     gen.setFileName(path);
-    gen.setSize(view_->size());
-    gen.setViewBox(QRect(QPoint(0, 0), view_->size()));
+    gen.setSize(size);
+    gen.setViewBox(QRect(QPoint(0, 0), size));
     gen.setTitle(windowTitle());
     QPainter p(&gen);
     if (!p.isActive()) return false;
-    view_->paintScene(p);
+    paintAll(p, [](QPainter& q, SceneView* v) { v->paintScene(q); });
     return p.end();
   }
-  const QImage img = view_->grabFramebuffer();
-  return !img.isNull() && img.save(path);
+  const qreal dpr = view_->devicePixelRatioF();  // the frames' own resolution
+  QImage img(size * dpr, QImage::Format_RGB32);
+  img.setDevicePixelRatio(dpr);
+  img.fill(Qt::white);
+  bool ok = true;
+  {
+    QPainter p(&img);
+    paintAll(p, [&ok](QPainter& q, SceneView* v) {
+      const QImage frame = v->grabFramebuffer();
+      ok = ok && !frame.isNull();
+      q.drawImage(QRect(QPoint(0, 0), v->size()), frame);
+    });
+  }
+  return ok && img.save(path);
 }
 
 QImage MainWindow::grabWindowImage() {
@@ -405,6 +438,13 @@ void MainWindow::setCompareSplit(bool on) {
     view_b_ = new SceneView(doc_, runner_, split_);
     view_b_->setShows(SceneView::Shows::RunB);
     connect(view_b_, &SceneView::status, status_label_, &QLabel::setText);
+    // One region in both halves: a pan or zoom in either is done in the other.
+    connect(view_, &SceneView::regionChanged, view_b_, [this] {
+      if (view_b_->isVisible()) view_b_->setRegion(view_->centre(), view_->pixelsPerMetre());
+    });
+    connect(view_b_, &SceneView::regionChanged, view_, [this] {
+      if (view_b_->isVisible()) view_->setRegion(view_b_->centre(), view_b_->pixelsPerMetre());
+    });
   }
   if (view_b_) {
     view_b_->setOverlays(view_->overlays());

@@ -607,7 +607,8 @@ void NullSpacePanel::fillLevels() {
     levels_->clearSpans();
     levels_->setRowCount(0);
     levels_->setColumnCount(cols);
-    levels_->setHorizontalHeaderLabels(b ? QStringList{tr("Run"), tr("Rows"), tr("Rank"), tr("Null rank"), tr("s"), tr("error")}
+    // "Null rank" on two lines: the error column needs the room for "-6.35e-17".
+    levels_->setHorizontalHeaderLabels(b ? QStringList{tr("Run"), tr("Rows"), tr("Rank"), tr("Null\nrank"), tr("s"), tr("error")}
                                          : QStringList{tr("Level"), tr("Rows"), tr("Rank"), tr("Null rank"), tr("s")});
     if (b) {
       levels_->horizontalHeaderItem(0)->setToolTip(tr("Run A (the scene), run B (%1, violet) and B's value minus A's")

@@ -33,6 +33,41 @@ QColor mix(const QColor& a, const QColor& b, double t) {
                           a.blueF() + (b.blueF() - a.blueF()) * t, a.alphaF() + (b.alphaF() - a.alphaF()) * t);
 }
 double deg(double rad) { return rad * 180.0 / M_PI; }
+
+/// Greedy packing of `parts` joined by `sep` into lines of at most `w` px; continuation
+/// lines start with `indent`.
+QStringList pack(const QStringList& parts, const QString& sep, const QString& indent, const QFontMetrics& fm, int w) {
+  QStringList out;
+  QString cur;
+  for (const QString& x : parts) {
+    const QString next = cur.isEmpty() ? (out.isEmpty() ? x : indent + x) : cur + sep + x;
+    if (!cur.isEmpty() && fm.horizontalAdvance(next) > w) {
+      out << cur;
+      cur = indent + x;
+    } else {
+      cur = next;
+    }
+  }
+  if (!cur.isEmpty()) out << cur;
+  return out;
+}
+
+/// The read-out's lines broken to `w` px: between its "   "-separated items first, then
+/// between words; what still does not fit (one long word) is elided.
+QStringList wrapToWidth(const QStringList& lines, const QFontMetrics& fm, int w) {
+  QStringList out;
+  for (const QString& line : lines) {
+    for (const QString& item : pack(line.split("   ", Qt::SkipEmptyParts), "   ", "  ", fm, w)) {
+      if (fm.horizontalAdvance(item) <= w) {
+        out << item;
+        continue;
+      }
+      for (const QString& piece : pack(item.split(' ', Qt::SkipEmptyParts), " ", "  ", fm, w))
+        out << fm.elidedText(piece, Qt::ElideRight, w);
+    }
+  }
+  return out;
+}
 }  // namespace
 
 void reuseLargeAllocations() {
@@ -88,6 +123,14 @@ const Sample* SceneView::shownScrub() const {
 void SceneView::setGhosts(std::vector<VecN> ghosts, std::optional<VecN> preview) {
   ghosts_ = std::move(ghosts);
   preview_ = std::move(preview);
+  update();
+}
+
+void SceneView::setRegion(const Vec3& c, double pixels_per_metre) {
+  if (!std::isfinite(pixels_per_metre) || !c.allFinite()) return;
+  centre_ = c;
+  scale_ = std::clamp(pixels_per_metre, 2.0, 20000.0);
+  fitted_ = true;  // a region given is not fitted over again at the next paint
   update();
 }
 
@@ -157,6 +200,7 @@ void SceneView::fitScene() {
   scale_ = std::min(width() / std::max(0.1, d.x() * 1.1), height() / std::max(0.1, d.y() * 1.1));
   fitted_ = true;
   update();
+  emit regionChanged();
 }
 
 void SceneView::chainsAt(const VecN& q, std::array<ChainData, 2>& ch, const Scene* scene) const {
@@ -194,6 +238,7 @@ void SceneView::paintScene(QPainter& p) {
   p.setRenderHint(QPainter::Antialiasing);
   p.fillRect(rect(), kBg);
   labels_.reset(rect());
+  hud_rect_ = gauge_rect_ = QRectF();
   const Scene& s = doc_->scene();
   const Simulation* sim = shownSim();
   if (ov_.grid) drawGrid(p);
@@ -316,7 +361,9 @@ QString SceneView::readoutText() const { return hudLines().join('\n'); }
 
 QStringList SceneView::hudLines() const {
   QStringList lines = readoutLines(doc_->scene(), *runner_);
-  if (shows_ != Shows::RunB || lines.isEmpty()) return lines;
+  if (shows_ == Shows::Overlay || lines.isEmpty()) return lines;
+  // A's half: A's lines only (B's is in the other half, and a narrow half has no room).
+  if (shows_ == Shows::RunA) return lines.filter(QRegularExpression("^(?!B: )"));
   // B's half: the clock, then B's own line (A's lines are in the other half).
   const QString b = lines.filter(QRegularExpression("^B: ")).value(0);
   return {lines.front(), b.isEmpty() ? tr("B: not comparing") : b};
@@ -641,20 +688,8 @@ void SceneView::drawRBars(QPainter& p, const std::array<ChainData, 2>& ch, const
 }
 
 void SceneView::drawHud(QPainter& p, const StepReport* r, const Sample*) {
-  const QStringList lines = hudLines();
-  p.setFont(labelFont(9));
-  const QFontMetrics fm(p.font());
-  const int lh = fm.height();
-  int wmax = 0;
-  for (const QString& l : lines) wmax = std::max(wmax, fm.horizontalAdvance(l));
-  p.setPen(Qt::NoPen);
-  p.setBrush(QColor(255, 255, 255, 210));
-  const QRectF box(8, 8, wmax + 16, lh * lines.size() + 10);
-  p.drawRoundedRect(box, 4, 4);
-  labels_.block(box);
-  p.setPen(QColor(30, 30, 30));
-  for (int i = 0; i < lines.size(); ++i) p.drawText(QPointF(16, 8 + 5 + fm.ascent() + i * lh), lines[i]);
-  // SNS scale factor s as a gauge (3.21): full = 1, the task is not scaled.
+  // SNS scale factor s as a gauge (3.21): full = 1, the task is not scaled. Placed first:
+  // the read-out wraps to stay left of it (a split half is too narrow for its lines).
   if (r && ov_.sns) {
     const QRectF g(width() - 34, 14, 16, 120);
     p.setPen(QPen(QColor(60, 60, 60), 1));
@@ -670,8 +705,23 @@ void SceneView::drawHud(QPainter& p, const StepReport* r, const Sample*) {
     // Inside the view at any text size (at presentation size it ran off the right edge).
     const double sx = std::min(g.left() - 12, width() - fm8.horizontalAdvance(st) - 4);
     p.drawText(QPointF(sx, g.bottom() + 4 + fm8.ascent()), st);
-    labels_.block(g.united(QRectF(sx, g.bottom(), fm8.horizontalAdvance(st), fm8.height() + 4)));
+    gauge_rect_ = g.united(QRectF(sx, g.bottom(), fm8.horizontalAdvance(st), fm8.height() + 4));
+    labels_.block(gauge_rect_);
   }
+  p.setFont(labelFont(9));
+  const QFontMetrics fm(p.font());
+  const double right = gauge_rect_.isNull() ? width() - 8 : gauge_rect_.left() - 8;
+  const QStringList lines = wrapToWidth(hudLines(), fm, std::max(40, int(right) - 8 - 16));
+  const int lh = fm.height();
+  int wmax = 0;
+  for (const QString& l : lines) wmax = std::max(wmax, fm.horizontalAdvance(l));
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor(255, 255, 255, 210));
+  hud_rect_ = QRectF(8, 8, wmax + 16, lh * lines.size() + 10);
+  p.drawRoundedRect(hud_rect_, 4, 4);
+  labels_.block(hud_rect_);
+  p.setPen(QColor(30, 30, 30));
+  for (int i = 0; i < lines.size(); ++i) p.drawText(QPointF(16, 8 + 5 + fm.ascent() + i * lh), lines[i]);
 }
 
 SceneView::Hit SceneView::hitTest(const QPointF& sp) const {
@@ -739,6 +789,7 @@ void SceneView::mouseMoveEvent(QMouseEvent* e) {
   if (panning_) {
     centre_ -= Vec3(d.x() / scale_, -d.y() / scale_, 0);
     update();
+    emit regionChanged();
     return;
   }
   const Vec3 w = toWorld(e->position());
@@ -786,6 +837,7 @@ void SceneView::wheelEvent(QWheelEvent* e) {
   const Vec3 after = toWorld(e->position());
   centre_ += before - after;
   update();
+  emit regionChanged();
 }
 
 void SceneView::addObstacleAt(const Vec3& p) {

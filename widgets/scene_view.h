@@ -63,6 +63,11 @@ class SceneView : public GlHost {
   /// Paints the whole scene with any painter of the widget's size (screen, SVG, image).
   void paintScene(QPainter& p);
 
+  /// Shows the world region of centre `c` at `pixels_per_metre` (the split's other half
+  /// follows this one's pan and zoom); does not emit regionChanged.
+  void setRegion(const Vec3& c, double pixels_per_metre);
+  Vec3 centre() const { return centre_; }
+
   QPointF toScreen(const Vec3& p) const;
   Vec3 toWorld(const QPointF& s) const;
   double pixelsPerMetre() const { return scale_; }
@@ -73,6 +78,10 @@ class SceneView : public GlHost {
 
   /// The read-out the view draws (top left), one line per row.
   QString readoutText() const;
+  /// Where the last paint drew the read-out box and the s gauge with its label (empty when
+  /// not drawn): they never overlap, the read-out wraps left of the gauge.
+  QRectF readoutRect() const { return hud_rect_; }
+  QRectF gaugeRect() const { return gauge_rect_; }
   /// The scene labels of the last paint, as placed (no two overlap), and what they avoid
   /// (the read-out box, the s gauge).
   const LabelLayout& labelLayout() const { return labels_; }
@@ -84,6 +93,8 @@ class SceneView : public GlHost {
 
  signals:
   void frameDrawn(double ms);
+  /// The region shown moved: a pan, a zoom or a fit.
+  void regionChanged();
   void status(const QString& text);
 
  protected:
@@ -136,6 +147,7 @@ class SceneView : public GlHost {
   Vec3 centre_ = Vec3::Zero();  ///< world point at the widget centre
   double font_scale_ = 1;
   LabelLayout labels_;  ///< filled while painting, placed and drawn last
+  QRectF hud_rect_, gauge_rect_;  ///< of the last paint
   bool fitted_ = false;
   // Interaction
   Hit drag_;

@@ -9,6 +9,8 @@
 #include <QHeaderView>
 #include <QScrollBar>
 #include <QStatusBar>
+#include <QSvgRenderer>
+#include <QTemporaryDir>
 #include <QtTest>
 
 #include "core/io/scene_io.h"
@@ -132,8 +134,8 @@ QString levelTableFits(QTableWidget* t) {
   if (t->horizontalScrollBar()->maximum() > 0) return "scrolls sideways";
   const QFontMetrics hf(t->horizontalHeader()->font());
   for (int c = 0; c < t->columnCount(); ++c) {
-    const QString h = t->horizontalHeaderItem(c)->text();
-    if (hf.horizontalAdvance(h) + 6 > t->columnWidth(c)) return QString("header '%1' cut").arg(h);
+    for (const QString& h : t->horizontalHeaderItem(c)->text().split('\n'))
+      if (hf.horizontalAdvance(h) + 6 > t->columnWidth(c)) return QString("header '%1' cut").arg(h);
     for (int k = 0; k < t->rowCount(); ++k) {
       if (!t->item(k, c)) continue;
       const QFont f = t->item(k, c)->font();
@@ -142,7 +144,33 @@ QString levelTableFits(QTableWidget* t) {
       if (QFontMetrics(f).horizontalAdvance(x) + 6 > room) return QString("'%1' in %2 px").arg(x).arg(room);
     }
   }
+  // The error column (the last) holds any error 'g'-formatted to 3 digits.
+  const int last = t->columnCount() - 1;
+  if (QFontMetrics(t->font()).horizontalAdvance("-9.99e-99") + 6 > t->columnWidth(last))
+    return QString("no room for -9.99e-99 in %1 px").arg(t->columnWidth(last));
   return {};
+}
+
+/// The wheelchair scene compared with its first comparison, a few steps in, split side by side.
+bool openSplit(MainWindow& w) {
+  if (!openWindow(w, preset("obstacle_wheelchair")) || !clickCompareEntry(w, "compare0")) return false;
+  for (int i = 0; i < 5; ++i) QTest::keyClick(&w, Qt::Key_S);
+  if (!clickMenuAction(w, "View", "compareSplit")) return false;
+  QTest::qWait(100);  // the halves fit the scene once laid out
+  return w.compareSplit() && w.viewB()->isVisible();
+}
+
+/// Pixels within `tol` of colour `c` (each channel) in the columns [x0, x1) of `img`.
+int pixelsNear(const QImage& img, const QColor& c, int x0, int x1, int tol = 6) {
+  int n = 0;
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = std::max(0, x0); x < std::min(img.width(), x1); ++x) {
+      const QColor p = img.pixelColor(x, y);
+      if (std::abs(p.red() - c.red()) <= tol && std::abs(p.green() - c.green()) <= tol &&
+          std::abs(p.blue() - c.blue()) <= tol)
+        ++n;
+    }
+  return n;
 }
 
 }  // namespace
@@ -377,6 +405,131 @@ class TestCompare : public QObject {
     QVERIFY2(levelTableFits(lv).isEmpty(), qPrintable(levelTableFits(lv)));
     // All of it shows without scrolling: the table is as tall as its rows.
     QCOMPARE(lv->verticalScrollBar()->maximum(), 0);
+  }
+
+  void splitReadoutKeepsClearOfTheGauge() {
+    MainWindow w;
+    QVERIFY(openSplit(w));
+    QCOMPARE(w.size(), QSize(1280, 800));
+    for (SceneView* v : {w.view(), w.viewB()}) {
+      const QImage img = v->grabFramebuffer();  // paints the half, so the rects are this frame's
+      const QRectF ro = v->readoutRect(), g = v->gaugeRect();
+      QVERIFY(!ro.isEmpty() && !g.isEmpty());
+      QVERIFY2(!ro.intersects(g), qPrintable(QString("read-out right %1, gauge left %2").arg(ro.right()).arg(g.left())));
+      QVERIFY(QRectF(v->rect()).contains(ro));
+      // The half is narrower than the read-out's longest line: it wrapped, nothing was lost.
+      const QString text = v->readoutText();
+      QVERIFY(QFontMetrics(v->font()).horizontalAdvance(text.split('\n').value(1)) > ro.width());
+      // Pixels: the read-out's dark text stays in its box; the strip beside it, up to the
+      // gauge, has none (labels are placed elsewhere, off both).
+      const double dpr = img.devicePixelRatio();
+      int stray = 0;
+      for (int y = int(ro.top()); y < int(ro.bottom()); ++y)
+        for (int x = int(ro.right()) + 1; x < int(g.left()); ++x) {
+          bool label = false;
+          for (const LabelLayout::Label& l : v->labelLayout().labels()) label = label || l.rect.contains(x, y);
+          const QColor c = img.pixelColor(int(x * dpr), int(y * dpr));
+          if (!label && c.red() < 70 && c.green() < 70 && c.blue() < 70) ++stray;
+        }
+      QCOMPARE(stray, 0);
+    }
+    // Each half reads its own run: B's line is in B's half only.
+    QVERIFY(!w.view()->readoutText().contains("B: "));
+    QVERIFY(w.viewB()->readoutText().contains("B: "));
+  }
+
+  void splitHalvesPanAndZoomTogether() {
+    MainWindow w;
+    QVERIFY(openSplit(w));
+    SceneView* va = w.view();
+    SceneView* vb = w.viewB();
+    QCOMPARE(va->pixelsPerMetre(), vb->pixelsPerMetre());
+    // A wheel zoom in A's half, about the target (off the centre): B's half zooms the same.
+    const double s0 = va->pixelsPerMetre();
+    const Vec3 t = w.runner()->sim()->report().p_Ad;
+    const QPointF at = va->toScreen(t);
+    QVERIFY(QLineF(at, QPointF(va->width() / 2, va->height() / 2)).length() > 20);
+    const Vec3 under = va->toWorld(at);
+    QWheelEvent wheel(at, va->mapToGlobal(at), QPoint(), QPoint(0, 240), Qt::NoButton, Qt::NoModifier,
+                      Qt::NoScrollPhase, false);
+    QApplication::sendEvent(va, &wheel);
+    QVERIFY(va->pixelsPerMetre() > 1.3 * s0);
+    QVERIFY((va->toWorld(at) - under).norm() < 1e-9);  // about the cursor
+    QCOMPARE(vb->pixelsPerMetre(), va->pixelsPerMetre());
+    QVERIFY((vb->centre() - va->centre()).norm() < 1e-12);
+    // The same region: corners equal up to the halves' width difference (the splitter's pixels).
+    auto sameRegion = [&] {
+      const double tol = (std::abs(va->width() - vb->width()) + 1) / va->pixelsPerMetre();
+      for (const QPointF f : {QPointF(0, 0), QPointF(1, 1), QPointF(0, 1), QPointF(1, 0)}) {
+        const Vec3 a = va->toWorld(QPointF(f.x() * va->width(), f.y() * va->height()));
+        const Vec3 b = vb->toWorld(QPointF(f.x() * vb->width(), f.y() * vb->height()));
+        if ((a - b).norm() > tol) return false;
+      }
+      return true;
+    };
+    QVERIFY(sameRegion());
+    // A middle-button pan in B's half: A's half pans with it.
+    const Vec3 c0 = vb->centre();
+    const QPoint p0(vb->width() / 2, vb->height() / 2 + 40), p1 = p0 + QPoint(60, 30);
+    QTest::mousePress(vb, Qt::MiddleButton, {}, p0);
+    for (int k = 1; k <= 5; ++k) QTest::mouseMove(vb, p0 + (p1 - p0) * k / 5);
+    QTest::mouseRelease(vb, Qt::MiddleButton, {}, p1);
+    const double ppm = vb->pixelsPerMetre();
+    QVERIFY((vb->centre() - (c0 - Vec3(60 / ppm, -30 / ppm, 0))).norm() < 1e-9);
+    QVERIFY((va->centre() - vb->centre()).norm() < 1e-12);
+    QVERIFY(sameRegion());
+    // The target (drawn by toScreen, like everything) at the same place in both halves.
+    QVERIFY(QLineF(va->toScreen(t), vb->toScreen(t)).length() <= 0.5 * std::abs(va->width() - vb->width()) + 1e-9);
+    // Not split: the halves move alone again (B's hidden half follows nothing).
+    QVERIFY(clickMenuAction(w, "View", "compareSplit"));
+    QTest::qWait(50);
+    const double sb = vb->pixelsPerMetre();
+    QApplication::sendEvent(va, &wheel);
+    QCOMPARE(vb->pixelsPerMetre(), sb);
+  }
+
+  void splitExportWritesBothHalves() {
+    MainWindow w;
+    QVERIFY(openSplit(w));
+    SceneView* va = w.view();
+    SceneView* vb = w.viewB();
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QColor blueA(40, 90, 170), violetB(kRunBColor.rgb());
+    // Checks an exported image: A's half (blue arms, no violet) left, B's (violet) right.
+    auto check = [&](const QImage& img) {
+      QCOMPARE(img.size(), QSize(va->width() + vb->width(), std::max(va->height(), vb->height())));
+      QVERIFY(std::abs(img.width() - 2 * va->width()) <= 8);
+      const int mid = va->width();
+      const int a_blue = pixelsNear(img, blueA, 0, mid), a_violet = pixelsNear(img, violetB, 0, mid);
+      const int b_violet = pixelsNear(img, violetB, mid, img.width());
+      QVERIFY2(a_blue > 300 && b_violet > 300 && a_violet < 20,
+               qPrintable(QString("A: %1 blue, %2 violet; B: %3 violet").arg(a_blue).arg(a_violet).arg(b_violet)));
+    };
+    const QString png = dir.filePath("split.png");
+    QVERIFY(w.exportScene(png));
+    QImage img(png);
+    QVERIFY(!img.isNull());
+    check(img);
+    // The same as on screen: the halves' own frames, side by side.
+    QCOMPARE(img.copy(0, 0, va->width(), va->height()), va->grabFramebuffer().convertToFormat(img.format()));
+    // SVG: both halves too, drawn by the same painter code.
+    const QString svg = dir.filePath("split.svg");
+    QVERIFY(w.exportScene(svg));
+    QSvgRenderer r(svg);
+    QVERIFY(r.isValid());
+    QCOMPARE(r.viewBox(), QRect(QPoint(0, 0), img.size()));
+    QImage drawn(img.size(), QImage::Format_RGB32);
+    drawn.fill(Qt::white);
+    QPainter p(&drawn);
+    r.render(&p);
+    p.end();
+    check(drawn);
+    // One view again: the export is that view alone, at its size.
+    QVERIFY(clickMenuAction(w, "View", "compareSplit"));
+    QTest::qWait(100);
+    QVERIFY(w.exportScene(png));
+    QCOMPARE(QImage(png).size(), va->size());
   }
 
   void view3dDrawsRunBInItsColour() {
