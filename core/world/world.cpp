@@ -311,6 +311,12 @@ struct World::Impl {
   bool synced = false;
   // Links of arm A against links of arm B: off when the arms move in different planes.
   bool arm_pairs = false;
+  /// Movable obstacles exist (fixed when the world is built): Box2D then steps the bodies.
+  bool anyMovable() const {
+    for (int j = 0; j < obstacle_count; ++j)
+      if (obstacles[j].movable) return true;
+    return false;
+  }
   std::array<uint8_t, kMaxArmDof * kMaxArmDof> arm_touching{}, arm_was_touching{};
   std::array<Vec2, kMaxArmDof * kMaxArmDof> arm_point;
 
@@ -522,11 +528,14 @@ void World::syncArms(const ChainData* chains, int arms) {
     if (!chains[a].ee.matrix().allFinite())
       throw Error("world: arm " + std::to_string(a) + " end-effector pose is not finite");
   }
+  // The link bodies' poses only matter to Box2D (movable obstacles, or the first pose).
+  const bool bodies = !w.synced || w.anyMovable();
   for (int a = 0; a < arms; ++a) {
     for (int i = 0; i < w.dof[a]; ++i) {
       Impl::LinkRec& l = w.links[w.link_offset[a] + i];
       l.a = chains[a].frames[i].translation().head<2>();
       l.b = chains[a].frames[i + 1].translation().head<2>();
+      if (!bodies) continue;
       const Vec2 d = l.b - l.a;
       l.target_p = l.a;
       l.target_angle = d.norm() > 1e-12 ? std::atan2(d.y(), d.x())
@@ -588,8 +597,7 @@ void World::step(double dt) {
   // movable obstacles (fixed when the world is built) Box2D is left alone after the first
   // pose; its step, its profiling timers and the broad-phase updates of moving the bodies
   // were a tenth of a headless run.
-  bool dynamic = !w.synced;
-  for (int j = 0; j < w.obstacle_count && !dynamic; ++j) dynamic = w.obstacles[j].movable;
+  const bool dynamic = !w.synced || w.anyMovable();
   if (dynamic && w.synced) {
     for (int g = 0; g < nlinks; ++g) driveKinematic(w.links[g].body, w.links[g].target_p, w.links[g].target_angle, dt);
     if (w.has_object) driveKinematic(w.object_body, w.object_p, w.object_angle, dt);
