@@ -202,6 +202,17 @@ int main(int argc, char** argv) {
       plots.push_back(w.plots()->lastRefreshMs());
     }
     report("  plots refresh (2 charts, A and B)", plots);
+    // Side by side: a second scene view draws run B in the same window, every frame.
+    w.setCompareSplit(true);
+    for (int i = 0; i < 20; ++i) app.processEvents();
+    if (w.compareSplit() && w.viewB()) {
+      driven(app, w, frames, "compare side by side (two scene views), same docks");
+      report("  run B's half, paintGL (QPainter, CPU)", w.viewB()->frameTimes());
+      live(app, w, 5);
+      w.setCompareSplit(false);
+    } else {
+      std::printf("warning: compare side by side refused\n");
+    }
     w.runner()->stopComparing();
   } else {
     std::printf("warning: compare mode refused\n");
