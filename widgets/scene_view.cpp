@@ -366,7 +366,9 @@ QStringList SceneView::hudLines() const {
   if (shows_ == Shows::RunA) return lines.filter(QRegularExpression("^(?!B: )"));
   // B's half: the clock, then B's own line (A's lines are in the other half).
   const QString b = lines.filter(QRegularExpression("^B: ")).value(0);
-  return {lines.front(), b.isEmpty() ? tr("B: not comparing") : b};
+  // Before the first step the read-out has no run lines yet: B is compared, not started.
+  if (!b.isEmpty()) return {lines.front(), b};
+  return {lines.front(), runner_->simB() ? tr("B: not started") : tr("B: not comparing")};
 }
 
 bool SceneView::showsLiveContacts() const {

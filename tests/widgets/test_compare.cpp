@@ -560,8 +560,12 @@ class TestCompare : public QObject {
     // Off while not comparing.
     QVERIFY(!clickMenuAction(w, "View", "compareSplit"));
     QVERIFY(clickCompareEntry(w, "compare0"));
-    for (int i = 0; i < 5; ++i) QTest::keyClick(&w, Qt::Key_S);
+    // Split before the first step: B's half says B has not started (it is being compared).
     QVERIFY(clickMenuAction(w, "View", "compareSplit"));
+    QTest::qWait(50);
+    QVERIFY(w.viewB());
+    QCOMPARE(w.viewB()->readoutText().split('\n').value(1), QString("B: not started"));
+    for (int i = 0; i < 5; ++i) QTest::keyClick(&w, Qt::Key_S);
     QTest::qWait(100);
     SceneView* va = w.view();
     SceneView* vb = w.viewB();
