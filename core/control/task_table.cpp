@@ -250,13 +250,7 @@ constexpr TaskKind kTaskKinds[] = {
     {TaskType::Orientation, "orientation", "Orientation",
      "master end-effector orientation alone (3.2.5)", false, orientationRowsOf, buildOrientation},
 };
-static_assert(std::size(kTaskKinds) == kTaskTypeCount, "one entry per TaskType");
-constexpr bool inEnumOrder() {
-  for (size_t i = 0; i < std::size(kTaskKinds); ++i)
-    if (static_cast<size_t>(kTaskKinds[i].type) != i) return false;
-  return true;
-}
-static_assert(inEnumOrder(), "kTaskKinds must follow the order of TaskType");
+static_assert(oneEntryPerTaskType(kTaskKinds), "one entry per TaskType, in its order");
 }  // namespace
 
 std::span<const TaskKind> taskKinds() { return kTaskKinds; }

@@ -925,13 +925,7 @@ constexpr TaskFields kTaskFields[] = {
     {TaskType::FaultTolerance, readFaultToleranceFields, writeFaultToleranceFields},
     {TaskType::Orientation, readOrientationFields, writeOrientationFields},
 };
-static_assert(std::size(kTaskFields) == kTaskTypeCount, "a reader and a writer per TaskType");
-constexpr bool fieldsInEnumOrder() {
-  for (size_t i = 0; i < std::size(kTaskFields); ++i)
-    if (static_cast<size_t>(kTaskFields[i].type) != i) return false;
-  return true;
-}
-static_assert(fieldsInEnumOrder(), "kTaskFields must follow the order of TaskType");
+static_assert(oneEntryPerTaskType(kTaskFields), "a reader and a writer per TaskType, in its order");
 const TaskFields& taskFields(TaskType t) { return kTaskFields[static_cast<size_t>(t)]; }
 void readFields(const TaskFields& f, Ctx& c, Obj& o, TaskSpec& t) { f.read(c, o, t); }
 

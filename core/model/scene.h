@@ -107,6 +107,15 @@ enum class TaskType {
 };
 /// Number of task types (the entries of the task table, core/control/task_table.h).
 constexpr size_t kTaskTypeCount = static_cast<size_t>(TaskType::Orientation) + 1;
+/// True when a per-type table has one entry per task type, entry i for TaskType(i), so it
+/// can be indexed by the type (the task table and the scene reader's field table).
+template <class Entry, size_t N>
+constexpr bool oneEntryPerTaskType(const Entry (&table)[N]) {
+  if (N != kTaskTypeCount) return false;
+  for (size_t i = 0; i < N; ++i)
+    if (static_cast<size_t>(table[i].type) != i) return false;
+  return true;
+}
 
 /// One critical joint of the joint-limit task (one row of Tables 5.1, 5.4, 5.6).
 struct CriticalJoint {

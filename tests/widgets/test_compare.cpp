@@ -42,16 +42,15 @@ QMenu* compareMenu(MainWindow& w) {
 }
 
 /// Opens the submenu and clicks the entry named `object` in it.
-bool clickCompareEntry(MainWindow& w, const QString& object) {
-  QMenu* m = compareMenu(w);
+/// Pops `m` up (its aboutToShow fills it, as for the comparisons) and clicks its action
+/// `object`; false, with the menu closed, when there is no such enabled action.
+bool clickInMenu(MainWindow& w, QMenu* m, const QString& object) {
   if (!m) return false;
-  m->popup(w.mapToGlobal(QPoint(200, 60)));  // aboutToShow lists the scene's comparisons
+  m->popup(w.mapToGlobal(QPoint(200, 60)));
   if (!QTest::qWaitForWindowExposed(m)) return false;
-  QAction* a = m->findChild<QAction*>(object);
-  if (!a) {
-    for (QAction* x : m->actions())
-      if (x->objectName() == object) a = x;
-  }
+  QAction* a = nullptr;
+  for (QAction* x : m->actions())
+    if (x->objectName() == object) a = x;
   if (!a || !a->isEnabled()) {
     m->close();
     return false;
@@ -60,6 +59,8 @@ bool clickCompareEntry(MainWindow& w, const QString& object) {
   QTest::qWait(50);
   return true;
 }
+
+bool clickCompareEntry(MainWindow& w, const QString& object) { return clickInMenu(w, compareMenu(w), object); }
 
 /// The variant run headless, as `--headless SCENE --comparison N` runs it.
 std::vector<Sample> headlessB(const QString& file, int comparison) {
@@ -74,19 +75,7 @@ bool clickMenuAction(MainWindow& w, const QString& title, const QString& object)
   QMenu* m = nullptr;
   for (QAction* top : w.menuBar()->actions())
     if (top->menu() && top->text().remove('&') == title) m = top->menu();
-  if (!m) return false;
-  m->popup(w.mapToGlobal(QPoint(200, 60)));
-  if (!QTest::qWaitForWindowExposed(m)) return false;
-  QAction* a = nullptr;
-  for (QAction* x : m->actions())
-    if (x->objectName() == object) a = x;
-  if (!a || !a->isEnabled()) {
-    m->close();
-    return false;
-  }
-  QTest::mouseClick(m, Qt::LeftButton, {}, m->actionGeometry(a).center());
-  QTest::qWait(50);
-  return true;
+  return clickInMenu(w, m, object);
 }
 
 /// The report of the step that recorded sample `i` of `scene` run headless (steps 0..i).
