@@ -527,6 +527,28 @@ class TestSceneIo : public QObject {
     for (const std::string_view w : words) QVERIFY2(msg.find(std::string(w)) != std::string::npos, msg.c_str());
   }
 
+  // Issue 15: every preset offers at least one comparison its lesson can open with one
+  // click, and each one builds a valid variant (the scene suite runs them all).
+  void everyPresetOffersAComparison() {
+    QVERIFY(fs::is_directory(DAL_SCENES_DIR));
+    int presets = 0;
+    for (const auto& e : fs::directory_iterator(DAL_SCENES_DIR)) {
+      if (e.path().extension() != ".json") continue;
+      const Scene s = loadScene(e.path().string()).scene;
+      QVERIFY2(!s.comparisons.empty(), e.path().filename().c_str());
+      for (const Comparison& c : s.comparisons) {
+        QVERIFY2(!c.label.empty() && !c.set.empty(), e.path().filename().c_str());
+        const Scene b = variantOf(s, c, s.name);
+        Scene a = s;  // what the variant keeps of A: no comparisons, B's own expectations
+        a.comparisons.clear();
+        a.expectations = b.expectations;
+        QVERIFY2(!(b == a), (e.path().filename().string() + ": " + c.label + " changes nothing").c_str());
+      }
+      ++presets;
+    }
+    QVERIFY(presets >= 27);
+  }
+
   void writerKeepsWhatTheUserWrote() {
     const Scene s = loadScene(kGood).scene;
     const json w = json::parse(sceneToJson(s));
