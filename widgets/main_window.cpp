@@ -801,6 +801,14 @@ void MainWindow::updateCompareMenu() {
     QAction* a = compare_menu_->addAction(QString::fromStdString(c.label), this, [this, c] { compareWith(c); });
     a->setToolTip(QString::fromStdString(overridesLabel(c.set)));
     a->setObjectName(QStringLiteral("compare%1").arg(i));
+    // An edit can take away what a comparison sets (a target drag leaves one waypoint):
+    // such an entry is shown, disabled, with the reason.
+    try {
+      variantOf(s, c, s.name);
+    } catch (const Error& e) {
+      a->setEnabled(false);
+      a->setToolTip(tr("Cannot run on the scene as it is now: %1").arg(QString::fromUtf8(e.what())));
+    }
   }
   if (!s.comparisons.empty()) compare_menu_->addSeparator();
   QAction* own = compare_menu_->addAction(tr("Other overrides..."), this, [this] {

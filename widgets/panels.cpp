@@ -817,11 +817,18 @@ void LessonPanel::load() {
   if (!s.comparisons.empty()) {
     compare = "\n\n## " + tr("Compare") + "\n\n" +
               tr("Run a variant of this scene beside it, in lockstep (Simulation > Compare with):") + "\n";
-    for (size_t i = 0; i < s.comparisons.size(); ++i)
+    for (size_t i = 0; i < s.comparisons.size(); ++i) {
+      const Comparison& k = s.comparisons[i];
+      if (!k.unusable.empty()) {  // kept in the file, but this scene no longer has what it sets
+        compare += QString("\n- %1 (%2): ").arg(QString::fromStdString(k.label), QString::fromStdString(overridesLabel(k.set))) +
+                   tr("cannot run on this scene: %1").arg(QString::fromStdString(k.unusable));
+        continue;
+      }
       compare += QString("\n- [%1](compare:%2) (%3)")
-                     .arg(QString::fromStdString(s.comparisons[i].label))
+                     .arg(QString::fromStdString(k.label))
                      .arg(i)
-                     .arg(QString::fromStdString(overridesLabel(s.comparisons[i].set)));
+                     .arg(QString::fromStdString(overridesLabel(k.set)));
+    }
   }
   QFile f(file);
   if (!file.isEmpty() && f.open(QIODevice::ReadOnly)) {

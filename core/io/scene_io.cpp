@@ -697,14 +697,19 @@ Scene readScene(Ctx& c, const json& j) {
     throw Error(c.source + ": " + e.what());
   }
   // A comparison must make a valid scene: found when the file is read, not when a student
-  // asks for it. The variants carry no comparisons, so this does not recurse.
+  // asks for it. One that cannot is named in a warning and kept, marked unusable, so that
+  // the file still opens and keeps what was written (a user's edit of the scene, autosaved,
+  // can take away a waypoint a comparison sets), and the comparisons keep their numbers.
+  // The variants carry no comparisons, so this does not recurse.
   for (size_t i = 0; i < s.comparisons.size(); ++i) {
     try {
       parseVariant(j, s.comparisons[i], c.source, idx("comparisons", i) + ".set");
     } catch (const Error& e) {
       std::string what = e.what();
       if (what.rfind(c.source + ": ", 0) == 0) what = what.substr(c.source.size() + 2);
-      c.fail(idx("comparisons", i), " (\"" + s.comparisons[i].label + "\"): " + what);
+      s.comparisons[i].unusable = what;
+      c.warn(idx("comparisons", i), " (\"" + s.comparisons[i].label + "\"): " + what +
+                                        "; kept in the file, it cannot be run on this scene");
     }
   }
   return s;

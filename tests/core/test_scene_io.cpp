@@ -419,12 +419,6 @@ class TestSceneIo : public QObject {
   void badComparisonsNameThePath_data() {
     QTest::addColumn<QString>("comparisons");
     QTest::addColumn<QString>("expected");
-    QTest::newRow("no such task") << R"([{"label": "x", "set": ["tasks[9].enabled=false"]}])"
-                                  << "comparisons[0] (\"x\"): comparisons[0].set tasks[9].enabled: tasks[9] does not exist";
-    QTest::newRow("bad value") << R"([{"label": "x", "set": ["tasks[0].gain=1"]}, {"label": "y", "set": ["controller.solver=fastest"]}])"
-                               << "comparisons[1] (\"y\"): controller.solver";
-    QTest::newRow("unknown key") << R"([{"label": "x", "set": ["controller.dampng=1"]}])"
-                                 << "controller.dampng: unknown key";
     QTest::newRow("not PATH=VALUE") << R"([{"label": "x", "set": ["tasks[0].gain"]}])"
                                     << "comparisons[0].set[0]: \"tasks[0].gain\" is not PATH=VALUE";
     QTest::newRow("no label") << R"([{"set": ["tasks[0].gain=1"]}])" << "comparisons[0].label: required";
@@ -442,6 +436,47 @@ class TestSceneIo : public QObject {
     const std::string msg = errorOf([&] { parseSceneJson(j, "mem.json"); });
     QVERIFY2(msg.rfind("mem.json: ", 0) == 0, msg.c_str());
     QVERIFY2(msg.find(expected.toStdString()) != std::string::npos, msg.c_str());
+  }
+
+  // Overrides that cannot make a variant of this scene (an index it lacks, a bad value, a
+  // key it does not know) do not stop the file opening: a warning names the comparison and
+  // the path, the comparison is kept as written (the writer gives it back, the numbers of
+  // the others stay), marked unusable, and asking for it fails naming the path.
+  void comparisonsThatCannotRunAreKeptAndNamed_data() {
+    QTest::addColumn<QString>("comparisons");
+    QTest::addColumn<int>("bad");
+    QTest::addColumn<QString>("expected");
+    QTest::newRow("no such task") << R"([{"label": "x", "set": ["tasks[9].enabled=false"]}])" << 0
+                                  << "comparisons[0] (\"x\"): comparisons[0].set tasks[9].enabled: tasks[9] does not exist";
+    QTest::newRow("bad value") << R"([{"label": "x", "set": ["tasks[0].gain=1"]}, {"label": "y", "set": ["controller.solver=fastest"]}])"
+                               << 1 << "comparisons[1] (\"y\"): controller.solver: \"fastest\" is not one of";
+    QTest::newRow("unknown key") << R"([{"label": "x", "set": ["controller.dampng=1"]}])" << 0
+                                 << "controller.dampng: unknown key";
+    QTest::newRow("waypoint an edit took away")
+        << R"([{"label": "x", "set": ["tasks[1].path.points[5]=[0.1, 0.2]"]}])" << 0 << "tasks[1].path.points does not exist";
+  }
+  void comparisonsThatCannotRunAreKeptAndNamed() {
+    QFETCH(QString, comparisons);
+    QFETCH(int, bad);
+    QFETCH(QString, expected);
+    json j = goodJson();
+    j["comparisons"] = json::parse(comparisons.toStdString());
+    const LoadResult r = parseSceneJson(j, "mem.json");
+    QCOMPARE(r.scene.comparisons.size(), j["comparisons"].size());
+    std::string warned;
+    for (const std::string& w : r.warnings)
+      if (w.find("comparisons[" + std::to_string(bad) + "]") != std::string::npos) warned = w;
+    QVERIFY2(warned.find(expected.toStdString()) != std::string::npos, warned.c_str());
+    QVERIFY2(warned.find("kept in the file") != std::string::npos, warned.c_str());
+    const Comparison& k = r.scene.comparisons[bad];
+    QVERIFY(!k.unusable.empty());
+    for (size_t i = 0; i < r.scene.comparisons.size(); ++i)
+      if (static_cast<int>(i) != bad) QVERIFY(r.scene.comparisons[i].unusable.empty());
+    const std::string why = errorOf([&] { variantOf(r.scene, k, "mem"); });  // asking for it
+    QVERIFY2(why.find(k.set[0].first) != std::string::npos, why.c_str());
+    // Written back as it was read: nothing of the file is lost.
+    const LoadResult back = parseScene(sceneToJson(r.scene), "written");
+    QVERIFY2(back.scene == r.scene, firstDifference(back.scene, r.scene).c_str());
   }
 
   void roundTrip_data() {
@@ -534,10 +569,12 @@ class TestSceneIo : public QObject {
     int presets = 0;
     for (const auto& e : fs::directory_iterator(DAL_SCENES_DIR)) {
       if (e.path().extension() != ".json") continue;
-      const Scene s = loadScene(e.path().string()).scene;
+      const LoadResult r = loadScene(e.path().string());
+      const Scene& s = r.scene;
       QVERIFY2(!s.comparisons.empty(), e.path().filename().c_str());
+      QVERIFY2(r.warnings.empty(), r.warnings.empty() ? "" : r.warnings[0].c_str());
       for (const Comparison& c : s.comparisons) {
-        QVERIFY2(!c.label.empty() && !c.set.empty(), e.path().filename().c_str());
+        QVERIFY2(!c.label.empty() && !c.set.empty() && c.unusable.empty(), e.path().filename().c_str());
         const Scene b = variantOf(s, c, s.name);
         Scene a = s;  // what the variant keeps of A: no comparisons, B's own expectations
         a.comparisons.clear();

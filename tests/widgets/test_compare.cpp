@@ -167,6 +167,47 @@ int pixelsNear(const QImage& img, const QColor& c, int x0, int x1, int tol = 6) 
 class TestCompare : public QObject {
   Q_OBJECT
  private slots:
+  // A target drag turns baxter_planar_box's waypoints into one point, which its comparisons
+  // set the second of: the entry is then disabled with the reason, and the scene saved and
+  // opened again keeps its comparisons (marked unusable), so nothing is lost.
+  void comparisonAnEditTookAwayIsDisabledAndKept() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("baxter_planar_box")));
+    const size_t n = w.document()->scene().comparisons.size();
+    QVERIFY(n >= 1);
+    QVERIFY(compareMenu(w));
+    emit compareMenu(w)->aboutToShow();
+    QAction* entry = compareMenu(w)->findChild<QAction*>("compare0");
+    if (!entry)
+      for (QAction* x : compareMenu(w)->actions())
+        if (x->objectName() == "compare0") entry = x;
+    QVERIFY(entry && entry->isEnabled());
+    QTest::keyClick(&w, Qt::Key_S);
+    SceneView* v = w.view();
+    const QPoint p0 = v->toScreen(w.runner()->sim()->report().p_Ad).toPoint();
+    const QPoint p1 = p0 + QPoint(15, -10);
+    QTest::mousePress(v, Qt::LeftButton, {}, p0);
+    for (int k = 1; k <= 4; ++k) QTest::mouseMove(v, p0 + (p1 - p0) * k / 4);
+    QTest::mouseRelease(v, Qt::LeftButton, {}, p1);
+    const int abs = w.document()->absoluteTask();
+    QCOMPARE(w.document()->scene().tasks[abs].path.points.size(), size_t(1));
+    emit compareMenu(w)->aboutToShow();
+    entry = nullptr;
+    for (QAction* x : compareMenu(w)->actions())
+      if (x->objectName() == "compare0") entry = x;
+    QVERIFY(entry && !entry->isEnabled());
+    QVERIFY2(entry->toolTip().contains("does not exist"), qPrintable(entry->toolTip()));
+    QVERIFY(!clickCompareEntry(w, "compare0"));
+    QVERIFY(!w.runner()->simB());
+    QTemporaryDir dir;
+    const QString file = dir.filePath("edited.json");
+    QVERIFY(w.saveFile(file));
+    MainWindow again;
+    QVERIFY(openWindow(again, file));
+    QCOMPARE(again.document()->scene().comparisons.size(), n);
+    QVERIFY(!again.document()->scene().comparisons[0].unusable.empty());
+  }
+
   void initTestCase() { QCoreApplication::setOrganizationName("DualArmLabTest"); }
 
   void menuOpensTheLessonsComparisonAndBothRunInLockstep() {
