@@ -536,9 +536,7 @@ void readFaultToleranceFields(Ctx& c, Obj& o, TaskSpec& t) {
   }
 }
 
-struct TaskFields;
-const TaskFields& taskFields(TaskType t);
-void readFields(const TaskFields& f, Ctx& c, Obj& o, TaskSpec& t);
+void readTaskFields(Ctx& c, Obj& o, TaskSpec& t);  // by t.type, through kTaskFields below
 
 TaskType readTaskType(Ctx& c, const json& v, const std::string& path) {
   const std::string w = readString(c, v, path);
@@ -555,7 +553,7 @@ TaskSpec readTask(Ctx& c, const json& j, size_t i) {
   if (const json* v = o.opt("priority")) t.priority = readInt(c, *v, o.at("priority"));
   readBool(c, o, "enabled", t.enabled);
   readDouble(c, o, "gain", t.gain);
-  readFields(taskFields(t.type), c, o, t);
+  readTaskFields(c, o, t);
   o.finish({"target", "path", "threshold", "rule", "joints", "arms", "q_opt"},
            "a " + std::string(taskKind(t.type).word) + " task");
   return t;
@@ -932,7 +930,7 @@ constexpr TaskFields kTaskFields[] = {
 };
 static_assert(oneEntryPerTaskType(kTaskFields), "a reader and a writer per TaskType, in its order");
 const TaskFields& taskFields(TaskType t) { return kTaskFields[static_cast<size_t>(t)]; }
-void readFields(const TaskFields& f, Ctx& c, Obj& o, TaskSpec& t) { f.read(c, o, t); }
+void readTaskFields(Ctx& c, Obj& o, TaskSpec& t) { taskFields(t.type).read(c, o, t); }
 
 ojson writeTask(const TaskSpec& t, Space space) {
   ojson j = ojson::object();

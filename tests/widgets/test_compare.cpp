@@ -62,6 +62,23 @@ bool clickInMenu(MainWindow& w, QMenu* m, const QString& object) {
 
 bool clickCompareEntry(MainWindow& w, const QString& object) { return clickInMenu(w, compareMenu(w), object); }
 
+/// The Compare menu's entry `object`, listed for the scene as it is now (aboutToShow).
+QAction* compareEntry(MainWindow& w, const QString& object) {
+  QMenu* m = compareMenu(w);
+  if (!m) return nullptr;
+  emit m->aboutToShow();
+  for (QAction* x : m->actions())
+    if (x->objectName() == object) return x;
+  return nullptr;
+}
+
+/// A left-button drag in `v` from p0 to p1 through `moves` mouse moves, as a hand does.
+void drag(QWidget* v, QPoint p0, QPoint p1, int moves) {
+  QTest::mousePress(v, Qt::LeftButton, {}, p0);
+  for (int k = 1; k <= moves; ++k) QTest::mouseMove(v, p0 + (p1 - p0) * k / moves);
+  QTest::mouseRelease(v, Qt::LeftButton, {}, p1);
+}
+
 /// The variant run headless, as `--headless SCENE --comparison N` runs it.
 std::vector<Sample> headlessB(const QString& file, int comparison) {
   const LoadResult r = loadScene(file.toStdString());
@@ -175,26 +192,16 @@ class TestCompare : public QObject {
     QVERIFY(openWindow(w, preset("baxter_planar_box")));
     const size_t n = w.document()->scene().comparisons.size();
     QVERIFY(n >= 1);
-    QVERIFY(compareMenu(w));
-    emit compareMenu(w)->aboutToShow();
-    QAction* entry = compareMenu(w)->findChild<QAction*>("compare0");
-    if (!entry)
-      for (QAction* x : compareMenu(w)->actions())
-        if (x->objectName() == "compare0") entry = x;
+    QAction* entry = compareEntry(w, "compare0");
     QVERIFY(entry && entry->isEnabled());
     QTest::keyClick(&w, Qt::Key_S);
     SceneView* v = w.view();
     const QPoint p0 = v->toScreen(w.runner()->sim()->report().p_Ad).toPoint();
     const QPoint p1 = p0 + QPoint(15, -10);
-    QTest::mousePress(v, Qt::LeftButton, {}, p0);
-    for (int k = 1; k <= 4; ++k) QTest::mouseMove(v, p0 + (p1 - p0) * k / 4);
-    QTest::mouseRelease(v, Qt::LeftButton, {}, p1);
+    drag(v, p0, p1, 4);
     const int abs = w.document()->absoluteTask();
     QCOMPARE(w.document()->scene().tasks[abs].path.points.size(), size_t(1));
-    emit compareMenu(w)->aboutToShow();
-    entry = nullptr;
-    for (QAction* x : compareMenu(w)->actions())
-      if (x->objectName() == "compare0") entry = x;
+    entry = compareEntry(w, "compare0");
     QVERIFY(entry && !entry->isEnabled());
     QVERIFY2(entry->toolTip().contains("does not exist"), qPrintable(entry->toolTip()));
     QVERIFY(!clickCompareEntry(w, "compare0"));
@@ -306,9 +313,7 @@ class TestCompare : public QObject {
     SceneView* v = w.view();
     const QPoint p0 = v->toScreen(w.runner()->sim()->report().p_Ad).toPoint();
     const QPoint p1 = p0 + QPoint(30, -15);
-    QTest::mousePress(v, Qt::LeftButton, {}, p0);
-    for (int k = 1; k <= 6; ++k) QTest::mouseMove(v, p0 + (p1 - p0) * k / 6);
-    QTest::mouseRelease(v, Qt::LeftButton, {}, p1);
+    drag(v, p0, p1, 6);
     const int abs = w.document()->absoluteTask();
     const Path& pa = w.runner()->sim()->scene().tasks[abs].path;
     const Path& pb = w.runner()->simB()->scene().tasks[abs].path;
@@ -614,9 +619,7 @@ class TestCompare : public QObject {
     const QPoint p0 = vb->toScreen(w.runner()->sim()->report().p_Ad).toPoint();
     const QPoint p1 = p0 + QPoint(-40, 25);
     QCOMPARE(targetPixels(va->grabFramebuffer(), va->toScreen(vb->toWorld(p1)), 4), 0);
-    QTest::mousePress(vb, Qt::LeftButton, {}, p0);
-    for (int k = 1; k <= 6; ++k) QTest::mouseMove(vb, p0 + (p1 - p0) * k / 6);
-    QTest::mouseRelease(vb, Qt::LeftButton, {}, p1);
+    drag(vb, p0, p1, 6);
     const Vec3 goal = vb->toWorld(p1);
     const int abs = w.document()->absoluteTask();
     const Path& pa = w.runner()->sim()->scene().tasks[abs].path;
@@ -634,9 +637,7 @@ class TestCompare : public QObject {
     QVERIFY2(targetPixels(ga, va->toScreen(goal), 4) > 4, "A's half draws the target at the drop");
     // A drag in A's half moves both too.
     const QPoint q0 = va->toScreen(goal).toPoint(), q1 = q0 + QPoint(30, 0);
-    QTest::mousePress(va, Qt::LeftButton, {}, q0);
-    for (int k = 1; k <= 4; ++k) QTest::mouseMove(va, q0 + (q1 - q0) * k / 4);
-    QTest::mouseRelease(va, Qt::LeftButton, {}, q1);
+    drag(va, q0, q1, 4);
     QVERIFY((w.runner()->simB()->scene().tasks[abs].path.points[0] - va->toWorld(q1)).norm() < 1e-12);
     // Off again: one overlaid view; stopping the comparison ends the split too.
     QVERIFY(clickMenuAction(w, "View", "compareSplit"));
