@@ -803,11 +803,9 @@ void MainWindow::updateCompareMenu() {
     a->setObjectName(QStringLiteral("compare%1").arg(i));
     // An edit can take away what a comparison sets (a target drag leaves one waypoint):
     // such an entry is shown, disabled, with the reason.
-    try {
-      variantOf(s, c, s.name);
-    } catch (const Error& e) {
+    if (const std::string why = comparisonProblem(s, c); !why.empty()) {
       a->setEnabled(false);
-      a->setToolTip(tr("Cannot run on the scene as it is now: %1").arg(QString::fromUtf8(e.what())));
+      a->setToolTip(tr("Cannot run on the scene as it is now: %1").arg(QString::fromStdString(why)));
     }
   }
   if (!s.comparisons.empty()) compare_menu_->addSeparator();

@@ -819,9 +819,9 @@ void LessonPanel::load() {
               tr("Run a variant of this scene beside it, in lockstep (Simulation > Compare with):") + "\n";
     for (size_t i = 0; i < s.comparisons.size(); ++i) {
       const Comparison& k = s.comparisons[i];
-      if (!k.unusable.empty()) {  // kept in the file, but this scene no longer has what it sets
+      if (const std::string why = comparisonProblem(s, k); !why.empty()) {  // kept, cannot run
         compare += QString("\n- %1 (%2): ").arg(QString::fromStdString(k.label), QString::fromStdString(overridesLabel(k.set))) +
-                   tr("cannot run on this scene: %1").arg(QString::fromStdString(k.unusable));
+                   tr("cannot run on this scene: %1").arg(QString::fromStdString(why));
         continue;
       }
       compare += QString("\n- [%1](compare:%2) (%3)")

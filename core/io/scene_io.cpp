@@ -695,9 +695,9 @@ Scene readScene(Ctx& c, const json& j) {
     throw Error(c.source + ": " + e.what());
   }
   // A comparison must make a valid scene: found when the file is read, not when a student
-  // asks for it. One that cannot is named in a warning and kept, marked unusable, so that
-  // the file still opens and keeps what was written (a user's edit of the scene, autosaved,
-  // can take away a waypoint a comparison sets), and the comparisons keep their numbers.
+  // asks for it. One that cannot is named in a warning and kept as written, so that the
+  // file still opens (a user's edit of the scene, autosaved, can take away a waypoint a
+  // comparison sets) and the comparisons keep their numbers; comparisonProblem says why.
   // The variants carry no comparisons, so this does not recurse.
   for (size_t i = 0; i < s.comparisons.size(); ++i) {
     try {
@@ -705,7 +705,6 @@ Scene readScene(Ctx& c, const json& j) {
     } catch (const Error& e) {
       std::string what = e.what();
       if (what.rfind(c.source + ": ", 0) == 0) what = what.substr(c.source.size() + 2);
-      s.comparisons[i].unusable = what;
       c.warn(idx("comparisons", i), " (\"" + s.comparisons[i].label + "\"): " + what +
                                         "; kept in the file, it cannot be run on this scene");
     }
@@ -1280,6 +1279,15 @@ LoadResult parseVariant(const nlohmann::json& sceneJson, const Comparison& k,
 
 Scene variantOf(const Scene& s, const Comparison& k, const std::string& source_name) {
   return parseVariant(json::parse(sceneToJson(s)), k, source_name).scene;
+}
+
+std::string comparisonProblem(const Scene& s, const Comparison& k) {
+  try {
+    variantOf(s, k, s.name);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return {};
 }
 
 std::string overridesLabel(const std::vector<std::pair<std::string, std::string>>& set) {

@@ -66,6 +66,10 @@ LoadResult parseVariant(const nlohmann::json& sceneJson, const Comparison& compa
                         const std::string& source_name, const std::string& option = "--compare");
 /// The same from a scene in memory (the GUI's, edits included), through sceneToJson.
 Scene variantOf(const Scene& scene, const Comparison& comparison, const std::string& source_name);
+/// Why `comparison` cannot make a variant of `scene` as it stands now, or "" when it can. An
+/// edit (a target drag leaves one waypoint) can take away what a comparison sets; the scene
+/// still opens and keeps it as written, and this says why it cannot run.
+std::string comparisonProblem(const Scene& scene, const Comparison& comparison);
 
 /// "tasks[2].enabled=false, controller.wrench=identity": the overrides that change the run
 /// (expectation overrides are left out), for legends and summaries.

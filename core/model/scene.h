@@ -213,10 +213,6 @@ struct Comparison {
   std::string label;                                     ///< e.g. "obstacle task off"
   std::vector<std::pair<std::string, std::string>> set;  ///< (path, value as typed)
   std::optional<std::vector<Expectation>> expectations;
-  /// Why the overrides cannot make a variant of this scene as it stands (empty: they can).
-  /// Set by the reader: an edit (a target drag leaves one waypoint, say) can take away what
-  /// a comparison refers to, and the file must still open, its comparison kept as written.
-  std::string unusable;
   bool operator==(const Comparison&) const = default;
 };
 

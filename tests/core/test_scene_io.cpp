@@ -441,7 +441,7 @@ class TestSceneIo : public QObject {
   // Overrides that cannot make a variant of this scene (an index it lacks, a bad value, a
   // key it does not know) do not stop the file opening: a warning names the comparison and
   // the path, the comparison is kept as written (the writer gives it back, the numbers of
-  // the others stay), marked unusable, and asking for it fails naming the path.
+  // the others stay), comparisonProblem says why, and asking for it fails naming the path.
   void comparisonsThatCannotRunAreKeptAndNamed_data() {
     QTest::addColumn<QString>("comparisons");
     QTest::addColumn<int>("bad");
@@ -469,9 +469,9 @@ class TestSceneIo : public QObject {
     QVERIFY2(warned.find(expected.toStdString()) != std::string::npos, warned.c_str());
     QVERIFY2(warned.find("kept in the file") != std::string::npos, warned.c_str());
     const Comparison& k = r.scene.comparisons[bad];
-    QVERIFY(!k.unusable.empty());
+    QVERIFY(!comparisonProblem(r.scene, k).empty());
     for (size_t i = 0; i < r.scene.comparisons.size(); ++i)
-      if (static_cast<int>(i) != bad) QVERIFY(r.scene.comparisons[i].unusable.empty());
+      if (static_cast<int>(i) != bad) QVERIFY(comparisonProblem(r.scene, r.scene.comparisons[i]).empty());
     const std::string why = errorOf([&] { variantOf(r.scene, k, "mem"); });  // asking for it
     QVERIFY2(why.find(k.set[0].first) != std::string::npos, why.c_str());
     // Written back as it was read: nothing of the file is lost.
@@ -574,7 +574,7 @@ class TestSceneIo : public QObject {
       QVERIFY2(!s.comparisons.empty(), e.path().filename().c_str());
       QVERIFY2(r.warnings.empty(), r.warnings.empty() ? "" : r.warnings[0].c_str());
       for (const Comparison& c : s.comparisons) {
-        QVERIFY2(!c.label.empty() && !c.set.empty() && c.unusable.empty(), e.path().filename().c_str());
+        QVERIFY2(!c.label.empty() && !c.set.empty() && comparisonProblem(s, c).empty(), e.path().filename().c_str());
         const Scene b = variantOf(s, c, s.name);
         Scene a = s;  // what the variant keeps of A: no comparisons, B's own expectations
         a.comparisons.clear();

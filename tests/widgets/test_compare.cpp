@@ -186,7 +186,7 @@ class TestCompare : public QObject {
  private slots:
   // A target drag turns baxter_planar_box's waypoints into one point, which its comparisons
   // set the second of: the entry is then disabled with the reason, and the scene saved and
-  // opened again keeps its comparisons (marked unusable), so nothing is lost.
+  // opened again keeps its comparisons (that cannot run, and say why), so nothing is lost.
   void comparisonAnEditTookAwayIsDisabledAndKept() {
     MainWindow w;
     QVERIFY(openWindow(w, preset("baxter_planar_box")));
@@ -212,7 +212,7 @@ class TestCompare : public QObject {
     MainWindow again;
     QVERIFY(openWindow(again, file));
     QCOMPARE(again.document()->scene().comparisons.size(), n);
-    QVERIFY(!again.document()->scene().comparisons[0].unusable.empty());
+    QVERIFY(!comparisonProblem(again.document()->scene(), again.document()->scene().comparisons[0]).empty());
   }
 
   void initTestCase() { QCoreApplication::setOrganizationName("DualArmLabTest"); }
