@@ -3,6 +3,7 @@
 #include <QtTest>
 
 #include "core/io/robot_io.h"
+#include "core/io/scene_io.h"
 #include "core/io/trajectory_io.h"
 
 using namespace dal;
@@ -22,6 +23,17 @@ QString yamlRefusal(const QByteArray& text) {
 class TestFuzzRegressions : public QObject {
   Q_OBJECT
  private slots:
+  // fuzz_scene: a scene whose comparison cannot run read back different, when why it cannot
+  // was stored in the scene (read from the JSON as typed, not as written).
+  void sceneWithAComparisonThatCannotRunRoundTrips() {
+    const LoadResult r = loadScene(std::string(DAL_TEST_DATA_DIR) + "/fuzz/scene_comparison_round_trip.json");
+    bool cannot_run = false;
+    for (const Comparison& k : r.scene.comparisons) cannot_run |= !comparisonProblem(r.scene, k).empty();
+    QVERIFY(cannot_run);
+    const LoadResult back = parseScene(sceneToJson(r.scene), "again");
+    QVERIFY(back.scene == r.scene);
+  }
+
   void robotFrameRoundTripsExactly() {
     // fuzz_robot: a mount whose roll-pitch-yaw does not rebuild the matrix bit for bit.
     RobotModel m = RobotModel::planarChain({0.5, 0.4});
