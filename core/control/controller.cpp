@@ -385,26 +385,32 @@ bool Controller::termsSuccessive(const VecN& dqN, SnsTerms& t, int upto, const s
       f.B.leftCols(r) = Q;
     }
   }
-  const int C = L_ + 1;
-  MatNC U = MatNC::Zero(n_, C);
+  // Columns: a_k in column k, level k's share of the saturated joints c_k in column L + k.
+  MatNC U = MatNC::Zero(n_, 2 * L_);
+  bool moving = false;  // only saturated joints run in dq_N: no share without one
+  for (int i = 0; i < n_ && !moving; ++i) moving = dqN(i) != 0;
   VecN u(n_), y(n_);
   VecT r;
   for (int k = L_ - 1; k >= 0; --k) {
     const TaskLevel& lv = lv_[k];
-    if (lv.js) U.col(1 + k) += lv.v_js.cwiseProduct(F().wmask);
-    if (lv.jl && !limitBelowAbsolute(k)) U.col(1 + k) += lv.v_jl.cwiseProduct(F().wmask);
+    if (lv.js) U.col(k) += lv.v_js.cwiseProduct(F().wmask);
+    if (lv.jl && !limitBelowAbsolute(k)) U.col(k) += lv.v_jl.cwiseProduct(F().wmask);
     if (lv.task) {
-      // Columns of levels above k are still zero here (they are filled later).
+      // Only the columns of levels below k are filled yet: P_k applies to them.
       const MatNT& B = F().fa[k].B;
-      for (int c = 0; c < C; ++c)
-        if (c == 0 || c > k) projectOut(B, static_cast<int>(B.cols()), &U(0, c));
+      for (int j = k + 1; j < L_; ++j) {
+        projectOut(B, static_cast<int>(B.cols()), &U(0, j));
+        if (moving) projectOut(B, static_cast<int>(B.cols()), &U(0, L_ + j));
+      }
       // v_k = (J_k W)^+ (s_k x_k - J_k dq_N): the level's own term of (4.15) / (5.12), with
       // W and dq_N of (6.17)-(6.18); the projections above are P_k of (6.19).
       velocity(F().fa[k], lv.x_vel, y);
-      U.col(1 + k) += y;
-      r.noalias() = -(lv.J_vel * dqN);
-      velocity(F().fa[k], r, y);
-      U.col(0) += y;
+      U.col(k) += y;
+      if (moving) {
+        r.noalias() = -(lv.J_vel * dqN);
+        velocity(F().fa[k], r, y);
+        U.col(L_ + k) = y;
+      }
     }
     if (k == abs_level_ && jl_level_ == k + 1 && limitBelowAbsolute(k + 1)) {
       // (5.17): the supervisor's raised joints enter through B and C here.
@@ -412,11 +418,17 @@ bool Controller::termsSuccessive(const VecN& dqN, SnsTerms& t, int upto, const s
       MatN P_abs;
       successiveProjector(k, P_abs);
       limitCombination(P_abs, lv_[k + 1].v_jl.cwiseProduct(F().wmask), u);
-      U.col(2 + k) += u;
+      U.col(1 + k) += u;
     }
   }
-  t.c = dqN + U.col(0);  // dq_N + the saturated joints' share of (6.16)
-  for (int k = 0; k < L_; ++k) t.a[k] = U.col(1 + k);
+  // dq_N + the saturated joints' share of (6.16), level by level.
+  t.nested = false;
+  t.c = dqN;
+  for (int k = 0; k < L_; ++k) {
+    if (moving) t.c += U.col(L_ + k);
+    t.c_upto[k] = t.c;
+    t.a[k] = U.col(k);
+  }
   return true;
 }
 
@@ -487,7 +499,11 @@ bool Controller::termsStrict(const VecN& dqN, SnsTerms& t, int upto, const std::
         D.col(1 + k) += u;
       }
     }
+    // What the levels up to k command alone (lower levels correct these columns later).
+    t.c_upto[k] = D.col(0);
+    for (int j = 0; j <= k; ++j) t.a_upto[k][j] = D.col(1 + j);
   }
+  t.nested = true;
   t.c = D.col(0);
   for (int k = 0; k < L_; ++k) t.a[k] = D.col(1 + k);
   return true;

@@ -205,7 +205,7 @@ class Controller : private SnsStack {
     MatNT B;             ///< successive: orthonormal rows whose span P_k removes
     int q1 = 0;          ///< strict: columns of Qaug_ after this level
   };
-  using MatNC = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxLevels + 1>;
+  using MatNC = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, 2 * kMaxLevels>;
 
   void buildLevels(const ControlInput& in, StepReport& out);
   void armRedundancy(StepReport& out, bool rank) const;

@@ -11,17 +11,19 @@ double taskScalingFactor(const VecN& a, const VecN& b, const VecN& lower, const 
                          const std::array<bool, kMaxDof>& free, int& critical_joint) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   double smax = inf, smin = -inf, worst = 0;
-  int limiting = -1, violating = -1;
+  int limiting = -1, stuck = -1;
   for (int i = 0; i < a.size(); ++i) {
     if (!free[i]) continue;
-    // A joint already out of bounds at s = 0 makes every s infeasible; the most violating
-    // one is the joint to saturate if none limits s (it does not scale with s).
-    const double v = std::max(b(i) - upper(i), lower(i) - b(i));
-    if (v > 1e-12 && v > worst) {
-      worst = v;
-      violating = i;
+    if (std::abs(a(i)) < 1e-14) {
+      // Does not scale with s: out of bounds here means no s helps (the most violating
+      // such joint is the one to saturate when none limits s).
+      const double v = std::max(b(i) - upper(i), lower(i) - b(i));
+      if (v > 1e-12 && v > worst) {
+        worst = v;
+        stuck = i;
+      }
+      continue;
     }
-    if (std::abs(a(i)) < 1e-14) continue;  // does not scale with s
     double lo = (lower(i) - b(i)) / a(i), hi = (upper(i) - b(i)) / a(i);
     if (a(i) < 0) std::swap(lo, hi);
     if (hi < smax) {
@@ -30,8 +32,8 @@ double taskScalingFactor(const VecN& a, const VecN& b, const VecN& lower, const 
     }
     smin = std::max(smin, lo);
   }
-  critical_joint = limiting >= 0 ? limiting : violating;
-  if (violating >= 0 || smin > smax || smax < 0 || smin > 1) return -1;
+  critical_joint = limiting >= 0 ? limiting : stuck;
+  if (stuck >= 0 || smin > smax || smax < 0 || smin > 1) return -1;
   return std::min(1.0, smax);
 }
 
@@ -57,16 +59,40 @@ void record(SnsTrace* tr, int level, const VecN& dq, double s) {
 // The terms of the first L levels (the others are unused).
 void copyTerms(const SnsTerms& from, int L, SnsTerms& to) {
   to.c = from.c;
+  to.nested = from.nested;
   for (int k = 0; k < L; ++k) {
+    to.c_upto[k] = from.c_upto[k];
     to.a[k] = from.a[k];
     to.rank[k] = from.rank[k];
+    if (from.nested)
+      for (int j = 0; j <= k; ++j) to.a_upto[k][j] = from.a_upto[k][j];
   }
 }
 
-// dq = c + sum_{j <= upto} s_j a_j  (levels below `upto` left out when upto < L - 1).
-void compose(const SnsTerms& t, const std::array<double, kMaxLevels>& s, int upto, VecN& dq) {
+// The whole command: dq = c + sum_j s_j a_j.
+void compose(const SnsTerms& t, const std::array<double, kMaxLevels>& s, int L, VecN& dq) {
   dq = t.c;
-  for (int j = 0; j <= upto; ++j) dq += s[j] * t.a[j];
+  for (int j = 0; j < L; ++j) dq += s[j] * t.a[j];
+}
+
+// What level k is scaled against: the levels up to k with s_k = 0 and the levels above at
+// their fixed scales, b = c_upto[k] + sum_{j < k} s_j a_j. Lower levels take no part.
+void below(const SnsTerms& t, const std::array<double, kMaxLevels>& s, int k, VecN& b) {
+  b = t.c_upto[k];
+  for (int j = 0; j < k; ++j) b += s[j] * (t.nested ? t.a_upto[k][j] : t.a[j]);
+}
+// Level k's own column as the levels up to k compose it.
+const VecN& own(const SnsTerms& t, int k) { return t.nested ? t.a_upto[k][k] : t.a[k]; }
+
+// The command of the levels up to k alone at their scales (k = -1: dq_N, nothing but the
+// saturated joints).
+void prefix(const SnsTerms& t, const std::array<double, kMaxLevels>& s, int k, const VecN& dqN, VecN& dq) {
+  if (k < 0) {
+    dq = dqN;
+    return;
+  }
+  below(t, s, k, dq);
+  dq += s[k] * own(t, k);
 }
 }  // namespace
 
@@ -74,6 +100,7 @@ SnsResult snsStack(SnsStack& h, const VecN& lower, const VecN& upper, std::array
                    VecN& dqN, SnsTerms& t, VecN& dq, SnsTrace* trace) {
   const int L = h.levels(), n = static_cast<int>(lower.size());
   SnsResult res;
+  res.kept = L;
   std::array<double, kMaxLevels> s;
   s.fill(1.0);
   if (trace) {
@@ -93,17 +120,17 @@ SnsResult snsStack(SnsStack& h, const VecN& lower, const VecN& upper, std::array
     h.keep();
     for (;;) {
       // (6.16) as printed: the saturation decision reads the whole command.
-      compose(t, s, L - 1, dq);
+      compose(t, s, L, dq);
       record(trace, k, dq, s[k]);
       if (withinBounds(dq, lower, upper)) {
         done = true;  // every lower level keeps s = 1
         break;
       }
-      compose(t, s, k - 1, b);  // levels above k, at their fixed scales
-      part = b + s[k] * t.a[k];
+      below(t, s, k, b);  // levels up to k at s_k = 0, those above at their fixed scales
+      part = b + s[k] * own(t, k);
       if (withinBounds(part, lower, upper)) break;  // the excess comes from lower levels
       int j = -1;
-      const double ts = taskScalingFactor(t.a[k], b, lower, upper, free, j);
+      const double ts = taskScalingFactor(own(t, k), b, lower, upper, free, j);
       if (ts > s_best) {
         s_best = ts;
         free_best = free;
@@ -115,10 +142,8 @@ SnsResult snsStack(SnsStack& h, const VecN& lower, const VecN& upper, std::array
       if (!restore) {
         // Saturate the most critical joint at the bound it runs into (3.21: W_jj = 0, q_f).
         free[j] = false;
-        // now, else at s_k = 0 when even that is out of bounds, else as s_k grows.
-        const bool out = part(j) > upper(j) || part(j) < lower(j);
-        const double target = out ? part(j) : ts < 0 ? b(j) : (t.a[k](j) > 0 ? upper(j) : lower(j));
-        dqN(j) = std::min(upper(j), std::max(lower(j), target));
+        // Flacco's rule: the upper bound when the joint is above it now, else the lower.
+        dqN(j) = part(j) > upper(j) ? upper(j) : lower(j);
         if (trace && trace->count > 0) trace->saturated_joint[trace->count - 1] = j;
         ++res.iterations;
         // A level up to k that loses rank ends the search: the stack may stop there.
@@ -129,19 +154,27 @@ SnsResult snsStack(SnsStack& h, const VecN& lower, const VecN& upper, std::array
         free = free_best;
         dqN = dqN_best;
         s[k] = std::max(0.0, s_best);
-        if (s_best < 0) {
-          res.infeasible[k] = true;
-          res.feasible = false;
-        }
         copyTerms(t_best, L, t);
         h.recall();
-        compose(t, s, L - 1, dq);
+        if (s_best < 0) {
+          // Not even s_k = 0 holds: level k's own share of the saturated joints (it keeps
+          // J_k dq = 0) is out of bounds. Level k and the levels below it are left out and
+          // the levels above keep what they had; clipping instead would break them.
+          res.infeasible[k] = true;
+          res.feasible = false;
+          res.kept = k;
+          for (int l = k; l < L; ++l) s[l] = 0;
+          done = true;
+        }
+        if (res.kept < L) prefix(t, s, res.kept - 1, dqN, dq);
+        else compose(t, s, L, dq);
         record(trace, k, dq, s[k]);
         break;
       }
     }
   }
-  compose(t, s, L - 1, dq);
+  if (res.kept < L) prefix(t, s, res.kept - 1, dqN, dq);
+  else compose(t, s, L, dq);
   // Round-off can leave a free joint 1e-16 past its bound; clip it (changes J dq by as much).
   for (int i = 0; i < n; ++i) dq(i) = std::min(upper(i), std::max(lower(i), dq(i)));
   res.s = 1;
@@ -194,6 +227,7 @@ class SingleTask final : public SnsStack {
       y.noalias() = Jp_ * r;
     }
     t.c = dqN + y;
+    t.c_upto[0] = t.c;
     return true;
   }
 

@@ -18,9 +18,21 @@ constexpr int kMaxLevels = 8;
 
 /// The whole command of a stack for one saturation set (joints in `free` move, the others
 /// run at dq_N): it is affine in every level's scale, dq = c + sum_k s_k a_k.
+/// c = dq_N + sum_k c_k, where c_k is level k's share of the saturated joints (the part of
+/// v_k = (J_k W)^+ (s_k x_k - J_k dq_N) that s_k does not scale, as it reaches dq through
+/// the projectors above k). c_upto[k] = dq_N + c_0 + ... + c_k is what the levels up to k
+/// command at s = 0, so scaling level k reads only levels up to k: a lower level's share
+/// never lowers a higher level's scale (the lexicographic order of Flacco's multi-task SNS).
+/// In the strict form a lower level also corrects the columns of the levels above it (its
+/// -J_k dq_k-1 term), so the levels up to k alone have columns of their own: with `nested`,
+/// a_upto[k][j] (j <= k) is level j's column as the levels up to k compose it; without,
+/// a_upto is unused and a[j] serves (the successive form never changes a higher column).
 struct SnsTerms {
   VecN c;
+  std::array<VecN, kMaxLevels> c_upto;
   std::array<VecN, kMaxLevels> a;
+  std::array<std::array<VecN, kMaxLevels>, kMaxLevels> a_upto;
+  bool nested = false;
   std::array<int, kMaxLevels> rank{};  ///< rank of each task level's reduced Jacobian
 };
 
@@ -66,17 +78,22 @@ struct SnsResult {
   int iterations = 0;    ///< number of saturation steps taken
   int saturated = 0;     ///< joints left at a bound
   bool feasible = true;  ///< false if some level was infeasible (bounds cannot hold it)
+  int kept = kMaxLevels;  ///< levels composed: an infeasible level and those below it are left out
 };
 
 /// Multi-level SNS. Level by level, from the highest: the whole command (lower levels at
 /// their tentative scale 1) is checked; within the bounds, the search ends. Otherwise, if
 /// the command of the levels up to k is within bounds, the excess comes from lower levels
 /// and the next level is taken. Else the joint that limits s_k most is saturated (it stays
-/// saturated for every lower level) and the stack re-composed; when that would cost a task
-/// level up to k its rank, the best saturation set seen is restored and s_k set to the
-/// largest value that keeps levels up to k within bounds. Higher levels keep their fixed
-/// scales exactly. On return `free` / `dqN` hold the saturation set, `t` its terms (the
-/// stack's last terms() call is for this set) and dq the clipped command. No heap.
+/// saturated for every lower level; Flacco's rule picks it and its bound) and the stack
+/// re-composed; when that would cost a task level up to k its rank, the best saturation set
+/// seen is restored and s_k set to the largest value that keeps levels up to k within
+/// bounds. Scaling level k reads only the levels up to k (SnsTerms::c_upto), so the scales
+/// are lexicographic: s_1 is what level 1 alone reaches, s_2 the most given level 1, and so
+/// on. A level that not even s_k = 0 keeps within bounds is infeasible: it and the levels
+/// below it are left out (SnsResult::kept), the levels above keep their scales exactly. On
+/// return `free` / `dqN` hold the saturation set, `t` its terms (the stack's last terms()
+/// call is for this set) and dq the command. No heap.
 SnsResult snsStack(SnsStack& stack, const VecN& lower, const VecN& upper,
                    std::array<bool, kMaxDof>& free, VecN& dqN, SnsTerms& t, VecN& dq,
                    SnsTrace* trace = nullptr);
@@ -89,7 +106,10 @@ SnsResult snsVelocity(const MatTN& J, const VecT& xdot, const VecN& lower, const
                       SnsTrace* trace = nullptr);
 
 /// Largest s in [0, 1] with lower <= b + s a <= upper over the joints in `free`, and the
-/// joint that limits it most (-1 if none). Returns -1 for s when no s in [0,1] is feasible.
+/// joint that limits it most (-1 if none): Flacco's getTaskScalingFactor. A joint out of its
+/// bounds at s = 0 is fine while a_i != 0 (scaling can bring it inside: its interval
+/// [S_min,i, S_max,i] says how far); the set is refused (-1) only when such a joint has
+/// a_i = 0, or when s_min > s_max, s_max < 0 or s_min > 1.
 double taskScalingFactor(const VecN& a, const VecN& b, const VecN& lower, const VecN& upper,
                          const std::array<bool, kMaxDof>& free, int& critical_joint);
 
