@@ -176,6 +176,19 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   redundancy_ = new QComboBox(this);
   redundancy_->addItems({tr("Per arm (dr)"), tr("Coupled")});
   redundancy_->setToolTip(tr("How the supervisor counts remaining redundancy: per arm dr = rank P_X (5.15) or coupled"));
+  composition_ = new QComboBox(this);
+  composition_->setObjectName("snsComposition");
+  composition_->addItems({tr("Exact levels"), tr("(6.16) as printed")});
+  composition_->setToolTip(
+      tr("How the SNS composes the stack, two readings of (6.16).\n"
+         "Exact levels (default): dq = dq_N + v_1 + P_1 (v_2 + ...), v_k = (J_k W)^+ (s_k x_k - J_k dq_N): "
+         "every level has its own scale s_k and makes up for the saturated joints itself, so each level "
+         "the SNS keeps is met exactly; the relative task comes first and the path is scaled only as "
+         "much as the bounds need.\n"
+         "As printed: dq = (J_R W)^+ s x_R + P*_R ([J_A W 0]^+ x_A + P*_ab (q_H + q_f)), "
+         "P* = I - (J W)^+ J (6.18, 6.19): one scale s on x_R; x_A and the saturated joints' q_f pass "
+         "through P*_R and P*_ab, so the absolute level is neither scaled nor exact while a joint is "
+         "saturated. Successive form only."));
   fault_gain_off_ = new QCheckBox(tr("k_q off after a fault"), this);
   fault_gain_off_->setToolTip(tr("Switch the fault-tolerance gain off once a fault is active (section 6.4)"));
   solver_->setObjectName("solver");
@@ -192,6 +205,7 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   f->addRow(hand_back_);
   f->addRow(tr("Redundancy"), redundancy_);
   f->addRow(fault_gain_off_);
+  f->addRow(tr("SNS (6.16)"), composition_);
   for (int a = 0; a < 2; ++a) {
     orient_[a] = new QComboBox(this);
     orient_[a]->addItems({tr("free"), tr("specified")});
@@ -212,6 +226,7 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   connect(supervisor_, &QCheckBox::toggled, this, [this] { commit(tr("Toggle supervisor")); });
   connect(hand_back_, &QCheckBox::toggled, this, [this] { commit(tr("Toggle hand-back")); });
   connect(fault_gain_off_, &QCheckBox::toggled, this, [this] { commit(tr("Toggle fault gain")); });
+  connect(composition_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change SNS composition")); });
   connect(doc_, &Document::changed, this, [this](Document::Changes w) {
     if (w & Document::Controller) rebuild();
   });
@@ -242,6 +257,8 @@ void ControllerPanel::rebuild() {
                c.limit_form == LimitForm::Rows ? tr("C + B P_AB, as printed") : tr("P_AB B + C, as the text says"),
                c.hand_back ? tr(", hand-back on") : QString()));
   fault_gain_off_->setChecked(c.fault_gain_off);
+  composition_->setCurrentIndex(static_cast<int>(c.sns_composition));
+  composition_->setEnabled(c.solver == Solver::SNS && c.hierarchy == Hierarchy::Successive);
   for (int a = 0; a < 2; ++a) {
     const bool has = a < static_cast<int>(s.arms.size());
     orient_[a]->setVisible(has);
@@ -269,6 +286,7 @@ void ControllerPanel::commit(const QString& what) {
   c.budget = static_cast<Budget>(budget_->currentIndex());
   c.limit_form = static_cast<LimitForm>(limit_form_->currentIndex());
   c.fault_gain_off = fault_gain_off_->isChecked();
+  c.sns_composition = static_cast<SnsComposition>(composition_->currentIndex());
   for (size_t a = 0; a < s.arms.size() && a < 2; ++a) s.arms[a].orientation_specified = orient_[a]->currentIndex() == 1;
   if (s == doc_->scene()) return;
   doc_->edit(s, Document::Controller, what);

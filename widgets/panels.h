@@ -54,6 +54,7 @@ class ControllerPanel : public QWidget {
   QComboBox* budget() { return budget_; }
   QComboBox* limitForm() { return limit_form_; }
   QComboBox* solver() { return solver_; }
+  QComboBox* composition() { return composition_; }
 
  private:
   void rebuild();
@@ -64,6 +65,7 @@ class ControllerPanel : public QWidget {
   QCheckBox *supervisor_, *hand_back_, *fault_gain_off_;
   QComboBox* orient_[2];
   QLabel* orient_label_[2];
+  QComboBox* composition_;  ///< reading of (6.16) for the SNS
   bool building_ = false;
 };
 

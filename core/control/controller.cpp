@@ -281,6 +281,22 @@ void Controller::projectSuccessive(int k, VecN& u) const {
   projectOut(B, static_cast<int>(B.cols()), u.data());
 }
 
+// P*_k u = u - (J_k W)^+ J_k u (6.18, 6.19), J_k the rows level k protects (J_proj): unlike
+// P_k it passes a saturated joint's own velocity (q_f) and makes the free joints compensate
+// its effect on J_k. With B the orthonormal basis of the rows of J_k W, J_k W = C B^T for
+// C = J_k B, so (J_k W)^+ = B C^+ (C of full column rank), a small least-squares solve.
+void Controller::pseudoProject(int k, VecN& u) const {
+  if (!lv_[k].task) return;
+  const MatNT& B = F().fa[k].B;
+  if (B.cols() == 0) return;
+  using MatTT = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskRows, kMaxTaskRows>;
+  const MatTT C = lv_[k].J_proj * B;
+  const VecT b = lv_[k].J_proj * u;
+  const Eigen::ColPivHouseholderQR<MatTT> qr(C);
+  const VecT w = qr.solve(b);
+  u.noalias() -= B * w;
+}
+
 // Augmented projector after the rows held in the first `cols` columns of F().Qaug:
 // P u = W u - Q Q^T u (u zero on saturated joints).
 void Controller::projectStrict(int cols, VecN& u) const { projectOut(F().Qaug, cols, u.data()); }
@@ -389,6 +405,7 @@ bool Controller::termsSuccessive(const VecN& dqN, SnsTerms& t, int upto, const s
   MatNC U = MatNC::Zero(n_, 2 * L_);
   bool moving = false;  // only saturated joints run in dq_N: no share without one
   for (int i = 0; i < n_ && !moving; ++i) moving = dqN(i) != 0;
+  const bool shares = moving && !printed();  // the exact-levels reading's per-level shares
   VecN u(n_), y(n_);
   VecT r;
   for (int k = L_ - 1; k >= 0; --k) {
@@ -400,13 +417,13 @@ bool Controller::termsSuccessive(const VecN& dqN, SnsTerms& t, int upto, const s
       const MatNT& B = F().fa[k].B;
       for (int j = k + 1; j < L_; ++j) {
         projectOut(B, static_cast<int>(B.cols()), &U(0, j));
-        if (moving) projectOut(B, static_cast<int>(B.cols()), &U(0, L_ + j));
+        if (shares) projectOut(B, static_cast<int>(B.cols()), &U(0, L_ + j));
       }
       // v_k = (J_k W)^+ (s_k x_k - J_k dq_N): the level's own term of (4.15) / (5.12), with
       // W and dq_N of (6.17)-(6.18); the projections above are P_k of (6.19).
       velocity(F().fa[k], lv.x_vel, y);
       U.col(k) += y;
-      if (moving) {
+      if (shares) {
         r.noalias() = -(lv.J_vel * dqN);
         velocity(F().fa[k], r, y);
         U.col(L_ + k) = y;
@@ -421,11 +438,27 @@ bool Controller::termsSuccessive(const VecN& dqN, SnsTerms& t, int upto, const s
       U.col(1 + k) += u;
     }
   }
-  // dq_N + the saturated joints' share of (6.16), level by level.
   t.nested = false;
+  if (printed()) {
+    // (6.16) as printed: q_f through P*_L ... P*_1, the lower levels unscaled beside it; the
+    // top level's column is the only one the SNS scales.
+    t.c = dqN;
+    if (moving)
+      for (int k = L_ - 1; k >= 0; --k) pseudoProject(k, t.c);
+    for (int k = 1; k < L_; ++k) {
+      t.c += U.col(k);
+      t.a[k].setZero(n_);
+    }
+    if (L_ > 0) {
+      t.a[0] = U.col(0);
+      t.c_upto[0] = t.c;
+    }
+    return true;
+  }
+  // dq_N + the saturated joints' share of (6.16), level by level.
   t.c = dqN;
   for (int k = 0; k < L_; ++k) {
-    if (moving) t.c += U.col(L_ + k);
+    if (shares) t.c += U.col(L_ + k);
     t.c_upto[k] = t.c;
     t.a[k] = U.col(k);
   }
@@ -523,7 +556,7 @@ void Controller::teachSuccessive(StepReport& out) const {
     if (lv.task) {
       projectSuccessive(k, w[k]);
       r = s_[k] * lv.x_vel;
-      r.noalias() -= lv.J_vel * dqN_;
+      if (!printed()) r.noalias() -= lv.J_vel * dqN_;  // printed: q_f passes the P*_k instead
       velocity(F().fa[k], r, y);
       w[k] += y;
     }
@@ -543,10 +576,12 @@ void Controller::teachSuccessive(StepReport& out) const {
     for (int j = top; j >= 0; --j) projectSuccessive(j, c);
     out.level[k].contribution = c;
   }
-  // Own nested terms u_k = w_k + P_k u_k+1, and J_k (dq_N + u_k) against s_k x_k.
-  VecN u = VecN::Zero(n_);
+  // Own nested terms u_k = w_k + P_k u_k+1, and J_k (dq_N + u_k) against s_k x_k (printed:
+  // J_k (P*_k ... P*_L q_f + u_k)).
+  VecN u = VecN::Zero(n_), qf = dqN_;
   for (int k = L_ - 1; k >= 0; --k) {
     if (lv_[k].task) projectSuccessive(k, u);
+    if (printed()) pseudoProject(k, qf);
     u += w[k];
     if (k == abs_level_ && k + 1 < L_ && limitBelowAbsolute(k + 1)) {
       MatN P_abs;
@@ -555,7 +590,7 @@ void Controller::teachSuccessive(StepReport& out) const {
       u += v_nr;
     }
     if (lv_[k].task) {
-      const VecN dq_k = dqN_ + u;
+      const VecN dq_k = (printed() ? qf : dqN_) + u;
       out.level[k].task_error = (lv_[k].J_vel * dq_k - s_[k] * lv_[k].x_vel).cwiseAbs().maxCoeff();
     }
   }
@@ -651,10 +686,12 @@ void Controller::report(StepReport& out) const {
   if (abs_level_ >= 0 && abs_level_ + 1 < L_ && limitBelowAbsolute(abs_level_ + 1))
     for (int i = 0; i < n_; ++i)
       shared |= (limit_raised_[i] || raised_now_[i]) && lv_[abs_level_ + 1].v_jl(i) != 0;
+  bool saturating = false;  // printed (6.16): the levels below the top do not compensate q_f
+  for (int i = 0; i < n_; ++i) saturating |= !free_[i];
   for (int k = 0; k < L_; ++k) {
     LevelReport& r = out.level[k];
     r.exact = lv_[k].task && s_[k] > 0 && F().fa[k].vel.rank == r.rows && F().fa[k].vel.exact &&
-              !(shared && k == abs_level_);
+              !(shared && k == abs_level_) && !(printed() && k > 0 && saturating);
   }
 }
 
@@ -742,9 +779,10 @@ void Controller::step(const ControlInput& in, StepReport& out) {
     const SnsResult res = snsStack(*this, out.lower, out.upper, free_, dqN_, terms_, out.dq, &out.sns);
     VecN unclipped = terms_.c;
     for (int k = 0; k < L_; ++k) {
-      s_[k] = res.s_level[k];
+      const bool scaled = k < levels();  // (6.16) as printed scales the top level only
+      s_[k] = scaled ? res.s_level[k] : 1.0;
       unclipped += s_[k] * terms_.a[k];
-      out.level[k].infeasible = res.infeasible[k];
+      out.level[k].infeasible = scaled && res.infeasible[k];
     }
     if ((unclipped - out.dq).cwiseAbs().maxCoeff() > 1e-9 || !res.feasible) out.degraded |= kInfeasible;
     out.sns_iterations = res.iterations;

@@ -211,7 +211,12 @@ class Controller : private SnsStack {
   void armRedundancy(StepReport& out, bool rank) const;
   void coupledRedundancy(StepReport& out) const;
   // SnsStack: the hierarchy's command for a saturation set, dq = c + sum_k s_k a_k.
-  int levels() const override { return L_; }
+  int levels() const override { return printed() ? std::min(L_, 1) : L_; }
+  /// (6.16) read as printed: one scale, on the top level (SnsComposition::Printed).
+  bool printed() const {
+    return scene_.controller.solver == Solver::SNS && scene_.controller.hierarchy == Hierarchy::Successive &&
+           scene_.controller.sns_composition == SnsComposition::Printed;
+  }
   bool hasTask(int k) const override { return lv_[k].task; }
   bool terms(const std::array<bool, kMaxDof>& free, const VecN& dqN, SnsTerms& t, int upto,
              const std::array<int, kMaxLevels>* base) override;
@@ -225,6 +230,7 @@ class Controller : private SnsStack {
   void factorVelocity(const MatTN& J, LevelFactor& f) const;
   void velocity(const LevelFactor& f, const VecT& b, VecN& y) const;
   void projectSuccessive(int k, VecN& u) const;
+  void pseudoProject(int k, VecN& u) const;
   void projectStrict(int cols, VecN& u) const;
   bool limitBelowAbsolute(int k) const;
   void limitCombination(const MatN& P_X, const VecN& v, VecN& out) const;

@@ -54,6 +54,8 @@ constexpr Spelling<Budget> kBudgets[] = {{"instant", Budget::Instant},
                                          {"sticky", Budget::Sticky}};
 constexpr Spelling<LimitForm> kLimitForms[] = {{"rows", LimitForm::Rows},
                                                {"columns", LimitForm::Columns}};
+constexpr Spelling<SnsComposition> kCompositions[] = {{"exact_levels", SnsComposition::ExactLevels},
+                                                     {"printed", SnsComposition::Printed}};
 constexpr Spelling<FaultSpec::Kind> kFaultKinds[] = {{"pljtf", FaultSpec::Kind::PLJTF},
                                                      {"locked", FaultSpec::Kind::Locked}};
 
@@ -574,6 +576,7 @@ ControllerSpec readController(Ctx& c, const json& j) {
   readEnum(c, o, "supervisor_form", s.limit_form, kLimitForms);
   readBool(c, o, "fault_gain_off", s.fault_gain_off);
   readBool(c, o, "fault_column_always", s.fault_column_always);
+  readEnum(c, o, "sns_composition", s.sns_composition, kCompositions);
   o.finish();
   return s;
 }
@@ -1013,7 +1016,8 @@ ojson writeScene(const Scene& s) {
                      {"budget", wordOf(kBudgets, c.budget)},
                      {"supervisor_form", wordOf(kLimitForms, c.limit_form)},
                      {"fault_gain_off", c.fault_gain_off},
-                     {"fault_column_always", c.fault_column_always}};
+                     {"fault_column_always", c.fault_column_always},
+                     {"sns_composition", wordOf(kCompositions, c.sns_composition)}};
   if (!s.faults.empty()) {
     ojson faults = ojson::array();
     for (const FaultSpec& f : s.faults) {

@@ -173,6 +173,16 @@ enum class LimitForm {
   Columns  ///< P_AB B + C, as the text describes ("modify the column"): their columns
 };
 
+/// How the SNS composes a successive stack (6.16), two readings of one equation:
+/// ExactLevels: dq = dq_N + v_1 + P_1 (v_2 + P_2 (...)), v_k = (J_k W)^+ (s_k x_k - J_k dq_N):
+///   every level has its own scale and compensates the saturated joints itself, so each
+///   level it keeps is met exactly (s_k x_k);
+/// Printed: dq = (J_1 W)^+ s x_1 + P*_1 ((J_2 W)^+ x_2 + P*_2 (... + q_H + q_f)),
+///   P*_k = I - (J_k W)^+ J_k (6.18, 6.19): one scale, on the top level; x_2 ... and the
+///   saturated joints' q_f pass through the P*_k as (6.16) writes them. The strict form
+///   ignores it (it is a reading of the successive form).
+enum class SnsComposition { ExactLevels, Printed };
+
 struct ControllerSpec {
   Solver solver = Solver::Pinv;
   double damping = 0.01;         ///< DLS damping k (3.11)
@@ -186,6 +196,7 @@ struct ControllerSpec {
   LimitForm limit_form = LimitForm::Rows;      ///< B, C on rows or columns (5.16)
   bool fault_gain_off = true;    ///< k_q -> 0 once a fault is active (section 6.4)
   bool fault_column_always = false;  ///< zero a faulty joint's column at once (else when hit)
+  SnsComposition sns_composition = SnsComposition::ExactLevels;  ///< reading of (6.16)
   bool operator==(const ControllerSpec&) const = default;
 };
 

@@ -242,6 +242,8 @@ class TestSnsFlacco : public QObject {
     QVERIFY2(worst < 1e-9, qPrintable(QString("q parts from Flacco's SNS by %1 rad").arg(worst)));
   }
 
+  void twoReadingsOf616();
+
   void levelOneScaleIsWhatLevelOneReaches_data() {
     QTest::addColumn<int>("hierarchy");
     QTest::newRow("successive") << int(Hierarchy::Successive);
@@ -290,6 +292,43 @@ class TestSnsFlacco : public QObject {
     QCOMPARE(below, 0);
   }
 };
+
+void TestSnsFlacco::twoReadingsOf616() {
+  // fault_tolerance_fast_q1_80_t5 at t = 3.341 s, where B1 reaches its -0.1 rad/s bound:
+  // (6.16) as printed saturates B1 only, the exact-levels reading B1 and A2. The numbers are
+  // those of an implementation of each reading written outside the project (issue 22).
+  struct Reading {
+    SnsComposition c;
+    std::array<double, 6> dq;
+  };
+  const Reading readings[] = {{SnsComposition::Printed, {0.0110, -0.0812, 0.0198, -0.1, 0.0969, -0.0473}},
+                              {SnsComposition::ExactLevels, {0.0036, -0.1, 0.0509, -0.1, 0.0657, -0.0112}}};
+  for (const Reading& rd : readings) {
+    Scene s = preset("fault_tolerance_fast_q1_80_t5");
+    s.controller.sns_composition = rd.c;
+    Simulation sim(s);
+    const int k_end = static_cast<int>(std::lround(3.341 / s.dt));
+    double top = 0;
+    for (int k = 0; k <= k_end; ++k) {
+      sim.step();
+      const StepReport& r = sim.report();
+      // Both readings keep the relative level exact and every rate within its bound.
+      if (r.levels && r.level[0].exact) top = std::max(top, r.level[0].task_error);
+      for (int i = 0; i < r.n; ++i) QVERIFY(r.dq(i) >= r.lower(i) - 1e-12 && r.dq(i) <= r.upper(i) + 1e-12);
+    }
+    const StepReport& r = sim.report();
+    QVERIFY(std::abs(r.t - 3.341) < 1e-9);
+    qInfo("%s at t = %.3f: dq = [%.4f %.4f %.4f %.4f %.4f %.4f], s = %.4f, saturated %d%d%d %d%d%d, top level error %.1e",
+          rd.c == SnsComposition::Printed ? "printed" : "exact levels", r.t, r.dq(0), r.dq(1), r.dq(2), r.dq(3),
+          r.dq(4), r.dq(5), r.s, r.saturated[0], r.saturated[1], r.saturated[2], r.saturated[3], r.saturated[4],
+          r.saturated[5], top);
+    for (int i = 0; i < 6; ++i)
+      QVERIFY2(std::abs(r.dq(i) - rd.dq[i]) < 5e-5, qPrintable(QString("dq(%1) = %2, expected %3").arg(i).arg(r.dq(i)).arg(rd.dq[i])));
+    QVERIFY(r.saturated[3]);                                              // B1 in both
+    QCOMPARE(bool(r.saturated[1]), rd.c == SnsComposition::ExactLevels);  // A2 only in exact levels
+    QVERIFY(top < 1e-9);
+  }
+}
 
 QTEST_APPLESS_MAIN(TestSnsFlacco)
 #include "test_sns_flacco.moc"
