@@ -33,6 +33,7 @@
 #include "core/kinematics/relative.h"
 #include "core/math/linalg.h"
 #include "core/sim/simulation.h"
+#include "tests/common/flacco_sns.h"
 #include "tests/common/kdl_chain.h"
 #include "tests/common/sns_scenes.h"
 
@@ -50,7 +51,30 @@ struct Stats {
   std::array<double, 4> level_err{};  ///< largest |J_k dq_k - s_k x_k| per level (exact levels)
   double bound = -1;                  ///< largest bound excess (-1: not checked)
   long inexact = 0;                   ///< levels with s > 0 not exact (rank lost), over all calls
+  long below_best = -1;  ///< problems whose s is below the exhaustive best s (-1: not checked)
+  long below_ref = -1;   ///< the same for Flacco's SNS written independently (tests/common)
+  double best_gap = 0;   ///< mean best s - s over the problems below it
+  long s1_below_alone = -1;  ///< stack steps whose s_1 is below level 1's own SNS (-1: not checked)
 };
+
+// s-optimality (issue 22): how often the SNS scale is below the largest s any saturation set
+// reaches (exhaustive, n <= 7), beside Flacco's algorithm on the same problems. Untimed.
+void sOptimality(Stats& st, const std::vector<MatTN>& J, const std::vector<VecT>& x, const std::vector<double>& s,
+                 const VecN& lo, const VecN& hi, double tol) {
+  st.below_best = st.below_ref = 0;
+  double gap = 0;
+  for (size_t k = 0; k < s.size(); ++k) {
+    const Eigen::MatrixXd Jx = J[k];
+    const Eigen::VectorXd xx = x[k], l = lo, h = hi;
+    const double best = dal::testing::bestScale(Jx, xx, l, h, tol);
+    if (s[k] < best - 1e-9) {
+      ++st.below_best;
+      gap += best - s[k];
+    }
+    st.below_ref += dal::testing::flaccoSns(Jx, xx, l, h, tol).s < best - 1e-9;
+  }
+  st.best_gap = st.below_best ? gap / st.below_best : 0;
+}
 std::map<std::string, Stats>& results() {
   static std::map<std::string, Stats> r;
   return r;
@@ -116,11 +140,13 @@ void BM_Sns6x7(benchmark::State& st) {
   int scaled = 0, calls = 0;
   size_t i = 0;
   VecN dq;
+  std::vector<double> s_of(P.size(), -1);
   for (auto _ : st) {
     t.start();
     const SnsResult r = snsVelocity(P[i].J, xs[i], lo, hi, 1e-10, dq);
     t.stop();
     benchmark::DoNotOptimize(dq.data());
+    s_of[i] = r.s;
     task_err = std::max(task_err, (P[i].J * dq - r.s * xs[i]).cwiseAbs().maxCoeff());
     bound_err = std::max(bound_err, (dq.cwiseAbs().array() - 1).maxCoeff());
     scaled += r.s < 1;
@@ -134,6 +160,11 @@ void BM_Sns6x7(benchmark::State& st) {
   results()[key].levels = 1;
   results()[key].level_err[0] = task_err;
   results()[key].bound = std::max(0.0, bound_err);
+  if (n <= 7) {
+    std::vector<MatTN> Js;
+    for (const auto& p : P) Js.push_back(p.J);
+    sOptimality(results()[key], Js, xs, s_of, lo, hi, 1e-10);
+  }
 }
 BENCHMARK(BM_Sns6x7)->Name("1_sns_6x7/xdot")->Args({0, 7})->Iterations(3 * kProblems);
 BENCHMARK(BM_Sns6x7)->Name("1_sns_6x7/xdot*0.2")->Args({1, 7})->Iterations(3 * kProblems);
@@ -198,6 +229,9 @@ void BM_LwrProject(benchmark::State& st) {
   VecN dq(7);
   double err = 0;
   size_t i = 0;
+  std::vector<MatTN> Js(kProblems);
+  std::vector<VecT> xs(kProblems);
+  std::vector<double> s_of(kProblems, -1);
   for (auto _ : st) {
     const VecT x = L.v[i];
     t.start();
@@ -217,9 +251,13 @@ void BM_LwrProject(benchmark::State& st) {
       dls(J, 0.01, 1e-5, Ji);
       dq.noalias() = Ji * x;
     } else {
-      snsVelocity(J, x, L.lower, L.upper, 1e-5, dq);
+      s_of[i] = snsVelocity(J, x, L.lower, L.upper, 1e-5, dq).s;
     }
     t.stop();
+    if (which == kSns) {
+      Js[i] = J;
+      xs[i] = x;
+    }
     benchmark::DoNotOptimize(dq.data());
     if (which == kPinv || which == kNso) err = std::max(err, (J * dq - x).cwiseAbs().maxCoeff());
     if (which == kSns)
@@ -228,6 +266,7 @@ void BM_LwrProject(benchmark::State& st) {
   }
   static const char* keys[] = {"2_lwr4/project_pinv", "2_lwr4/project_pinv_nso", "2_lwr4/project_dls", "2_lwr4/project_sns"};
   finish(st, keys[which], t, std::max(0.0, err), which == kSns ? "bound_excess" : which == kDls ? "unused" : "task_err");
+  if (which == kSns) sOptimality(results()[keys[which]], Js, xs, s_of, L.lower, L.upper, 1e-5);
 }
 BENCHMARK(BM_LwrProject)->Name("2_lwr4/project_pinv")->Arg(kPinv)->Iterations(3 * kProblems);
 BENCHMARK(BM_LwrProject)->Name("2_lwr4/project_pinv_nso")->Arg(kNso)->Iterations(3 * kProblems);
@@ -315,6 +354,8 @@ void runSteps(benchmark::State& st, const std::string& key, const StepCase& c) {
   std::array<double, 4> level_err{};
   size_t i = 0;
   std::array<ChainData, 2> ch;
+  long s1_below = 0;
+  const bool check_s1 = scene.controller.solver == Solver::SNS && rel && scene.dualArm();
   for (auto _ : st) {
     for (int a = 0; a < static_cast<int>(scene.arms.size()); ++a)
       forwardKinematics(scene.arms[a].model, scene.arms[a].base, c.q[i].data() + (a ? scene.arms[0].model.dof() : 0),
@@ -352,6 +393,14 @@ void runSteps(benchmark::State& st, const std::string& key, const StepCase& c) {
       }
       const VecT x = rep.level[0].s * rel->gain * rep.e_R;
       err = std::max(err, (J_R * rep.dq - x).cwiseAbs().maxCoeff());
+      // Lexicographic scales: s_1 is at least what the relative level reaches alone (Flacco's
+      // SNS with the controller's rank test, sigma_min > kSigmaDamp), first pass only.
+      if (check_s1 && calls < kProblems) {
+        const Eigen::MatrixXd JR = J_R;
+        const Eigen::VectorXd l = rep.lower, h = rep.upper, xr = rel->gain * Eigen::VectorXd(rep.e_R);
+        const double alone = dal::testing::flaccoSns(JR, xr, l, h, scene.controller.rank_tolerance, kSigmaDamp).s;
+        s1_below += rep.level[0].s < alone - 1e-9;
+      }
     }
     scaled += rep.s < 1;
     sns_iterations += rep.sns_iterations;
@@ -368,6 +417,7 @@ void runSteps(benchmark::State& st, const std::string& key, const StepCase& c) {
   r.level_err = level_err;
   r.bound = scene.controller.solver == Solver::SNS ? std::max(0.0, bound) : -1;
   r.inexact = inexact;
+  if (check_s1) r.s1_below_alone = s1_below;
 }
 
 const Scene& wheelchair() {
@@ -503,6 +553,19 @@ void summary() {
   }
   std::printf("(err_Lk: largest |J_k dq_k - s_k x_k| over the calls where level k is exact (s_k > 0, full rank);\n"
               " inexact: level-calls with s_k > 0 that lost rank; check: the case's own counter, see its row)\n");
+  std::printf("\ns-optimality over the %d problems (issue 22): below best = problems whose s is below the largest s\n"
+              "any saturation set reaches (exhaustive, n <= 7); Flacco = the same count for Flacco's SNS written\n"
+              "independently (tests/common/flacco_sns.h); s_1 below alone = stack steps whose top scale is below\n"
+              "the relative level's own SNS:\n", kProblems);
+  std::printf("%-40s %12s %12s %10s %16s\n", "case", "below best", "Flacco", "mean gap", "s_1 below alone");
+  for (auto& [k, s] : R) {
+    if (s.below_best < 0 && s.s1_below_alone < 0) continue;
+    std::printf("%-40s", k.c_str());
+    if (s.below_best >= 0) std::printf(" %12ld %12ld %10.3g", s.below_best, s.below_ref, s.best_gap);
+    else std::printf(" %12s %12s %10s", "-", "-", "-");
+    if (s.s1_below_alone >= 0) std::printf(" %16ld\n", s.s1_below_alone);
+    else std::printf(" %16s\n", "-");
+  }
   std::printf("\nproject / KDL (median):\n");
   const char* pairs[][2] = {{"2_lwr4/project_pinv", "2_lwr4/kdl_pinv"},
                             {"2_lwr4/project_pinv_nso", "2_lwr4/kdl_pinv_nso"},
