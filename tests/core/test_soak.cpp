@@ -27,7 +27,9 @@
 // T = 1.5 ln(max(e0, tol) / tol) / K_R + 0.05 s, e0 being the error when it began to hold:
 // the top level closes e' = -K_R e exactly (first order), so from e0 it is below tol after
 // ln(e0/tol)/K_R; the factor 1.5 and the 50 ms cover the Euler step and the moving target.
-// The presets' own expectation is 1e-4 m, so 1e-3 m is 10 times that. Not asserted for a
+// The presets' own expectations bound their fixed runs' grasp error at 3-8 times what those
+// runs measure (1e-8 to 2e-5 m; 1e-4 m for the SNS presets, issue 22); under live edits the
+// soak allows 1e-3 m. Not asserted for a
 // preset with controller.wrench = identity (obstacle_wheelchair_identity_wrench): that
 // preset exists to show the thesis's approximation of psi, whose missing S(P_R) term lets
 // the grasp drift by millimetres by design (its description); the soak measured 2.9 mm
