@@ -6,13 +6,16 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QMap>
 #include <QProcess>
 #include <QRegularExpression>
 #include <QSet>
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "tests/common/run_app.h"
 
@@ -36,6 +39,81 @@ QJsonObject readJson(const QString& path) { return QJsonDocument::fromJson(readA
 QStringList csvLines(const QString& path) {
   QStringList l = QString::fromUtf8(readAll(path)).split('\n', Qt::SkipEmptyParts);
   return l;
+}
+
+// Forward kinematics of a planar arm written out here, from the scene file, so that the
+// test checks the runner against a computation that shares none of its code.
+struct PlanarArm {
+  double x = 0, y = 0, theta = 0;
+  std::vector<double> lengths;
+  // End-effector position and orientation angle for joint positions q.
+  void ee(const std::vector<double>& q, double& px, double& py, double& phi) const {
+    px = x;
+    py = y;
+    phi = theta;
+    for (size_t i = 0; i < lengths.size(); ++i) {
+      phi += q[i];
+      px += lengths[i] * std::cos(phi);
+      py += lengths[i] * std::sin(phi);
+    }
+  }
+};
+
+PlanarArm planarArm(const QJsonObject& a) {
+  PlanarArm p;
+  const QJsonObject b = a["base"].toObject();
+  p.x = b["x"].toDouble();
+  p.y = b["y"].toDouble();
+  p.theta = b["theta"].toDouble();
+  for (const auto& l : a["links"].toArray()) p.lengths.push_back(l.toObject()["length"].toDouble());
+  return p;
+}
+
+// The grasp error of B in A's end-effector frame against the first row's (the relative
+// task's target "initial", 4.9), and |p_Ad(t) - p_Ae| of a line path started at
+// start_time: what the CSV's rel_pos_error, rel_ori_error and path_error columns hold.
+struct Recomputed {
+  std::vector<double> rel_pos, rel_ori, path;
+};
+
+Recomputed recompute(const QJsonObject& scene, const QStringList& lines) {
+  const QJsonArray arms = scene["arms"].toArray();
+  const PlanarArm A = planarArm(arms[0].toObject()), B = planarArm(arms[1].toObject());
+  const QJsonObject path = scene["tasks"].toArray()[1].toObject()["path"].toObject();
+  const QJsonArray from = path["from"].toArray(), to = path["to"].toArray();
+  const double fx = from[0].toDouble(), fy = from[1].toDouble();
+  const double dx = to[0].toDouble() - fx, dy = to[1].toDouble() - fy, L = std::hypot(dx, dy);
+  const double speed = path["speed"].toDouble(), t0 = path["start_time"].toDouble();
+  const QStringList head = lines[0].split(',');
+  std::vector<int> colA, colB;
+  for (size_t j = 0; j < A.lengths.size(); ++j) colA.push_back(int(head.indexOf(QString("q_A%1").arg(j + 1))));
+  for (size_t j = 0; j < B.lengths.size(); ++j) colB.push_back(int(head.indexOf(QString("q_B%1").arg(j + 1))));
+  Recomputed r;
+  double rx0 = 0, ry0 = 0, rphi0 = 0;
+  for (int i = 1; i < lines.size(); ++i) {
+    const QStringList row = lines[i].split(',');
+    std::vector<double> qa, qb;
+    for (int c : colA) qa.push_back(row[c].toDouble());
+    for (int c : colB) qb.push_back(row[c].toDouble());
+    double ax, ay, aphi, bx, by, bphi;
+    A.ee(qa, ax, ay, aphi);
+    B.ee(qb, bx, by, bphi);
+    // B's end-effector in A's: R(-phi_A) (p_B - p_A), phi_B - phi_A.
+    const double c = std::cos(aphi), s = std::sin(aphi);
+    const double rx = c * (bx - ax) + s * (by - ay), ry = -s * (bx - ax) + c * (by - ay);
+    const double rphi = bphi - aphi;
+    if (i == 1) {
+      rx0 = rx;
+      ry0 = ry;
+      rphi0 = rphi;
+    }
+    r.rel_pos.push_back(std::hypot(rx0 - rx, ry0 - ry));
+    r.rel_ori.push_back(std::abs(std::remainder(rphi0 - rphi, 2 * M_PI)));
+    const double t = row[0].toDouble();
+    const double u = t < t0 ? 0.0 : std::min(1.0, speed * (t - t0) / L);
+    r.path.push_back(std::hypot(fx + u * dx - ax, fy + u * dy - ay));
+  }
+  return r;
 }
 
 }  // namespace
@@ -72,21 +150,67 @@ class TestHeadless : public QObject {
     QCOMPARE(s["steps"].toInt(), 600);  // 3 s at 5 ms
     QVERIFY(s["min_obstacle_distance"].isDouble());
     QVERIFY(s["min_obstacle_distance"].toDouble() > 0);
-    QVERIFY(s["max_relative_position_error"].toDouble() < 1e-3);
     QVERIFY(s["min_task_scaling"].toDouble() > 0 && s["min_task_scaling"].toDouble() <= 1);
-    QCOMPARE(s["metrics"].toObject()["max_path_error"].toDouble(), s["max_path_error"].toDouble());
-    const QJsonArray ex = s["expectations"].toArray();
-    QCOMPARE(int(ex.size()), 3);
-    for (const auto& e : ex) {
-      const QJsonObject o = e.toObject();
-      QVERIFY(o["passed"].toBool());
-      QVERIFY(o.contains("metric") && o.contains("value") && o.contains("min") && o.contains("max"));
-      QCOMPARE(o["value"].toDouble(), s["metrics"].toObject()[o["metric"].toString()].toDouble());
-    }
 
     // CSV: a header plus one row per instant, from t = 0 to the end state at t = T.
     const QStringList lines = csvLines(dir.filePath("trajectory.csv"));
     QCOMPARE(int(lines.size()), s["steps"].toInt() + 2);
+
+    // The summary against an independent computation: forward kinematics of the recorded
+    // q (written out in this test from the scene file) gives every row's grasp and path
+    // error, and their largest values are the summary's metrics.
+    const QJsonObject scene = QJsonDocument::fromJson(readAll(kScene)).object();
+    const Recomputed rc = recompute(scene, lines);
+    const QStringList hd = lines[0].split(',');
+    const int cPos = int(hd.indexOf("rel_pos_error")), cOri = int(hd.indexOf("rel_ori_error")),
+              cPath = int(hd.indexOf("path_error")), cDist = int(hd.indexOf("min_distance")),
+              cS = int(hd.indexOf("s"));
+    QVERIFY(cPos > 0 && cOri > 0 && cPath > 0 && cDist > 0 && cS > 0);
+    // Round-off of two FK evaluations of about 1 m each: far below the errors' size.
+    constexpr double kFk = 1e-12;
+    double maxPos = 0, maxOri = 0, maxPath = 0, minDist = INFINITY, minS = INFINITY;
+    for (int i = 1; i < lines.size(); ++i) {
+      const QStringList row = lines[i].split(',');
+      const size_t k = size_t(i - 1);
+      QVERIFY2(std::abs(row[cPos].toDouble() - rc.rel_pos[k]) <= kFk,
+               qPrintable(QString("row %1: rel_pos_error %2, FK gives %3").arg(i).arg(row[cPos]).arg(rc.rel_pos[k])));
+      QVERIFY2(std::abs(row[cOri].toDouble() - rc.rel_ori[k]) <= kFk,
+               qPrintable(QString("row %1: rel_ori_error %2, FK gives %3").arg(i).arg(row[cOri]).arg(rc.rel_ori[k])));
+      QVERIFY2(std::abs(row[cPath].toDouble() - rc.path[k]) <= kFk,
+               qPrintable(QString("row %1: path_error %2, FK gives %3").arg(i).arg(row[cPath]).arg(rc.path[k])));
+      maxPos = std::max(maxPos, rc.rel_pos[k]);
+      maxOri = std::max(maxOri, rc.rel_ori[k]);
+      maxPath = std::max(maxPath, rc.path[k]);
+      if (!row[cDist].isEmpty()) minDist = std::min(minDist, row[cDist].toDouble());
+      minS = std::min(minS, row[cS].toDouble());
+    }
+    // The run is one that exercises these: the grasp drifts and the path lags measurably.
+    QVERIFY2(maxPos > 1e-9 && maxPath > 1e-6, qPrintable(QString("%1 %2").arg(maxPos).arg(maxPath)));
+    QVERIFY(std::abs(s["max_relative_position_error"].toDouble() - maxPos) <= kFk);
+    QVERIFY(std::abs(s["max_relative_orientation_error"].toDouble() - maxOri) <= kFk);
+    QVERIFY(std::abs(s["max_path_error"].toDouble() - maxPath) <= kFk);
+    QCOMPARE(s["min_obstacle_distance"].toDouble(), minDist);
+    QCOMPARE(s["min_task_scaling"].toDouble(), minS);
+    // Each expectation's verdict from the scene file's bounds and the recomputed value.
+    const QJsonObject want = scene["expectations"].toObject();
+    const QMap<QString, double> recomputed = {{"max_relative_position_error", maxPos},
+                                              {"max_path_error", maxPath},
+                                              {"min_obstacle_distance", minDist}};
+    const QJsonArray ex = s["expectations"].toArray();
+    QCOMPARE(int(ex.size()), int(want.size()));
+    for (const auto& e : ex) {
+      const QJsonObject o = e.toObject();
+      const QString metric = o["metric"].toString();
+      QVERIFY2(want.contains(metric) && recomputed.contains(metric), qPrintable(metric));
+      const QJsonObject b = want[metric].toObject();
+      const double v = recomputed[metric];
+      QVERIFY2(std::abs(o["value"].toDouble() - v) <= kFk, qPrintable(metric));
+      QCOMPARE(o["min"].isNull(), !b.contains("min"));
+      QCOMPARE(o["max"].isNull(), !b.contains("max"));
+      const bool inside = (!b.contains("min") || v >= b["min"].toDouble()) && (!b.contains("max") || v <= b["max"].toDouble());
+      QVERIFY2(inside, qPrintable(metric + QString(" = %1 outside the scene's bounds").arg(v)));
+      QCOMPARE(o["passed"].toBool(), inside);
+    }
     QVERIFY(lines[0].startsWith("t,q_A1,"));
     QCOMPARE(lines[1].section(',', 0, 0).toDouble(), 0.0);
     QCOMPARE(lines.last().section(',', 0, 0).toDouble(), 3.0);
