@@ -3,6 +3,7 @@
 // degraded flags (core/control/controller.h) must say what happened.
 #include <QtTest>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -67,6 +68,8 @@ struct RunResult {
   int steps = 0;
   bool finite = true;
   int firstNonFinite = -1;
+  double maxAbsDq = 0;      ///< largest |dq_i| commanded, rad/s
+  double maxRelPos = 0;     ///< largest relative position error, m
 };
 
 // Runs `steps` steps, checking q and dq after each.
@@ -76,6 +79,8 @@ RunResult run(Simulation& sim, int steps) {
     sim.step();
     ++r.steps;
     r.degraded |= sim.report().degraded;
+    r.maxAbsDq = std::max(r.maxAbsDq, sim.report().dq.cwiseAbs().maxCoeff());
+    r.maxRelPos = std::max(r.maxRelPos, sim.report().rel_pos_error);
     if (!sim.q().allFinite() || !sim.report().dq.allFinite()) {
       r.finite = false;
       if (r.firstNonFinite < 0) r.firstNonFinite = k + 1;
@@ -110,30 +115,49 @@ class TestNumerics : public QObject {
 
 // Arm A fully stretched along +x (q = 0: the 3 x 3 planar Jacobian has rank 2), and the
 // path pulls the master further out, so the arm stays at the singularity.
+// "near": bent by 1e-9 rad at the elbow, so that the lost direction keeps a singular value
+// of about 1e-9 instead of an exact zero (q = 0 makes J's x row exactly 0, which no inverse
+// can amplify): there the rank tolerance is what keeps the rates bounded. DLS has no near
+// row: its damped inverse is not truncated, only bounded by 1 / 2k (k = 0.01), and with the
+// path pulling metres out of reach it folds the arm at up to 322 rad/s, which loses the
+// grasp (3.3 m) at this dt; that is the damping's trade-off (3.11), not a numerical fault.
 void TestNumerics::stretchedSingular_data() {
   QTest::addColumn<int>("solver");
   QTest::addColumn<unsigned>("expected");
-  QTest::newRow("pinv") << int(Solver::Pinv) << unsigned(kSingular);
-  QTest::newRow("dls") << int(Solver::DLS) << unsigned(kDamped);
-  QTest::newRow("sns") << int(Solver::SNS) << unsigned(kSingular);
+  QTest::addColumn<double>("bend");
+  QTest::newRow("pinv") << int(Solver::Pinv) << unsigned(kSingular) << 0.0;
+  QTest::newRow("dls") << int(Solver::DLS) << unsigned(kDamped) << 0.0;
+  QTest::newRow("sns") << int(Solver::SNS) << unsigned(kSingular) << 0.0;
+  QTest::newRow("pinv near") << int(Solver::Pinv) << unsigned(kSingular) << 1e-9;
+  QTest::newRow("sns near") << int(Solver::SNS) << unsigned(kSingular) << 1e-9;
 }
 
 void TestNumerics::stretchedSingular() {
   QFETCH(int, solver);
   QFETCH(unsigned, expected);
+  QFETCH(double, bend);
   // A at the origin stretched to (3, 0); B at (5, 0) facing A, bent, holding A's tip.
   // B's end-effector: base (5,0) theta pi, q = [0.5, -1, 0.5] (ends at x ~ 3.3).
-  Scene s = dualScene(arm("A", 0, 0, 0, {0, 0, 0}), arm("B", 5, 0, kPi, {0.5, -1.0, 0.5}),
+  Scene s = dualScene(arm("A", 0, 0, 0, {0, bend, 0}), arm("B", 5, 0, kPi, {0.5, -1.0, 0.5}),
                       static_cast<Solver>(solver));
   s.tasks = {relative(), lineTo(Vec3(3, 0, 0), Vec3(6, 0, 0), 0.5)};
   Simulation sim(s);
   const RunResult r = run(sim, 400);
-  qInfo("stretched (%s): flags %s", QTest::currentDataTag(), qPrintable(flags(r.degraded)));
+  const Vec3 ee = sim.controller().chain(0).ee.translation();
+  qInfo("stretched (%s): flags %s, ee (%.17g, %.17g), max |dq| %.3g rad/s, max rel_pos_error %.3g m",
+        QTest::currentDataTag(), qPrintable(flags(r.degraded)), ee.x(), ee.y(), r.maxAbsDq, r.maxRelPos);
   QVERIFY2(r.finite, qPrintable(QString("non-finite at step %1").arg(r.firstNonFinite)));
   QVERIFY2(r.degraded & expected, qPrintable("flags " + flags(r.degraded)));
   QVERIFY(!(r.degraded & kNonFinite));
-  // The master cannot leave its 3 m reach (the integrator stays on the workspace).
-  QVERIFY(sim.controller().chain(0).ee.translation().norm() <= 3.0 + 1e-6);
+  // The path pulls along the lost direction (x), which no joint velocity can give: the
+  // solver must command (almost) nothing rather than amplify the vanished singular value,
+  // so the arm stays stretched at (3, 0) and the grasp holds. Measured: dq = 0 and
+  // ee = (3, 0) exactly at q = 0; near it, |dq| <= 4.3e-10 rad/s and ee within 2.3e-10 m.
+  // An inverse that keeps the 1e-9 singular value (no rank truncation, no damping) gives
+  // 5e8 rad/s and loses the grasp by metres.
+  QVERIFY2(r.maxAbsDq <= 2e-9, qPrintable(QString("max |dq| %1 rad/s").arg(r.maxAbsDq)));
+  QVERIFY2((ee - Vec3(3, 0, 0)).norm() <= 1e-9, qPrintable(QString("ee (%1, %2)").arg(ee.x()).arg(ee.y())));
+  QVERIFY2(r.maxRelPos <= 1e-9, qPrintable(QString("rel_pos_error %1 m").arg(r.maxRelPos)));
 }
 
 // Both bases at the same point and the same initial configuration: the end-effectors
@@ -173,12 +197,36 @@ void TestNumerics::obstacleInsideLink() {
   // The master starts stretched at (3, 0); B starts where its own q0 puts it: the
   // relative task holds whatever that grasp is.
   Simulation sim(s);
-  const RunResult r = run(sim, 400);
-  qInfo("obstacle inside link: flags %s, closest distance at end %.3g m", qPrintable(flags(r.degraded)),
-        sim.report().closest.distance);
+  sim.step();
+  const StepReport first = sim.report();
+  qInfo("first step: closest valid %d arm %d link %d distance %.6g normal (%g %g %g) k_a %.6g dq %g %g %g",
+        first.closest.valid, first.closest.arm, first.closest.link, first.closest.distance, first.closest.normal.x(),
+        first.closest.normal.y(), first.closest.normal.z(), first.k_a, first.dq(0), first.dq(1), first.dq(2));
+  const RunResult r = run(sim, 399);
+  qInfo("obstacle inside link: flags %s, closest distance at end %.6g m (arm %d link %d), k_a %.3g, "
+        "max rel_pos_error %.3g, path error %.3g, max |dq| %.3g",
+        qPrintable(flags(r.degraded)), sim.report().closest.distance, sim.report().closest.arm,
+        sim.report().closest.link, sim.report().k_a, r.maxRelPos, sim.report().path_error, r.maxAbsDq);
   QVERIFY2(r.finite, qPrintable(QString("non-finite at step %1").arg(r.firstNonFinite)));
   QVERIFY(!(r.degraded & kNonFinite));
-  QVERIFY(std::isfinite(sim.report().k_a));
+  // The case is reached: at the start the obstacle is inside link 2 (distance -0.04 m:
+  // radius 0.02 m plus half the link width), the direction is still a unit vector and the
+  // task is on (k_a > 0, 5.6).
+  QVERIFY(first.closest.valid);
+  QCOMPARE(first.closest.arm, 0);
+  QCOMPARE(first.closest.link, 1);
+  QVERIFY2(first.closest.distance <= 0, qPrintable(QString::number(first.closest.distance)));
+  QVERIFY(std::abs(first.closest.normal.norm() - 1) <= 1e-12);
+  QVERIFY(std::isfinite(first.k_a) && first.k_a > 0);
+  // And it is left: the obstacle task pushes the link out past its threshold (measured
+  // 0.326 m at the end, k_a back to 0) while the grasp holds (largest relative position
+  // error 2.7e-4 m) and no joint rate runs away (largest |dq| 1.02 rad/s). A direction
+  // that points the wrong way inside the link pulls the link onto the obstacle instead.
+  QVERIFY2(sim.report().closest.distance >= ob.threshold,
+           qPrintable(QString("distance at the end %1 m").arg(sim.report().closest.distance)));
+  QCOMPARE(sim.report().k_a, 0.0);
+  QVERIFY2(r.maxRelPos <= 1e-3, qPrintable(QString("rel_pos_error %1 m").arg(r.maxRelPos)));
+  QVERIFY2(r.maxAbsDq <= 5, qPrintable(QString("max |dq| %1 rad/s").arg(r.maxAbsDq)));
 }
 
 // Every joint of arm A locked at t = 0 (velocity bound 0). A locked joint cannot move, so
