@@ -1,6 +1,10 @@
 // A control step makes no heap allocation (design note 9). Every allocation of the
-// process is counted by interposing glibc's malloc family: Eigen allocates with
-// std::malloc, operator new ends in malloc too, so one counter sees both. While the
+// process is counted: in a plain build by interposing glibc's malloc family (Eigen
+// allocates with std::malloc, operator new ends in malloc too, so one counter sees both);
+// under AddressSanitizer, which owns malloc and operator new, by the sanitizer's own
+// allocation hook (__sanitizer_install_malloc_and_free_hooks), which every allocation of
+// its allocator runs, new included. Either way initTestCase first checks that the counter
+// sees a malloc and a new, so a zero below is a count, never an unarmed counter. While the
 // counter is armed each allocation prints a backtrace (symbolise with addr2line), which
 // names the line that allocated.
 #include <QtTest>
@@ -22,9 +26,10 @@
 #endif
 #endif
 #if defined(__SANITIZE_ADDRESS__) || defined(DAL_ASAN)
-#define DAL_COUNT_MALLOC 0  // ASan owns malloc; the test then only runs the steps
+#define DAL_INTERPOSE_MALLOC 0  // ASan owns malloc: count through its allocation hook instead
+#include <sanitizer/allocator_interface.h>
 #else
-#define DAL_COUNT_MALLOC 1
+#define DAL_INTERPOSE_MALLOC 1
 #endif
 
 namespace {
@@ -46,9 +51,14 @@ void noteAllocation() {
   }
   g_in_hook = false;
 }
+#if !DAL_INTERPOSE_MALLOC
+// Called by the sanitizer's allocator for every allocation (malloc family and new alike).
+void sanitizerMallocHook(const volatile void*, size_t) { noteAllocation(); }
+void sanitizerFreeHook(const volatile void*) {}
+#endif
 }  // namespace
 
-#if DAL_COUNT_MALLOC
+#if DAL_INTERPOSE_MALLOC
 extern "C" {
 void* __libc_malloc(size_t);
 void* __libc_calloc(size_t, size_t);
@@ -134,7 +144,10 @@ class TestNoAlloc : public QObject {
   void initTestCase() {
     void* f[2];
     backtrace(f, 2);  // first call loads libgcc (allocates); do it before arming
-#if DAL_COUNT_MALLOC
+#if !DAL_INTERPOSE_MALLOC
+    QVERIFY2(__sanitizer_install_malloc_and_free_hooks(sanitizerMallocHook, sanitizerFreeHook) > 0,
+             "the sanitizer refused the allocation hook: nothing would be counted");
+#endif
     // The counter must see allocations at all, or a zero below would prove nothing.
     g_trace = false;
     g_armed = true;
@@ -147,9 +160,6 @@ class TestNoAlloc : public QObject {
     g_trace = true;
     QCOMPARE(g_allocs.load() - before, 2L);
     g_allocs = 0;
-#else
-    QSKIP("AddressSanitizer build: malloc cannot be interposed");
-#endif
   }
 
   void planarPinvWithObstacle() {
