@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace dal {
 
@@ -222,7 +223,11 @@ int taskRank(const MatTN& J, double tol) {
   return r;
 }
 
-void LevelInverse::compute(const MatTN& J, bool use_dls, double k, double tol) {
+double relativeRankTolerance(int m, int n, double sigma_max) {
+  return std::max(m, n) * std::numeric_limits<double>::epsilon() * sigma_max;
+}
+
+void LevelInverse::compute(const MatTN& J, bool use_dls, double k, double tol, const PinvOptions& opt) {
   const int m = static_cast<int>(J.rows()), n = static_cast<int>(J.cols());
   exact = damped = false;
   if (use_dls) {
@@ -237,25 +242,30 @@ void LevelInverse::compute(const MatTN& J, bool use_dls, double k, double tol) {
     basis.resize(n, 0);
     return;
   }
+  if (opt.reading == PinvReading::MoorePenrose) {
+    moorePenrose(J);
+    return;
+  }
+  const double sd = opt.sigma_damp, lm = opt.lambda_max;  // the filter (PinvOptions)
   if (qr.factor(J) && qr.certifies(tol)) {
     rank = m;
     basis = qr.Q;
     // |J^+|_F = |R^-1|_F >= 1 / sigma_min: the cheap test that rules damping out.
-    double smin = kSigmaDamp;
-    if (qr.rinv_fro2 * kSigmaDamp * kSigmaDamp > 1.0) {
+    double smin = sd;
+    if (qr.rinv_fro2 * sd * sd > 1.0) {
       // |R^-1|_2 <= sqrt(|R^-1|_1 |R^-1|_inf): a second cheap test before the SVD of R.
       MatTT Ri = MatTT::Identity(m, m);
       qr.R.triangularView<Eigen::Upper>().solveInPlace(Ri);
       const double n1 = Ri.cwiseAbs().colwise().sum().maxCoeff(), ninf = Ri.cwiseAbs().rowwise().sum().maxCoeff();
-      if (n1 * ninf * kSigmaDamp * kSigmaDamp > 1.0)
+      if (n1 * ninf * sd * sd > 1.0)
         smin = Eigen::JacobiSVD<MatTT>(qr.R).singularValues()(m - 1);  // sigma(J) = sigma(R)
     }
-    if (smin >= kSigmaDamp) {
+    if (smin >= sd) {
       exact = true;
       return;
     }
     // J = R^T Q^T: J^T (J J^T + lambda^2 I)^-1 = Q R (R^T R + lambda^2 I)^-1.
-    const double q = smin / kSigmaDamp, lambda2 = kLambdaMax * kLambdaMax * (1.0 - q * q);
+    const double q = smin / sd, lambda2 = lm * lm * (1.0 - q * q);
     MatTT G(m, m);
     G.noalias() = qr.R.transpose() * qr.R;
     G.diagonal().array() += lambda2;
@@ -271,8 +281,8 @@ void LevelInverse::compute(const MatTN& J, bool use_dls, double k, double tol) {
   if (tall.factor(J, tol)) {
     rank = tall.c;
     tall.basis(n, basis);
-    const bool undamped = tall.qr.rinv_fro2 * kSigmaDamp * kSigmaDamp <= 1.0;
-    tall.inverse(n, undamped ? 0.0 : kLambdaMax * kLambdaMax, J_inv);
+    const bool undamped = tall.qr.rinv_fro2 * sd * sd <= 1.0;
+    tall.inverse(n, undamped ? 0.0 : lm * lm, J_inv);
     damped = !undamped;
     return;
   }
@@ -290,14 +300,43 @@ void LevelInverse::compute(const MatTN& J, bool use_dls, double k, double tol) {
   for (int i = 0; i < rank; ++i) fro2 += 1.0 / (S(i) * S(i));
   // Fewer nonzero columns than min(m, n): the dropped singular values are zero.
   const double smin = svd.k < std::min(m, n) ? 0.0 : S(svd.k - 1);
-  if (rank == 0 || fro2 * kSigmaDamp * kSigmaDamp <= 1.0 || smin >= kSigmaDamp) {
+  if (rank == 0 || fro2 * sd * sd <= 1.0 || smin >= sd) {
     for (int i = 0; i < rank; ++i) J_inv.noalias() += (svd.V.col(i) / S(i)) * svd.U.col(i).transpose();
     return;
   }
-  const double q = smin / kSigmaDamp, lambda2 = kLambdaMax * kLambdaMax * (1.0 - q * q);
+  const double q = smin / sd, lambda2 = lm * lm * (1.0 - q * q);
   for (int i = 0; i < svd.k; ++i)
     J_inv.noalias() += (svd.V.col(i) * (S(i) / (S(i) * S(i) + lambda2))) * svd.U.col(i).transpose();
   damped = true;
+}
+
+// The plain Moore-Penrose J^+ (3.10) at the relative tolerance max(m, n) eps sigma_max.
+// |J|_F >= sigma_max, so a QR certificate at the tolerance of |J|_F certifies it at the
+// tolerance of sigma_max too; otherwise the SVD gives sigma_max and the truncated J^+.
+void LevelInverse::moorePenrose(const MatTN& J) {
+  const int m = static_cast<int>(J.rows()), n = static_cast<int>(J.cols());
+  const double tol_upper = relativeRankTolerance(m, n, J.norm());
+  if (qr.factor(J) && qr.certifies(tol_upper)) {
+    rank = m;
+    basis = qr.Q;
+    exact = true;
+    return;
+  }
+  TallQR tall;
+  if (tall.factor(J, tol_upper)) {
+    rank = tall.c;
+    tall.basis(n, basis);
+    tall.inverse(n, 0.0, J_inv);
+    return;
+  }
+  CompactSvd svd;
+  svd.compute(J, true);
+  const double tol = relativeRankTolerance(m, n, svd.k > 0 ? svd.S(0) : 0.0);
+  rank = 0;
+  while (rank < svd.k && svd.S(rank) > tol) ++rank;
+  basis = svd.V.leftCols(rank);
+  J_inv.setZero(n, m);
+  for (int i = 0; i < rank; ++i) J_inv.noalias() += (svd.V.col(i) / svd.S(i)) * svd.U.col(i).transpose();
 }
 
 void LevelInverse::solve(const VecT& b, VecN& y) const {

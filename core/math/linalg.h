@@ -46,26 +46,48 @@ int rowSpaceBasis(const MatTN& J, double tol, MatNT& B);
 /// (almost always in the control loop), else the SVD.
 int taskRank(const MatTN& J, double tol);
 
-/// Singularity-robust generalised inverse of one task level, as the controller uses it
-/// (3.10, 3.11), with the orthonormal basis of J's row space that its projector needs, all
-/// from one factorisation. With `dls` the damped least-squares inverse with damping k.
-/// Otherwise the pseudo-inverse, damped only below sigma_min = kSigmaDamp with
-/// lambda^2 = (1 - (sigma_min / kSigmaDamp)^2) kLambdaMax^2, so |J^#| stays below
-/// 1 / (2 kLambdaMax) instead of growing as 1 / sigma_min. The thin QR serves whenever it
-/// certifies full row rank (sigma_min from the m x m R when the cheap |R^-1|_F test cannot
-/// rule damping out); one SVD serves the rest.
-constexpr double kSigmaDamp = 0.04;  // m (or rad) per rad
-constexpr double kLambdaMax = 0.05;
+/// Which reading of "the pseudo-inverse" a task level uses when the solver is not DLS.
+/// Filtered (the default): J^+ (3.10) damped below sigma_min = sigma_damp,
+///   J^# = J^T (J J^T + lambda^2 I)^-1,  lambda^2 = (1 - (sigma_min / sigma_damp)^2) lambda_max^2,
+/// with singular values <= the absolute tolerance `tol` treated as zero. |J^#| then stays at
+/// most 1 / sigma_damp instead of growing as 1 / sigma_min (when lambda_max >= sigma_damp, as
+/// by default: sigma_i^2 + lambda^2 >= sigma_damp^2 >= sigma_i sigma_damp below the threshold).
+/// MoorePenrose: the plain J^+ of (3.10) with the relative rank tolerance numerical libraries
+/// use (numpy's matrix_rank, Eigen's CompleteOrthogonalDecomposition): singular values
+/// <= max(m, n) eps sigma_max are zero, nothing is damped, and |J^+| = 1 / sigma_min grows
+/// without bound near a singularity.
+enum class PinvReading { Filtered, MoorePenrose };
+constexpr double kSigmaDamp = 0.04;  // m (or rad) per rad: default filter threshold
+constexpr double kLambdaMax = 0.05;  // default maximum damping
+struct PinvOptions {
+  PinvReading reading = PinvReading::Filtered;
+  double sigma_damp = kSigmaDamp;  ///< Filtered: damping acts below this sigma_min
+  double lambda_max = kLambdaMax;  ///< Filtered: the damping reached at sigma_min = 0
+};
+
+/// The relative rank tolerance of PinvReading::MoorePenrose for an m x n matrix whose
+/// largest singular value is sigma_max: max(m, n) eps sigma_max.
+double relativeRankTolerance(int m, int n, double sigma_max);
+
+/// Generalised inverse of one task level, as the controller uses it (3.10, 3.11), with the
+/// orthonormal basis of J's row space that its projector needs, all from one
+/// factorisation. With `dls` the damped least-squares inverse with damping k, ranks at
+/// `tol`. Otherwise the pseudo-inverse in the reading `opt` names (PinvOptions). The thin
+/// QR serves whenever it certifies full row rank (sigma_min from the m x m R when the cheap
+/// |R^-1|_F test cannot rule damping out); one SVD serves the rest.
 struct LevelInverse {
   ThinQR qr;
   bool exact = false;   ///< J^+ = Q R^-T, undamped: the level is met to round-off
   bool damped = false;  ///< damping acted (always with dls)
-  int rank = 0;         ///< rank(J) at tol
+  int rank = 0;         ///< rank(J) at tol (Moore-Penrose: at the relative tolerance)
   MatNT J_inv;          ///< the inverse when !exact
   MatNT basis;          ///< orthonormal basis of J's row space at tol (n x rank)
-  void compute(const MatTN& J, bool dls, double k, double tol);
+  void compute(const MatTN& J, bool dls, double k, double tol, const PinvOptions& opt = {});
   /// y = J^# b.
   void solve(const VecT& b, VecN& y) const;
+
+ private:
+  void moorePenrose(const MatTN& J);
 };
 
 /// Moore-Penrose pseudo-inverse J^+ (3.10) via SVD; singular values <= tol are treated as

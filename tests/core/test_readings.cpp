@@ -1,0 +1,216 @@
+// Two readings the tool used to make silently, now named options (issue 22). The
+// pseudo-inverse (3.10): filtered (damped below a threshold) or plain Moore-Penrose.
+#include <QtTest>
+
+#include <Eigen/QR>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "core/math/linalg.h"
+
+using namespace dal;
+
+namespace {
+using MatX = Eigen::MatrixXd;
+
+// J = U diag(S) V^T, m x n with the given singular values (descending, m of them), random
+// orthogonal U, V; columns listed in `zero` are then set to zero (saturated joints).
+MatTN withSpectrum(std::mt19937& rng, int m, int n, const std::vector<double>& S,
+                   const std::vector<int>& zero = {}) {
+  std::normal_distribution<double> g;
+  MatX A = MatX::NullaryExpr(m, m, [&] { return g(rng); });
+  MatX B = MatX::NullaryExpr(n, n, [&] { return g(rng); });
+  const MatX U = Eigen::HouseholderQR<MatX>(A).householderQ();
+  const MatX V = Eigen::HouseholderQR<MatX>(B).householderQ();
+  MatX D = MatX::Zero(m, n);
+  for (int i = 0; i < m; ++i) D(i, i) = S[i];
+  MatTN J = U * D * V.transpose();
+  for (int c : zero) J.col(c).setZero();
+  return J;
+}
+
+// The inverse a LevelInverse applies, column by column through solve().
+MatX inverseOf(const LevelInverse& li, int m, int n) {
+  MatX X(n, m);
+  VecN y;
+  for (int i = 0; i < m; ++i) {
+    VecT e = VecT::Zero(m);
+    e(i) = 1;
+    li.solve(e, y);
+    X.col(i) = y.head(n);
+  }
+  return X;
+}
+
+double sigmaMin(const MatTN& J) {
+  Eigen::JacobiSVD<MatX> svd{MatX(J)};
+  return svd.singularValues()(svd.singularValues().size() - 1);
+}
+
+}  // namespace
+
+class TestReadings : public QObject {
+  Q_OBJECT
+ private slots:
+  // ---- pseudo_inverse = moore_penrose is the library pseudo-inverse
+  void moorePenroseEqualsReference_data() {
+    QTest::addColumn<int>("m");
+    QTest::addColumn<int>("n");
+    QTest::addColumn<double>("smin");  // smallest singular value (0: rank deficient)
+    QTest::addColumn<int>("zeros");    // zero columns (saturated joints)
+    QTest::newRow("3x4 well conditioned") << 3 << 4 << 0.5 << 0;
+    QTest::newRow("3x4 sigma_min 1e-3") << 3 << 4 << 1e-3 << 0;
+    QTest::newRow("6x7 sigma_min 1e-6") << 6 << 7 << 1e-6 << 0;
+    QTest::newRow("6x7 sigma_min 1e-9") << 6 << 7 << 1e-9 << 0;
+    QTest::newRow("6x14 sigma_min 0.039") << 6 << 14 << 0.039 << 0;
+    QTest::newRow("3x6 rank 2") << 3 << 6 << 0.0 << 0;
+    QTest::newRow("6x7 rank 5, 2 saturated") << 6 << 7 << 0.0 << 2;
+    QTest::newRow("3x6 sigma_min 1e-4, 3 saturated") << 3 << 6 << 1e-4 << 3;
+    QTest::newRow("4x6, 3 saturated: tall") << 4 << 6 << 0.3 << 3;
+  }
+  void moorePenroseEqualsReference() {
+    QFETCH(int, m);
+    QFETCH(int, n);
+    QFETCH(double, smin);
+    QFETCH(int, zeros);
+    std::mt19937 rng(20240 + m * 31 + n);
+    PinvOptions mp;
+    mp.reading = PinvReading::MoorePenrose;
+    for (int trial = 0; trial < 50; ++trial) {
+      std::vector<double> S(m);
+      for (int i = 0; i < m; ++i) S[i] = std::pow(10.0, -0.3 * i) * (1 + 0.1 * trial);  // 1 .. 0.03
+      S[m - 1] = smin;
+      std::vector<int> zero;
+      for (int z = 0; z < zeros; ++z) zero.push_back((trial + 2 * z) % n);
+      const MatTN J = withSpectrum(rng, m, n, S, zero);
+      LevelInverse li;
+      li.compute(J, false, 0.0, 1e-6, mp);
+      const MatX X = inverseOf(li, m, n);
+      // Independent references: Eigen's complete orthogonal decomposition (its default
+      // threshold is the same relative one) and the SVD's truncated inverse.
+      const Eigen::CompleteOrthogonalDecomposition<MatX> cod{MatX(J)};
+      const MatX ref = cod.pseudoInverse();
+      Eigen::JacobiSVD<MatX> svd(MatX(J), Eigen::ComputeThinU | Eigen::ComputeThinV);
+      const auto& sv = svd.singularValues();
+      const double tol = relativeRankTolerance(m, n, sv(0));
+      int rank = 0;
+      MatX ref_svd = MatX::Zero(n, m);
+      for (int i = 0; i < sv.size(); ++i)
+        if (sv(i) > tol) {
+          ref_svd += svd.matrixV().col(i) * (1.0 / sv(i)) * svd.matrixU().col(i).transpose();
+          ++rank;
+        }
+      QCOMPARE(li.rank, rank);
+      QCOMPARE(static_cast<int>(cod.rank()), rank);
+      QVERIFY(!li.damped);
+      // Forward error of a pseudo-inverse: about eps kappa |J^+|.
+      const double kappa = sv(0) / sv(rank - 1);
+      const double err = (X - ref).norm() / ref.norm(), err_svd = (X - ref_svd).norm() / ref_svd.norm();
+      QVERIFY2(err < 1e-13 * kappa + 1e-14 && err_svd < 1e-13 * kappa + 1e-14,
+               qPrintable(QString("trial %1: |X - COD^+| / |COD^+| = %2, vs SVD %3, kappa %4")
+                              .arg(trial).arg(err).arg(err_svd).arg(kappa)));
+      // And its basis spans J's row space: P = I - B B^T annihilates J^T.
+      QCOMPARE(static_cast<int>(li.basis.cols()), rank);
+      const MatX P = MatX::Identity(n, n) - li.basis * li.basis.transpose();
+      QVERIFY((MatX(J) * P).norm() < 1e-12 * MatX(J).norm());
+    }
+  }
+
+  // Near a singularity the plain J^+ grows as 1 / sigma_min; the filtered one does not.
+  void moorePenroseIsUnboundedFilteredIsNot() {
+    std::mt19937 rng(7);
+    PinvOptions mp;
+    mp.reading = PinvReading::MoorePenrose;
+    for (double smin : {1e-2, 1e-4, 1e-6}) {
+      const MatTN J = withSpectrum(rng, 3, 4, {1.0, 0.5, smin});
+      LevelInverse a, b;
+      a.compute(J, false, 0.0, 1e-9, mp);
+      b.compute(J, false, 0.0, 1e-9, PinvOptions{});
+      const double na = Eigen::JacobiSVD<MatX>(inverseOf(a, 3, 4)).singularValues()(0);
+      const double nb = Eigen::JacobiSVD<MatX>(inverseOf(b, 3, 4)).singularValues()(0);
+      QVERIFY2(std::abs(na * smin - 1) < 1e-8, qPrintable(QString("|J^+| = %1 at sigma_min %2").arg(na).arg(smin)));
+      QVERIFY2(nb <= 1 / kSigmaDamp + 1e-9, qPrintable(QString("|J^#| = %1 at sigma_min %2").arg(nb).arg(smin)));
+    }
+  }
+
+  // ---- pseudo_inverse = filtered is damped exactly below its threshold
+  void filteredIsDampedExactlyBelowThreshold_data() {
+    QTest::addColumn<double>("sigma0");
+    QTest::addColumn<double>("lambda");
+    QTest::newRow("defaults 0.04, 0.05") << kSigmaDamp << kLambdaMax;
+    QTest::newRow("0.1, 0.2") << 0.1 << 0.2;
+    QTest::newRow("0.01, 0.03") << 0.01 << 0.03;
+  }
+  void filteredIsDampedExactlyBelowThreshold() {
+    QFETCH(double, sigma0);
+    QFETCH(double, lambda);
+    PinvOptions f;
+    f.sigma_damp = sigma0;
+    f.lambda_max = lambda;
+    std::mt19937 rng(11);
+    for (int m : {2, 3, 6}) {
+      const int n = m + 2;
+      for (double ratio : {1e-6, 0.2, 0.9, 0.999, 0.99999, 1.00001, 1.001, 1.5, 10.0}) {
+        std::vector<double> S(m);
+        for (int i = 0; i < m; ++i) S[i] = 2.0 - 0.1 * i;
+        S[m - 1] = ratio * sigma0;
+        const MatTN J = withSpectrum(rng, m, n, S);
+        const double smin = sigmaMin(J);
+        LevelInverse li;
+        li.compute(J, false, 0.0, 1e-12, f);
+        const MatX X = inverseOf(li, m, n);
+        const MatX Jx = J;
+        MatX ref;
+        const bool below = smin < sigma0;
+        if (below) {  // J^T (J J^T + lambda^2 I)^-1, lambda^2 = (1 - (sigma_min / sigma_0)^2) lambda_max^2
+          const double q = smin / sigma0, l2 = lambda * lambda * (1 - q * q);
+          ref = Jx.transpose() * (Jx * Jx.transpose() + l2 * MatX::Identity(m, m)).inverse();
+        } else {
+          ref = Jx.completeOrthogonalDecomposition().pseudoInverse();
+        }
+        const QString what = QString("m %1, sigma_min / sigma_0 = %2").arg(m).arg(smin / sigma0, 0, 'g', 8);
+        QVERIFY2(li.damped == below && li.exact == !below, qPrintable(what));
+        const double err = (X - ref).norm() / ref.norm();
+        QVERIFY2(err < 1e-9, qPrintable(what + QString(": relative error %1").arg(err)));
+        // lambda_max >= sigma_0 here: |J^#| <= 1 / sigma_0 however small sigma_min gets.
+        const double nrm = Eigen::JacobiSVD<MatX>(X).singularValues()(0);
+        QVERIFY2(nrm <= 1 / sigma0 * (1 + 1e-9), qPrintable(what + QString(": |J^#| = %1").arg(nrm)));
+      }
+    }
+  }
+
+  // A singular value at or below rank_tolerance is dropped, not damped, when the kept ones
+  // leave |J^+|_F <= 1 / sigma_0: the filtered inverse is then the truncated J^+.
+  void filteredTruncatesBelowRankTolerance() {
+    std::mt19937 rng(5);
+    const MatTN J = withSpectrum(rng, 3, 5, {1.5, 0.9, 1e-14});
+    LevelInverse li;
+    li.compute(J, false, 0.0, 1e-6, PinvOptions{});
+    QCOMPARE(li.rank, 2);
+    QVERIFY(!li.damped);
+    Eigen::JacobiSVD<MatX> svd(MatX(J), Eigen::ComputeThinU | Eigen::ComputeThinV);
+    MatX ref = MatX::Zero(5, 3);
+    for (int i = 0; i < 2; ++i)
+      ref += svd.matrixV().col(i) * (1.0 / svd.singularValues()(i)) * svd.matrixU().col(i).transpose();
+    QVERIFY((inverseOf(li, 3, 5) - ref).norm() < 1e-13 * ref.norm());
+  }
+
+  // The filter and the plain pseudo-inverse coincide above the threshold (same factors).
+  void readingsAgreeAboveThreshold() {
+    std::mt19937 rng(3);
+    PinvOptions mp;
+    mp.reading = PinvReading::MoorePenrose;
+    for (int trial = 0; trial < 20; ++trial) {
+      const MatTN J = withSpectrum(rng, 3, 5, {1.5, 0.7, 0.05 + 0.01 * trial});
+      LevelInverse a, b;
+      a.compute(J, false, 0.0, 1e-6, mp);
+      b.compute(J, false, 0.0, 1e-6, PinvOptions{});
+      QVERIFY(a.exact && b.exact);
+      QCOMPARE(inverseOf(a, 3, 5), inverseOf(b, 3, 5));  // bit for bit: both Q R^-T
+    }
+  }
+};
+
+QTEST_GUILESS_MAIN(TestReadings)
+#include "test_readings.moc"
