@@ -12,6 +12,8 @@ namespace dal {
 
 namespace {
 unsigned bit(TaskType t) { return 1u << static_cast<unsigned>(t); }
+// The scene's default filter is the one linalg documents (kSigmaDamp, kLambdaMax).
+static_assert(ControllerSpec{}.filter_threshold == kSigmaDamp && ControllerSpec{}.filter_damping == kLambdaMax);
 }  // namespace
 
 // (5.16)-(5.17): the matrix the joint-limit velocities pass through below the absolute
@@ -265,10 +267,16 @@ void Controller::coupledRedundancy(StepReport& out) const {
 }
 
 // ------------------------------------------------------------------ the hierarchy
-// The level's generalised inverse and row basis, from one factorisation (LevelInverse).
+// The level's generalised inverse and row basis, from one factorisation (LevelInverse), in
+// the scene's reading of the pseudo-inverse (3.10): filtered below filter_threshold, or
+// plain Moore-Penrose at the relative tolerance.
 void Controller::factorVelocity(const MatTN& J, LevelFactor& f) const {
   const auto& c = scene_.controller;
-  f.vel.compute(J, c.solver == Solver::DLS, c.damping, c.rank_tolerance);
+  PinvOptions opt;
+  opt.reading = c.pseudo_inverse == PseudoInverse::MoorePenrose ? PinvReading::MoorePenrose : PinvReading::Filtered;
+  opt.sigma_damp = c.filter_threshold;
+  opt.lambda_max = c.filter_damping;
+  f.vel.compute(J, c.solver == Solver::DLS, c.damping, c.rank_tolerance, opt);
 }
 
 void Controller::velocity(const LevelFactor& f, const VecT& b, VecN& y) const { f.vel.solve(b, y); }

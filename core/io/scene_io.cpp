@@ -54,6 +54,8 @@ constexpr Spelling<Budget> kBudgets[] = {{"instant", Budget::Instant},
                                          {"sticky", Budget::Sticky}};
 constexpr Spelling<LimitForm> kLimitForms[] = {{"rows", LimitForm::Rows},
                                                {"columns", LimitForm::Columns}};
+constexpr Spelling<PseudoInverse> kPseudoInverses[] = {{"filtered", PseudoInverse::Filtered},
+                                                      {"moore_penrose", PseudoInverse::MoorePenrose}};
 constexpr Spelling<FaultSpec::Kind> kFaultKinds[] = {{"pljtf", FaultSpec::Kind::PLJTF},
                                                      {"locked", FaultSpec::Kind::Locked}};
 
@@ -565,6 +567,9 @@ ControllerSpec readController(Ctx& c, const json& j) {
   readEnum(c, o, "solver", s.solver, kSolvers);
   readDouble(c, o, "damping", s.damping);
   readDouble(c, o, "rank_tolerance", s.rank_tolerance);
+  readEnum(c, o, "pseudo_inverse", s.pseudo_inverse, kPseudoInverses);
+  readDouble(c, o, "filter_threshold", s.filter_threshold);
+  readDouble(c, o, "filter_damping", s.filter_damping);
   readEnum(c, o, "hierarchy", s.hierarchy, kHierarchies);
   readEnum(c, o, "wrench", s.wrench, kWrenches);
   readBool(c, o, "supervisor", s.supervisor);
@@ -1005,6 +1010,9 @@ ojson writeScene(const Scene& s) {
   j["controller"] = {{"solver", wordOf(kSolvers, c.solver)},
                      {"damping", c.damping},
                      {"rank_tolerance", c.rank_tolerance},
+                     {"pseudo_inverse", wordOf(kPseudoInverses, c.pseudo_inverse)},
+                     {"filter_threshold", c.filter_threshold},
+                     {"filter_damping", c.filter_damping},
                      {"hierarchy", wordOf(kHierarchies, c.hierarchy)},
                      {"wrench", wordOf(kWrenches, c.wrench)},
                      {"supervisor", c.supervisor},

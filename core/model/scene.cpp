@@ -339,6 +339,8 @@ void validate(const Scene& s) {
   const ControllerSpec& c = s.controller;
   requireNonNegative(c.damping, "controller.damping");
   requirePositive(c.rank_tolerance, "controller.rank_tolerance");
+  requireNonNegative(c.filter_threshold, "controller.filter_threshold");
+  requirePositive(c.filter_damping, "controller.filter_damping");
 
   for (size_t i = 0; i < s.faults.size(); ++i) {
     const FaultSpec& f = s.faults[i];

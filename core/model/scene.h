@@ -173,10 +173,21 @@ enum class LimitForm {
   Columns  ///< P_AB B + C, as the text describes ("modify the column"): their columns
 };
 
+/// Which generalised inverse "pinv" and SNS form at each task level (3.10): two honest
+/// readings of "the pseudo-inverse" that part where sigma_min passes the filter threshold.
+enum class PseudoInverse {
+  Filtered,     ///< J^+ damped below sigma_min = filter_threshold (numerical filtering):
+                ///< lambda^2 = (1 - (sigma_min / filter_threshold)^2) filter_damping^2
+  MoorePenrose  ///< plain J^+, singular values <= max(m, n) eps sigma_max treated as zero
+};
+
 struct ControllerSpec {
   Solver solver = Solver::Pinv;
   double damping = 0.01;         ///< DLS damping k (3.11)
   double rank_tolerance = 1e-6;  ///< singular values below this are treated as zero
+  PseudoInverse pseudo_inverse = PseudoInverse::Filtered;  ///< pinv / SNS level inverse
+  double filter_threshold = 0.04;  ///< Filtered: sigma_min below which damping acts (kSigmaDamp)
+  double filter_damping = 0.05;    ///< Filtered: lambda at sigma_min = 0 (kLambdaMax)
   Hierarchy hierarchy = Hierarchy::Successive;
   Wrench wrench = Wrench::Exact;
   bool supervisor = false;       ///< (5.16-5.17)

@@ -770,6 +770,9 @@ class TestSceneIo : public QObject {
     QTest::newRow("expectation") << "expectations.max_relative_position_error.max" << "0.001";
     QTest::newRow("new expectation") << "expectations.max_joint_speed.max" << "2";
     QTest::newRow("sim") << "sim.duration" << "3";
+    QTest::newRow("pseudo-inverse") << "controller.pseudo_inverse" << "moore_penrose";
+    QTest::newRow("filter threshold") << "controller.filter_threshold" << "0.1";
+    QTest::newRow("filter damping") << "controller.filter_damping" << "0.2";
   }
   void overrides() {
     QFETCH(QString, path);
@@ -808,6 +811,32 @@ class TestSceneIo : public QObject {
     applyOverride(k, "controller.damping", "-1");
     QVERIFY(errorOf([&] { parseSceneJson(k, "mem.json"); })
                 .find("mem.json: controller.damping must be >= 0") == 0);
+  }
+
+  // The pseudo-inverse reading (issue 22) is read by name, defaults to today's behaviour,
+  // and a wrong value names the field and the choices.
+  void readingsAreNamed() {
+    json j = goodJson();
+    const ControllerSpec d = parseSceneJson(j, "mem.json").scene.controller;
+    QCOMPARE(d.pseudo_inverse, PseudoInverse::Filtered);
+    QCOMPARE(d.filter_threshold, 0.04);
+    QCOMPARE(d.filter_damping, 0.05);
+    const json w = json::parse(sceneToJson(parseSceneJson(j, "mem.json").scene))["controller"];
+    QCOMPARE(w["pseudo_inverse"].get<std::string>(), std::string("filtered"));
+    const std::pair<const char*, const char*> bad[] = {
+        {"controller.pseudo_inverse=magic", "controller.pseudo_inverse: \"magic\" is not one of filtered, moore_penrose"},
+        {"controller.filter_threshold=-0.01", "controller.filter_threshold must be >= 0, got -0.01"},
+        {"controller.filter_damping=0", "controller.filter_damping must be > 0, got 0"},
+        {"controller.filter_damping=\"big\"", "controller.filter_damping must be a number, got string"}};
+    for (const auto& [set, message] : bad) {
+      json k = goodJson();
+      const std::string a = set, path = a.substr(0, a.find('=')), value = a.substr(a.find('=') + 1);
+      const std::string e = errorOf([&] {
+        applyOverride(k, path, value);
+        parseSceneJson(k, "mem.json");
+      });
+      QVERIFY2(e.find(message) != std::string::npos, (a + ": " + e).c_str());
+    }
   }
 
   void badOverride_data() {
