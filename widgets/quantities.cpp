@@ -107,7 +107,7 @@ std::vector<QuantityInfo> build() {
                [](const Scene& s) {
                  auto sc = std::make_shared<const Scene>(s);  // one copy shared by the reader
                  return Series{{QObject::tr("share"),
-                                [sc](const Sample& x) { return absoluteTaskShare(*sc, x.t, x.q, x.dq).share; }},
+                                [sc](const Sample& x) { return absoluteTaskShare(*sc, x.tau, x.q, x.dq).share; }},
                                {QObject::tr("in full"), [](const Sample&) { return 1.0; }, true}};
                }});
   return c;
@@ -122,7 +122,7 @@ const QuantityInfo& quantityInfo(PlotQuantity q) {
 QString plotName(PlotQuantity q) { return quantityInfo(q).title; }
 
 QString absoluteShareText(const Scene& s, const Sample& x) {
-  const AbsoluteTaskShare a = absoluteTaskShare(s, x.t, x.q, x.dq);
+  const AbsoluteTaskShare a = absoluteTaskShare(s, x.tau, x.q, x.dq);  // path at its time
   if (!a.valid) return {};
   return QObject::tr("absolute task (5.2): J_A dq gives %1 % of xdot_A + K e_A (%2 of %3 m/s)")
       .arg(100 * a.share, 0, 'f', 1).arg(a.delivered, 0, 'f', 3).arg(a.asked, 0, 'f', 3);

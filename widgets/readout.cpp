@@ -26,7 +26,12 @@ QStringList readoutLines(const Scene& s, const SimRunner& runner) {
   const Sample* x = scrubbedSample(runner);
   const StepReport* r = (!x && sim->steps() > 0) ? &sim->report() : nullptr;
   const double t = x ? x->t : sim->t();
-  QString head = QObject::tr("t = %1 s   %2").arg(t, 0, 'f', 3).arg(runStateText(runner));
+  QString head = QObject::tr("t = %1 s").arg(t, 0, 'f', 3);
+  // The path's own time under the scaled time law, when it shows a different value.
+  const double tau = x ? x->tau : sim->tau();
+  if (QString::number(tau, 'f', 3) != QString::number(t, 'f', 3))
+    head += QObject::tr(" (path tau = %1 s)").arg(tau, 0, 'f', 3);
+  head += QObject::tr("   %1").arg(runStateText(runner));
   if (!x) head += QObject::tr("   x%1").arg(runner.speed());
   if (x) head += QObject::tr("   (live t = %1 s)").arg(sim->t(), 0, 'f', 3);
   lines << head;

@@ -218,7 +218,7 @@ Vec3 SceneView::targetPoint() const {
   if (k < 0) return Vec3::Zero();
   const Simulation* sim = runner_->sim();
   Vec3 p, v;
-  evaluatePath(s.tasks[k].path, sim ? sim->t() : 0.0, p, v);
+  evaluatePath(s.tasks[k].path, sim ? sim->tau() : 0.0, p, v);  // the path at its own time
   return p;
 }
 

@@ -199,7 +199,7 @@ Vec3 View3D::targetPoint() const {
   const int k = doc_->absoluteTask();
   if (k < 0) return Vec3::Zero();
   Vec3 p, v;
-  evaluatePath(doc_->scene().tasks[k].path, sim ? sim->t() : 0.0, p, v);
+  evaluatePath(doc_->scene().tasks[k].path, sim ? sim->tau() : 0.0, p, v);  // the path at its own time
   return p;
 }
 

@@ -18,7 +18,8 @@ struct AbsoluteTaskShare {
   double share = 1;
 };
 
-/// q, dq: the equivalent manipulator's joints (arm A then B) at time t.
+/// q, dq: the equivalent manipulator's joints (arm A then B); t: the path time the sample was
+/// commanded at (Sample::tau, which is the clock time t under the clock time law).
 AbsoluteTaskShare absoluteTaskShare(const Scene& s, double t, const VecN& q, const VecN& dq);
 
 }  // namespace dal

@@ -56,6 +56,7 @@ constexpr Spelling<LimitForm> kLimitForms[] = {{"rows", LimitForm::Rows},
                                                {"columns", LimitForm::Columns}};
 constexpr Spelling<PseudoInverse> kPseudoInverses[] = {{"filtered", PseudoInverse::Filtered},
                                                       {"moore_penrose", PseudoInverse::MoorePenrose}};
+constexpr Spelling<TimeLaw> kTimeLaws[] = {{"clock", TimeLaw::Clock}, {"scaled", TimeLaw::Scaled}};
 constexpr Spelling<FaultSpec::Kind> kFaultKinds[] = {{"pljtf", FaultSpec::Kind::PLJTF},
                                                      {"locked", FaultSpec::Kind::Locked}};
 
@@ -570,6 +571,7 @@ ControllerSpec readController(Ctx& c, const json& j) {
   readEnum(c, o, "pseudo_inverse", s.pseudo_inverse, kPseudoInverses);
   readDouble(c, o, "filter_threshold", s.filter_threshold);
   readDouble(c, o, "filter_damping", s.filter_damping);
+  readEnum(c, o, "time_law", s.time_law, kTimeLaws);
   readEnum(c, o, "hierarchy", s.hierarchy, kHierarchies);
   readEnum(c, o, "wrench", s.wrench, kWrenches);
   readBool(c, o, "supervisor", s.supervisor);
@@ -1013,6 +1015,7 @@ ojson writeScene(const Scene& s) {
                      {"pseudo_inverse", wordOf(kPseudoInverses, c.pseudo_inverse)},
                      {"filter_threshold", c.filter_threshold},
                      {"filter_damping", c.filter_damping},
+                     {"time_law", wordOf(kTimeLaws, c.time_law)},
                      {"hierarchy", wordOf(kHierarchies, c.hierarchy)},
                      {"wrench", wordOf(kWrenches, c.wrench)},
                      {"supervisor", c.supervisor},

@@ -180,6 +180,11 @@ enum class PseudoInverse {
                 ///< lambda^2 = (1 - (sigma_min / filter_threshold)^2) filter_damping^2
   MoorePenrose  ///< plain J^+, singular values <= max(m, n) eps sigma_max treated as zero
 };
+/// The time at which the path is evaluated when SNS scales the absolute task.
+enum class TimeLaw {
+  Clock,  ///< p_d(t), xdot_d(t): the thesis's figures are against t; (6.16) states no time law
+  Scaled  ///< p_d(tau), xdot_d(tau) with tau(0) = 0, dtau/dt = s of the path's level (Flacco)
+};
 
 struct ControllerSpec {
   Solver solver = Solver::Pinv;
@@ -188,6 +193,7 @@ struct ControllerSpec {
   PseudoInverse pseudo_inverse = PseudoInverse::Filtered;  ///< pinv / SNS level inverse
   double filter_threshold = 0.04;  ///< Filtered: sigma_min below which damping acts (kSigmaDamp)
   double filter_damping = 0.05;    ///< Filtered: lambda at sigma_min = 0 (kLambdaMax)
+  TimeLaw time_law = TimeLaw::Clock;  ///< path time under SNS scaling
   Hierarchy hierarchy = Hierarchy::Successive;
   Wrench wrench = Wrench::Exact;
   bool supervisor = false;       ///< (5.16-5.17)

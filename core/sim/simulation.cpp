@@ -79,6 +79,7 @@ void Simulation::reset() {
     for (double v : scene_.arms[a].q0) q0_(i++) = v;
   q_ = q0_;
   t_ = 0;
+  tau_ = lag_ = 0;
   steps_ = 0;
   faults_ = scene_.faults;
   controller_ = std::make_unique<Controller>(scene_, q_.data());
@@ -134,7 +135,7 @@ void Simulation::metricTable() {
       "max_relative_position_error", "max_relative_orientation_error", "max_path_error", "final_path_error",
       "sum_path_error", "recorded", "min_obstacle_distance", "min_task_scaling", "velocity_bound_violations",
       "joint_limit_violations", "max_joint_limit_violation", "max_velocity_bound_excess", "raised_steps",
-      "degraded_steps"};
+      "degraded_steps", "final_tau"};
   static const char* kJoint[kJointMetrics] = {"max_q_",   "min_q_",   "max_abs_dq_", "final_r_", "fault_r_",
                                               "final_q_", "max_joint_limit_violation_", "max_null_diag_critical_"};
   const int n = scene_.dof();
@@ -227,7 +228,8 @@ void Simulation::evaluate() {
   in.report = report_on_;
   if (frames_q_.size() == n && frames_q_ == q_) in.frames = frames_.data();
   if (const TaskSpec* abs = scene_.findTask(TaskType::Absolute)) {
-    evaluatePath(abs->path, t_, in.p_Ad, in.v_Ad);
+    // The path at its own time tau (= t under the clock law; time_law).
+    evaluatePath(abs->path, tau_, in.p_Ad, in.v_Ad);
   } else {
     in.p_Ad = controller_->chain(scene_.master).ee.translation();
   }
@@ -252,6 +254,13 @@ void Simulation::step() {
   const Clock::time_point t0 = timing_ ? Clock::now() : Clock::time_point{};
   q_ += dq_exec_ * scene_.dt;  // Euler (2.27)
   t_ = (steps_ + 1) * scene_.dt;  // no accumulated round-off in time
+  // Path time: the clock, or tau' = s (Flacco's time law): the path's own time advances by
+  // the scale its level was given at this step, so a scaled path waits instead of running
+  // ahead of the arm (Euler, like q). Kept as tau = t - lag with lag' = 1 - s, so a run whose
+  // path is never scaled has tau == t bit for bit.
+  if (scene_.controller.time_law == TimeLaw::Scaled) lag_ += (1.0 - pathLevelScale(report_)) * scene_.dt;
+  else lag_ = 0;
+  tau_ = t_ - lag_;
   ++steps_;
   evaluated_ = false;
   for (size_t a = 0; a < scene_.arms.size(); ++a)
@@ -268,6 +277,7 @@ void Simulation::record() {
   const int n = scene_.dof();
   Sample s;
   s.t = t_;
+  s.tau = tau_;
   s.q = q_;
   s.dq = r.dq;
   s.s = r.s;
@@ -304,6 +314,8 @@ void Simulation::record() {
   maxInto(acc(kMaxVelExcess), 0);
   addTo(acc(kRaisedSteps), 0);
   addTo(acc(kDegradedSteps), s.degraded != 0 ? 1 : 0);
+  // Only a scaled run has a path time of its own: clock runs keep their summaries as before.
+  if (scene_.controller.time_law == TimeLaw::Scaled) setTo(acc(kFinalTau), s.tau);
   bool raised = false;
   // The first sample at or after the earliest fault's time holds r_i(q(t_f)): the
   // configuration the fault meets, the x of Figures 6.3-6.4 (section 6.5.1).
@@ -407,10 +419,17 @@ std::vector<ExpectationResult> checkExpectations(const Scene& s, const Metrics& 
   return out;
 }
 
+double pathLevelScale(const StepReport& r) {
+  for (int k = 0; k < r.levels; ++k)
+    if (r.level[k].tasks & (1u << static_cast<unsigned>(TaskType::Absolute))) return r.level[k].s;
+  return 1.0;
+}
+
 std::string trajectoryCsv(const Scene& s, const std::vector<Sample>& samples) {
   std::string out;
   out.reserve(samples.size() * 256 + 256);
-  out += "t";
+  const bool scaled = s.controller.time_law == TimeLaw::Scaled;
+  out += scaled ? "t,tau" : "t";
   for (const char* pre : {"q_", "dq_"})
     for (size_t a = 0; a < s.arms.size(); ++a)
       for (int j = 0; j < s.arms[a].model.dof(); ++j)
@@ -428,6 +447,7 @@ std::string trajectoryCsv(const Scene& s, const std::vector<Sample>& samples) {
   for (const Sample& x : samples) {
     std::snprintf(buf, sizeof buf, "%.17g", x.t);
     out += buf;
+    if (scaled) num(x.tau);
     for (int i = 0; i < x.q.size(); ++i) num(x.q(i));
     for (int i = 0; i < x.dq.size(); ++i) num(x.dq(i));
     num(x.s);

@@ -17,6 +17,9 @@ namespace dal {
 /// run() the last row is t = T, whose dq is commanded but not integrated).
 struct Sample {
   double t = 0;
+  /// Path time tau the desired motion was evaluated at (controller.time_law): t under the
+  /// clock law; under the scaled law tau(0) = 0 and dtau/dt = s of the path's level.
+  double tau = 0;
   VecN q, dq;
   double s = 1;
   double rel_pos_error = 0, rel_ori_error = 0, path_error = 0;
@@ -59,6 +62,8 @@ class Simulation {
   void clearFaults();
 
   double t() const { return t_; }
+  /// Path time tau at t() (see Sample::tau): equal to t() under the clock law.
+  double tau() const { return tau_; }
   int steps() const { return steps_; }
   const VecN& q() const { return q_; }
   const StepReport& report() const { return report_; }
@@ -88,6 +93,8 @@ class Simulation {
   std::vector<FaultSpec> faults_;
   VecN q_, q0_;
   double t_ = 0;
+  double tau_ = 0;  ///< path time (controller.time_law): t_ - lag_
+  double lag_ = 0;  ///< integral of (1 - s) dt under the scaled law, 0 under the clock law
   int steps_ = 0;
   StepReport report_;
   VecN lower_, upper_, dq_exec_;  ///< bounds in force at t_ and the dq integrated from t_
@@ -105,7 +112,8 @@ class Simulation {
   };
   enum GlobalMetric : int {
     kMaxRelPos, kMaxRelOri, kMaxPath, kFinalPath, kSumPath, kRecorded, kMinObstacle, kMinScaling,
-    kVelViolations, kJlViolations, kMaxJlViolation, kMaxVelExcess, kRaisedSteps, kDegradedSteps, kGlobalMetrics
+    kVelViolations, kJlViolations, kMaxJlViolation, kMaxVelExcess, kRaisedSteps, kDegradedSteps, kFinalTau,
+    kGlobalMetrics
   };
   enum JointMetric : int {
     kMaxQ, kMinQ, kMaxAbsDq, kFinalR, kFaultR, kFinalQ, kMaxJlViolationJ, kMaxNullDiagCritical, kJointMetrics
@@ -128,7 +136,12 @@ struct ExpectationResult {
 };
 std::vector<ExpectationResult> checkExpectations(const Scene& s, const Metrics& m);
 
-/// CSV of the samples (header + one row per step), columns documented in the README.
+/// Scale of the level that holds the absolute task in a step's report (1 without one): the
+/// s of dtau/dt = s under TimeLaw::Scaled.
+double pathLevelScale(const StepReport& r);
+
+/// CSV of the samples (header + one row per step), columns documented in the README; a
+/// `tau` column after `t` when the scene's time law is scaled.
 std::string trajectoryCsv(const Scene& s, const std::vector<Sample>& samples);
 
 }  // namespace dal

@@ -1,5 +1,6 @@
-// Two readings the tool used to make silently, now named options (issue 22). The
-// pseudo-inverse (3.10): filtered (damped below a threshold) or plain Moore-Penrose.
+// Two readings the tool used to make silently, now named options (issue 22):
+// controller.pseudo_inverse (filtered vs Moore-Penrose, 3.10) and controller.time_law
+// (the path at clock time t or at its own time tau with tau' = s, 3.21 / 6.16).
 #include <QtTest>
 
 #include <Eigen/QR>
@@ -7,11 +8,15 @@
 #include <limits>
 #include <random>
 
+#include "core/io/scene_io.h"
 #include "core/math/linalg.h"
+#include "core/sim/simulation.h"
 
 using namespace dal;
 
 namespace {
+Scene preset(const char* name) { return loadScene(std::string(DAL_SCENES_DIR) + "/" + name + ".json").scene; }
+
 using MatX = Eigen::MatrixXd;
 
 // J = U diag(S) V^T, m x n with the given singular values (descending, m of them), random
@@ -48,6 +53,33 @@ double sigmaMin(const MatTN& J) {
   return svd.singularValues()(svd.singularValues().size() - 1);
 }
 
+// Path-time lag of a run: the samples' tau against the integral of the path level's scale.
+struct TimeRun {
+  std::vector<Sample> samples;
+  Metrics metrics;
+  double integral_s = 0;  ///< sum of s_path dt over the steps taken (compensated sum)
+  double worst_step = 0;  ///< max over steps of |tau_k+1 - tau_k - s_k dt|
+};
+TimeRun runWithLaw(Scene s, TimeLaw law) {
+  s.controller.time_law = law;
+  Simulation sim(s);
+  TimeRun out;
+  double c = 0;  // Kahan compensation
+  const long total = std::lround(s.duration / s.dt);
+  for (long k = 0; k < total; ++k) {
+    const double tau0 = sim.tau();
+    sim.step();
+    const double inc = pathLevelScale(sim.report()) * s.dt;
+    out.worst_step = std::max(out.worst_step, std::abs(sim.tau() - tau0 - inc));
+    const double y = inc - c, t = out.integral_s + y;
+    c = (t - out.integral_s) - y;
+    out.integral_s = t;
+  }
+  sim.finish();
+  out.samples = sim.samples();
+  out.metrics = sim.metrics();
+  return out;
+}
 }  // namespace
 
 class TestReadings : public QObject {
@@ -208,6 +240,63 @@ class TestReadings : public QObject {
       b.compute(J, false, 0.0, 1e-6, PinvOptions{});
       QVERIFY(a.exact && b.exact);
       QCOMPARE(inverseOf(a, 3, 5), inverseOf(b, 3, 5));  // bit for bit: both Q R^-T
+    }
+  }
+
+  // ---- controller.time_law
+  // Under the scaled law tau is the integral of the path level's s over the run, to
+  // round-off; the duration stays in clock time.
+  void scaledTauIsTheIntegralOfS_data() {
+    QTest::addColumn<QString>("scene");
+    QTest::newRow("sns_example") << "sns_example";
+    QTest::newRow("fault_tolerance_fast_q3_50_t5") << "fault_tolerance_fast_q3_50_t5";
+  }
+  void scaledTauIsTheIntegralOfS() {
+    QFETCH(QString, scene);
+    const Scene s = preset(scene.toUtf8().constData());
+    const TimeRun r = runWithLaw(s, TimeLaw::Scaled);
+    const Sample& last = r.samples.back();
+    QCOMPARE(last.t, s.duration);
+    QVERIFY2(std::abs(last.tau - r.integral_s) < 1e-12 * s.duration,
+             qPrintable(QString("tau %1, integral of s dt %2").arg(last.tau, 0, 'g', 17).arg(r.integral_s, 0, 'g', 17)));
+    QVERIFY(r.worst_step < 4 * std::numeric_limits<double>::epsilon() * s.duration);
+    QVERIFY(last.tau < last.t - 0.1);  // the path was scaled: its own time fell behind
+    QCOMPARE(r.metrics.at("final_tau"), last.tau);
+    for (size_t i = 1; i < r.samples.size(); ++i) QVERIFY(r.samples[i].tau >= r.samples[i - 1].tau);
+  }
+
+  // With s = 1 at every step (the pseudo-inverse; SNS that never scales the path) the
+  // scaled law is the clock law, bit for bit.
+  void scaledEqualsClockWhenSStaysOne_data() {
+    QTest::addColumn<QString>("scene");
+    QTest::newRow("sns_example_pinv") << "sns_example_pinv";
+    QTest::newRow("fault_tolerance_fast_q1_80_t5") << "fault_tolerance_fast_q1_80_t5";
+  }
+  void scaledEqualsClockWhenSStaysOne() {
+    QFETCH(QString, scene);
+    const Scene s = preset(scene.toUtf8().constData());
+    const TimeRun c = runWithLaw(s, TimeLaw::Clock), t = runWithLaw(s, TimeLaw::Scaled);
+    QCOMPARE(c.samples.size(), t.samples.size());
+    for (size_t i = 0; i < c.samples.size(); ++i) {
+      QCOMPARE(t.samples[i].tau, t.samples[i].t);
+      QCOMPARE(c.samples[i].tau, c.samples[i].t);
+      QVERIFY(t.samples[i].q == c.samples[i].q && t.samples[i].dq == c.samples[i].dq);
+    }
+    QVERIFY(!c.metrics.count("final_tau"));  // a clock run's summary is as before
+    QCOMPARE(t.metrics.at("final_tau"), s.duration);
+  }
+
+  // The headless trajectory has a tau column only under the scaled law.
+  void trajectoryCsvNamesTau() {
+    Scene s = preset("sns_example");
+    s.duration = 0.01;
+    for (TimeLaw law : {TimeLaw::Clock, TimeLaw::Scaled}) {
+      s.controller.time_law = law;
+      Simulation sim(s);
+      sim.run();
+      const std::string csv = trajectoryCsv(s, sim.samples());
+      const std::string head = csv.substr(0, csv.find('\n'));
+      QCOMPARE(head.rfind(law == TimeLaw::Scaled ? "t,tau,q_A1," : "t,q_A1,", 0), size_t(0));
     }
   }
 };

@@ -773,6 +773,7 @@ class TestSceneIo : public QObject {
     QTest::newRow("pseudo-inverse") << "controller.pseudo_inverse" << "moore_penrose";
     QTest::newRow("filter threshold") << "controller.filter_threshold" << "0.1";
     QTest::newRow("filter damping") << "controller.filter_damping" << "0.2";
+    QTest::newRow("time law") << "controller.time_law" << "scaled";
   }
   void overrides() {
     QFETCH(QString, path);
@@ -813,18 +814,21 @@ class TestSceneIo : public QObject {
                 .find("mem.json: controller.damping must be >= 0") == 0);
   }
 
-  // The pseudo-inverse reading (issue 22) is read by name, defaults to today's behaviour,
-  // and a wrong value names the field and the choices.
+  // The two readings of issue 22 are read by name, default to today's behaviour, and a
+  // wrong value names the field and the choices.
   void readingsAreNamed() {
     json j = goodJson();
     const ControllerSpec d = parseSceneJson(j, "mem.json").scene.controller;
     QCOMPARE(d.pseudo_inverse, PseudoInverse::Filtered);
     QCOMPARE(d.filter_threshold, 0.04);
     QCOMPARE(d.filter_damping, 0.05);
+    QCOMPARE(d.time_law, TimeLaw::Clock);
     const json w = json::parse(sceneToJson(parseSceneJson(j, "mem.json").scene))["controller"];
     QCOMPARE(w["pseudo_inverse"].get<std::string>(), std::string("filtered"));
+    QCOMPARE(w["time_law"].get<std::string>(), std::string("clock"));
     const std::pair<const char*, const char*> bad[] = {
         {"controller.pseudo_inverse=magic", "controller.pseudo_inverse: \"magic\" is not one of filtered, moore_penrose"},
+        {"controller.time_law=later", "controller.time_law: \"later\" is not one of clock, scaled"},
         {"controller.filter_threshold=-0.01", "controller.filter_threshold must be >= 0, got -0.01"},
         {"controller.filter_damping=0", "controller.filter_damping must be > 0, got 0"},
         {"controller.filter_damping=\"big\"", "controller.filter_damping must be a number, got string"}};
