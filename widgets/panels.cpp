@@ -153,6 +153,35 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   rank_tol_->setRange(1e-12, 1e-1);
   rank_tol_->setDecimals(12);
   rank_tol_->setToolTip(tr("Singular values below this are zero in J^+ (3.10) and in the ranks of Table 5.2"));
+  pseudo_inverse_ = new QComboBox(this);
+  pseudo_inverse_->addItems({tr("Filtered (damped near singularities)"), tr("Moore-Penrose (plain)")});
+  pseudo_inverse_->setToolTip(
+      tr("Which pseudo-inverse (3.10) the pseudo-inverse and SNS solvers use at each level. "
+         "Filtered (default): J^# = J^T (J J^T + lambda^2 I)^-1 with lambda^2 = (1 - (sigma_min / sigma_0)^2) "
+         "lambda_max^2 when sigma_min < sigma_0, plain J^+ above it; |J^#| stays at most 1 / sigma_0 (for lambda_max >= sigma_0, as by default). "
+         "It is the default because a target dragged into a singularity must not command unbounded rates. "
+         "Moore-Penrose: J^+ = V S^+ U^T, singular values <= max(m, n) eps sigma_max counted as zero, as "
+         "numerical libraries do; |J^+| = 1 / sigma_min grows without bound near a singularity"));
+  filter_threshold_ = new QDoubleSpinBox(this);
+  filter_threshold_->setRange(0, 1);
+  filter_threshold_->setDecimals(4);
+  filter_threshold_->setSingleStep(0.005);
+  filter_threshold_->setToolTip(tr("Filtered pseudo-inverse: sigma_0, the smallest singular value below which "
+                                   "damping acts (default 0.04; 0 switches the filter off)"));
+  filter_damping_ = new QDoubleSpinBox(this);
+  filter_damping_->setRange(1e-4, 1);
+  filter_damping_->setDecimals(4);
+  filter_damping_->setSingleStep(0.005);
+  filter_damping_->setToolTip(tr("Filtered pseudo-inverse: lambda_max, the damping reached at sigma_min = 0 "
+                                 "(default 0.05)"));
+  time_law_ = new QComboBox(this);
+  time_law_->addItems({tr("Clock: path at t"), tr("Scaled: path at tau, tau' = s")});
+  time_law_->setToolTip(
+      tr("Time at which the path p_d, xdot_d is evaluated when SNS scales the absolute task (3.21, 6.16). "
+         "Clock (default): p_d(t); the thesis's figures are against t and (6.16) states no time law, so a "
+         "scaled run falls behind and catches up through the feedback K e. Scaled: p_d(tau) with tau(0) = 0 "
+         "and dtau/dt = s of the path's level (Flacco's SNS): the path waits for the arm. The run's "
+         "duration stays in clock time"));
   hierarchy_ = new QComboBox(this);
   hierarchy_->addItems({tr("Successive (thesis)"), tr("Recursive (augmented)")});
   hierarchy_->setToolTip(tr("Successive projection of the thesis (3.26, 4.15, 5.12) or the strict "
@@ -179,11 +208,17 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   fault_gain_off_ = new QCheckBox(tr("k_q off after a fault"), this);
   fault_gain_off_->setToolTip(tr("Switch the fault-tolerance gain off once a fault is active (section 6.4)"));
   solver_->setObjectName("solver");
+  pseudo_inverse_->setObjectName("pseudo_inverse");
+  time_law_->setObjectName("time_law");
   hierarchy_->setObjectName("hierarchy");
   redundancy_->setObjectName("redundancy");
   f->addRow(tr("Solver"), solver_);
   f->addRow(tr("Damping k"), damping_);
   f->addRow(tr("Rank tolerance"), rank_tol_);
+  f->addRow(tr("Pseudo-inverse"), pseudo_inverse_);
+  f->addRow(tr("Filter sigma_0"), filter_threshold_);
+  f->addRow(tr("Filter lambda_max"), filter_damping_);
+  f->addRow(tr("Time law"), time_law_);
   f->addRow(tr("Hierarchy"), hierarchy_);
   f->addRow(tr("Wrench"), wrench_);
   f->addRow(supervisor_);
@@ -202,6 +237,10 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
     connect(orient_[a], &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change orientation")); });
   }
   connect(solver_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change solver")); });
+  connect(pseudo_inverse_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change pseudo-inverse")); });
+  connect(time_law_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change time law")); });
+  connect(filter_threshold_, &QDoubleSpinBox::valueChanged, this, [this] { commit(tr("Change filter threshold")); });
+  connect(filter_damping_, &QDoubleSpinBox::valueChanged, this, [this] { commit(tr("Change filter damping")); });
   connect(hierarchy_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change hierarchy")); });
   connect(wrench_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change wrench")); });
   connect(redundancy_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("Change redundancy")); });
@@ -225,6 +264,10 @@ void ControllerPanel::rebuild() {
   solver_->setCurrentIndex(static_cast<int>(c.solver));
   damping_->setValue(c.damping);
   rank_tol_->setValue(c.rank_tolerance);
+  pseudo_inverse_->setCurrentIndex(static_cast<int>(c.pseudo_inverse));
+  filter_threshold_->setValue(c.filter_threshold);
+  filter_damping_->setValue(c.filter_damping);
+  time_law_->setCurrentIndex(static_cast<int>(c.time_law));
   hierarchy_->setCurrentIndex(static_cast<int>(c.hierarchy));
   wrench_->setCurrentIndex(static_cast<int>(c.wrench));
   supervisor_->setChecked(c.supervisor);
@@ -261,6 +304,15 @@ void ControllerPanel::commit(const QString& what) {
   c.solver = static_cast<Solver>(solver_->currentIndex());
   c.damping = damping_->value();
   c.rank_tolerance = rank_tol_->value();
+  c.pseudo_inverse = static_cast<PseudoInverse>(pseudo_inverse_->currentIndex());
+  c.time_law = static_cast<TimeLaw>(time_law_->currentIndex());
+  // The filter's boxes show 4 decimals (as QDoubleSpinBox rounds): a scene value they cannot
+  // show is kept unless the box itself was changed.
+  const auto take = [](const QDoubleSpinBox* box, double& v) {
+    if (box->value() != QString::number(v, 'f', box->decimals()).toDouble()) v = box->value();
+  };
+  take(filter_threshold_, c.filter_threshold);
+  take(filter_damping_, c.filter_damping);
   c.hierarchy = static_cast<Hierarchy>(hierarchy_->currentIndex());
   c.wrench = static_cast<Wrench>(wrench_->currentIndex());
   c.supervisor = supervisor_->isChecked();

@@ -54,13 +54,17 @@ class ControllerPanel : public QWidget {
   QComboBox* budget() { return budget_; }
   QComboBox* limitForm() { return limit_form_; }
   QComboBox* solver() { return solver_; }
+  QComboBox* pseudoInverse() { return pseudo_inverse_; }
+  QComboBox* timeLaw() { return time_law_; }
+  QDoubleSpinBox* filterThreshold() { return filter_threshold_; }
 
  private:
   void rebuild();
   void commit(const QString& what);
   Document* doc_;
   QComboBox *solver_, *hierarchy_, *wrench_, *redundancy_, *budget_, *limit_form_;
-  QDoubleSpinBox *damping_, *rank_tol_;
+  QComboBox *pseudo_inverse_, *time_law_;
+  QDoubleSpinBox *damping_, *rank_tol_, *filter_threshold_, *filter_damping_;
   QCheckBox *supervisor_, *hand_back_, *fault_gain_off_;
   QComboBox* orient_[2];
   QLabel* orient_label_[2];

@@ -11,6 +11,7 @@
 
 #include "core/io/scene_io.h"
 #include "widgets/main_window.h"
+#include "widgets/panels.h"
 #include "widget_test_util.h"
 
 using namespace dal;
@@ -141,6 +142,42 @@ class TestMainWindow : public QObject {
     w.document()->undoStack()->undo();
     QCOMPARE(w.runner()->sim()->scene().controller.supervisor, was);
     QCOMPARE(sup->isChecked(), was);  // the panel follows the undo
+  }
+
+  // The two named readings of issue 22: each combo edit reaches the controller as one undo
+  // step, and under the scaled time law the read-out shows the path's tau beside t.
+  void readingsReachControllerAndReadout() {
+    MainWindow w;
+    QVERIFY(openWindow(w, QString(DAL_SCENES_DIR) + "/sns_example.json"));
+    ControllerPanel* c = w.controllerPanel();
+    const auto ctl = [&] { return w.runner()->sim()->controller().scene().controller; };
+    QCOMPARE(ctl().pseudo_inverse, PseudoInverse::Filtered);
+    QCOMPARE(c->filterThreshold()->value(), 0.04);
+    c->pseudoInverse()->setCurrentIndex(1);
+    QCOMPARE(ctl().pseudo_inverse, PseudoInverse::MoorePenrose);
+    QCOMPARE(ctl().filter_threshold, 0.04);  // the other fields are untouched
+    QVERIFY(c->pseudoInverse()->toolTip().contains("lambda^2 = (1 - (sigma_min / sigma_0)^2)"));
+    c->timeLaw()->setCurrentIndex(1);
+    QCOMPARE(ctl().time_law, TimeLaw::Scaled);
+    QVERIFY(c->timeLaw()->toolTip().contains("(6.16) states no time law"));
+    w.document()->undoStack()->undo();
+    QCOMPARE(ctl().time_law, TimeLaw::Clock);
+    QCOMPARE(ctl().pseudo_inverse, PseudoInverse::MoorePenrose);
+    w.document()->undoStack()->undo();
+    QCOMPARE(ctl().pseudo_inverse, PseudoInverse::Filtered);
+    QCOMPARE(c->pseudoInverse()->currentIndex(), 0);  // the panel follows the undo
+    // Scaled: SNS scales this task from the first steps, so tau falls behind t.
+    c->timeLaw()->setCurrentIndex(1);
+    for (int i = 0; i < 100; ++i) w.runner()->stepOnce();
+    const Simulation* sim = w.runner()->sim();
+    QVERIFY(sim->tau() < sim->t() - 0.01);
+    const QString ro = w.view()->readoutText();
+    QVERIFY2(ro.contains(QString("t = %1 s (path tau = %2 s)").arg(sim->t(), 0, 'f', 3).arg(sim->tau(), 0, 'f', 3)),
+             qPrintable(ro));
+    // Clock: no tau in the read-out.
+    w.document()->undoStack()->undo();
+    w.runner()->stepOnce();
+    QVERIFY2(!w.view()->readoutText().contains("tau"), qPrintable(w.view()->readoutText()));
   }
 
   void faultReachesSimulation() {
