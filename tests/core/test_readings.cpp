@@ -9,6 +9,8 @@
 #include <random>
 
 #include "core/io/scene_io.h"
+#include "core/kinematics/chain.h"
+#include "core/kinematics/relative.h"
 #include "core/math/linalg.h"
 #include "core/sim/simulation.h"
 
@@ -241,6 +243,58 @@ class TestReadings : public QObject {
       QVERIFY(a.exact && b.exact);
       QCOMPARE(inverseOf(a, 3, 5), inverseOf(b, 3, 5));  // bit for bit: both Q R^-T
     }
+  }
+
+  // ---- the scene whose run the reading changes (scenes/hierarchy_example_no_priority.json)
+  void noPriorityPartsWhereSigmaMinPassesTheThreshold() {
+    const std::string file = std::string(DAL_SCENES_DIR) + "/hierarchy_example_no_priority.json";
+    const Scene s = loadScene(file).scene;
+    const Comparison* mp = nullptr;
+    for (const Comparison& k : s.comparisons)
+      for (const auto& [path, value] : k.set)
+        if (path == "controller.pseudo_inverse" && value == "moore_penrose") mp = &k;
+    QVERIFY2(mp, "the scene offers the Moore-Penrose reading as a comparison");
+    const Scene v = variantOf(s, *mp, file);
+    QCOMPARE(v.controller.pseudo_inverse, PseudoInverse::MoorePenrose);
+    Simulation a(s), b(v);
+    a.run();
+    b.run();
+    const auto &A = a.samples(), &B = b.samples();
+    QCOMPARE(A.size(), B.size());
+    // The first instant whose command differs, and sigma_min of the stacked 3 x 3 level
+    // [J_A position rows; orientation row] (3.26 with both tasks on one level) there.
+    size_t k = 0;
+    while (k < A.size() && A[k].dq == B[k].dq) ++k;
+    QVERIFY(k < A.size());
+    for (size_t i = 0; i < k; ++i) QVERIFY(A[i].q == B[i].q);
+    const auto sigmaAt = [&](const VecN& q) {
+      ChainData c;
+      kinematics(s.arms[0].model, s.arms[0].base, q.data(), c);
+      MatTN J;
+      taskRows(Space::Planar, c.J, true, J, 0, 3);
+      return sigmaMin(J);
+    };
+    const double before = sigmaAt(A[k - 1].q), at = sigmaAt(A[k].q);
+    qInfo("parted at t = %.3f s: sigma_min %.5f (%.5f at the step before)", A[k].t, at, before);
+    QVERIFY2(std::abs(A[k].t - 7.04) < 1e-9, qPrintable(QString("parted at t = %1").arg(A[k].t)));
+    QVERIFY(before >= kSigmaDamp && at < kSigmaDamp);
+    QVERIFY(std::abs(at - 0.03989) < 5e-6 && std::abs(before - 0.0428) < 5e-5);
+    QVERIFY(A[k].degraded & kDamped);
+    QVERIFY(!(B[k].degraded & kDamped));
+    // What the notes and the lesson say: filtered rates stay below 2.07 rad/s and the
+    // arm ends 0.398 m off the path; Moore-Penrose commands 21584 rad/s and ends 4.37 m off.
+    const Metrics ma = a.metrics(), mb = b.metrics();
+    qInfo("filtered: max |dq| %.4g rad/s, final path error %.4g m, max %.4g m; Moore-Penrose: %.6g rad/s, %.4g m, %.4g m",
+          ma.at("max_abs_dq_A2"), ma.at("final_path_error"), ma.at("max_path_error"), mb.at("max_abs_dq_A2"),
+          mb.at("final_path_error"), mb.at("max_path_error"));
+    QVERIFY(ma.at("max_abs_dq_A2") < 2.07 && ma.at("max_abs_dq_A2") > 2.06);
+    QVERIFY(std::abs(ma.at("final_path_error") - 0.398) < 0.0005);
+    QVERIFY(std::abs(mb.at("max_abs_dq_A2") - 21584) < 1);
+    QVERIFY(std::abs(mb.at("final_path_error") - 4.37) < 0.005);
+    QVERIFY(std::abs(mb.at("max_path_error") - 4.61) < 0.005);
+    // Both meet the expectations the scene writes for them.
+    for (const auto& e : checkExpectations(s, ma)) QVERIFY2(e.known && e.passed, e.e.metric.c_str());
+    for (const auto& e : checkExpectations(v, mb)) QVERIFY2(e.known && e.passed, e.e.metric.c_str());
   }
 
   // ---- controller.time_law

@@ -14,3 +14,6 @@ dal_add_app_test(test_headless.cpp DAL_SCENES_DIR="${DAL_SCENES_DIR}")
 target_link_libraries(scenes_test_headless PRIVATE Qt6::Gui)
 # Scenes on imported URDF arms: run, export in every format, replay on the URDF.
 dal_add_app_test(test_urdf_headless.cpp DAL_URDF_BAD_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data/urdf_bad")
+# Each preset's note on its pseudo-inverse (issue 22), checked by running both readings.
+dal_add_qtest(scenes ${CMAKE_CURRENT_SOURCE_DIR}/test_readings_presets.cpp)
+set_tests_properties(scenes_test_readings_presets PROPERTIES TIMEOUT 600)
