@@ -340,6 +340,45 @@ class TestReadings : public QObject {
     QCOMPARE(t.metrics.at("final_tau"), s.duration);
   }
 
+  // sns_example: SNS scales the task (s down to 0.33 with the clock law). With the clock
+  // law the path runs ahead and the arm ends 0.334 m behind; with tau' = s the path waits:
+  // 0.00014 m at the end, with tau = 0.176 s of the 0.3 s run.
+  void snsExampleEndsOnThePathWithTau() {
+    const Scene s = preset("sns_example");
+    const TimeRun c = runWithLaw(s, TimeLaw::Clock), t = runWithLaw(s, TimeLaw::Scaled);
+    const double ec = c.metrics.at("final_path_error"), et = t.metrics.at("final_path_error");
+    qInfo("final path error: clock %.5g m, scaled %.5g m; final tau %.5g s; min s %.4g / %.4g; max |q diff| %.3g",
+          ec, et, t.samples.back().tau, c.metrics.at("min_task_scaling"), t.metrics.at("min_task_scaling"),
+          (c.samples.back().q - t.samples.back().q).cwiseAbs().maxCoeff());
+    QVERIFY(std::abs(ec - 0.334) < 0.0005);
+    QVERIFY(et < 0.00015 && et > 0.00013);
+    QVERIFY(std::abs(t.samples.back().tau - 0.176) < 0.0005);
+    QVERIFY(std::abs(c.metrics.at("min_task_scaling") - 0.326) < 0.0005);
+    QVERIFY(std::abs(t.metrics.at("min_task_scaling") - 0.528) < 0.0005);
+    QCOMPARE(t.metrics.at("velocity_bound_violations"), 0.0);
+    // Only the reference differs: the saturated arm moves almost as with the clock law.
+    const double dq_end = (c.samples.back().q - t.samples.back().q).cwiseAbs().maxCoeff();
+    QVERIFY(dq_end > 4.2e-6 && dq_end < 4.4e-6);
+  }
+
+  // The fault scene where SNS scales the path: the lag shrinks, tau ends near 8.08 s.
+  void faultSceneLagsLessWithTau() {
+    const Scene s = preset("fault_tolerance_fast_q3_50_t5");
+    const TimeRun c = runWithLaw(s, TimeLaw::Clock), t = runWithLaw(s, TimeLaw::Scaled);
+    qInfo("final path error: clock %.5g m, scaled %.5g m; final tau %.5g s; min s %.4g / %.4g",
+          c.metrics.at("final_path_error"), t.metrics.at("final_path_error"), t.samples.back().tau,
+          c.metrics.at("min_task_scaling"), t.metrics.at("min_task_scaling"));
+    QVERIFY(std::abs(c.metrics.at("final_path_error") - 0.439) < 0.0005);
+    QVERIFY(std::abs(t.metrics.at("final_path_error") - 0.261) < 0.0005);
+    QVERIFY(std::abs(t.samples.back().tau - 8.08) < 0.005);
+    QVERIFY(std::abs(t.metrics.at("min_task_scaling") - 0.278) < 0.0005);
+    // Before the fault (t < 5 s) the path is never scaled: both laws give the same run.
+    size_t k = 0;
+    while (k < c.samples.size() && c.samples[k].q == t.samples[k].q) ++k;
+    QVERIFY2(c.samples[k].t > 5.0 && c.samples[k].t < 5.01, qPrintable(QString("parted at %1").arg(c.samples[k].t)));
+    QVERIFY(t.metrics.at("max_relative_position_error") < 1e-4 && t.metrics.at("velocity_bound_violations") == 0);
+  }
+
   // The headless trajectory has a tau column only under the scaled law.
   void trajectoryCsvNamesTau() {
     Scene s = preset("sns_example");
