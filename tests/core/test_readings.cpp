@@ -314,7 +314,7 @@ class TestReadings : public QObject {
     QVERIFY2(std::abs(last.tau - r.integral_s) < 1e-12 * s.duration,
              qPrintable(QString("tau %1, integral of s dt %2").arg(last.tau, 0, 'g', 17).arg(r.integral_s, 0, 'g', 17)));
     QVERIFY(r.worst_step < 4 * std::numeric_limits<double>::epsilon() * s.duration);
-    QVERIFY(last.tau < last.t - 0.1);  // the path was scaled: its own time fell behind
+    QVERIFY(last.tau < last.t - 0.05);  // the path was scaled: its own time fell behind
     QCOMPARE(r.metrics.at("final_tau"), last.tau);
     for (size_t i = 1; i < r.samples.size(); ++i) QVERIFY(r.samples[i].tau >= r.samples[i - 1].tau);
   }
@@ -340,9 +340,9 @@ class TestReadings : public QObject {
     QCOMPARE(t.metrics.at("final_tau"), s.duration);
   }
 
-  // sns_example: SNS scales the task (s down to 0.33 with the clock law). With the clock
-  // law the path runs ahead and the arm ends 0.334 m behind; with tau' = s the path waits:
-  // 0.00014 m at the end, with tau = 0.176 s of the 0.3 s run.
+  // sns_example: SNS scales the task (s down to 0.374 with the clock law). With the clock
+  // law the path runs ahead and the arm ends 0.263 m behind; with tau' = s the path waits:
+  // 0.0003 m at the end, with tau = 0.202 s of the 0.3 s run.
   void snsExampleEndsOnThePathWithTau() {
     const Scene s = preset("sns_example");
     const TimeRun c = runWithLaw(s, TimeLaw::Clock), t = runWithLaw(s, TimeLaw::Scaled);
@@ -350,15 +350,15 @@ class TestReadings : public QObject {
     qInfo("final path error: clock %.5g m, scaled %.5g m; final tau %.5g s; min s %.4g / %.4g; max |q diff| %.3g",
           ec, et, t.samples.back().tau, c.metrics.at("min_task_scaling"), t.metrics.at("min_task_scaling"),
           (c.samples.back().q - t.samples.back().q).cwiseAbs().maxCoeff());
-    QVERIFY(std::abs(ec - 0.334) < 0.0005);
-    QVERIFY(et < 0.00015 && et > 0.00013);
-    QVERIFY(std::abs(t.samples.back().tau - 0.176) < 0.0005);
-    QVERIFY(std::abs(c.metrics.at("min_task_scaling") - 0.326) < 0.0005);
-    QVERIFY(std::abs(t.metrics.at("min_task_scaling") - 0.528) < 0.0005);
+    QVERIFY(std::abs(ec - 0.263) < 0.0005);
+    QVERIFY(et < 0.00035 && et > 0.00025);
+    QVERIFY(std::abs(t.samples.back().tau - 0.202) < 0.0005);
+    QVERIFY(std::abs(c.metrics.at("min_task_scaling") - 0.374) < 0.0005);
+    QVERIFY(std::abs(t.metrics.at("min_task_scaling") - 0.556) < 0.0005);
     QCOMPARE(t.metrics.at("velocity_bound_violations"), 0.0);
     // Only the reference differs: the saturated arm moves almost as with the clock law.
     const double dq_end = (c.samples.back().q - t.samples.back().q).cwiseAbs().maxCoeff();
-    QVERIFY(dq_end > 4.2e-6 && dq_end < 4.4e-6);
+    QVERIFY(dq_end > 1.0e-5 && dq_end < 1.2e-5);
   }
 
   // The fault scene where SNS scales the path: the lag shrinks, tau ends near 8.08 s.

@@ -186,13 +186,17 @@ class TestSnsFlacco : public QObject {
     // a saturation set that leaves J W there no longer meets the task exactly, so the SNS
     // counts it as losing rank. Flacco's algorithm with that rank test is the reference.
     QTest::addColumn<double>("keep");
-    QTest::newRow("filtered pseudo-inverse") << kSigmaDamp;
+    QTest::addColumn<int>("reading");
+    QTest::newRow("filtered pseudo-inverse") << kSigmaDamp << int(PseudoInverse::Filtered);
+    QTest::newRow("Moore-Penrose (Flacco's rank test)") << 0.0 << int(PseudoInverse::MoorePenrose);
   }
   void snsExampleWholeRun() {
     // sns_example stepped by Flacco's algorithm on its own kinematics: 4 unit links from the
     // origin, the line path at speed v evaluated at t, xdot = v_d + K (p_d - p), Euler.
     QFETCH(double, keep);
-    const Scene s = preset("sns_example");
+    QFETCH(int, reading);
+    Scene s = preset("sns_example");
+    s.controller.pseudo_inverse = static_cast<PseudoInverse>(reading);
     const Path& path = s.findTask(TaskType::Absolute)->path;
     const double K = s.findTask(TaskType::Absolute)->gain;
     Eigen::Vector4d q(s.arms[0].q0.data());

@@ -54,6 +54,10 @@ class TestReadingsPresets : public QObject {
     if (note.find("the filter never acts in this run, so plain Moore-Penrose gives the same run") != std::string::npos) {
       QVERIFY2(!damped, "the note says the filter never acts, but a step was damped");
       QVERIFY2(same, "the note says Moore-Penrose gives the same run, but it differs");
+    } else if (note.find("the SNS's rank test reads it") != std::string::npos) {
+      // No step is damped, but the SNS refuses saturation sets the filter would damp.
+      QVERIFY2(!damped, "the note says the filter never damps a step, but a step was damped");
+      QVERIFY2(!same, "the note says the SNS's rank test makes the runs differ, but they agree");
     } else {
       QVERIFY2(note.find("here it matters") != std::string::npos, note.c_str());
       QVERIFY2(damped && !same, "the note says the reading matters, but the runs agree");
