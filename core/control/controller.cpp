@@ -421,11 +421,12 @@ bool Controller::termsSuccessive(const VecN& dqN, SnsTerms& t, int upto, const s
     if (lv.js) U.col(k) += lv.v_js.cwiseProduct(F().wmask);
     if (lv.jl && !limitBelowAbsolute(k)) U.col(k) += lv.v_jl.cwiseProduct(F().wmask);
     if (lv.task) {
-      // Only the columns of levels below k are filled yet: P_k applies to them.
+      // P_k applies to the columns of the levels below k and to level k's own joint-space
+      // velocity (added just above; its task term y comes after, outside P_k).
       const MatNT& B = F().fa[k].B;
-      for (int j = k + 1; j < L_; ++j) {
+      for (int j = k; j < L_; ++j) {
         projectOut(B, static_cast<int>(B.cols()), &U(0, j));
-        if (shares) projectOut(B, static_cast<int>(B.cols()), &U(0, L_ + j));
+        if (shares && j > k) projectOut(B, static_cast<int>(B.cols()), &U(0, L_ + j));
       }
       // v_k = (J_k W)^+ (s_k x_k - J_k dq_N): the level's own term of (4.15) / (5.12), with
       // W and dq_N of (6.17)-(6.18); the projections above are P_k of (6.19).

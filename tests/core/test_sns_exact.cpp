@@ -244,6 +244,8 @@ class TestSnsExact : public QObject {
     QVERIFY(r.level[0].exact && r.level[0].task_error < 1e-12);
   }
 
+  void objectiveSharingATaskLevel();
+
   void reportOnDemandGivesTheSameCommand() {
     // The command does not depend on whether the teaching quantities are asked for, and
     // Controller::report() after a step gives what in.report would have.
@@ -278,6 +280,39 @@ class TestSnsExact : public QObject {
     }
   }
 };
+
+void TestSnsExact::objectiveSharingATaskLevel() {
+  // The mid-range objective at the absolute task's priority: the level's joint-space velocity
+  // passes the level's own projector P_k, in the command as in the report, so the per-level
+  // contributions add up to the command (pinv: no saturation; SNS: plus dq_N where nothing
+  // is left out).
+  for (Solver solver : {Solver::Pinv, Solver::SNS}) {
+    Scene s = testing::baxterSnsScene();
+    s.controller.solver = solver;
+    for (TaskSpec& t : s.tasks)
+      if (t.type == TaskType::MidRange) t.priority = 2;
+    validate(s);
+    const testing::RandomStates st = testing::randomStates(s, 300, 0.2, 0.1, 11);
+    Controller c(s, st.q[0].data());
+    StepReport r;
+    int checked = 0;
+    for (size_t k = 0; k < st.q.size(); ++k) {
+      ControlInput in;
+      in.q = st.q[k].data();
+      in.p_Ad = st.p[k];
+      c.step(in, r);
+      QCOMPARE(r.levels, 2);
+      if (r.sns_iterations > 0 || r.s < 1) continue;
+      VecN sum = VecN::Zero(r.n);
+      for (int l = 0; l < r.levels; ++l) sum += r.level[l].contribution;
+      QVERIFY2((sum - r.dq).cwiseAbs().maxCoeff() < 1e-12,
+               qPrintable(QString("state %1: contributions differ from dq by %2").arg(k).arg((sum - r.dq).cwiseAbs().maxCoeff())));
+      ++checked;
+    }
+    qInfo("%s: %d of %zu states unsaturated and checked", solver == Solver::Pinv ? "pinv" : "sns", checked, st.q.size());
+    if (solver == Solver::Pinv) QCOMPARE(checked, static_cast<int>(st.q.size()));
+  }
+}
 
 QTEST_APPLESS_MAIN(TestSnsExact)
 #include "test_sns_exact.moc"
