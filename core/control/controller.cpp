@@ -691,6 +691,8 @@ void Controller::report(StepReport& out) const {
   }
   if (scene_.controller.hierarchy == Hierarchy::Successive) teachSuccessive(out);
   else teachStrict(out);
+  // A level the SNS left out (infeasible even at s = 0, with those below it) adds nothing.
+  for (int k = kept_; k < L_; ++k) out.level[k].contribution.setZero(n_);
   bool shared = false;  // (5.16): raised joints share the absolute level's priority
   if (abs_level_ >= 0 && abs_level_ + 1 < L_ && limitBelowAbsolute(abs_level_ + 1))
     for (int i = 0; i < n_; ++i)
@@ -768,6 +770,7 @@ void Controller::step(const ControlInput& in, StepReport& out) {
   s_.fill(1.0);
   const auto& ctl = scene_.controller;
   if (ctl.solver == Solver::DLS) out.degraded |= kDamped;
+  kept_ = L_;
   if (ctl.solver != Solver::SNS) {
     terms(free_, dqN_, terms_, -1, nullptr);
     out.dq = terms_.c;
@@ -795,6 +798,7 @@ void Controller::step(const ControlInput& in, StepReport& out) {
     }
     if ((unclipped - out.dq).cwiseAbs().maxCoeff() > 1e-9 || !res.feasible) out.degraded |= kInfeasible;
     out.sns_iterations = res.iterations;
+    kept_ = res.kept;
     out.s = res.s;
     if (out.s < 1) out.degraded |= kScaled;
     for (int i = 0; i < n_; ++i) out.saturated[i] = !free_[i];

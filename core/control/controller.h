@@ -261,6 +261,7 @@ class Controller : private SnsStack {
   std::array<bool, kMaxDof> free_{};
   VecN dqN_;
   std::array<double, kMaxLevels> s_{};
+  int kept_ = kMaxLevels;  ///< levels the command holds (an infeasible level and those below are left out)
   /// The factorisations of one saturation set. Two buffers: the SNS keeps the best set's
   /// in one while it tries further saturations in the other, so going back to it costs no
   /// factorisation (keep / recall).

@@ -245,6 +245,7 @@ class TestSnsExact : public QObject {
   }
 
   void objectiveSharingATaskLevel();
+  void contributionsAddUpUnderSaturation();
 
   void reportOnDemandGivesTheSameCommand() {
     // The command does not depend on whether the teaching quantities are asked for, and
@@ -312,6 +313,37 @@ void TestSnsExact::objectiveSharingATaskLevel() {
     qInfo("%s: %d of %zu states unsaturated and checked", solver == Solver::Pinv ? "pinv" : "sns", checked, st.q.size());
     if (solver == Solver::Pinv) QCOMPARE(checked, static_cast<int>(st.q.size()));
   }
+}
+
+void TestSnsExact::contributionsAddUpUnderSaturation() {
+  // Successive form, exact levels: on the free joints the levels' contributions add up to
+  // the command, saturated or not, also where the SNS left a level out as infeasible (it then
+  // contributes nothing); on a saturated joint every contribution is zero (W-masked).
+  const Scene s = testing::baxterSnsScene();
+  const testing::RandomStates st = testing::randomStates(s, 1000, 0.2, 0.1, 33);
+  Controller c(s, st.q[0].data());
+  StepReport r;
+  int saturated = 0, left_out = 0;
+  for (size_t k = 0; k < st.q.size(); ++k) {
+    ControlInput in;
+    in.t = 1.0;
+    in.q = st.q[k].data();
+    in.p_Ad = st.p[k];
+    c.step(in, r);
+    VecN sum = VecN::Zero(r.n);
+    for (int l = 0; l < r.levels; ++l) sum += r.level[l].contribution;
+    bool any = false;
+    for (int i = 0; i < r.n; ++i) {
+      any |= r.saturated[i];
+      const double want = r.saturated[i] ? 0.0 : r.dq(i);
+      QVERIFY2(std::abs(sum(i) - want) < 1e-9,
+               qPrintable(QString("state %1 joint %2: contributions %3, expected %4").arg(k).arg(i).arg(sum(i)).arg(want)));
+    }
+    saturated += any;
+    left_out += (r.degraded & kInfeasible) != 0;
+  }
+  qInfo("%d of %zu states saturated, %d with a level left out", saturated, st.q.size(), left_out);
+  QVERIFY(saturated > 100 && left_out > 0);
 }
 
 QTEST_APPLESS_MAIN(TestSnsExact)
