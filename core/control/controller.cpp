@@ -789,16 +789,18 @@ void Controller::step(const ControlInput& in, StepReport& out) {
     }
     // One SNS over the whole stack (6.16)-(6.19); the trace goes to the report.
     const SnsResult res = snsStack(*this, out.lower, out.upper, free_, dqN_, terms_, out.dq, &out.sns);
+    // Levels the SNS left out hold s = 0; (6.16) as printed scales the top level only, and
+    // the unscaled levels inside its terms go with it when it is left out.
+    kept_ = res.kept < levels() ? res.kept : L_;
     VecN unclipped = terms_.c;
     for (int k = 0; k < L_; ++k) {
-      const bool scaled = k < levels();  // (6.16) as printed scales the top level only
-      s_[k] = scaled ? res.s_level[k] : 1.0;
+      const bool scaled = k < levels();
+      s_[k] = k >= kept_ ? 0.0 : scaled ? res.s_level[k] : 1.0;
       unclipped += s_[k] * terms_.a[k];
       out.level[k].infeasible = scaled && res.infeasible[k];
     }
     if ((unclipped - out.dq).cwiseAbs().maxCoeff() > 1e-9 || !res.feasible) out.degraded |= kInfeasible;
     out.sns_iterations = res.iterations;
-    kept_ = res.kept;
     out.s = res.s;
     if (out.s < 1) out.degraded |= kScaled;
     for (int i = 0; i < n_; ++i) out.saturated[i] = !free_[i];

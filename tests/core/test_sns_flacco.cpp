@@ -331,6 +331,19 @@ void TestSnsFlacco::twoReadingsOf616() {
     QVERIFY(r.saturated[3]);                                              // B1 in both
     QCOMPARE(bool(r.saturated[1]), rd.c == SnsComposition::ExactLevels);  // A2 only in exact levels
     QVERIFY(top < 1e-9);
+    if (rd.c == SnsComposition::Printed) {
+      // After the 80 % fault at 5 s the printed form finds no command within the bounds: it is
+      // left out whole, so every level reads s = 0 and contributes nothing.
+      while (sim.report().s > 0 && sim.report().t < 6.0) sim.step();
+      const StepReport& q = sim.report();
+      QVERIFY2(q.s == 0 && q.t > 5.0 && q.t < 5.2, qPrintable(QString("s = %1 at t = %2").arg(q.s).arg(q.t)));
+      QVERIFY(q.degraded & kInfeasible);
+      for (int l = 0; l < q.levels; ++l) {
+        QCOMPARE(q.level[l].s, 0.0);
+        QCOMPARE(q.level[l].contribution.cwiseAbs().maxCoeff(), 0.0);
+      }
+      QCOMPARE(q.dq.cwiseAbs().maxCoeff(), 0.0);
+    }
   }
 }
 
