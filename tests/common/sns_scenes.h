@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "core/control/controller.h"
 #include "core/io/robot_io.h"
 #include "core/kinematics/chain.h"
 #include "core/model/scene.h"
@@ -59,6 +60,14 @@ inline Scene baxterSnsScene() {
 struct RandomStates {
   std::vector<VecN> q;
   std::vector<Vec3> p;
+  /// The controller's input for state k at time t (the path's target p[k], at rest).
+  ControlInput input(size_t k, double t) const {
+    ControlInput in;
+    in.t = t;
+    in.q = q[k].data();
+    in.p_Ad = p[k];
+    return in;
+  }
 };
 inline RandomStates randomStates(const Scene& scene, int count, double dq_spread, double p_spread,
                                  unsigned seed) {

@@ -125,10 +125,7 @@ class TestSnsExact : public QObject {
     StepReport r;
     Worst w;
     for (size_t k = 0; k < st.q.size(); ++k) {
-      ControlInput in;
-      in.t = 1.0;
-      in.q = st.q[k].data();
-      in.p_Ad = st.p[k];
+      ControlInput in = st.input(k, 1.0);
       c.step(in, r);
       const QString bad = check(s, c, r, w);
       QVERIFY2(bad.isEmpty(), qPrintable(QString("state %1: %2").arg(k).arg(bad)));
@@ -162,10 +159,7 @@ class TestSnsExact : public QObject {
           faulty[j] = true;
         }
         lo = -hi;
-        ControlInput in;
-        in.t = 1.0;
-        in.q = st.q[k].data();
-        in.p_Ad = st.p[k];
+        ControlInput in = st.input(k, 1.0);
         in.v_Ad = Vec3(0.1, 0, 0);
         in.lower = &lo;
         in.upper = &hi;
@@ -255,9 +249,7 @@ class TestSnsExact : public QObject {
     Controller a(s, st.q[0].data()), b(s, st.q[0].data());
     StepReport ra, rb;
     for (size_t k = 0; k < st.q.size(); ++k) {
-      ControlInput in;
-      in.q = st.q[k].data();
-      in.p_Ad = st.p[k];
+      ControlInput in = st.input(k, 0.0);
       a.step(in, ra);
       in.report = false;
       b.step(in, rb);
@@ -298,9 +290,7 @@ void TestSnsExact::objectiveSharingATaskLevel() {
     StepReport r;
     int checked = 0;
     for (size_t k = 0; k < st.q.size(); ++k) {
-      ControlInput in;
-      in.q = st.q[k].data();
-      in.p_Ad = st.p[k];
+      ControlInput in = st.input(k, 0.0);
       c.step(in, r);
       QCOMPARE(r.levels, 2);
       if (r.sns_iterations > 0 || r.s < 1) continue;
@@ -325,10 +315,7 @@ void TestSnsExact::contributionsAddUpUnderSaturation() {
   StepReport r;
   int saturated = 0, left_out = 0;
   for (size_t k = 0; k < st.q.size(); ++k) {
-    ControlInput in;
-    in.t = 1.0;
-    in.q = st.q[k].data();
-    in.p_Ad = st.p[k];
+    ControlInput in = st.input(k, 1.0);
     c.step(in, r);
     VecN sum = VecN::Zero(r.n);
     for (int l = 0; l < r.levels; ++l) sum += r.level[l].contribution;

@@ -267,10 +267,7 @@ class TestSnsFlacco : public QObject {
     int below = 0, scaled = 0, filtered = 0;
     double gap = 0;
     for (size_t k = 0; k < st.q.size(); ++k) {
-      ControlInput in;
-      in.t = 1.0;
-      in.q = st.q[k].data();
-      in.p_Ad = st.p[k];
+      ControlInput in = st.input(k, 1.0);
       c.step(in, r);
       MatTN J_R;
       relativeJacobian(s.space(), c.chain(0), c.chain(1), s.controller.wrench, J_R);
