@@ -14,6 +14,7 @@
 #include "app/headless_cli.h"
 #include "core/io/atomic_file.h"
 #include "core/io/scene_io.h"
+#include "core/sim/quantity.h"
 #include "core/sim/simulation.h"
 #include "widgets/figures/figures.h"
 
@@ -58,22 +59,24 @@ void runOne(CompareRun& r) {
   try {
     r.sim = std::make_unique<Simulation>(r.loaded.scene);
     r.sim->run();
-    r.result = evaluate(r.loaded.scene, *r.sim);
+    r.result = evaluateRun(r.loaded.scene, *r.sim);
   } catch (const std::exception& e) {
     r.error = "run " + r.tag + " (" + r.label + ") failed at t = " +
               fmt(r.sim ? r.sim->t() : 0.0) + " s: " + e.what();
   }
 }
 
-/// The headline metrics of the summary, then whatever either run's expectations name.
-std::vector<std::string> tableMetrics(const CompareRun& a, const CompareRun& b) {
-  std::vector<std::string> out = {"max_relative_position_error", "max_relative_orientation_error",
-                                  "max_path_error", "mean_path_error", "final_path_error"};
-  if (!a.loaded.scene.obstacles.empty() || !b.loaded.scene.obstacles.empty())
-    out.push_back("min_obstacle_distance");
-  for (const char* k : {"joint_limit_violations", "max_joint_limit_violation",
-                        "velocity_bound_violations", "min_task_scaling", "contacts"})
-    out.push_back(k);
+/// The compare table of the catalogue (the quantities that apply to either run), then whatever
+/// either run's expectations name.
+std::vector<std::string> compareRows(const CompareRun& a, const CompareRun& b) {
+  std::vector<std::string> out = tableMetrics(kCompareTable, &a.loaded.scene);
+  for (const std::string& k : tableMetrics(kCompareTable, &b.loaded.scene))
+    if (std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
+  // In catalogue order whichever run a row came from.
+  const std::vector<std::string> all = tableMetrics(kCompareTable);
+  std::sort(out.begin(), out.end(), [&](const std::string& x, const std::string& y) {
+    return std::find(all.begin(), all.end(), x) < std::find(all.begin(), all.end(), y);
+  });
   for (const CompareRun* r : {&a, &b})
     for (const ExpectationResult& e : r->result.expectations)
       if (std::find(out.begin(), out.end(), e.e.metric) == out.end()) out.push_back(e.e.metric);
@@ -204,7 +207,7 @@ int runCompare(const Options& o) {
         std::printf("  %s %s\n", r->tag.c_str(), expectationLine(e, r->result.metrics).c_str());
     }
     std::printf("%-32s %14s %14s %14s\n", "metric", "A", "B", "B - A");
-    for (const std::string& m : tableMetrics(a, b)) {
+    for (const std::string& m : compareRows(a, b)) {
       const double va = metricOr(a.result.metrics, m), vb = metricOr(b.result.metrics, m);
       auto cell = [](double v) { return std::isfinite(v) ? fmt(v) : std::string("-"); };
       std::printf("%-32s %14s %14s %14s\n", m.c_str(), cell(va).c_str(), cell(vb).c_str(),

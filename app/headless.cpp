@@ -28,7 +28,9 @@
 #include "core/io/atomic_file.h"
 #include "core/io/nesting.h"
 #include "core/io/scene_io.h"
+#include "core/sim/quantity.h"
 #include "core/sim/simulation.h"
+#include "core/sim/sweep.h"
 #include "widgets/figures/figures.h"
 
 namespace dal {
@@ -115,29 +117,18 @@ void ensureGui() {
   static QGuiApplication app(argc, argv);
 }
 
-SceneSource readSceneSource(const std::string& path) {
-  SceneSource src;
-  src.path = path;
-  const std::string text = readFile(path, kMaxSceneBytes);
-  checkJsonNesting(text, path);  // before the parse: copying a deep document overflows the stack
-  src.json = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  // parseScene words JSON syntax errors well (line, column, NaN hints): let it report.
-  if (src.json.is_discarded()) parseScene(text, path);
-  return src;
+Overrides setOverrides(const Options& o) {
+  Overrides sets = o.sets;
+  if (o.duration) sets.push_back({"sim.duration", *o.duration});
+  return sets;
 }
 
 nlohmann::json sceneJsonWithSets(const SceneSource& src, const Options& o) {
-  nlohmann::json j = src.json;
-  for (const auto& [p, v] : o.sets) applyOverride(j, p, v);
-  if (o.duration) applyOverride(j, "sim.duration", *o.duration);
-  return j;
+  return withOverrides(src, setOverrides(o));
 }
 
-LoadResult buildScene(const SceneSource& src, const Options& o,
-                      const std::vector<std::pair<std::string, std::string>>& extra) {
-  nlohmann::json j = sceneJsonWithSets(src, o);
-  for (const auto& [p, v] : extra) applyOverride(j, p, v);
-  return parseSceneJson(j, src.path);
+LoadResult buildScene(const SceneSource& src, const Options& o, const Overrides& extra) {
+  return dal::buildScene(src, setOverrides(o), extra);
 }
 
 nlohmann::ordered_json jsonNumber(double v) {
@@ -167,29 +158,6 @@ std::pair<std::string, std::string> splitAssign(const std::string& opt, const st
   return {s.substr(0, eq), s.substr(eq + 1)};
 }
 
-/// Splits a sweep's value list at commas outside brackets and quotes ([1,2] stays one value).
-std::vector<std::string> splitValues(const std::string& opt, const std::string& list) {
-  std::vector<std::string> out;
-  std::string cur;
-  int depth = 0;
-  bool quoted = false;
-  for (char c : list) {
-    if (c == '"') quoted = !quoted;
-    if (!quoted && (c == '[' || c == '{')) ++depth;
-    if (!quoted && (c == ']' || c == '}')) --depth;
-    if (c == ',' && depth == 0 && !quoted) {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  for (const std::string& v : out)
-    if (v.empty()) throw Error(opt + ": empty value in '" + list + "'");
-  return out;
-}
-
 Options parseArgs(const std::vector<std::string>& a) {
   Options o;
   for (size_t i = 0; i < a.size(); ++i) {
@@ -213,7 +181,7 @@ Options parseArgs(const std::vector<std::string>& a) {
     else if (s == "--sweep") {
       takeValue(a, i, v);
       auto [p, list] = splitAssign(s, v);
-      o.sweeps.push_back({p, splitValues("--sweep " + p, list)});
+      o.sweeps.push_back({p, splitSweepValues("--sweep " + p, list)});
     } else if (s == "--sweep-metric") takeValue(a, i, o.sweep_metric);
     else if (s == "--export") takeValue(a, i, o.export_format);
     else if (s == "--rate") {
@@ -265,32 +233,23 @@ void Progress::done() {
   shown_ = false;
 }
 
-RunResult evaluate(const Scene& sc, const Simulation& sim) {
-  RunResult r;
-  r.metrics = sim.metrics();
-  // A scene without obstacles has no distance: +inf stays in the map, null in the summary.
-  r.expectations = checkExpectations(sc, r.metrics);
-  for (const auto& e : r.expectations) r.passed &= e.known && e.passed;
-  return r;
-}
-
 std::string expectationLine(const ExpectationResult& e, const Metrics& m) {
   std::string bound;
   if (e.e.min) bound += "min " + fmt(*e.e.min);
   if (e.e.max) bound += std::string(bound.empty() ? "" : ", ") + "max " + fmt(*e.e.max);
   if (!e.known) {
+    // Per-joint families are listed by their pattern, not joint by joint.
+    const std::vector<std::string> families = jointFamilies();
     std::string known;
     int k = 0;
     for (const auto& [name, v] : m) {
-      if (name.rfind("max_q_", 0) == 0 || name.rfind("min_q_", 0) == 0 ||
-          name.rfind("final_q_", 0) == 0 || name.rfind("max_abs_dq_", 0) == 0 ||
-          name.rfind("max_null_diag_critical_", 0) == 0)
-        continue;  // per-joint families are listed by their pattern below
-      known += (k++ ? ", " : "") + name;
+      bool family = false;
+      for (const std::string& f : families) family |= name.rfind(f, 0) == 0;
+      if (!family) known += (k++ ? ", " : "") + name;
     }
-    return "FAIL " + e.e.metric + ": unknown metric (known: " + known +
-           ", and per joint max_q_<arm><j>, min_q_, final_q_, max_abs_dq_, final_r_, fault_r_, "
-           "max_null_diag_critical_)";
+    std::string per;
+    for (const std::string& f : families) per += (per.empty() ? "" : ", ") + f + (per.empty() ? "<arm><j>" : "");
+    return "FAIL " + e.e.metric + ": unknown metric (known: " + known + ", and per joint " + per + ")";
   }
   return std::string(e.passed ? "PASS " : "FAIL ") + e.e.metric + " = " + fmt(e.value) + " (" +
          bound + ")";
@@ -315,19 +274,15 @@ ojson summaryJson(const Scene& sc, const std::string& source, const Options& o,
   j["steps"] = m.count("steps") ? static_cast<long>(m.at("steps")) : 0;
   j["dt"] = sc.dt;
   j["duration"] = sc.duration;
-  for (const char* k : {"max_relative_position_error", "max_relative_orientation_error",
-                        "max_path_error", "mean_path_error", "final_path_error"})
-    j[k] = get(k);
-  j["min_obstacle_distance"] = sc.obstacles.empty() ? ojson(nullptr) : get("min_obstacle_distance");
-  j["joint_limit_violations"] = static_cast<long>(m.count("joint_limit_violations") ? m.at("joint_limit_violations") : 0);
-  j["max_joint_limit_violation"] = get("max_joint_limit_violation");
-  j["velocity_bound_violations"] = static_cast<long>(m.count("velocity_bound_violations") ? m.at("velocity_bound_violations") : 0);
-  j["max_velocity_bound_excess"] = get("max_velocity_bound_excess");
-  j["min_task_scaling"] = get("min_task_scaling");
-  j["contacts"] = static_cast<long>(m.count("contacts") ? m.at("contacts") : 0);
-  j["degraded_steps"] = static_cast<long>(m.count("degraded_steps") ? m.at("degraded_steps") : 0);
-  j["raised_steps"] = static_cast<long>(m.count("raised_steps") ? m.at("raised_steps") : 0);
-  j["wall_time_s"] = get("wall_time_s");
+  // The summary table of the catalogue: counts as integers (0 when nothing happened), the
+  // rest null where the run has no finite value (no obstacle: no distance).
+  for (const std::string& k : tableMetrics(kSummaryTable)) {
+    const MetricInfo info = metricInfo(k);
+    if (info.form && info.form->count)
+      j[k] = static_cast<long>(m.count(k) ? m.at(k) : 0);
+    else
+      j[k] = get(k.c_str());
+  }
   ojson ex = ojson::array();
   for (const auto& e : r.expectations) {
     ojson x;
@@ -369,7 +324,7 @@ int runScene(const Options& o) {
       throw Error(o.scene + ": run failed at t = " + fmt(sim.t()) + " s: " + e.what());
     }
   }
-  const RunResult r = evaluate(sc, sim);
+  const RunResult r = evaluateRun(sc, sim);
 
   if (!o.out.empty()) {
     writeFileAtomic(o.out + "/trajectory.csv", trajectoryCsv(sc, sim.samples()));
@@ -395,76 +350,14 @@ int runScene(const Options& o) {
 }
 
 // ---------------------------------------------------------------------------------------
-// Sweeps
-
-struct Combo {
-  std::vector<size_t> choice;  // index into each sweep's values
-  Scene scene;
-};
-
-std::vector<std::string> metricColumns(const std::vector<RunResult>& runs,
-                                       const std::vector<std::string>& selected) {
-  std::vector<std::string> cols = {"max_relative_position_error", "max_relative_orientation_error",
-                                   "max_path_error", "min_obstacle_distance",
-                                   "joint_limit_violations", "max_joint_limit_violation",
-                                   "velocity_bound_violations", "min_task_scaling", "contacts",
-                                   "steps"};
-  std::vector<std::string> extra = selected;
-  for (const RunResult& r : runs)
-    for (const auto& [k, v] : r.metrics)
-      if (k.rfind("final_r_", 0) == 0 || k.rfind("fault_r_", 0) == 0) extra.push_back(k);
-  for (const std::string& k : extra)
-    if (std::find(cols.begin(), cols.end(), k) == cols.end()) cols.push_back(k);
-  return cols;
-}
-
-std::string csvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-/// Metric names a --sweep-metric selects: NAME, or every metric starting with PREFIX for
-/// "PREFIX*".
-std::vector<std::string> selectMetrics(const std::string& sel, const Metrics& m) {
-  std::vector<std::string> out;
-  if (!sel.empty() && sel.back() == '*') {
-    const std::string pre = sel.substr(0, sel.size() - 1);
-    for (const auto& [k, v] : m)
-      if (k.rfind(pre, 0) == 0) out.push_back(k);
-  } else if (m.count(sel)) {
-    out.push_back(sel);
-  }
-  return out;
-}
+// Sweeps: scenes built in core/io (scene_source), run by core/sim's runner.
 
 int runSweep(const Options& o) {
   const SceneSource src = readSceneSource(o.scene);
   if (o.out.empty()) throw Error("--sweep needs --out DIR for sweep.csv");
-  // Every combination is read up front, so a bad value stops the sweep before any run.
-  std::vector<Combo> combos;
-  std::vector<size_t> choice(o.sweeps.size(), 0);
+  const std::vector<SweepChoice> combos = sweepCombinations(o.sweeps);
   std::vector<std::string> warnings;
-  for (;;) {
-    std::vector<std::pair<std::string, std::string>> extra;
-    for (size_t k = 0; k < o.sweeps.size(); ++k)
-      extra.push_back({o.sweeps[k].path, o.sweeps[k].values[choice[k]]});
-    LoadResult lr;
-    try {
-      lr = buildScene(src, o, extra);
-    } catch (const Error& e) {
-      std::string at;
-      for (const auto& [p, v] : extra) at += (at.empty() ? "" : ", ") + p + "=" + v;
-      throw Error(std::string(e.what()) + " (sweep combination " + at + ")");
-    }
-    if (combos.empty()) warnings = lr.warnings;
-    combos.push_back({choice, std::move(lr.scene)});
-    // Odometer over the sweeps, the last one fastest.
-    size_t k = o.sweeps.size();
-    while (k > 0 && ++choice[k - 1] == o.sweeps[k - 1].values.size()) choice[--k] = 0;
-    if (k == 0) break;
-  }
+  const std::vector<Scene> scenes = sweepScenes(src, setOverrides(o), o.sweeps, combos, &warnings);
   if (!o.quiet)
     for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   ensureDir(o.out, "--out");
@@ -473,60 +366,26 @@ int runSweep(const Options& o) {
   // The metric to plot must exist: one step of the first combination names them all.
   const std::string metricSel = o.sweep_metric.empty() ? "final_r_*" : o.sweep_metric;
   {
-    Simulation probe(combos.front().scene);
+    Simulation probe(scenes.front());
     probe.step();
     const Metrics pm = probe.metrics();
-    // Metrics that only appear once something happens (a violation, a fault) are taken
-    // on trust here; an empty selection then shows up as a figure with no panels.
-    const bool later = metricSel.rfind("max_joint_limit_violation_", 0) == 0 || metricSel.rfind("fault_r_", 0) == 0;
-    if (selectMetrics(metricSel, pm).empty() && !later) {
+    // An empty selection of a metric that appears later shows up as a figure with no panels.
+    if (selectMetrics(metricSel, pm).empty() && !metricAppearsLater(metricSel)) {
       std::string known;
       for (const auto& [k, v] : pm) known += (known.empty() ? "" : ", ") + k;
       throw Error("--sweep-metric " + metricSel + ": no such metric (known: " + known + ")");
     }
   }
 
-  std::vector<RunResult> results(combos.size());
-  std::atomic<size_t> next{0}, finished{0};
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const size_t workers = std::min<size_t>(cores, combos.size());
-  auto runOne = [&](size_t i) {
-    try {
-      Simulation sim(combos[i].scene);
-      sim.run();
-      results[i] = evaluate(combos[i].scene, sim);
-    } catch (const std::exception& e) {
-      results[i].error = e.what();
-      results[i].passed = false;
-    }
-    ++finished;
-  };
-  auto work = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < combos.size();) runOne(i);
-  };
-  const auto t0 = std::chrono::steady_clock::now();
-  {
-    std::vector<std::thread> pool;
-    for (size_t w = 1; w < workers; ++w) pool.emplace_back(work);
-    Progress progress(!o.quiet, double(combos.size()), "runs");
-    // The main thread works too and reports progress between its runs.
-    for (size_t i; (i = next.fetch_add(1)) < combos.size();) {
-      runOne(i);
-      progress(double(finished.load()));
-    }
-    for (auto& t : pool) t.join();
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  auto comboLabel = [&](size_t i) {
-    std::string s;
-    for (size_t k = 0; k < o.sweeps.size(); ++k)
-      s += (k ? " " : "") + o.sweeps[k].path + "=" + o.sweeps[k].values[combos[i].choice[k]];
-    return s;
-  };
+  SweepOptions so;
+  Progress progress(!o.quiet, double(scenes.size()), "runs");
+  so.finished = [&](size_t, const RunResult&, SweepProgress p) { progress(double(p.finished)); };
+  const SweepOutcome out = runSweep(scenes, so);
+  progress.done();
+  const std::vector<RunResult>& results = out.runs;
   for (size_t i = 0; i < results.size(); ++i)
     if (!results[i].error.empty())
-      throw Error(o.scene + ": sweep run " + std::to_string(i + 1) + " (" + comboLabel(i) +
+      throw Error(o.scene + ": sweep run " + std::to_string(i + 1) + " (" + sweepLabel(o.sweeps, combos[i]) +
                   ") failed: " + results[i].error);
 
   std::vector<std::string> selected;
@@ -534,71 +393,11 @@ int runSweep(const Options& o) {
     for (const std::string& k : selectMetrics(metricSel, r.metrics))
       if (std::find(selected.begin(), selected.end(), k) == selected.end()) selected.push_back(k);
   std::sort(selected.begin(), selected.end());
-  const auto cols = metricColumns(results, selected);
-
-  std::string csv = "run";
-  for (const auto& s : o.sweeps) csv += "," + csvField(s.path);
-  csv += ",passed";
-  for (const auto& c : cols) csv += "," + c;
-  csv += "\n";
-  char buf[40];
-  for (size_t i = 0; i < results.size(); ++i) {
-    csv += std::to_string(i + 1);
-    for (size_t k = 0; k < o.sweeps.size(); ++k)
-      csv += "," + csvField(o.sweeps[k].values[combos[i].choice[k]]);
-    csv += results[i].passed ? ",1" : ",0";
-    for (const auto& c : cols) {
-      auto it = results[i].metrics.find(c);
-      if (it == results[i].metrics.end() || !std::isfinite(it->second)) {
-        csv += ",";
-      } else {
-        std::snprintf(buf, sizeof buf, ",%.17g", it->second);
-        csv += buf;
-      }
-    }
-    csv += "\n";
-  }
-  writeFileAtomic(o.out + "/sweep.csv", csv);
+  writeFileAtomic(o.out + "/sweep.csv", sweepCsv(o.sweeps, combos, results, sweepColumns(results, selected)));
 
   if (!o.figures.empty()) {
     ensureGui();
-    SweepFigure fig;
-    const Scene& s0 = combos.front().scene;
-    fig.title = (s0.name.empty() ? std::string("sweep") : s0.name) + ": " + metricSel + " against " +
-                o.sweeps[0].path;
-    fig.xlabel = o.sweeps[0].path;
-    const auto& xs = o.sweeps[0].values;
-    std::vector<double> xv(xs.size());
-    bool numeric = true;
-    for (size_t i = 0; i < xs.size(); ++i) numeric &= isNumber(xs[i], xv[i]);
-    if (!numeric) {
-      fig.x_categories = xs;
-      for (size_t i = 0; i < xs.size(); ++i) xv[i] = double(i);
-    }
-    const size_t groups = o.sweeps.size() > 1 ? o.sweeps[1].values.size() : 1;
-    for (const std::string& metric : selected) {
-      SweepPanel p;
-      p.title = metric;
-      p.ylabel = metric;
-      for (size_t g = 0; g < groups; ++g) {
-        SweepSeries ser;
-        if (o.sweeps.size() > 1) ser.label = o.sweeps[1].path + " = " + o.sweeps[1].values[g];
-        // With three or more sweeps, the first value of the others is shown.
-        for (size_t i = 0; i < combos.size(); ++i) {
-          const auto& c = combos[i].choice;
-          bool match = o.sweeps.size() < 2 || c[1] == g;
-          for (size_t k = 2; k < c.size(); ++k) match &= c[k] == 0;
-          if (!match) continue;
-          auto it = results[i].metrics.find(metric);
-          ser.x.push_back(xv[c[0]]);
-          ser.y.push_back(it != results[i].metrics.end() && std::isfinite(it->second)
-                              ? it->second
-                              : std::numeric_limits<double>::quiet_NaN());
-        }
-        p.series.push_back(std::move(ser));
-      }
-      fig.panels.push_back(std::move(p));
-    }
+    const SweepFigure fig = sweepFigure(scenes.front().name, metricSel, o.sweeps, combos, results, out.done, selected);
     std::string stem = metricSel;
     std::replace(stem.begin(), stem.end(), '*', 'X');
     for (char& ch : stem)
@@ -612,15 +411,15 @@ int runSweep(const Options& o) {
   for (size_t i = 0; i < results.size(); ++i) {
     passed += results[i].passed;
     if (o.quiet) continue;
-    std::string line = "run " + std::to_string(i + 1) + "/" + std::to_string(results.size()) +
-                       " " + comboLabel(i) + ": " + (results[i].passed ? "passed" : "FAILED");
+    std::string line = "run " + std::to_string(i + 1) + "/" + std::to_string(results.size()) + " " +
+                       sweepLabel(o.sweeps, combos[i]) + ": " + (results[i].passed ? "passed" : "FAILED");
     for (const auto& e : results[i].expectations)
       if (!(e.known && e.passed)) line += "; " + expectationLine(e, results[i].metrics);
     std::printf("%s\n", line.c_str());
   }
   if (!o.quiet)
-    std::printf("sweep: %zu/%zu runs passed, %zu threads, %.2f s wall\n", passed, results.size(),
-                workers, wall);
+    std::printf("sweep: %zu/%zu runs passed, %u threads, %.2f s wall\n", passed, results.size(), out.workers,
+                out.wall_s);
   return passed == results.size() ? 0 : 1;
 }
 

@@ -8,14 +8,10 @@
 #include <vector>
 
 #include "core/io/scene_io.h"
+#include "core/io/scene_source.h"
 #include "core/sim/simulation.h"
 
 namespace dal::cli {
-
-struct Sweep {
-  std::string path;
-  std::vector<std::string> values;
-};
 
 struct Options {
   bool help = false, quiet = false, force = false;
@@ -25,7 +21,7 @@ struct Options {
   std::vector<std::pair<std::string, std::string>> sets;
   std::vector<std::pair<std::string, std::string>> compares;  ///< --compare: run B's overrides
   std::string comparison;  ///< --comparison: one of the scene's comparisons, by label or number
-  std::vector<Sweep> sweeps;
+  std::vector<SweepAxis> sweeps;
   std::string sweep_metric;
   std::string export_format;
   double rate = 100;                    ///< Hz
@@ -34,20 +30,12 @@ struct Options {
   std::optional<double> max_drift;      ///< m
 };
 
-/// A scene file read as JSON, before any override.
-struct SceneSource {
-  std::string path;
-  nlohmann::json json;
-};
-
-/// Reads the file; JSON syntax errors are reported as parseScene words them.
-SceneSource readSceneSource(const std::string& path);
-/// The scene's JSON after --set and --duration (what --compare's variant starts from).
+/// --set, then --duration (as sim.duration): the overrides every run of this command starts from.
+Overrides setOverrides(const Options& o);
+/// The scene's JSON after setOverrides(o) (what --compare's variant starts from).
 nlohmann::json sceneJsonWithSets(const SceneSource& src, const Options& o);
-/// Applies --set, --duration and `extra` (sweep values) in that order, then parses, so
-/// every error names the same JSON path the file uses.
-LoadResult buildScene(const SceneSource& src, const Options& o,
-                      const std::vector<std::pair<std::string, std::string>>& extra = {});
+/// setOverrides(o), then `extra`, applied and parsed, so every error names the JSON path.
+LoadResult buildScene(const SceneSource& src, const Options& o, const Overrides& extra = {});
 /// Whole string is a finite number.
 bool isNumber(const std::string& s, double& v);
 /// Creates `dir` (and parents); throws dal::Error naming the option and the directory.
@@ -72,15 +60,6 @@ class Progress {
   bool shown_ = false;
 };
 
-/// A finished run checked against its scene's expectations.
-struct RunResult {
-  Metrics metrics;
-  std::vector<ExpectationResult> expectations;
-  bool passed = true;
-  std::string error;  // non-empty: the run failed
-};
-
-RunResult evaluate(const Scene& sc, const Simulation& sim);
 /// "PASS max_path_error = 0.01 (max 0.1)", or the FAIL line naming the known metrics.
 std::string expectationLine(const ExpectationResult& e, const Metrics& m);
 /// summary.json of one run; `o.sets` and `o.duration` are listed as its overrides.

@@ -1,22 +1,18 @@
 #pragma once
-// The catalogue of plotted quantities: one entry per quantity (title, unit, equation) and
-// the series it draws for a scene, each with the reader that takes its value from a recorded
-// Sample and whether it is a reference line (limit, bound, threshold: dashed and labelled).
-// The plots, their hover read-out and their CSV read this table; so can anything that shows
-// two runs' traces side by side (the readers take any Sample).
+// The plotted quantities as the widgets read them: the core catalogue (core/sim/quantity.h)
+// with its words as QStrings. No quantity is listed here; a new one is an entry there.
 #include <QString>
 #include <functional>
 #include <vector>
 
+#include "core/sim/quantity.h"
 #include "core/sim/simulation.h"
 
 namespace dal {
 
-enum class PlotQuantity {
-  RelativeError, PathError, JointPositions, JointVelocities, MinDistance, Scale, RelManip, Manipulability,
-  AbsoluteShare
-};
-constexpr int kPlotQuantities = static_cast<int>(PlotQuantity::AbsoluteShare) + 1;
+/// The plot menus offer the catalogue's plotted quantities, which come first in QuantityId.
+using PlotQuantity = QuantityId;
+constexpr int kPlotQuantities = kPlottedQuantities;
 
 struct PlotSeries {
   QString name;                               ///< legend / read-out / CSV column name
@@ -31,15 +27,14 @@ struct QuantityInfo {
   QString unit;
   QString equation;  ///< what is plotted, for the tooltip
   QString reference; ///< what the dashed lines are ("" when none)
-  /// Whether the quantity means something in this scene (no obstacle distance without obstacles).
   std::function<bool(const Scene&)> applies;
   std::function<std::vector<PlotSeries>(const Scene&)> series;
 };
 
 const QuantityInfo& quantityInfo(PlotQuantity q);
 QString plotName(PlotQuantity q);
-/// "A1", "B3": arm name and joint number of joint i of the equivalent manipulator.
-QString jointLabel(const Scene& s, int i);
+/// "A1", "B3" (jointLabel of the catalogue, as a QString).
+inline QString jointName(const Scene& s, int i) { return QString::fromStdString(jointLabel(s, i)); }
 
 /// What share of the absolute task's velocity (5.2) the command of sample x delivers:
 /// "J_A dq gives 61 % of xdot_A + K e_A (0.19 of 0.31 m/s)"; empty without an absolute task.
@@ -49,9 +44,5 @@ QString absoluteShareText(const Scene& s, const Sample& x);
 
 /// Index of the sample nearest to time t (samples are in time order); -1 if none.
 int sampleNear(const std::vector<Sample>& S, double t);
-
-/// The two quantities a scene's plots start with: grasp error (path error for one arm) and
-/// joint positions, or the obstacle distance for scenes with obstacles.
-std::array<PlotQuantity, 2> defaultPlots(const Scene& s);
 
 }  // namespace dal

@@ -51,7 +51,7 @@ void SnsIterationsPanel::refresh() {
   const SnsSteps* e = x ? runner_->snsAt(x->t) : runner_->snsLast();
   // The header only when the joints change: relabelling re-lays out the whole table.
   QStringList head{tr("Level"), tr("Iteration"), tr("then saturates"), tr("s")};
-  for (int j = 0; j < n; ++j) head << tr("dq %1").arg(jointLabel(s, j));
+  for (int j = 0; j < n; ++j) head << tr("dq %1").arg(jointName(s, j));
   const bool new_head = head != head_;
   if (new_head) {
     head_ = head;
@@ -69,7 +69,7 @@ void SnsIterationsPanel::refresh() {
     for (int c = 0; c < kFirstJoint; ++c) table_->horizontalHeaderItem(c)->setToolTip(tips[c]);
     for (int j = 0; j < n; ++j)
       table_->horizontalHeaderItem(kFirstJoint + j)->setToolTip(
-          tr("Whole command dq_%1 after this solution, rad/s; bold: the joint is at its bound").arg(jointLabel(s, j)));
+          tr("Whole command dq_%1 after this solution, rad/s; bold: the joint is at its bound").arg(jointName(s, j)));
   }
   const int rows = e ? e->count() : 0;
   const bool new_rows = rows != table_->rowCount();
@@ -80,7 +80,7 @@ void SnsIterationsPanel::refresh() {
     const int k = e->level[i];
     if (k != prev_level) it_in_level = 0, prev_level = k;
     QStringList cells{QString("%1: %2").arg(k + 1).arg(k < e->levels ? levelTaskNames(s, e->level_rows[k].tasks) : QString()),
-                      QString::number(it_in_level++), e->joint[i] >= 0 ? jointLabel(s, e->joint[i]) : QStringLiteral("-"),
+                      QString::number(it_in_level++), e->joint[i] >= 0 ? jointName(s, e->joint[i]) : QStringLiteral("-"),
                       QString::number(e->s[i], 'f', 3)};
     for (int j = 0; j < n; ++j) cells << QString::number(j < e->n ? e->dqAt(i, j) : 0.0, 'f', 4);
     for (int c = 0; c < cells.size(); ++c) {
@@ -111,7 +111,7 @@ void SnsIterationsPanel::refresh() {
   else if (e) {
     QStringList sat;
     for (int i = 0; i < rows; ++i)
-      if (e->joint[i] >= 0) sat << jointLabel(s, e->joint[i]);
+      if (e->joint[i] >= 0) sat << jointName(s, e->joint[i]);
     what = sat.isEmpty() ? tr("%1 solution(s), within the bounds, no joint saturated").arg(rows)
                          : tr("%1 solutions, saturated in this order: %2").arg(rows).arg(sat.join(", "));
     if (e->truncated) what += tr(" (more iterations than kept)");

@@ -1,4 +1,5 @@
 #include "core/io/scene_io.h"
+#include "core/io/scene_source.h"
 
 #include "core/model/message_text.h"
 
@@ -640,6 +641,29 @@ Comparison readComparison(Ctx& c, const json& j, size_t i) {
   return k;
 }
 
+// A suggested sweep: {"label", "vary": ["PATH=v1,v2,...", ...], "metric"}, the values as
+// headless --sweep takes them.
+SweepSuggestion readSweep(Ctx& c, const json& j, size_t i) {
+  Obj o(c, j, idx("sweeps", i));
+  SweepSuggestion k;
+  k.label = readString(c, o.req("label"), o.at("label"));
+  const json& vary = readArray(c, o.req("vary"), o.at("vary"));
+  for (size_t m = 0; m < vary.size(); ++m) {
+    const std::string at = idx(o.at("vary"), m);
+    const std::string a = readString(c, vary[m], at);
+    const size_t eq = a.find('=');
+    if (eq == std::string::npos || eq == 0) c.fail(at, ": \"" + a + "\" is not PATH=v1,v2,...");
+    try {
+      k.axes.push_back({a.substr(0, eq), splitSweepValues(a.substr(0, eq), a.substr(eq + 1))});
+    } catch (const Error& e) {
+      c.fail(at, std::string(": ") + e.what());
+    }
+  }
+  readString(c, o, "metric", k.metric);
+  o.finish();
+  return k;
+}
+
 Scene readScene(Ctx& c, const json& j) {
   if (!j.is_object()) c.fail("", " must be a JSON object, got " + typeOf(j));
   Obj o(c, j, "");
@@ -697,6 +721,9 @@ Scene readScene(Ctx& c, const json& j) {
     for (size_t i = 0; i < readArray(c, *v, "comparisons").size(); ++i)
       s.comparisons.push_back(readComparison(c, (*v)[i], i));
   }
+  if (const json* v = o.opt("sweeps")) {
+    for (size_t i = 0; i < readArray(c, *v, "sweeps").size(); ++i) s.sweeps.push_back(readSweep(c, (*v)[i], i));
+  }
   o.finish();
 
   try {
@@ -717,6 +744,19 @@ Scene readScene(Ctx& c, const json& j) {
       if (what.rfind(c.source + ": ", 0) == 0) what = what.substr(c.source.size() + 2);
       c.warn(idx("comparisons", i), " (\"" + s.comparisons[i].label + "\"): " + what +
                                         "; kept in the file, it cannot be run on this scene");
+    }
+  }
+  // A suggested sweep's paths must exist: its first values are tried as a comparison is.
+  for (size_t i = 0; i < s.sweeps.size(); ++i) {
+    Comparison first;
+    for (const SweepAxis& a : s.sweeps[i].axes) first.set.push_back({a.path, a.values.front()});
+    try {
+      parseVariant(j, first, c.source, idx("sweeps", i) + ".vary");
+    } catch (const Error& e) {
+      std::string what = e.what();
+      if (what.rfind(c.source + ": ", 0) == 0) what = what.substr(c.source.size() + 2);
+      c.warn(idx("sweeps", i), " (\"" + s.sweeps[i].label + "\"): " + what +
+                                   "; kept in the file, it cannot be run on this scene");
     }
   }
   return s;
@@ -1057,6 +1097,23 @@ ojson writeScene(const Scene& s) {
     }
     j["comparisons"] = cs;
   }
+  if (!s.sweeps.empty()) {
+    ojson ss = ojson::array();
+    for (const SweepSuggestion& k : s.sweeps) {
+      ojson o = ojson::object();
+      o["label"] = k.label;
+      ojson vary = ojson::array();
+      for (const SweepAxis& a : k.axes) {
+        std::string list;
+        for (const std::string& v : a.values) list += (list.empty() ? "" : ",") + v;
+        vary.push_back(a.path + "=" + list);
+      }
+      o["vary"] = vary;
+      o["metric"] = k.metric;
+      ss.push_back(o);
+    }
+    j["sweeps"] = ss;
+  }
   return j;
 }
 
@@ -1285,7 +1342,10 @@ LoadResult parseVariant(const nlohmann::json& sceneJson, const Comparison& k,
                         const std::string& source_name, const std::string& option) {
   json j = sceneJson;
   // A variant is one run: the suggestions belong to the scene it came from.
-  if (j.is_object()) j.erase("comparisons");
+  if (j.is_object()) {
+    j.erase("comparisons");
+    j.erase("sweeps");
+  }
   for (const auto& [path, value] : k.set) applyOverride(j, path, value, option);
   LoadResult r = parseSceneJson(j, source_name);
   if (k.expectations) r.scene.expectations = *k.expectations;

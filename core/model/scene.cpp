@@ -378,6 +378,21 @@ void validate(const Scene& s) {
     if (c.set.empty()) fail(w + ".set", ": a comparison needs at least one PATH=VALUE");
     if (c.expectations) validateExpectations(*c.expectations, w + ".expectations");
   }
+  labels.clear();
+  for (size_t i = 0; i < s.sweeps.size(); ++i) {
+    const SweepSuggestion& k = s.sweeps[i];
+    const std::string w = idx("sweeps", i);
+    if (k.label.empty()) fail(w + ".label", " must not be empty");
+    if (!labels.insert(k.label).second) fail(w + ".label", ": \"" + k.label + "\" is used twice");
+    if (k.axes.empty() || k.axes.size() > 3) fail(w + ".vary", ": a sweep varies one to three values");
+    if (k.metric.empty()) fail(w + ".metric", " must not be empty");
+    size_t runs = 1;
+    for (size_t a = 0; a < k.axes.size(); ++a) {
+      if (k.axes[a].values.empty()) fail(idx(w + ".vary", a), ": no values");
+      runs *= k.axes[a].values.size();
+    }
+    if (runs > kMaxSweepRuns) fail(w + ".vary", ": " + num(double(runs)) + " runs, at most " + num(kMaxSweepRuns) + " are allowed");
+  }
 }
 
 }  // namespace dal

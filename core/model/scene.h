@@ -243,6 +243,26 @@ struct Comparison {
   bool operator==(const Comparison&) const = default;
 };
 
+/// One swept scene value (issue 23): its path (as --set spells it) and the values it takes,
+/// as typed.
+struct SweepAxis {
+  std::string path;
+  std::vector<std::string> values;
+  bool operator==(const SweepAxis&) const = default;
+};
+
+/// Most runs one sweep may ask for (a bigger one is a typo: 10 values of 3 axes are 1000).
+inline constexpr size_t kMaxSweepRuns = 10000;
+
+/// A sweep the lesson suggests (the scene's "sweeps" list): Simulation > Sweep offers it by
+/// its label, the dialog filled in.
+struct SweepSuggestion {
+  std::string label;             ///< e.g. "Figure 6.3: r_i at the fault against its time"
+  std::vector<SweepAxis> axes;   ///< one to three
+  std::string metric = "final_r_*";  ///< what to plot: a metric, or PREFIX* for a family
+  bool operator==(const SweepSuggestion&) const = default;
+};
+
 struct Scene {
   std::string name, title, description;
   std::vector<std::string> notes;  ///< choices made where the thesis is silent, and why
@@ -257,6 +277,7 @@ struct Scene {
   double dt = 0.001, duration = 1.0;  ///< s
   std::vector<Expectation> expectations;
   std::vector<Comparison> comparisons;  ///< suggested side-by-side runs, in lesson order
+  std::vector<SweepSuggestion> sweeps;  ///< suggested sweeps, in lesson order
 
   Space space() const { return arms.empty() ? Space::Planar : arms[0].model.space(); }
   int dof() const {

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/control/path.h"
+#include "core/sim/quantity.h"
 
 namespace dal {
 
@@ -33,9 +34,6 @@ void addTo(A& a, double v) {  // as map[k] += v: created at 0
   if (!a.set) a.v = 0;
   a.v += v;
   a.set = true;
-}
-std::string jointLabel(const Scene& s, int a, int j) {
-  return s.arms[a].name + std::to_string(j + 1);
 }
 }  // namespace
 
@@ -417,6 +415,14 @@ std::vector<ExpectationResult> checkExpectations(const Scene& s, const Metrics& 
     out.push_back(r);
   }
   return out;
+}
+
+RunResult evaluateRun(const Scene& s, const Simulation& sim) {
+  RunResult r;
+  r.metrics = sim.metrics();
+  r.expectations = checkExpectations(s, r.metrics);
+  for (const auto& e : r.expectations) r.passed &= e.known && e.passed;
+  return r;
 }
 
 double pathLevelScale(const StepReport& r) {

@@ -136,6 +136,15 @@ struct ExpectationResult {
 };
 std::vector<ExpectationResult> checkExpectations(const Scene& s, const Metrics& m);
 
+/// A finished run: its metrics checked against its scene's expectations.
+struct RunResult {
+  Metrics metrics;
+  std::vector<ExpectationResult> expectations;
+  bool passed = true;  ///< every expectation known and met
+  std::string error;   ///< non-empty: the run failed
+};
+RunResult evaluateRun(const Scene& s, const Simulation& sim);
+
 /// Scale of the level that holds the absolute task in a step's report (1 without one): the
 /// s of dtau/dt = s under TimeLaw::Scaled.
 double pathLevelScale(const StepReport& r);

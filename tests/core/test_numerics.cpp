@@ -63,7 +63,7 @@ Scene dualScene(ArmSpec a, ArmSpec b, Solver solver) {
   return s;
 }
 
-struct RunResult {
+struct StepsResult {
   unsigned degraded = 0;  ///< OR of every step's flags
   int steps = 0;
   bool finite = true;
@@ -73,8 +73,8 @@ struct RunResult {
 };
 
 // Runs `steps` steps, checking q and dq after each.
-RunResult run(Simulation& sim, int steps) {
-  RunResult r;
+StepsResult run(Simulation& sim, int steps) {
+  StepsResult r;
   for (int k = 0; k < steps; ++k) {
     sim.step();
     ++r.steps;
@@ -142,7 +142,7 @@ void TestNumerics::stretchedSingular() {
                       static_cast<Solver>(solver));
   s.tasks = {relative(), lineTo(Vec3(3, 0, 0), Vec3(6, 0, 0), 0.5)};
   Simulation sim(s);
-  const RunResult r = run(sim, 400);
+  const StepsResult r = run(sim, 400);
   const Vec3 ee = sim.controller().chain(0).ee.translation();
   qInfo("stretched (%s): flags %s, ee (%.17g, %.17g), max |dq| %.3g rad/s, max rel_pos_error %.3g m",
         QTest::currentDataTag(), qPrintable(flags(r.degraded)), ee.x(), ee.y(), r.maxAbsDq, r.maxRelPos);
@@ -171,7 +171,7 @@ void TestNumerics::coincidentBases() {
     s.tasks[1].path.from = probe.controller().chain(0).ee.translation();
   }
   Simulation sim(s);
-  const RunResult r = run(sim, 400);
+  const StepsResult r = run(sim, 400);
   qInfo("coincident bases: flags %s, rel_pos_error %.3g m", qPrintable(flags(r.degraded)),
         sim.report().rel_pos_error);
   QVERIFY2(r.finite, qPrintable(QString("non-finite at step %1").arg(r.firstNonFinite)));
@@ -202,7 +202,7 @@ void TestNumerics::obstacleInsideLink() {
   qInfo("first step: closest valid %d arm %d link %d distance %.6g normal (%g %g %g) k_a %.6g dq %g %g %g",
         first.closest.valid, first.closest.arm, first.closest.link, first.closest.distance, first.closest.normal.x(),
         first.closest.normal.y(), first.closest.normal.z(), first.k_a, first.dq(0), first.dq(1), first.dq(2));
-  const RunResult r = run(sim, 399);
+  const StepsResult r = run(sim, 399);
   qInfo("obstacle inside link: flags %s, closest distance at end %.6g m (arm %d link %d), k_a %.3g, "
         "max rel_pos_error %.3g, path error %.3g, max |dq| %.3g",
         qPrintable(flags(r.degraded)), sim.report().closest.distance, sim.report().closest.arm,
@@ -245,7 +245,7 @@ void TestNumerics::allJointsLocked() {
       f.kind = FaultSpec::Kind::Locked;
       sim.addFault(f);
     }
-    const RunResult r = run(sim, 400);
+    const StepsResult r = run(sim, 400);
     qInfo("all joints of A locked (%s): flags %s, path error %.3g m", solver == Solver::SNS ? "sns" : "pinv",
           qPrintable(flags(r.degraded)), sim.report().path_error);
     QVERIFY2(r.finite, qPrintable(QString("non-finite at step %1").arg(r.firstNonFinite)));
@@ -268,7 +268,7 @@ void TestNumerics::nonFiniteTarget() {
   const VecN before = sim.q();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   sim.setTarget(Vec3(nan, 1.0, 0));
-  const RunResult r = run(sim, 100);
+  const StepsResult r = run(sim, 100);
   qInfo("NaN target: flags %s", qPrintable(flags(r.degraded)));
   QVERIFY(r.finite);
   QVERIFY2(r.degraded & kNonFinite, qPrintable(flags(r.degraded)));

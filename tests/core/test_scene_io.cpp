@@ -416,6 +416,61 @@ class TestSceneIo : public QObject {
     QVERIFY(again == s);
   }
 
+  // A scene's suggested sweeps (issue 23): read, written back, left out of variants, and a
+  // path the scene lacks warned about at load.
+  void sweeps() {
+    json j = goodJson();
+    j["sweeps"] = json::parse(R"([
+      {"label": "fault time", "vary": ["faults[0].time=1,2,3", "tasks[1].path.from=[1.0,1.5],[1.1,1.5]"], "metric": "fault_r_*"},
+      {"label": "gain only", "vary": ["tasks[0].gain=1,2"]}])");
+    const LoadResult r = parseSceneJson(j, "mem.json");
+    QVERIFY2(r.warnings.empty(), r.warnings.empty() ? "" : r.warnings[0].c_str());
+    const Scene& s = r.scene;
+    QCOMPARE(s.sweeps.size(), size_t(2));
+    QCOMPARE(s.sweeps[0].axes.size(), size_t(2));
+    QCOMPARE(s.sweeps[0].axes[0].path, std::string("faults[0].time"));
+    QCOMPARE(s.sweeps[0].axes[0].values, (std::vector<std::string>{"1", "2", "3"}));
+    QCOMPARE(s.sweeps[0].axes[1].values, (std::vector<std::string>{"[1.0,1.5]", "[1.1,1.5]"}));
+    QCOMPARE(s.sweeps[0].metric, std::string("fault_r_*"));
+    QCOMPARE(s.sweeps[1].metric, std::string("final_r_*"));  // the default
+    QVERIFY(parseScene(sceneToJson(s), "written").scene == s);
+    QVERIFY(variantOf(s, {"x", {{"sim.dt", "0.002"}}, {}}, "mem.json").sweeps.empty());
+
+    j["sweeps"] = json::parse(R"([{"label": "x", "vary": ["tasks[9].gain=1,2"]}])");
+    const LoadResult w = parseSceneJson(j, "mem.json");
+    QCOMPARE(w.warnings.size(), size_t(1));
+    QVERIFY2(w.warnings[0].find("sweeps[0] (\"x\"): sweeps[0].vary tasks[9].gain") != std::string::npos, w.warnings[0].c_str());
+    QCOMPARE(w.scene.sweeps.size(), size_t(1));  // kept as written
+  }
+
+  void badSweepsNameThePath_data() {
+    QTest::addColumn<QString>("sweeps");
+    QTest::addColumn<QString>("expected");
+    QTest::newRow("not PATH=LIST") << R"([{"label": "x", "vary": ["tasks[0].gain"]}])"
+                                   << "sweeps[0].vary[0]: \"tasks[0].gain\" is not PATH=v1,v2,...";
+    QTest::newRow("empty value") << R"([{"label": "x", "vary": ["tasks[0].gain=1,,2"]}])"
+                                 << "sweeps[0].vary[0]: tasks[0].gain: empty value";
+    QTest::newRow("no label") << R"([{"vary": ["tasks[0].gain=1"]}])" << "sweeps[0].label: required";
+    QTest::newRow("nothing varied") << R"([{"label": "x", "vary": []}])" << "sweeps[0].vary: a sweep varies one to three";
+    QTest::newRow("four axes") << R"([{"label": "x", "vary": ["sim.dt=1", "sim.dt=1", "sim.dt=1", "sim.dt=1"]}])"
+                               << "sweeps[0].vary: a sweep varies one to three";
+    QTest::newRow("twice") << R"([{"label": "x", "vary": ["tasks[0].gain=1"]}, {"label": "x", "vary": ["tasks[0].gain=2"]}])"
+                           << "sweeps[1].label: \"x\" is used twice";
+    QTest::newRow("unknown key") << R"([{"label": "x", "vary": ["tasks[0].gain=1"], "plot": "s"}])" << "sweeps[0].plot: unknown key";
+  }
+  void badSweepsNameThePath() {
+    QFETCH(QString, sweeps);
+    QFETCH(QString, expected);
+    json j = goodJson();
+    j["sweeps"] = json::parse(sweeps.toStdString());
+    LoadResult r;
+    const std::string msg = errorOf([&] { r = parseSceneJson(j, "mem.json"); });
+    // An unknown key is a warning in this format, not an error.
+    std::string all = msg;
+    for (const std::string& w : r.warnings) all += "\n" + w;
+    QVERIFY2(all.find(expected.toStdString()) != std::string::npos, all.c_str());
+  }
+
   void badComparisonsNameThePath_data() {
     QTest::addColumn<QString>("comparisons");
     QTest::addColumn<QString>("expected");

@@ -36,7 +36,7 @@ void compareTrace(MainWindow& w, const SnsTrace& t, const Scene& s) {
   QCOMPARE(tb->rowCount(), t.count);
   for (int i = 0; i < t.count; ++i) {
     QCOMPARE(snsCell(w, i, SnsIterationsPanel::SaturatesNext),
-             t.saturated_joint[i] >= 0 ? jointLabel(s, t.saturated_joint[i]) : QString("-"));
+             t.saturated_joint[i] >= 0 ? jointName(s, t.saturated_joint[i]) : QString("-"));
     QCOMPARE(snsCell(w, i, SnsIterationsPanel::Scale), QString::number(t.s[i], 'f', 3));
     for (int j = 0; j < s.dof(); ++j)
       QCOMPARE(snsCell(w, i, SnsIterationsPanel::kFirstJoint + j), QString::number(t.dq[i](j), 'f', 4));

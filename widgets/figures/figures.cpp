@@ -18,6 +18,7 @@
 #include "core/control/path.h"
 #include "core/io/atomic_file.h"
 #include "core/kinematics/chain.h"
+#include "core/sim/quantity.h"
 
 namespace dal {
 
@@ -329,7 +330,7 @@ void drawFigure(QPainter& g, const Figure& f, const QSize& size) {
   }
 }
 
-void writeFigure(const Figure& f, const std::string& stem) {
+void writeFigure(const Figure& f, const std::string& stem, unsigned formats = kPngFigure | kSvgFigure) {
   const int cols = std::max(1, f.cols);
   const int rows = static_cast<int>((f.panels.size() + cols - 1) / cols);
   const QSize size(f.width, 40 + rows * f.panel_height + 6);
@@ -339,13 +340,14 @@ void writeFigure(const Figure& f, const std::string& stem) {
     QPainter g(&img);
     drawFigure(g, f, size);
   }
-  QByteArray png;
-  {
+  if (formats & kPngFigure) {
+    QByteArray png;
     QBuffer buf(&png);
     buf.open(QIODevice::WriteOnly);
     if (!img.save(&buf, "PNG")) throw Error(stem + ".png: PNG encoding failed");
+    writeFileAtomic(stem + ".png", png.toStdString());
   }
-  writeFileAtomic(stem + ".png", png.toStdString());
+  if (!(formats & kSvgFigure)) return;
 
   QByteArray svg;
   {
@@ -366,7 +368,11 @@ void writeFigure(const Figure& f, const std::string& stem) {
 // ---------------------------------------------------------------------------------------
 // Run figures
 
-std::string jointLabel(const Scene& s, int a, int j) { return s.arms[a].name + std::to_string(j + 1); }
+/// A panel's title in the catalogue's words: the quantity's label, and which part of it.
+std::string titleOf(QuantityId id, const std::string& part = "") {
+  const std::string& l = quantity(id).label;
+  return part.empty() ? l : l + ": " + part;
+}
 
 /// Bucket boundaries for drawing: every sample when few, else every k-th (series() keeps
 /// each bucket's extremes).
@@ -764,7 +770,7 @@ std::vector<std::string> renderFigureSet(const std::vector<const FigureRun*>& ru
   // the errors figure (the thesis's side-by-side quantities) for two.
   auto distancePanel = [&]() {
     Panel p;
-    p.title = "closest link-obstacle distance (surface to surface)";
+    p.title = titleOf(QuantityId::MinDistance, "closest link, surface to surface");
     p.xlabel = "t [s]";
     p.ylabel = "d [m]";
     each(p, [](const Sample& x, int) { return std::isfinite(x.min_distance) ? x.min_distance : kNaN; },
@@ -796,12 +802,12 @@ std::vector<std::string> renderFigureSet(const std::vector<const FigureRun*>& ru
       f.panels.push_back(std::move(p));
     };
     if (sa.dualArm()) {
-      errPanel("relative position error |e_R,p|", "error [m]",
+      errPanel(titleOf(QuantityId::RelativeError, "position |e_R,p|"), "error [m]",
                [](const Sample& x) { return x.rel_pos_error; }, paletteColor(0));
-      errPanel("relative orientation error |e_R,o|", "error [rad]",
+      errPanel(titleOf(QuantityId::RelativeError, "orientation |e_R,o|"), "error [rad]",
                [](const Sample& x) { return x.rel_ori_error; }, paletteColor(1));
     }
-    errPanel("path error |p_Ad - p_Ae|", "error [m]", [](const Sample& x) { return x.path_error; },
+    errPanel(titleOf(QuantityId::PathError), "error [m]", [](const Sample& x) { return x.path_error; },
              paletteColor(2));
     if (paired && obstacles) f.panels.push_back(distancePanel());
     writeOne("errors", f);
@@ -822,7 +828,7 @@ std::vector<std::string> renderFigureSet(const std::vector<const FigureRun*>& ru
     f.width = 1000;
     f.panel_height = 460;
     Panel p;
-    p.title = "relative manipulability of each joint";
+    p.title = titleOf(QuantityId::RelManip, "each joint");
     p.xlabel = "t [s]";
     p.ylabel = "r_i [-]";
     if (paired) p.extra_legend = runLegend(runs, Qt::black);
@@ -846,7 +852,7 @@ std::vector<std::string> renderFigureSet(const std::vector<const FigureRun*>& ru
     f.width = 1000;
     f.panel_height = 380;
     Panel p;
-    p.title = "smallest SNS scale factor over the levels";
+    p.title = titleOf(QuantityId::Scale, "smallest over the levels");
     p.xlabel = "t [s]";
     p.ylabel = "s [-]";
     each(p, [](const Sample& x, int) { return x.s; }, paletteColor(0), paired ? "" : "s");
@@ -871,7 +877,7 @@ std::vector<std::string> renderCompareFigures(const FigureRun& a, const FigureRu
   return renderFigureSet({&a, &b}, dir);
 }
 
-void renderSweepFigure(const SweepFigure& fig, const std::string& stem) {
+void renderSweepFigure(const SweepFigure& fig, const std::string& stem, unsigned formats) {
   Figure f;
   f.title = fig.title;
   f.cols = gridCols(static_cast<int>(fig.panels.size()));
@@ -896,7 +902,7 @@ void renderSweepFigure(const SweepFigure& fig, const std::string& stem) {
     f.panels.push_back(std::move(p));
   }
   if (f.panels.empty()) throw Error(stem + ": sweep figure has no panels");
-  writeFigure(f, stem);
+  writeFigure(f, stem, formats);
 }
 
 }  // namespace dal

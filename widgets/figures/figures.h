@@ -7,6 +7,7 @@
 
 #include "core/model/scene.h"
 #include "core/sim/simulation.h"
+#include "core/sim/sweep.h"
 
 namespace dal {
 
@@ -25,29 +26,12 @@ namespace dal {
 std::vector<std::string> renderRunFigures(const Scene& scene, const std::vector<Sample>& samples,
                                           const std::string& dir);
 
-/// One line of a sweep figure: y against the swept value x.
-struct SweepSeries {
-  std::string label;
-  std::vector<double> x, y;  ///< same size; NaN y values are gaps
-};
-
-/// One panel of a sweep figure (e.g. one joint's r_i).
-struct SweepPanel {
-  std::string title, ylabel;
-  std::vector<SweepSeries> series;
-};
-
-struct SweepFigure {
-  std::string title, xlabel;
-  /// When not empty, x values are indices 0..n-1 into these labels (non-numeric sweeps,
-  /// e.g. solver names).
-  std::vector<std::string> x_categories;
-  std::vector<SweepPanel> panels;
-};
-
-/// Writes <stem>.png and <stem>.svg: the panels in a grid, one line per series with markers
-/// at the swept values. Throws dal::Error naming the file when it cannot be written.
-void renderSweepFigure(const SweepFigure& figure, const std::string& stem);
+/// SweepFigure (core/sim/sweep.h): what a sweep figure shows.
+enum FigureFormat : unsigned { kPngFigure = 1, kSvgFigure = 2 };
+/// Writes <stem>.png and <stem>.svg (or the one `formats` names): the panels in a grid, one
+/// line per series with markers at the swept values. Throws dal::Error naming the file when
+/// it cannot be written.
+void renderSweepFigure(const SweepFigure& figure, const std::string& stem, unsigned formats = kPngFigure | kSvgFigure);
 
 /// One run of a paired figure: its scene, its samples, and the legend text naming it.
 struct FigureRun {
