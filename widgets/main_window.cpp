@@ -1,4 +1,6 @@
 #include "widgets/main_window.h"
+#include "widgets/parameter_panel.h"
+#include "widgets/sweep_dialog.h"
 
 #include <QAbstractSpinBox>
 #include <memory>
@@ -146,12 +148,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     const auto& cs = doc_->scene().comparisons;
     if (i >= 0 && i < static_cast<int>(cs.size())) compareWith(cs[i]);
   });
+  connect(lesson_, &LessonPanel::sweepRequested, this, [this](int i) { openSweep(i); });
   joints_ = new JointTablePanel(doc_, runner_);
   sns_ = new SnsIterationsPanel(doc_, runner_);
   replay_ = new ReplayPanel(view3d_);
   auto* dTasks = dock(tr("Task stack"), tasks_, Qt::LeftDockWidgetArea);
   auto* dCtl = dock(tr("Controller"), controller_, Qt::LeftDockWidgetArea);
   auto* dFault = dock(tr("Faults"), faults_, Qt::LeftDockWidgetArea);
+  params_ = new ParameterPanel(doc_);
+  auto* dParams = dock(tr("Parameters"), params_, Qt::LeftDockWidgetArea);
   auto* dNull = dock(tr("Null space"), null_, Qt::RightDockWidgetArea);
   auto* dLesson = dock(tr("Lesson"), lesson_, Qt::RightDockWidgetArea);
   auto* dPlots = dock(tr("Plots"), plots_, Qt::BottomDockWidgetArea);
@@ -162,6 +167,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   tabifyDockWidget(dJoints, dSns);
   dPlots->raise();
   tabifyDockWidget(dCtl, dFault);
+  tabifyDockWidget(dFault, dParams);
   dCtl->raise();
   tabifyDockWidget(dNull, dLesson);
   tabifyDockWidget(dLesson, dReplay);
@@ -703,6 +709,20 @@ void MainWindow::buildMenus() {
   compare_menu_->setToolTipsVisible(true);
   connect(compare_menu_, &QMenu::aboutToShow, this, &MainWindow::updateCompareMenu);
   updateCompareMenu();
+  // Sweeps (issue 23): the dialog, and the scene's suggested sweeps one click away.
+  QAction* sweep = sim->addAction(tr("S&weep..."), this, [this] { openSweep(); });
+  sweep->setObjectName("sweepAction");
+  sweep->setToolTip(tr("Run the scene for every value of one or two parameters, in parallel, and plot a quantity"));
+  sweep_menu_ = sim->addMenu(tr("Suggested s&weeps"));
+  sweep_menu_->setObjectName("sweepMenu");
+  connect(sweep_menu_, &QMenu::aboutToShow, this, [this] {
+    sweep_menu_->clear();
+    const auto& sw = doc_->scene().sweeps;
+    if (sw.empty()) sweep_menu_->addAction(tr("(none in this scene)"))->setEnabled(false);
+    for (size_t i = 0; i < sw.size(); ++i)
+      sweep_menu_->addAction(QString::fromStdString(sw[i].label), this, [this, i] { openSweep(static_cast<int>(i)); })
+          ->setObjectName(QStringLiteral("sweepSuggestion%1").arg(i));
+  });
   sim->setToolTipsVisible(true);
   tb->addAction(play_action_);
   tb->addAction(step);
@@ -844,6 +864,22 @@ std::optional<Comparison> MainWindow::parseOverrides(const QString& text, QStrin
   }
   c.label = overridesLabel(c.set);
   return c;
+}
+
+SweepDialog* MainWindow::openSweep(int suggestion) {
+  if (!sweep_) {
+    sweep_ = new SweepDialog(doc_, this);
+    connect(sweep_, &SweepDialog::openRun, this, [this](const Comparison& c) { compareWith(c); });
+  }
+  if (!sweep_->running()) sweep_->refreshScene();
+  sweep_->show();
+  sweep_->raise();
+  sweep_->activateWindow();
+  if (suggestion >= 0 && !sweep_->running()) {
+    sweep_->useSuggestion(suggestion);
+    sweep_->start();
+  }
+  return sweep_;
 }
 
 bool MainWindow::compareWith(const Comparison& c) {

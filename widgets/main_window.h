@@ -27,6 +27,8 @@ class QStackedWidget;
 class QSplitter;
 
 namespace dal {
+class SweepDialog;
+class ParameterPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -60,6 +62,9 @@ class MainWindow : public QMainWindow {
   /// own) beside the scene in lockstep, both from t = 0; false with the reason in the status
   /// bar when the variant is refused.
   bool compareWith(const Comparison& c);
+  /// Simulation > Sweep: the sweep dialog on the scene as it stands (one per window); with a
+  /// suggestion (index into Scene::sweeps) filled in with it and started.
+  SweepDialog* openSweep(int suggestion = -1);
   /// Overrides typed as "PATH=VALUE; PATH=VALUE" (the paths of headless --set), or an error.
   static std::optional<Comparison> parseOverrides(const QString& text, QString* error);
 
@@ -91,6 +96,7 @@ class MainWindow : public QMainWindow {
   TaskPanel* tasks() { return tasks_; }
   ControllerPanel* controllerPanel() { return controller_; }
   FaultPanel* faults() { return faults_; }
+  ParameterPanel* parameters() { return params_; }
   NullSpacePanel* nullSpace() { return null_; }
   PlotsPanel* plots() { return plots_; }
   JointTablePanel* jointTable() { return joints_; }
@@ -179,7 +185,9 @@ class MainWindow : public QMainWindow {
   bool saved_status_visible_ = true;
   QStringList present_docks_{QStringLiteral("Plots")};
   QAction* present_action_ = nullptr;
-  QMenu *recent_menu_ = nullptr, *presets_menu_ = nullptr, *compare_menu_ = nullptr;
+  QMenu *recent_menu_ = nullptr, *presets_menu_ = nullptr, *compare_menu_ = nullptr, *sweep_menu_ = nullptr;
+  SweepDialog* sweep_ = nullptr;
+  ParameterPanel* params_ = nullptr;
   QLabel *frame_label_, *status_label_;
   QAction* play_action_ = nullptr;
   double ui_scale_ = 1;

@@ -850,6 +850,7 @@ LessonPanel::LessonPanel(Document* doc, QWidget* parent) : QTextBrowser(parent),
   setOpenLinks(false);
   connect(this, &QTextBrowser::anchorClicked, this, [this](const QUrl& u) {
     if (u.scheme() == "compare") emit compareRequested(u.path().toInt());
+    else if (u.scheme() == "sweep") emit sweepRequested(u.path().toInt());
     else if (u.scheme() == "http" || u.scheme() == "https") QDesktopServices::openUrl(u);
   });
   setToolTip(tr("What this scene shows, the equations behind it, and what to try"));
@@ -898,6 +899,20 @@ void LessonPanel::load() {
                      .arg(QString::fromStdString(k.label))
                      .arg(i)
                      .arg(QString::fromStdString(overridesLabel(k.set)));
+    }
+  }
+  // The scene's suggested sweeps (issue 23): one click runs one in Simulation > Sweep.
+  if (!s.sweeps.empty()) {
+    compare += "\n\n## " + tr("Sweep") + "\n\n" +
+               tr("Run the scene for every listed value, in parallel, and plot the result (Simulation > Sweep):") +
+               "\n";
+    for (size_t i = 0; i < s.sweeps.size(); ++i) {
+      QStringList vary;
+      for (const SweepAxis& a : s.sweeps[i].axes) vary << QString::fromStdString(a.path);
+      compare += QString("\n- [%1](sweep:%2) (%3 against %4)")
+                     .arg(QString::fromStdString(s.sweeps[i].label))
+                     .arg(i)
+                     .arg(QString::fromStdString(s.sweeps[i].metric), vary.join(tr(" and ")));
     }
   }
   QFile f(file);

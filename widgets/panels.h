@@ -177,6 +177,8 @@ class LessonPanel : public QTextBrowser {
  signals:
   /// A click on one of the scene's suggested comparisons (index into Scene::comparisons).
   void compareRequested(int index);
+  /// A click on one of the scene's suggested sweeps (index into Scene::sweeps).
+  void sweepRequested(int index);
 
  private:
   void load();

@@ -22,7 +22,8 @@ dal_add_widget_test(test_supervisor_controls)
 # Frame-time benchmark (prints figures, asserts none): 1280x800, every overlay on.
 add_executable(widgets_bench_frames bench_frames.cpp)
 target_link_libraries(widgets_bench_frames PRIVATE dal_widgets)
-target_compile_definitions(widgets_bench_frames PRIVATE DAL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data")
+target_compile_definitions(widgets_bench_frames PRIVATE DAL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data"
+                           DAL_APP_PATH="$<TARGET_FILE:dualarm-lab>")
 dal_add_widget_test(test_recovery)
 dal_add_widget_test(test_view3d)
 dal_add_widget_test(test_gl_host)
@@ -32,3 +33,9 @@ dal_add_widget_test(test_small_screen)
 # GUI input soak: one minute in the test command; DAL_SOAK_SECONDS=3600 for the hour (README).
 dal_add_widget_test(soak_gui)
 dal_add_widget_test(test_teaching)
+# Simulation > Sweep (issue 23), driven by input and checked against headless --sweep.
+dal_add_widget_test(test_sweep)
+target_compile_definitions(widgets_test_sweep PRIVATE DAL_APP_PATH="$<TARGET_FILE:dualarm-lab>")
+add_dependencies(widgets_test_sweep dualarm-lab)
+# The Parameters dock: every field of every task type edited by typing, and undone.
+dal_add_widget_test(test_parameters)

@@ -17,7 +17,14 @@
 #include <cstdio>
 #include <sys/resource.h>
 
+#include <QComboBox>
+#include <QFile>
+#include <QLineEdit>
+#include <QProcess>
+#include <QTemporaryDir>
+
 #include "widgets/main_window.h"
+#include "widgets/sweep_dialog.h"
 
 using namespace dal;
 
@@ -149,6 +156,52 @@ void live(QApplication& app, MainWindow& w, double seconds) {
   std::printf("  simulated %.3f s in %.3f s wall (speed %gx): %d steps of the fixed dt = %g s\n", sim->t() - t0,
               elapsed, r->speed(), sim->steps() - s0, sim->scene().dt);
 }
+// A 16-run sweep of the fault scene from Simulation > Sweep (issue 23) while the scene plays:
+// the frame rate the window keeps, and the sweep's wall time against headless --sweep of the
+// same values run right after (its rows must be the window's, bit for bit: the check column).
+void sweepCase(QApplication& app, MainWindow& w) {
+  const QString file = MainWindow::scenesDir() + "/fault_tolerance_q1_50_t5.json";
+  if (!w.openFile(file)) return;
+  QString times;
+  for (int k = 0; k < 16; ++k) times += (k ? "," : "") + QString::number(1 + 0.5 * k);
+  SweepDialog* d = w.openSweep();
+  d->findChild<QComboBox*>("sweepPath1")->setEditText("faults[0].time");
+  d->findChild<QLineEdit*>("sweepValues1")->setText(times);
+  d->findChild<QComboBox*>("sweepMetric")->setEditText("fault_r_*");
+  for (int i = 0; i < 20; ++i) app.processEvents();
+  SimRunner* r = w.runner();
+  r->reset();
+  FrameClock fc(w.view());
+  QElapsedTimer wall;
+  wall.start();
+  r->setPlaying(true);
+  if (!d->start()) {
+    std::printf("warning: the sweep was refused: %s\n", qPrintable(d->status()));
+    return;
+  }
+  while (d->running()) app.processEvents(QEventLoop::WaitForMoreEvents, 20);
+  const double sweep_s = wall.nsecsElapsed() * 1e-9;
+  r->setPlaying(false);
+  const std::vector<double> intervals = fc.intervals();
+  const QString window_csv = d->csv();
+
+  QTemporaryDir tmp;
+  QProcess p;
+  QElapsedTimer h;
+  h.start();
+  p.start(QStringLiteral(DAL_APP_PATH), {"--headless", file, "--sweep", "faults[0].time=" + times, "--sweep-metric",
+                                         "fault_r_*", "--out", tmp.path(), "--quiet"});
+  p.waitForFinished(600000);
+  const double headless_s = h.nsecsElapsed() * 1e-9;
+  QFile f(tmp.filePath("sweep.csv"));
+  const bool same = f.open(QIODevice::ReadOnly) && QString::fromUtf8(f.readAll()) == window_csv;
+  std::printf("sweep in the window, 16 runs of %s while playing: %zu frames in %.2f s (%.1f per second)\n",
+              "fault_tolerance_q1_50_t5", intervals.size() + 1, sweep_s, (intervals.size() + 1) / sweep_s);
+  report("  frame interval", intervals);
+  std::printf("  %-28s %10s %10s %8s   %s\n", "", "window", "headless", "ratio", "rows equal (bit for bit)");
+  std::printf("  %-28s %9.2fs %9.2fs %8.2f   %s\n", "sweep wall time", sweep_s, headless_s, sweep_s / headless_s,
+              same ? "yes" : "NO: a defect, the figures above do not count");
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -220,5 +273,7 @@ int main(int argc, char** argv) {
   for (QDockWidget* d : w.findChildren<QDockWidget*>()) d->hide();
   for (int i = 0; i < 20; ++i) app.processEvents();
   driven(app, w, frames, "scene view alone");
+  for (QDockWidget* d : w.findChildren<QDockWidget*>()) d->show();
+  sweepCase(app, w);
   return 0;
 }

@@ -25,6 +25,8 @@
 #include "widgets/view3d.h"
 
 using namespace dal;
+using dal::test::clickInMenu;
+using dal::test::clickMenuAction;
 using dal::test::numberAfter;
 using dal::test::openWindow;
 using dal::test::playToEnd;
@@ -39,25 +41,6 @@ QMenu* compareMenu(MainWindow& w) {
       for (QAction* a : top->menu()->actions())
         if (a->menu() && a->text().remove('&') == "Compare with") return a->menu();
   return nullptr;
-}
-
-/// Opens the submenu and clicks the entry named `object` in it.
-/// Pops `m` up (its aboutToShow fills it, as for the comparisons) and clicks its action
-/// `object`; false, with the menu closed, when there is no such enabled action.
-bool clickInMenu(MainWindow& w, QMenu* m, const QString& object) {
-  if (!m) return false;
-  m->popup(w.mapToGlobal(QPoint(200, 60)));
-  if (!QTest::qWaitForWindowExposed(m)) return false;
-  QAction* a = nullptr;
-  for (QAction* x : m->actions())
-    if (x->objectName() == object) a = x;
-  if (!a || !a->isEnabled()) {
-    m->close();
-    return false;
-  }
-  QTest::mouseClick(m, Qt::LeftButton, {}, m->actionGeometry(a).center());
-  QTest::qWait(50);
-  return true;
 }
 
 bool clickCompareEntry(MainWindow& w, const QString& object) { return clickInMenu(w, compareMenu(w), object); }
@@ -85,14 +68,6 @@ std::vector<Sample> headlessB(const QString& file, int comparison) {
   Simulation h(variantOf(r.scene, r.scene.comparisons.at(comparison), r.scene.name));
   h.run();
   return h.samples();
-}
-
-/// Opens `menu` (a top-level menu of the window, by its title) and clicks its action `object`.
-bool clickMenuAction(MainWindow& w, const QString& title, const QString& object) {
-  QMenu* m = nullptr;
-  for (QAction* top : w.menuBar()->actions())
-    if (top->menu() && top->text().remove('&') == title) m = top->menu();
-  return clickInMenu(w, m, object);
 }
 
 /// The report of the step that recorded sample `i` of `scene` run headless (steps 0..i).

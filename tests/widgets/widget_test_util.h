@@ -1,5 +1,7 @@
 #pragma once
 // Helpers shared by the widget suites (all run under Xvfb).
+#include <QMenu>
+#include <QMenuBar>
 #include <QSet>
 #include <QtTest>
 
@@ -30,6 +32,32 @@ inline bool openWindow(MainWindow& w, const QString& file) {
 inline Vec3 masterEe(MainWindow& w) {
   const Simulation* sim = w.runner()->sim();
   return sim->controller().chain(sim->scene().master).ee.translation();
+}
+
+/// Pops `m` up (its aboutToShow fills it) and clicks its action `object`; false, with the
+/// menu closed, when there is no such enabled action.
+inline bool clickInMenu(MainWindow& w, QMenu* m, const QString& object) {
+  if (!m) return false;
+  m->popup(w.mapToGlobal(QPoint(200, 60)));
+  if (!QTest::qWaitForWindowExposed(m)) return false;
+  QAction* a = nullptr;
+  for (QAction* x : m->actions())
+    if (x->objectName() == object) a = x;
+  if (!a || !a->isEnabled()) {
+    m->close();
+    return false;
+  }
+  QTest::mouseClick(m, Qt::LeftButton, {}, m->actionGeometry(a).center());
+  QTest::qWait(50);
+  return true;
+}
+
+/// Opens `title` (a top-level menu of the window) and clicks its action `object`.
+inline bool clickMenuAction(MainWindow& w, const QString& title, const QString& object) {
+  QMenu* m = nullptr;
+  for (QAction* top : w.menuBar()->actions())
+    if (top->menu() && top->text().remove('&') == title) m = top->menu();
+  return clickInMenu(w, m, object);
 }
 
 }  // namespace dal::test

@@ -1,0 +1,227 @@
+// Simulation > Sweep (issue 23), as a student uses it: the dialog opened from the menu,
+// values typed and Run clicked; the rows are those of headless --sweep with the same values,
+// bit for bit; the figure fills in, reads out on hover and opens a clicked run as compare B;
+// Cancel stops within a second; bad input is refused in the dialog naming the reason; a
+// lesson's suggested sweep is two clicks away.
+#include <QCheckBox>
+#include <QComboBox>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QtCharts/QChartView>
+#include <QtCharts/QScatterSeries>
+#include <QtTest>
+#include <chrono>
+
+#include "classroom_util.h"
+#include "tests/common/run_app.h"
+#include "widget_test_util.h"
+#include "widgets/main_window.h"
+#include "widgets/sweep_dialog.h"
+
+using namespace dal;
+using dal::test::clickMenuAction;
+using dal::test::openWindow;
+using dal::test::preset;
+
+namespace {
+
+SweepDialog* openDialog(MainWindow& w) {
+  if (!clickMenuAction(w, "Simulation", "sweepAction")) return nullptr;
+  auto* d = w.findChild<SweepDialog*>();
+  if (!d || !QTest::qWaitForWindowExposed(d)) return nullptr;
+  return d;
+}
+
+template <class T>
+T* part(SweepDialog* d, const char* name) {
+  return d->findChild<T*>(QString::fromLatin1(name));
+}
+
+/// Replaces the text of a line edit (or an editable combo's) as typing does.
+void typeInto(QWidget* w, const QString& text) {
+  QLineEdit* e = qobject_cast<QLineEdit*>(w);
+  if (auto* c = qobject_cast<QComboBox*>(w)) e = c->lineEdit();
+  QVERIFY(e);
+  e->setFocus();
+  QTest::mouseDClick(e, Qt::LeftButton);
+  e->selectAll();
+  QTest::keyClick(e, Qt::Key_Backspace);
+  QTest::keyClicks(e, text);
+}
+
+void clickRun(SweepDialog* d) { QTest::mouseClick(part<QPushButton>(d, "sweepRun"), Qt::LeftButton); }
+
+bool waitDone(SweepDialog* d, int ms = 120000) {
+  QElapsedTimer t;
+  t.start();
+  while (d->running() && t.elapsed() < ms) QTest::qWait(20);
+  return !d->running();
+}
+
+QString readAll(const QString& path) {
+  QFile f(path);
+  return f.open(QIODevice::ReadOnly) ? QString::fromUtf8(f.readAll()) : QString();
+}
+
+}  // namespace
+
+class TestSweep : public QObject {
+  Q_OBJECT
+ private slots:
+  void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+  // The window's sweep gives the rows of headless --sweep with the same values, bit for bit.
+  void typedSweepEqualsHeadless() {
+    MainWindow w;
+    const QString file = preset("fault_tolerance_q1_50_t5");
+    QVERIFY(openWindow(w, file));
+    SweepDialog* d = openDialog(w);
+    QVERIFY(d);
+    typeInto(part<QComboBox>(d, "sweepPath1"), "faults[0].time");
+    typeInto(part<QLineEdit>(d, "sweepValues1"), "5,7");
+    QTest::mouseClick(part<QCheckBox>(d, "sweepOn2"), Qt::LeftButton);
+    QVERIFY(part<QComboBox>(d, "sweepPath2")->isEnabled());
+    typeInto(part<QComboBox>(d, "sweepPath2"), "faults[0].reduction");
+    // from / to / steps fill the list.
+    typeInto(part<QLineEdit>(d, "sweepFrom2"), "0.5");
+    typeInto(part<QLineEdit>(d, "sweepTo2"), "0.8");
+    auto* steps = part<QSpinBox>(d, "sweepSteps2");
+    steps->setFocus();
+    steps->selectAll();
+    QTest::keyClicks(steps, "2");
+    QTest::mouseClick(part<QPushButton>(d, "sweepFill2"), Qt::LeftButton);
+    QCOMPARE(part<QLineEdit>(d, "sweepValues2")->text(), QString("0.5,0.8"));
+    typeInto(part<QComboBox>(d, "sweepMetric"), "fault_r_*");
+    QSignalSpy finished(d, &SweepDialog::sweepFinished);
+    clickRun(d);
+    QVERIFY2(d->running() || finished.count() == 1, qPrintable(d->status()));
+    QVERIFY(waitDone(d));
+    QCOMPARE(finished.count(), 1);
+    QCOMPARE(finished[0][0].toBool(), false);
+    QCOMPARE(d->finishedRuns(), 4);
+
+    QTemporaryDir tmp;
+    const dal::testing::AppResult r = dal::testing::runApp(
+        {"--headless", file, "--sweep", "faults[0].time=5,7", "--sweep", "faults[0].reduction=0.5,0.8",
+         "--sweep-metric", "fault_r_*", "--out", tmp.path(), "--quiet"});
+    QVERIFY2(r.code == 0 || r.code == 1, qPrintable(r.err));
+    const QString headless = readAll(tmp.filePath("sweep.csv"));
+    QVERIFY(!headless.isEmpty());
+    QCOMPARE(d->csv(), headless);
+    QVERIFY(d->exportTable(tmp.filePath("window.csv")));
+    QCOMPARE(readAll(tmp.filePath("window.csv")), headless);
+
+    // The figure: 4 runs x 6 joints, a read-out at each point, PNG and SVG exports.
+    QCOMPARE(d->pointCount(), 24);
+    QChart* c = d->chartView()->chart();
+    QScatterSeries* dots = nullptr;
+    for (QAbstractSeries* s : c->series())
+      if (auto* x = qobject_cast<QScatterSeries*>(s); x && !dots) dots = x;
+    QVERIFY(dots && dots->count() == 2);
+    const QPoint at = d->chartView()->mapFromScene(c->mapToScene(c->mapToPosition(dots->at(1), dots)));
+    const QString ro = d->readoutAt(at);
+    QVERIFY2(ro.contains("fault_r_A1") && ro.contains("faults[0].time = 7") &&
+                 ro.contains(QString::number(dots->at(1).y(), 'g', 8)),
+             qPrintable(ro));
+    QVERIFY(d->exportFigure(tmp.filePath("fig.png")));
+    QVERIFY(d->exportFigure(tmp.filePath("fig.svg")));
+    QVERIFY(!QImage(tmp.filePath("fig.png")).isNull());
+    QVERIFY(readAll(tmp.filePath("fig.svg")).contains("<svg"));
+    QVERIFY(!QFile::exists(tmp.filePath("fig.svg.png")));
+    QString why;
+    QVERIFY(!d->exportFigure(tmp.filePath("fig.jpg"), &why));
+    QVERIFY2(why.contains(".png or .svg"), qPrintable(why));
+
+    // A click on a point opens that run as compare B.
+    QTest::mouseClick(d->chartView()->viewport(), Qt::LeftButton, {}, at);
+    QTRY_VERIFY_WITH_TIMEOUT(w.runner()->labelB().contains("sweep run"), 5000);
+    QVERIFY2(w.runner()->labelB().contains("faults[0].time=7"), qPrintable(w.runner()->labelB()));
+  }
+
+  // Bad input is refused in the dialog with the reason, before any run; Cancel stops every
+  // worker within a second and the table keeps only what finished.
+  void refusedAndCancelled() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("fault_tolerance_q1_50_t5")));
+    SweepDialog* d = openDialog(w);
+    QVERIFY(d);
+    typeInto(part<QComboBox>(d, "sweepPath1"), "tasks[9].gain");
+    typeInto(part<QLineEdit>(d, "sweepValues1"), "1,2");
+    clickRun(d);
+    QVERIFY(!d->running());
+    QVERIFY2(d->status().contains("tasks[9]"), qPrintable(d->status()));
+    typeInto(part<QComboBox>(d, "sweepPath1"), "tasks[0].gain");
+    typeInto(part<QLineEdit>(d, "sweepValues1"), "1,,2");
+    clickRun(d);
+    QVERIFY(!d->running());
+    QVERIFY2(d->status().contains("empty value"), qPrintable(d->status()));
+    typeInto(part<QLineEdit>(d, "sweepValues1"), "fast");
+    clickRun(d);
+    QVERIFY(!d->running());
+    QVERIFY2(d->status().contains("tasks[0].gain"), qPrintable(d->status()));
+    typeInto(part<QLineEdit>(d, "sweepValues1"), "1");
+    typeInto(part<QComboBox>(d, "sweepMetric"), "no_such_metric");
+    clickRun(d);
+    QVERIFY2(d->status().contains("no_such_metric"), qPrintable(d->status()));
+
+    // Four long runs: cancelled mid-run.
+    typeInto(part<QComboBox>(d, "sweepPath1"), "sim.duration");
+    typeInto(part<QLineEdit>(d, "sweepValues1"), "400,401,402,403");
+    typeInto(part<QComboBox>(d, "sweepMetric"), "final_r_*");
+    clickRun(d);
+    QVERIFY2(d->running(), qPrintable(d->status()));
+    QTest::qWait(300);
+    const auto t0 = std::chrono::steady_clock::now();
+    QTest::mouseClick(part<QPushButton>(d, "sweepCancel"), Qt::LeftButton);
+    QVERIFY(waitDone(d, 5000));
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    QVERIFY2(took < 1.0, qPrintable(QString::number(took)));
+    QCOMPARE(d->finishedRuns(), 0);
+    QVERIFY2(d->status().startsWith("Cancelled"), qPrintable(d->status()));
+    QTemporaryDir tmp;
+    QString why;
+    QVERIFY(!d->exportFigure(tmp.filePath("none.png"), &why));
+    QVERIFY(!QFile::exists(tmp.filePath("none.png")));
+    // The dialog runs again after a cancel.
+    typeInto(part<QLineEdit>(d, "sweepValues1"), "0.5");
+    clickRun(d);
+    QVERIFY(waitDone(d));
+    QCOMPARE(d->finishedRuns(), 1);
+  }
+
+  // The fault lesson's Figure 6.3: Simulation > Suggested sweeps > its entry, two clicks.
+  void suggestedSweepInTwoClicks() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("fault_tolerance_q1_50_t5")));
+    QMenu* m = nullptr;
+    for (QAction* top : w.menuBar()->actions())
+      if (top->menu() && top->text().remove('&') == "Simulation")
+        for (QAction* a : top->menu()->actions())
+          if (a->menu() && a->menu()->objectName() == "sweepMenu") m = a->menu();
+    QVERIFY(m);
+    QVERIFY(dal::test::clickInMenu(w, m, "sweepSuggestion0"));
+    auto* d = w.findChild<SweepDialog*>();
+    QVERIFY(d);
+    QVERIFY(waitDone(d));
+    QCOMPARE(d->totalRuns(), 7);
+    QCOMPARE(d->finishedRuns(), 7);
+    QCOMPARE(d->pointCount(), 7 * 6);
+    QVERIFY(d->chartView()->chart()->title().contains("fault_r_*"));
+    // What the lesson says of it: every r_i at the fault within 0.553-0.595 at 0.01 m/s.
+    const QStringList rows = d->csv().split('\n', Qt::SkipEmptyParts);
+    const QStringList head = rows[0].split(',');
+    for (int r = 1; r < rows.size(); ++r) {
+      const QStringList v = rows[r].split(',');
+      for (int k = 0; k < head.size(); ++k)
+        if (head[k].startsWith("fault_r_")) {
+          const double x = v[k].toDouble();
+          QVERIFY2(x > 0.553 && x < 0.596, qPrintable(head[k] + " = " + v[k]));
+        }
+    }
+  }
+};
+
+QTEST_MAIN(TestSweep)
+#include "test_sweep.moc"

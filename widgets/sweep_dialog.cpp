@@ -1,0 +1,623 @@
+#include "widgets/sweep_dialog.h"
+
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QCursor>
+#include <QDir>
+#include <QCompleter>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMetaObject>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QSplitter>
+#include <QTableWidget>
+#include <QToolTip>
+#include <QVBoxLayout>
+#include <QtCharts/QChartView>
+#include <QtCharts/QLegend>
+#include <QtCharts/QLegendMarker>
+#include <QtCharts/QLineSeries>
+#include <QtCharts/QScatterSeries>
+#include <QtCharts/QValueAxis>
+#include <cmath>
+#include <limits>
+
+#include "core/io/atomic_file.h"
+#include "core/io/scene_source.h"
+#include "core/sim/quantity.h"
+#include "widgets/document.h"
+#include "widgets/figures/figures.h"
+
+namespace dal {
+
+namespace {
+QString qs(const std::string& s) { return QString::fromStdString(s); }
+
+// Okabe-Ito, as the figures.
+const QColor kColors[] = {QColor(0, 114, 178),  QColor(213, 94, 0),  QColor(0, 158, 115), QColor(204, 121, 167),
+                          QColor(230, 159, 0),  QColor(86, 180, 233), QColor(0, 0, 0),    QColor(240, 228, 66)};
+const Qt::PenStyle kGroupStyle[] = {Qt::SolidLine, Qt::DashLine, Qt::DotLine, Qt::DashDotLine};
+
+/// "0.5,1,1.5": n evenly spaced values from a to b, as %.10g (what a user would type).
+QString rangeList(double a, double b, int n) {
+  QStringList out;
+  for (int i = 0; i < n; ++i) {
+    const double v = n == 1 ? a : a + (b - a) * i / (n - 1);
+    out << QString::number(v, 'g', 10);
+  }
+  return out.join(',');
+}
+}  // namespace
+
+SweepDialog::SweepDialog(Document* doc, QWidget* parent) : QDialog(parent), doc_(doc) {
+  setWindowTitle(tr("Sweep"));
+  setObjectName("sweepDialog");
+  auto* top = new QVBoxLayout(this);
+
+  auto* sug = new QHBoxLayout;
+  sug->addWidget(new QLabel(tr("Suggested by the lesson:"), this));
+  suggestion_ = new QComboBox(this);
+  suggestion_->setObjectName("sweepSuggestion");
+  sug->addWidget(suggestion_, 1);
+  top->addLayout(sug);
+
+  auto* g = new QGridLayout;
+  g->addWidget(new QLabel(tr("Value"), this), 0, 1);
+  g->addWidget(new QLabel(tr("Now"), this), 0, 2);
+  g->addWidget(new QLabel(tr("Values (comma-separated)"), this), 0, 3);
+  g->addWidget(new QLabel(tr("or from / to / steps"), this), 0, 4, 1, 4);
+  axis_[0] = makeAxis(0, g, 1);
+  axis_[1] = makeAxis(1, g, 2);
+  g->setColumnStretch(1, 2);
+  g->setColumnStretch(3, 3);
+  top->addLayout(g);
+
+  auto* mrow = new QHBoxLayout;
+  mrow->addWidget(new QLabel(tr("Plot:"), this));
+  metric_ = new QComboBox(this);
+  metric_->setObjectName("sweepMetric");
+  metric_->setEditable(true);
+  // Every per-run form of the catalogue: families as PREFIX*, single metrics by name.
+  for (const Quantity& q : quantities())
+    for (const RunForm& f : q.runs) {
+      const QString name = qs(f.metric) + (f.per_joint ? "*" : "");
+      metric_->addItem(name);
+      metric_->setItemData(metric_->count() - 1, qs(q.label + ", " + f.form + " (" + q.equation + ")"),
+                           Qt::ToolTipRole);
+    }
+  metric_->setCurrentText("final_r_*");
+  mrow->addWidget(metric_, 1);
+  run_ = new QPushButton(tr("&Run"), this);
+  run_->setObjectName("sweepRun");
+  run_->setDefault(true);
+  cancel_ = new QPushButton(tr("&Cancel"), this);
+  cancel_->setObjectName("sweepCancel");
+  cancel_->setEnabled(false);
+  mrow->addWidget(run_);
+  mrow->addWidget(cancel_);
+  top->addLayout(mrow);
+
+  progress_ = new QProgressBar(this);
+  progress_->setObjectName("sweepProgress");
+  progress_->setRange(0, 1);
+  progress_->setValue(0);
+  top->addWidget(progress_);
+  status_ = new QLabel(this);
+  status_->setObjectName("sweepStatus");
+  status_->setWordWrap(true);
+  top->addWidget(status_);
+
+  auto* split = new QSplitter(Qt::Vertical, this);
+  view_ = new QChartView(split);
+  view_->setObjectName("sweepChart");
+  view_->setRenderHint(QPainter::Antialiasing);
+  view_->setMinimumHeight(260);
+  view_->setMouseTracking(true);
+  view_->chart()->legend()->setAlignment(Qt::AlignRight);
+  table_ = new QTableWidget(split);
+  table_->setObjectName("sweepTable");
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->verticalHeader()->hide();
+  split->addWidget(view_);
+  split->addWidget(table_);
+  split->setStretchFactor(0, 3);
+  split->setStretchFactor(1, 1);
+  top->addWidget(split, 1);
+
+  auto* erow = new QHBoxLayout;
+  erow->addStretch(1);
+  export_table_ = new QPushButton(tr("Export table (CSV)..."), this);
+  export_figure_ = new QPushButton(tr("Export figure (PNG, SVG)..."), this);
+  export_table_->setObjectName("sweepExportTable");
+  export_figure_->setObjectName("sweepExportFigure");
+  export_table_->setEnabled(false);
+  export_figure_->setEnabled(false);
+  erow->addWidget(export_table_);
+  erow->addWidget(export_figure_);
+  top->addLayout(erow);
+  resize(900, 760);
+
+  connect(run_, &QPushButton::clicked, this, [this] { start(); });
+  connect(cancel_, &QPushButton::clicked, this, &SweepDialog::cancel);
+  connect(metric_, &QComboBox::currentTextChanged, this, [this] { rebuildFigure(); rebuildTable(); });
+  connect(export_table_, &QPushButton::clicked, this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, tr("Export sweep table"), "sweep.csv", tr("CSV (*.csv)"));
+    if (!f.isEmpty()) exportTable(f);
+  });
+  connect(export_figure_, &QPushButton::clicked, this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, tr("Export sweep figure"), "sweep.png",
+                                                   tr("PNG (*.png);;SVG (*.svg)"));
+    if (!f.isEmpty()) exportFigure(f);
+  });
+  connect(suggestion_, &QComboBox::activated, this, [this](int i) {
+    if (i > 0) useSuggestion(i - 1);
+  });
+  fillParameters();
+}
+
+SweepDialog::~SweepDialog() { cancel(); }
+
+SweepDialog::AxisRow SweepDialog::makeAxis(int i, QGridLayout* g, int row) {
+  AxisRow a;
+  a.on = new QCheckBox(i == 0 ? tr("1st") : tr("2nd"), this);
+  a.on->setChecked(i == 0);
+  a.on->setEnabled(i == 1);  // the first is always swept
+  a.on->setToolTip(i == 0 ? tr("Plotted along x") : tr("One line per value"));
+  a.path = new QComboBox(this);
+  a.path->setEditable(true);
+  a.path->setInsertPolicy(QComboBox::NoInsert);
+  a.path->completer()->setFilterMode(Qt::MatchContains);
+  a.path->completer()->setCompletionMode(QCompleter::PopupCompletion);
+  a.current = new QLabel(this);
+  a.values = new QLineEdit(this);
+  a.values->setPlaceholderText("0.5,1,1.5");
+  a.from = new QLineEdit(this);
+  a.to = new QLineEdit(this);
+  a.from->setPlaceholderText(tr("from"));
+  a.to->setPlaceholderText(tr("to"));
+  a.from->setMaximumWidth(70);
+  a.to->setMaximumWidth(70);
+  a.steps = new QSpinBox(this);
+  a.steps->setRange(1, 200);
+  a.steps->setValue(5);
+  auto* fill = new QPushButton(tr("Fill"), this);
+  fill->setToolTip(tr("Write the evenly spaced values into the list"));
+  const QString n = QString::number(i + 1);
+  a.path->setObjectName("sweepPath" + n);
+  a.values->setObjectName("sweepValues" + n);
+  a.from->setObjectName("sweepFrom" + n);
+  a.to->setObjectName("sweepTo" + n);
+  a.steps->setObjectName("sweepSteps" + n);
+  fill->setObjectName("sweepFill" + n);
+  a.on->setObjectName("sweepOn" + n);
+  g->addWidget(a.on, row, 0);
+  g->addWidget(a.path, row, 1);
+  g->addWidget(a.current, row, 2);
+  g->addWidget(a.values, row, 3);
+  g->addWidget(a.from, row, 4);
+  g->addWidget(a.to, row, 5);
+  g->addWidget(a.steps, row, 6);
+  g->addWidget(fill, row, 7);
+  connect(fill, &QPushButton::clicked, this, [this, i] { fillRange(i); });
+  connect(a.path, &QComboBox::currentTextChanged, this, [this, i] { showCurrent(i); });
+  if (i == 1) {
+    auto enable = [a](bool on) {
+      for (QWidget* w : {static_cast<QWidget*>(a.path), static_cast<QWidget*>(a.values),
+                         static_cast<QWidget*>(a.from), static_cast<QWidget*>(a.to), static_cast<QWidget*>(a.steps)})
+        w->setEnabled(on);
+    };
+    enable(false);
+    connect(a.on, &QCheckBox::toggled, this, enable);
+  }
+  return a;
+}
+
+void SweepDialog::fillParameters() {
+  const std::vector<SceneParameter> ps = sceneParameters(doc_->scene());
+  for (AxisRow& a : axis_) {
+    a.path->clear();
+    for (const SceneParameter& p : ps) {
+      a.path->addItem(qs(p.path));
+      a.path->setItemData(a.path->count() - 1,
+                          qs(p.value + (p.unit.empty() ? "" : " " + p.unit) + (p.meaning.empty() ? "" : ": " + p.meaning) +
+                             (p.range.empty() ? "" : "; accepted: " + p.range)),
+                          Qt::ToolTipRole);
+    }
+    a.path->setCurrentIndex(-1);
+    a.path->setEditText("");
+  }
+  suggestion_->clear();
+  const auto& sw = doc_->scene().sweeps;
+  suggestion_->addItem(sw.empty() ? tr("(none in this scene)") : tr("(choose one)"));
+  for (const SweepSuggestion& s : sw) suggestion_->addItem(qs(s.label));
+  suggestion_->setEnabled(!sw.empty());
+}
+
+void SweepDialog::showCurrent(int i) {
+  const std::string path = axis_[i].path->currentText().trimmed().toStdString();
+  QString text;
+  for (const SceneParameter& p : sceneParameters(doc_->scene()))
+    if (p.path == path) {
+      text = qs(p.value + (p.unit.empty() ? "" : " " + p.unit));
+      axis_[i].current->setToolTip(qs(p.meaning));
+    }
+  axis_[i].current->setText(text);
+}
+
+void SweepDialog::fillRange(int i) {
+  bool ok1 = false, ok2 = false;
+  const double a = axis_[i].from->text().toDouble(&ok1), b = axis_[i].to->text().toDouble(&ok2);
+  if (!ok1 || !ok2 || !std::isfinite(a) || !std::isfinite(b)) {
+    setStatus(tr("Value %1: from and to must be numbers").arg(i + 1), true);
+    return;
+  }
+  axis_[i].values->setText(rangeList(a, b, axis_[i].steps->value()));
+}
+
+void SweepDialog::useSuggestion(int index) {
+  const auto& sw = doc_->scene().sweeps;
+  if (index < 0 || index >= static_cast<int>(sw.size())) return;
+  const SweepSuggestion& s = sw[index];
+  for (int i = 0; i < 2; ++i) {
+    const bool has = i < static_cast<int>(s.axes.size());
+    if (i == 1) axis_[1].on->setChecked(has);
+    if (!has) continue;
+    axis_[i].path->setEditText(qs(s.axes[i].path));
+    QStringList v;
+    for (const std::string& x : s.axes[i].values) v << qs(x);
+    axis_[i].values->setText(v.join(','));
+  }
+  metric_->setCurrentText(qs(s.metric));
+  suggestion_->setCurrentIndex(index + 1);
+}
+
+void SweepDialog::setStatus(const QString& text, bool error) {
+  status_->setText(text);
+  status_->setStyleSheet(error ? "color: #b00020;" : "");
+}
+
+QString SweepDialog::status() const { return status_->text(); }
+
+std::string SweepDialog::selection() const {
+  const std::string s = metric_->currentText().trimmed().toStdString();
+  return s.empty() ? std::string("final_r_*") : s;
+}
+
+bool SweepDialog::start(QString* error) {
+  if (running_) return false;
+  auto refuse = [&](const QString& why) {
+    setStatus(why, true);
+    if (error) *error = why;
+    return false;
+  };
+  std::vector<SweepAxis> axes;
+  try {
+    for (int i = 0; i < 2; ++i) {
+      if (!axis_[i].on->isChecked()) continue;
+      const std::string path = axis_[i].path->currentText().trimmed().toStdString();
+      if (path.empty()) return refuse(tr("Value %1: choose the scene value to sweep").arg(i + 1));
+      const std::string list = axis_[i].values->text().trimmed().toStdString();
+      if (list.empty()) return refuse(tr("Value %1 (%2): no values").arg(i + 1).arg(qs(path)));
+      axes.push_back({path, splitSweepValues(path, list)});
+    }
+    const std::vector<SweepChoice> combos = sweepCombinations(axes);
+    if (combos.size() > kMaxSweepRuns)
+      return refuse(tr("%1 runs: at most %2 are allowed").arg(combos.size()).arg(kMaxSweepRuns));
+    // Every scene is built before any run: a bad value or an unknown path stops here.
+    std::vector<Scene> scenes = sweepScenes(sceneSource(doc_->scene(), doc_->scene().name), {}, axes, combos);
+    // The plotted metric must exist (as headless checks): one step names them all.
+    Simulation probe(scenes.front());
+    probe.step();
+    if (selectMetrics(selection(), probe.metrics()).empty() && !metricAppearsLater(selection()))
+      return refuse(tr("Plot %1: no such metric").arg(qs(selection())));
+    axes_ = std::move(axes);
+    combos_ = combos;
+    scenes_ = std::move(scenes);
+  } catch (const std::exception& e) {
+    return refuse(qs(e.what()));
+  }
+  scene_name_ = doc_->scene().name;
+  results_.assign(combos_.size(), RunResult{});
+  done_.assign(combos_.size(), false);
+  cancel_flag_ = false;
+  running_ = true;
+  run_->setEnabled(false);
+  cancel_->setEnabled(true);
+  export_table_->setEnabled(false);
+  export_figure_->setEnabled(false);
+  progress_->setRange(0, static_cast<int>(combos_.size()));
+  progress_->setValue(0);
+  setStatus(tr("Running %1 runs on %2 threads...").arg(combos_.size()).arg(std::max(1u, std::thread::hardware_concurrency())));
+  rebuildFigure();
+  rebuildTable();
+
+  const int gen = ++generation_;  // results of an earlier, cancelled sweep are dropped
+  thread_ = std::thread([this, gen] {
+    SweepOptions o;
+    o.cancel = &cancel_flag_;
+    // Below the window's thread, so the scene keeps its frame rate while the sweep runs.
+    o.worker_start = [] { setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10); };
+    o.finished = [this, gen](size_t i, const RunResult& r, SweepProgress) {
+      QMetaObject::invokeMethod(this, [this, gen, i, r] {
+        if (gen == generation_) finishedOne(i, r);
+      }, Qt::QueuedConnection);
+    };
+    const SweepOutcome out = runSweep(scenes_, o);
+    const bool cancelled = out.cancelled;
+    QMetaObject::invokeMethod(this, [this, gen, cancelled] {
+      if (gen != generation_ || !running_) return;  // cancel() settled it already
+      if (thread_.joinable()) thread_.join();
+      running_ = false;
+      done();
+      emit sweepFinished(cancelled);
+    }, Qt::QueuedConnection);
+  });
+  return true;
+}
+
+void SweepDialog::cancel() {
+  cancel_flag_ = true;
+  if (thread_.joinable()) thread_.join();
+  // The queued done() may not have run yet: settle the dialog here.
+  if (running_) {
+    running_ = false;
+    done();
+    emit sweepFinished(true);
+  }
+}
+
+void SweepDialog::finishedOne(size_t i, const RunResult& r) {
+  if (i >= results_.size()) return;
+  results_[i] = r;
+  done_[i] = true;
+  progress_->setValue(finishedRuns());
+  rebuildFigure();
+  rebuildTable();
+}
+
+void SweepDialog::done() {
+  run_->setEnabled(true);
+  cancel_->setEnabled(false);
+  const int n = finishedRuns();
+  export_table_->setEnabled(n > 0);
+  export_figure_->setEnabled(n > 0);
+  int failed = 0, errors = 0;
+  for (size_t i = 0; i < results_.size(); ++i) {
+    if (!done_[i]) continue;
+    errors += !results_[i].error.empty();
+    failed += !results_[i].passed;
+  }
+  QString s = n < totalRuns() ? tr("Cancelled: %1 of %2 runs finished").arg(n).arg(totalRuns())
+                              : tr("%1 runs finished, %2 met every expectation").arg(n).arg(n - failed);
+  if (errors) s += tr("; %1 failed (see the table)").arg(errors);
+  setStatus(s, errors > 0);
+}
+
+int SweepDialog::finishedRuns() const {
+  int n = 0;
+  for (bool d : done_) n += d;
+  return n;
+}
+
+std::vector<std::string> SweepDialog::plottedMetrics() const {
+  std::vector<std::string> out;
+  for (size_t i = 0; i < results_.size(); ++i)
+    if (done_[i])
+      for (const std::string& k : selectMetrics(selection(), results_[i].metrics))
+        if (std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void SweepDialog::rebuildFigure() {
+  QChart* c = view_->chart();
+  c->removeAllSeries();
+  for (QAbstractAxis* a : c->axes()) {
+    c->removeAxis(a);
+    delete a;
+  }
+  if (axes_.empty()) return;
+  const SweepFigure f = sweepFigure(scene_name_, selection(), axes_, combos_, results_, done_, plottedMetrics());
+  c->setTitle(qs(f.title));
+  auto* ax = new QValueAxis;
+  auto* ay = new QValueAxis;
+  ax->setTitleText(qs(f.xlabel) + (f.x_categories.empty() ? "" : tr(" (value number)")));
+  ay->setTitleText(f.panels.size() == 1 ? qs(f.panels[0].title) : qs(selection()));
+  c->addAxis(ax, Qt::AlignBottom);
+  c->addAxis(ay, Qt::AlignLeft);
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  for (size_t m = 0; m < f.panels.size(); ++m)
+    for (size_t g = 0; g < f.panels[m].series.size(); ++g) {
+      const SweepSeries& s = f.panels[m].series[g];
+      auto* line = new QLineSeries;
+      auto* dots = new QScatterSeries;
+      QString name = qs(f.panels[m].metric);
+      if (!s.label.empty()) name += ", " + qs(s.label);
+      line->setName(name);
+      QPen pen(kColors[m % 8], 2, kGroupStyle[g % 4]);
+      line->setPen(pen);
+      dots->setColor(kColors[m % 8]);
+      dots->setBorderColor(kColors[m % 8]);
+      dots->setMarkerSize(8);
+      for (size_t k = 0; k < s.x.size(); ++k) {
+        if (!std::isfinite(s.y[k])) continue;
+        line->append(s.x[k], s.y[k]);
+        dots->append(s.x[k], s.y[k]);
+        x0 = std::min(x0, s.x[k]);
+        x1 = std::max(x1, s.x[k]);
+        y0 = std::min(y0, s.y[k]);
+        y1 = std::max(y1, s.y[k]);
+      }
+      for (QXYSeries* xy : {static_cast<QXYSeries*>(line), static_cast<QXYSeries*>(dots)}) {
+        c->addSeries(xy);
+        xy->attachAxis(ax);
+        xy->attachAxis(ay);
+      }
+      // The dots carry no legend entry of their own: the line names them.
+      c->legend()->markers(dots).front()->setVisible(false);
+      const std::vector<size_t> runs = s.run;
+      const std::vector<double> xs = s.x, ys = s.y;
+      connect(dots, &QScatterSeries::clicked, this, [this, runs, xs, ys](const QPointF& p) {
+        size_t best = 0;
+        double bd = std::numeric_limits<double>::infinity();
+        for (size_t k = 0; k < runs.size(); ++k) {
+          const double d = std::hypot(xs[k] - p.x(), ys[k] - p.y());
+          if (d < bd) bd = d, best = k;
+        }
+        if (!runs.empty()) emit openRun(runAsComparison(runs[best]));
+      });
+      connect(dots, &QScatterSeries::hovered, this, [this](const QPointF&, bool on) {
+        if (on) QToolTip::showText(QCursor::pos(), readoutAt(view_->mapFromGlobal(QCursor::pos())), view_);
+        else QToolTip::hideText();
+      });
+    }
+  if (std::isfinite(x0)) {
+    const double px = x1 > x0 ? 0.04 * (x1 - x0) : 0.5, py = y1 > y0 ? 0.06 * (y1 - y0) : std::max(1e-9, std::abs(y0) * 0.1);
+    ax->setRange(x0 - px, x1 + px);
+    ay->setRange(y0 - py, y1 + py);
+  }
+}
+
+int SweepDialog::pointCount() const {
+  int n = 0;
+  for (QAbstractSeries* s : view_->chart()->series())
+    if (auto* d = qobject_cast<QScatterSeries*>(s)) n += d->count();
+  return n;
+}
+
+QString SweepDialog::readoutAt(const QPoint& pos) const {
+  QChart* c = view_->chart();
+  QString best;
+  double bd = std::numeric_limits<double>::infinity();
+  for (QAbstractSeries* s : c->series()) {
+    auto* d = qobject_cast<QScatterSeries*>(s);
+    if (!d) continue;
+    for (int k = 0; k < d->count(); ++k) {
+      const QPointF at = c->mapToPosition(d->at(k), d);
+      const double dist = std::hypot(at.x() - pos.x(), at.y() - pos.y());
+      if (dist >= bd) continue;
+      bd = dist;
+      // The run is found by its plotted value: the line series before the dots names it.
+      const auto all = c->series();
+      const int li = static_cast<int>(all.indexOf(s)) - 1;
+      const QString name = li >= 0 ? all[li]->name() : QString();
+      best = QStringLiteral("%1\n%2 = %3\n%4").arg(name, qs(axes_[0].path), QString::number(d->at(k).x(), 'g', 6),
+                                                 QString::number(d->at(k).y(), 'g', 8));
+    }
+  }
+  return best;
+}
+
+Comparison SweepDialog::runAsComparison(size_t i) const {
+  Comparison c;
+  if (i >= combos_.size()) return c;
+  c.label = "sweep run " + std::to_string(i + 1) + ": " + sweepLabel(axes_, combos_[i]);
+  for (size_t k = 0; k < axes_.size(); ++k) c.set.push_back({axes_[k].path, axes_[k].values[combos_[i][k]]});
+  return c;
+}
+
+void SweepDialog::rebuildTable() {
+  const std::vector<std::string> cols = sweepColumns(results_, plottedMetrics());
+  QStringList head{tr("run")};
+  for (const SweepAxis& a : axes_) head << qs(a.path);
+  head << tr("passed");
+  for (const std::string& c : cols) head << qs(c);
+  table_->clear();
+  table_->setColumnCount(head.size());
+  table_->setHorizontalHeaderLabels(head);
+  for (int k = 0; k < head.size(); ++k)
+    if (k >= 2 + static_cast<int>(axes_.size()))
+      table_->horizontalHeaderItem(k)->setToolTip(qs(metricInfo(cols[k - 2 - axes_.size()]).describe(cols[k - 2 - axes_.size()])));
+  table_->setRowCount(finishedRuns());
+  int row = 0;
+  for (size_t i = 0; i < results_.size(); ++i) {
+    if (!done_[i]) continue;
+    int col = 0;
+    table_->setItem(row, col++, new QTableWidgetItem(QString::number(i + 1)));
+    for (size_t k = 0; k < axes_.size(); ++k) table_->setItem(row, col++, new QTableWidgetItem(qs(axes_[k].values[combos_[i][k]])));
+    const RunResult& r = results_[i];
+    table_->setItem(row, col++, new QTableWidgetItem(!r.error.empty() ? tr("error: %1").arg(qs(r.error))
+                                                                   : r.passed ? tr("yes") : tr("no")));
+    for (const std::string& c : cols) {
+      const auto it = r.metrics.find(c);
+      table_->setItem(row, col++, new QTableWidgetItem(it == r.metrics.end() || !std::isfinite(it->second)
+                                                           ? QString()
+                                                           : QString::number(it->second, 'g', 8)));
+    }
+    ++row;
+  }
+}
+
+QString SweepDialog::csv() const {
+  // Only finished runs are rows; their numbers stay those of the whole sweep.
+  std::vector<SweepChoice> combos;
+  std::vector<RunResult> runs;
+  std::vector<size_t> index;
+  for (size_t i = 0; i < results_.size(); ++i)
+    if (done_[i]) {
+      combos.push_back(combos_[i]);
+      runs.push_back(results_[i]);
+      index.push_back(i);
+    }
+  std::string text = sweepCsv(axes_, combos, runs, sweepColumns(runs, plottedMetrics()));
+  if (index.size() == combos_.size()) return qs(text);
+  // A cancelled sweep: renumber rows with the runs' own numbers.
+  std::string out;
+  size_t line = 0, pos = 0;
+  while (pos < text.size()) {
+    const size_t nl = text.find('\n', pos);
+    std::string row = text.substr(pos, nl - pos);
+    if (line > 0) row = std::to_string(index[line - 1] + 1) + row.substr(row.find(','));
+    out += row + "\n";
+    pos = nl + 1;
+    ++line;
+  }
+  return qs(out);
+}
+
+bool SweepDialog::exportTable(const QString& path, QString* error) {
+  try {
+    writeFileAtomic(path.toStdString(), csv().toStdString());
+    setStatus(tr("Table written to %1").arg(path));
+    return true;
+  } catch (const std::exception& e) {
+    setStatus(qs(e.what()), true);
+    if (error) *error = qs(e.what());
+    return false;
+  }
+}
+
+bool SweepDialog::exportFigure(const QString& path, QString* error) {
+  const QFileInfo fi(path);
+  const QString ext = fi.suffix().toLower();
+  auto fail = [&](const QString& why) {
+    setStatus(why, true);
+    if (error) *error = why;
+    return false;
+  };
+  if (ext != "png" && ext != "svg") return fail(tr("%1: the figure is written as .png or .svg").arg(path));
+  const std::vector<std::string> metrics = plottedMetrics();
+  if (metrics.empty()) return fail(tr("%1: no finished run to draw").arg(path));
+  try {
+    const SweepFigure f = sweepFigure(scene_name_, selection(), axes_, combos_, results_, done_, metrics);
+    const QString stem = fi.dir().filePath(fi.completeBaseName());
+    renderSweepFigure(f, stem.toStdString(), ext == "png" ? kPngFigure : kSvgFigure);
+    setStatus(tr("Figure written to %1").arg(path));
+    return true;
+  } catch (const std::exception& e) {
+    return fail(qs(e.what()));
+  }
+}
+
+}  // namespace dal
