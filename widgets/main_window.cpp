@@ -870,6 +870,9 @@ SweepDialog* MainWindow::openSweep(int suggestion) {
   if (!sweep_) {
     sweep_ = new SweepDialog(doc_, this);
     connect(sweep_, &SweepDialog::openRun, this, [this](const Comparison& c) { compareWith(c); });
+    // 30 frames a second while a sweep runs: the window stays live, the cores go to the runs.
+    connect(sweep_, &SweepDialog::sweepStarted, this, [this] { runner_->setTickInterval(33); });
+    connect(sweep_, &SweepDialog::sweepFinished, this, [this] { runner_->setTickInterval(10); });
   }
   if (!sweep_->running()) sweep_->refreshScene();
   sweep_->show();

@@ -6,6 +6,7 @@
 #include <QElapsedTimer>
 #include <QObject>
 #include <QTimer>
+#include <algorithm>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -60,6 +61,11 @@ class SimRunner : public QObject {
   /// Played to sim.duration and stopped there (cleared by reset, a new scene or a step).
   bool finished() const { return finished_; }
   double speed() const { return speed_; }
+  /// Frame tick, ms (10 by default: about 100 frames a second). A sweep running beside the
+  /// window asks for 33 (30 frames a second) so the cores go to its runs; simulated time
+  /// still follows the wall clock.
+  void setTickInterval(int ms) { timer_.setInterval(std::clamp(ms, 5, 100)); }
+  int tickInterval() const { return timer_.interval(); }
   /// Most steps one tick may run (keeps the GUI responsive).
   void setMaxStepsPerTick(int n) { max_steps_ = n; }
   /// Samples kept for the plots and the timeline at least; a run to its duration is always

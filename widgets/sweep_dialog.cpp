@@ -22,6 +22,7 @@
 #include <QSpinBox>
 #include <QSplitter>
 #include <QTableWidget>
+#include <QTimer>
 #include <QToolTip>
 #include <QVBoxLayout>
 #include <QtCharts/QChartView>
@@ -148,6 +149,13 @@ SweepDialog::SweepDialog(Document* doc, QWidget* parent) : QDialog(parent), doc_
   top->addLayout(erow);
   resize(900, 760);
 
+  refresh_ = new QTimer(this);
+  refresh_->setSingleShot(true);
+  refresh_->setInterval(150);
+  connect(refresh_, &QTimer::timeout, this, [this] {
+    rebuildFigure();
+    rebuildTable();
+  });
   connect(run_, &QPushButton::clicked, this, [this] { start(); });
   connect(cancel_, &QPushButton::clicked, this, &SweepDialog::cancel);
   connect(metric_, &QComboBox::currentTextChanged, this, [this] { rebuildFigure(); rebuildTable(); });
@@ -342,6 +350,7 @@ bool SweepDialog::start(QString* error) {
   rebuildFigure();
   rebuildTable();
 
+  emit sweepStarted();
   const int gen = ++generation_;  // results of an earlier, cancelled sweep are dropped
   thread_ = std::thread([this, gen] {
     SweepOptions o;
@@ -382,11 +391,15 @@ void SweepDialog::finishedOne(size_t i, const RunResult& r) {
   results_[i] = r;
   done_[i] = true;
   progress_->setValue(finishedRuns());
-  rebuildFigure();
-  rebuildTable();
+  // The figure and the table catch up at most every 150 ms: rebuilding the chart per run
+  // would take the window's thread (and so the cores) from the runs.
+  if (!refresh_->isActive()) refresh_->start();
 }
 
 void SweepDialog::done() {
+  refresh_->stop();
+  rebuildFigure();
+  rebuildTable();
   run_->setEnabled(true);
   cancel_->setEnabled(false);
   const int n = finishedRuns();

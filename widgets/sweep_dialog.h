@@ -23,6 +23,7 @@ class QProgressBar;
 class QPushButton;
 class QSpinBox;
 class QTableWidget;
+class QTimer;
 class QChartView;
 
 namespace dal {
@@ -67,6 +68,8 @@ class SweepDialog : public QDialog {
  signals:
   /// A point was clicked: open this run beside the scene.
   void openRun(const dal::Comparison& c);
+  /// A sweep started (its runs are on the worker threads now).
+  void sweepStarted();
   /// The sweep finished (or was cancelled).
   void sweepFinished(bool cancelled);
 
@@ -100,6 +103,7 @@ class SweepDialog : public QDialog {
   QLabel* status_ = nullptr;
   QChartView* view_ = nullptr;
   QTableWidget* table_ = nullptr;
+  QTimer* refresh_ = nullptr;  ///< coalesces the figure's rebuilds while runs finish
 
   // The sweep: its axes and combinations, the scenes built for it and what came back.
   std::vector<SweepAxis> axes_;

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sys/resource.h>
+#include <thread>
 
 #include <QComboBox>
 #include <QFile>
@@ -42,6 +43,13 @@ void report(const char* what, std::vector<double> v) {
 double cpuMs() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
+  return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
+}
+
+// CPU time of the calling thread, ms.
+double threadCpuMs() {
+  rusage u{};
+  getrusage(RUSAGE_THREAD, &u);
   return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
 }
 
@@ -156,9 +164,10 @@ void live(QApplication& app, MainWindow& w, double seconds) {
   std::printf("  simulated %.3f s in %.3f s wall (speed %gx): %d steps of the fixed dt = %g s\n", sim->t() - t0,
               elapsed, r->speed(), sim->steps() - s0, sim->scene().dt);
 }
-// A 16-run sweep of the fault scene from Simulation > Sweep (issue 23) while the scene plays:
-// the frame rate the window keeps, and the sweep's wall time against headless --sweep of the
-// same values run right after (its rows must be the window's, bit for bit: the check column).
+// A 16-run sweep of the fault scene from Simulation > Sweep (issue 23), with the scene playing
+// and paused: the frame rate the window keeps, and the sweep's wall time against headless
+// --sweep of the same values run right after each (its rows must be the window's, bit for
+// bit: the check column). The GUI ticks at 30 frames a second while a sweep runs.
 void sweepCase(QApplication& app, MainWindow& w) {
   const QString file = MainWindow::scenesDir() + "/fault_tolerance_q1_50_t5.json";
   if (!w.openFile(file)) return;
@@ -168,39 +177,47 @@ void sweepCase(QApplication& app, MainWindow& w) {
   d->findChild<QComboBox*>("sweepPath1")->setEditText("faults[0].time");
   d->findChild<QLineEdit*>("sweepValues1")->setText(times);
   d->findChild<QComboBox*>("sweepMetric")->setEditText("fault_r_*");
-  for (int i = 0; i < 20; ++i) app.processEvents();
-  SimRunner* r = w.runner();
-  r->reset();
-  FrameClock fc(w.view());
-  QElapsedTimer wall;
-  wall.start();
-  r->setPlaying(true);
-  if (!d->start()) {
-    std::printf("warning: the sweep was refused: %s\n", qPrintable(d->status()));
-    return;
-  }
-  while (d->running()) app.processEvents(QEventLoop::WaitForMoreEvents, 20);
-  const double sweep_s = wall.nsecsElapsed() * 1e-9;
-  r->setPlaying(false);
-  const std::vector<double> intervals = fc.intervals();
-  const QString window_csv = d->csv();
+  std::printf("sweep in the window, 16 runs of fault_tolerance_q1_50_t5 (%u cores):\n",
+              std::max(1u, std::thread::hardware_concurrency()));
+  std::printf("  %-8s %7s %8s %10s %10s %7s %12s   %s\n", "scene", "frames", "per s", "window", "headless", "ratio",
+              "GUI thread", "rows equal (bit for bit)");
+  for (bool playing : {true, false}) {
+    for (int i = 0; i < 20; ++i) app.processEvents();
+    SimRunner* r = w.runner();
+    r->reset();
+    FrameClock fc(w.view());
+    QElapsedTimer wall;
+    wall.start();
+    r->setPlaying(playing);
+    const double gui0 = threadCpuMs();
+    if (!d->start()) {
+      std::printf("warning: the sweep was refused: %s\n", qPrintable(d->status()));
+      return;
+    }
+    // A blocking event loop, as the GUI's: processEvents(flags, ms) would spin this thread.
+    QEventLoop loop;
+    QObject::connect(d, &SweepDialog::sweepFinished, &loop, &QEventLoop::quit);
+    if (d->running()) loop.exec();
+    const double sweep_s = wall.nsecsElapsed() * 1e-9;
+    const double gui_s = (threadCpuMs() - gui0) * 1e-3;
+    r->setPlaying(false);
+    const size_t frames = fc.intervals().size() + 1;
+    const QString window_csv = d->csv();
 
-  QTemporaryDir tmp;
-  QProcess p;
-  QElapsedTimer h;
-  h.start();
-  p.start(QStringLiteral(DAL_APP_PATH), {"--headless", file, "--sweep", "faults[0].time=" + times, "--sweep-metric",
-                                         "fault_r_*", "--out", tmp.path(), "--quiet"});
-  p.waitForFinished(600000);
-  const double headless_s = h.nsecsElapsed() * 1e-9;
-  QFile f(tmp.filePath("sweep.csv"));
-  const bool same = f.open(QIODevice::ReadOnly) && QString::fromUtf8(f.readAll()) == window_csv;
-  std::printf("sweep in the window, 16 runs of %s while playing: %zu frames in %.2f s (%.1f per second)\n",
-              "fault_tolerance_q1_50_t5", intervals.size() + 1, sweep_s, (intervals.size() + 1) / sweep_s);
-  report("  frame interval", intervals);
-  std::printf("  %-28s %10s %10s %8s   %s\n", "", "window", "headless", "ratio", "rows equal (bit for bit)");
-  std::printf("  %-28s %9.2fs %9.2fs %8.2f   %s\n", "sweep wall time", sweep_s, headless_s, sweep_s / headless_s,
-              same ? "yes" : "NO: a defect, the figures above do not count");
+    QTemporaryDir tmp;
+    QProcess p;
+    QElapsedTimer h;
+    h.start();
+    p.start(QStringLiteral(DAL_APP_PATH), {"--headless", file, "--sweep", "faults[0].time=" + times, "--sweep-metric",
+                                           "fault_r_*", "--out", tmp.path(), "--quiet"});
+    p.waitForFinished(600000);
+    const double headless_s = h.nsecsElapsed() * 1e-9;
+    QFile f(tmp.filePath("sweep.csv"));
+    const bool same = f.open(QIODevice::ReadOnly) && QString::fromUtf8(f.readAll()) == window_csv;
+    std::printf("  %-8s %7zu %8.1f %9.2fs %9.2fs %7.2f %11.2fs   %s\n", playing ? "playing" : "paused", frames,
+                frames / sweep_s, sweep_s, headless_s, sweep_s / headless_s, gui_s,
+                same ? "yes" : "NO: a defect, the figures in this row do not count");
+  }
 }
 }  // namespace
 
@@ -229,6 +246,10 @@ int main(int argc, char** argv) {
   if (joints_dock && sns_dock) w.splitDockWidget(joints_dock, sns_dock, Qt::Horizontal);
   for (QDockWidget* d : {plots_dock, joints_dock, sns_dock})
     if (!d || !d->isVisible()) std::printf("warning: dock %s not showing\n", d ? qPrintable(d->objectName()) : "?");
+  if (qEnvironmentVariableIsSet("DAL_BENCH_SWEEP_ONLY")) {  // the sweep case alone (profiling it)
+    sweepCase(app, w);
+    return 0;
+  }
   driven(app, w, frames, "main window with docks (plots, joint table and SNS iterations side by side)");
   live(app, w, 5);
   // Plots refresh cost (on the 10 Hz plot tick in the GUI).
