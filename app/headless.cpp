@@ -44,7 +44,9 @@ const char* const kUsage =
     "              [--out DIR] [--figures DIR] [--set PATH=VALUE]... [--duration S]\n"
     "  dualarm-lab --headless SCENE --export FORMAT --out FILE [--rate HZ] [--force]\n"
     "              [--robot NAME] [--set PATH=VALUE]... [--duration S]\n"
+    "              [--skip-unreadable-visuals]\n"
     "  dualarm-lab --headless [SCENE] --replay FILE --robot NAME [--max-drift M]\n"
+    "              [--skip-unreadable-visuals]\n"
     "  dualarm-lab --help\n"
     "\n"
     "Run a scene without a window. --out DIR receives trajectory.csv and summary.json;\n"
@@ -79,7 +81,15 @@ const char* const kUsage =
     "limits, velocities, end-effector path and, for two arms, the relative pose drift\n"
     "(a failure above --max-drift metres when given). With a SCENE, also where the file\n"
     "crosses the scene's joint-limit task limits (reported, not a failure); --export\n"
-    "reports them too.\n"
+    "reports them too. On a URDF with several arms (leaves that share their movable joints,\n"
+    "such as the sensor frames below one wrist, are one arm) the replay takes the arms\n"
+    "whose joints are all in the file and names the chains it used; joints on no arm\n"
+    "(a head, fingers, mimic joints) are listed and left alone.\n"
+    "\n"
+    "--skip-unreadable-visuals (with --replay or --export): a URDF visual whose mesh cannot\n"
+    "be read (file or package missing, not a mesh) is left out and listed instead of\n"
+    "refusing the file; its link is drawn as a plain cylinder. A scene run says the same\n"
+    "with \"skip_unreadable_visuals\": true on its URDF arm.\n"
     "\n"
     "Exit status: 0 every expectation (or check) passed, 1 one failed, 2 bad input or a\n"
     "failed run (the reason is printed on stderr).\n";
@@ -229,11 +239,15 @@ Options parseArgs(const std::vector<std::string>& a) {
       double d;
       if (!isNumber(v, d) || d <= 0) throw Error("--max-drift " + v + ": must be metres above 0");
       o.max_drift = d;
-    } else if (s.rfind("-", 0) == 0)
+    } else if (s == "--skip-unreadable-visuals") o.skip_unreadable_visuals = true;
+    else if (s.rfind("-", 0) == 0)
       throw Error("unknown option " + s + " (see --help)");
     else if (o.scene.empty()) o.scene = s;
     else throw Error("unexpected argument '" + s + "' (one scene file per run; see --help)");
   }
+  if (o.skip_unreadable_visuals && o.replay.empty() && o.export_format.empty())
+    throw Error("--skip-unreadable-visuals goes with --replay or --export; a scene run says it with "
+                "\"skip_unreadable_visuals\": true on its URDF arm");
   return o;
 }
 

@@ -32,6 +32,7 @@ struct Options {
   std::string robot;
   std::string replay;
   std::optional<double> max_drift;      ///< m
+  bool skip_unreadable_visuals = false;  ///< URDFs: go on without visuals whose meshes cannot be read
 };
 
 /// A scene file read as JSON, before any override.

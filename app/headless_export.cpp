@@ -38,7 +38,8 @@ int runExport(const Options& o) {
   if (o.out.empty()) throw Error("--export needs --out FILE");
   if (std::filesystem::is_directory(o.out))
     throw Error("--out " + o.out + ": is a directory; --export writes one file");
-  const SceneSource src = readSceneSource(o.scene);
+  SceneSource src = readSceneSource(o.scene);
+  if (o.skip_unreadable_visuals) skipUnreadableVisuals(src.json);
   const LoadResult lr = buildScene(src, o);
   const Scene& sc = lr.scene;
   if (!o.quiet)
@@ -88,14 +89,23 @@ int runReplay(const Options& o) {
   if (o.robot.empty())
     throw Error("--replay needs --robot NAME (baxter, lwr4plus, jaco2 or a robot model file; known: " +
                 joinNames(knownRobots()) + ")");
-  const std::vector<RobotModel> models = modelsForRobot(o.robot);
+  ReplayRobot robot;
+  try {
+    robot = replayRobot(o.robot, {.skip_unreadable_visuals = o.skip_unreadable_visuals});
+  } catch (const UnreadableVisualError& e) {
+    throw Error(std::string(e.what()) + " (--skip-unreadable-visuals goes on without it)");
+  }
   const Trajectory traj = loadTrajectory(o.replay);
+  robot.pick(traj);
+  const std::vector<RobotModel>& models = robot.models;
   const ReplayCheck c = checkReplay(traj, models);
   const double max_drift = o.max_drift.value_or(0);
-  std::fputs(replayReport(o.replay, o.robot, traj, models, c, max_drift).c_str(), stdout);
+  std::fputs(replayReport(o.replay, o.robot, traj, models, c, max_drift, robot.notes).c_str(), stdout);
   // With a scene (--headless SCENE --replay FILE), its joint-limit task's limits too.
   if (!o.scene.empty() && c.joints_match) {
-    const LoadResult lr = buildScene(readSceneSource(o.scene), o);
+    SceneSource src = readSceneSource(o.scene);
+    if (o.skip_unreadable_visuals) skipUnreadableVisuals(src.json);
+    const LoadResult lr = buildScene(src, o);
     std::fputs(describeTaskLimits(checkTaskLimits(traj, sceneTaskLimits(lr.scene))).c_str(), stdout);
   }
   return (max_drift > 0 ? c.passes(max_drift) : c.ok()) ? 0 : 1;

@@ -86,6 +86,7 @@ struct Ctx {
   std::string source;
   std::string dir;  // directory of the source, for relative robot paths
   std::vector<Finding> warnings;
+  std::vector<std::string> skipped_visuals;  // URDF visuals left out, with their messages
   Space space = Space::Planar;
 
   [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
@@ -273,12 +274,21 @@ void readUrdfArm(Ctx& c, Obj& o, const std::string& where, ArmSpec& a) {
     readString(c, ch, "tip", a.urdf_tip);
     ch.finish();
   }
+  readBool(c, o, "skip_unreadable_visuals", a.urdf_skip_unreadable_visuals);
   const std::string file = std::filesystem::absolute(where).lexically_normal().string();
   RobotModel full;
+  UrdfReport report;
   try {
-    full = importUrdf(file, {a.urdf_base, a.urdf_tip});
+    full = importUrdf(file, {a.urdf_base, a.urdf_tip}, {.skip_unreadable_visuals = a.urdf_skip_unreadable_visuals},
+                      &report);
+  } catch (const UnreadableVisualError& e) {
+    c.fail(o.at("robot"), ": " + std::string(e.what()) + " (\"skip_unreadable_visuals\": true on the arm goes on without it)");
   } catch (const Error& e) {
     c.fail(o.at("robot"), ": " + std::string(e.what()));
+  }
+  for (const std::string& v : report.skipped_visuals) {
+    c.warn(o.at("robot"), ": visual left out: " + v);
+    c.skipped_visuals.push_back(v);
   }
   const json* pv = o.opt("planar");
   if (!pv) {
@@ -741,6 +751,7 @@ LoadResult parseWithFindings(const json& j, const std::string& source,
     throw;
   }
   for (const Finding& f : c.warnings) r.warnings.push_back(source + ": " + f.path + f.problem);
+  r.skipped_visuals = std::move(c.skipped_visuals);
   if (findings) *findings = std::move(c.warnings);
   return r;
 }
@@ -832,6 +843,7 @@ ojson writeArm(const ArmSpec& a) {
     if (!a.urdf_tip.empty()) ch["tip"] = a.urdf_tip;
     j["chain"] = ch;
   }
+  if (a.urdf_skip_unreadable_visuals) j["skip_unreadable_visuals"] = true;
   if (!a.planar_joints.empty()) {
     ojson pl = ojson::object();
     pl["joints"] = a.planar_joints;
@@ -1211,6 +1223,13 @@ LoadResult parseScene(const std::string& text, const std::string& source_name) {
 
 LoadResult loadScene(const std::string& path) {
   return parseScene(readFile(path, kMaxSceneBytes), path);
+}
+
+void skipUnreadableVisuals(nlohmann::json& j) {
+  if (!j.is_object() || !j.contains("arms") || !j["arms"].is_array()) return;
+  for (json& a : j["arms"])
+    if (a.is_object() && a.contains("robot") && a["robot"].is_string() && isUrdfPath(a["robot"].get<std::string>()))
+      a["skip_unreadable_visuals"] = true;
 }
 
 std::string sceneToJson(const Scene& s) {

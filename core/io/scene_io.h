@@ -21,7 +21,15 @@ struct LoadResult {
   Scene scene;
   /// Non-fatal findings, each "<source>: <json path>: <problem>", e.g. unknown keys.
   std::vector<std::string> warnings;
+  /// Visuals of URDF arms left out ("skip_unreadable_visuals"), each naming the URDF, the
+  /// link, the mesh and the path tried; also among the warnings.
+  std::vector<std::string> skipped_visuals;
 };
+
+/// Sets "skip_unreadable_visuals": true on every URDF arm of a scene's JSON (arms whose
+/// "robot" ends in .urdf): what the headless --skip-unreadable-visuals and the window's
+/// offer to go on do before parsing.
+void skipUnreadableVisuals(nlohmann::json& sceneJson);
 
 /// Parses scene text; `source_name` (normally the file path) prefixes every message and its
 /// directory anchors relative robot file paths. Throws dal::Error on any invalid input.

@@ -13,6 +13,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <tuple>
 
 #include "core/io/atomic_file.h"
 #include "core/io/robot_io.h"
@@ -108,60 +109,134 @@ std::map<std::string, const urdf::Joint*> parentJoints(const urdf::ModelInterfac
 
 bool movable(const urdf::Joint& j) { return j.type != urdf::Joint::FIXED; }
 
-/// Links below `base` with their number of movable joints from base, breadth first (no
-/// recursion: a fuzzed chain may be very deep).
-std::vector<std::pair<std::string, int>> below(const urdf::ModelInterface& m, const std::string& base) {
-  std::vector<std::pair<std::string, int>> out{{base, 0}};
-  for (size_t k = 0; k < out.size(); ++k) {
-    const auto [name, depth] = out[k];
-    const urdf::LinkConstSharedPtr l = m.getLink(name);
+/// A joint an arm chain is made of: revolute or continuous, driven on its own (a mimic
+/// joint follows another and is no degree of freedom of the arm).
+bool armJoint(const urdf::Joint& j) {
+  return (j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS) && !j.mimic;
+}
+
+/// One arm below a base: its chosen tip and the leaves whose arm joints are its joints.
+struct ArmEnds {
+  std::string tip;
+  int depth = 0;                     // arm joints from the base
+  std::vector<std::string> leaves;   // sorted
+};
+
+/// The arms below `base`: leaves grouped by their last arm joint (in a tree that joint
+/// fixes the whole sequence of arm joints from the base, so leaves sharing it share the
+/// chain's movable joints), keeping only the arms with the most arm joints; sorted by tip.
+/// Each tip is the link reached from the last arm joint by fixed joints only (a prismatic
+/// finger or mimic joint stops it at the hand), chosen by most fixed joints, then farthest
+/// from the joint, then name (UrdfSummary). Breadth first, no recursion: a fuzzed chain may
+/// be very deep.
+std::vector<ArmEnds> armsBelow(const urdf::ModelInterface& m, const std::string& base) {
+  struct Node {
+    std::string link;
+    int depth = 0;
+    const urdf::Joint* last_arm = nullptr;
+    std::string tip;                   // end of the fixed-only run after last_arm
+    int tip_fixed = 0;                 // fixed joints in that run
+    Pose tip_pose = Pose::Identity();  // tip in the last arm joint's child frame
+    bool blocked = false;              // a non-arm movable joint since last_arm
+  };
+  std::vector<Node> nodes{{base, 0, nullptr, base, 0, Pose::Identity(), false}};
+  for (size_t k = 0; k < nodes.size(); ++k) {
+    const urdf::LinkConstSharedPtr l = m.getLink(nodes[k].link);
     if (!l) continue;
-    for (const auto& j : l->child_joints)
-      if (j) out.push_back({j->child_link_name, depth + (movable(*j) ? 1 : 0)});
+    for (const auto& j : l->child_joints) {
+      if (!j) continue;
+      Node n = nodes[k];
+      n.link = j->child_link_name;
+      if (armJoint(*j)) {
+        n.depth += 1;
+        n.last_arm = j.get();
+        n.tip = n.link;
+        n.tip_fixed = 0;
+        n.tip_pose = Pose::Identity();
+        n.blocked = false;
+      } else if (j->type == urdf::Joint::FIXED && !n.blocked) {
+        n.tip = n.link;
+        n.tip_fixed += 1;
+        n.tip_pose = n.tip_pose * toPose(j->parent_to_joint_origin_transform);
+      } else {
+        n.blocked = true;
+      }
+      nodes.push_back(std::move(n));
+    }
   }
+  int best = -1;
+  for (const Node& n : nodes) {
+    const urdf::LinkConstSharedPtr l = m.getLink(n.link);
+    if (l && l->child_joints.empty()) best = std::max(best, n.depth);
+  }
+  std::map<const urdf::Joint*, std::pair<ArmEnds, const Node*>> arms;  // by last arm joint
+  for (const Node& n : nodes) {
+    const urdf::LinkConstSharedPtr l = m.getLink(n.link);
+    if (!l || !l->child_joints.empty() || n.depth != best) continue;
+    auto& [arm, chosen] = arms[n.last_arm];
+    arm.depth = n.depth;
+    arm.leaves.push_back(n.link);
+    auto key = [](const Node& x) { return std::tuple(x.tip_fixed, x.tip_pose.translation().norm()); };
+    if (!chosen || key(n) > key(*chosen) || (key(n) == key(*chosen) && n.tip < chosen->tip)) chosen = &n;
+  }
+  std::vector<ArmEnds> out;
+  for (auto& [j, ac] : arms) {
+    ac.first.tip = ac.second->tip;
+    std::sort(ac.first.leaves.begin(), ac.first.leaves.end());
+    out.push_back(std::move(ac.first));
+  }
+  std::sort(out.begin(), out.end(), [](const ArmEnds& x, const ArmEnds& y) { return x.tip < y.tip; });
   return out;
 }
 
-std::vector<std::string> farthestLeaves(const urdf::ModelInterface& m, const std::string& base, int& best) {
-  best = -1;
-  std::vector<std::string> tied;
-  for (const auto& [name, depth] : below(m, base)) {
-    const urdf::LinkConstSharedPtr l = m.getLink(name);
-    if (!l || !l->child_joints.empty()) continue;  // leaves only
-    if (depth > best) best = depth, tied.clear();
-    if (depth == best) tied.push_back(name);
-  }
-  std::sort(tied.begin(), tied.end());
-  return tied;
+std::string defaultTip(const urdf::ModelInterface& m, const std::string& base, const std::string& where) {
+  const std::vector<ArmEnds> arms = armsBelow(m, base);
+  if (arms.size() == 1) return arms.front().tip;
+  std::string list;
+  for (const auto& a : arms) list += (list.empty() ? "" : ", ") + a.tip;
+  throw Error(where + ": base link " + inQuotes(base) + ": " + std::to_string(arms.size()) +
+              " arms end equally far (" + std::to_string(arms.empty() ? 0 : arms.front().depth) +
+              " arm joints): " + list + "; choose the tip link");
 }
 
-std::string defaultTip(const urdf::ModelInterface& m, const std::string& base, const std::string& where) {
-  int best = -1;
-  const std::vector<std::string> tied = farthestLeaves(m, base, best);
-  if (tied.size() == 1) return tied.front();
-  std::string list;
-  for (const auto& t : tied) list += (list.empty() ? "" : ", ") + t;
-  throw Error(where + ": base link " + inQuotes(base) + ": " + std::to_string(tied.size()) +
-              " leaves are equally far (" + std::to_string(best) + " movable joints): " + list +
-              "; choose the tip link");
+/// "name (prismatic, mimics other)": how a joint left off the chain is listed.
+std::string describeJoint(const urdf::Joint& j) {
+  std::string type = j.type == urdf::Joint::REVOLUTE     ? "revolute"
+                     : j.type == urdf::Joint::CONTINUOUS ? "continuous"
+                     : j.type == urdf::Joint::PRISMATIC  ? "prismatic"
+                     : j.type == urdf::Joint::FLOATING   ? "floating"
+                     : j.type == urdf::Joint::PLANAR     ? "planar"
+                                                         : "unknown type";
+  if (j.mimic) type += ", mimics " + j.mimic->joint_name;
+  return j.name + " (" + type + ")";
 }
 
 /// "package://pkg/rest" is looked up as a directory named pkg at or above the URDF's
 /// directory (or beside one), "file://" is a path, anything else is relative to the URDF.
+/// A package found without the file is reported as the file missing, with the path tried.
 std::string resolveMesh(const std::string& name, const std::string& dir, const std::string& what) {
-  if (dir.empty()) throw Error(what + ": mesh " + inQuotes(name) + ": no directory to find it from");
+  if (dir.empty()) throw UnreadableVisualError(what + ": mesh " + inQuotes(name) + ": no directory to find it from");
   if (name.rfind("file://", 0) == 0) return name.substr(7);
   if (name.rfind("package://", 0) == 0) {
     const std::string rest = name.substr(10);
     const size_t slash = rest.find('/');
     const std::string pkg = rest.substr(0, slash), file = slash == std::string::npos ? "" : rest.substr(slash + 1);
     std::error_code ec;
+    std::vector<fs::path> found;  // package directories seen, nearest first
     for (fs::path p = fs::absolute(dir, ec); !p.empty(); p = p.parent_path()) {
-      if (p.filename() == pkg && fs::exists(p / file, ec)) return (p / file).string();
-      if (fs::exists(p / pkg / file, ec)) return (p / pkg / file).string();
+      for (const fs::path& d : {p, p / pkg})
+        if (d.filename() == pkg && fs::is_directory(d, ec)) {
+          if (fs::exists(d / file, ec)) return (d / file).string();
+          found.push_back(d);
+        }
       if (p == p.parent_path()) break;
     }
-    throw Error(what + ": mesh " + inQuotes(name) + ": package " + inQuotes(pkg) + " not found at or above " + dir);
+    if (!found.empty())
+      throw UnreadableVisualError(what + ": mesh " + inQuotes(name) + ": file not found: " +
+                           (found.front() / file).lexically_normal().string() + " (package " + inQuotes(pkg) +
+                           " found at " + found.front().lexically_normal().string() + ")");
+    throw UnreadableVisualError(what + ": mesh " + inQuotes(name) + ": package " + inQuotes(pkg) +
+                         " not found at or above " + dir);
   }
   return fs::path(name).is_absolute() ? name : (fs::path(dir) / name).string();
 }
@@ -169,11 +244,11 @@ std::string resolveMesh(const std::string& name, const std::string& dir, const s
 /// A mesh as its bounding cylinder (along the box's longest side), read through Assimp.
 Visual meshCylinder(const std::string& file, const Vec3& scale, const std::string& what) {
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) throw Error(what + ": mesh file " + file + ": not found");
+  if (!fs::is_regular_file(file, ec)) throw UnreadableVisualError(what + ": mesh file " + file + ": not found");
   Assimp::Importer imp;
   const aiScene* s = imp.ReadFile(file, aiProcess_Triangulate);
   if (!s || !s->mRootNode || s->mNumMeshes == 0)
-    throw Error(what + ": mesh file " + file + ": cannot be read (" +
+    throw UnreadableVisualError(what + ": mesh file " + file + ": cannot be read (" +
                 (imp.GetErrorString()[0] ? imp.GetErrorString() : "no meshes in it") + ")");
   Eigen::AlignedBox3d box;
   for (unsigned k = 0; k < s->mNumMeshes; ++k)
@@ -182,7 +257,7 @@ Visual meshCylinder(const std::string& file, const Vec3& scale, const std::strin
       box.extend(Vec3(p.x, p.y, p.z).cwiseProduct(scale));
     }
   if (box.isEmpty() || !box.min().allFinite() || !box.max().allFinite())
-    throw Error(what + ": mesh file " + file + ": has no finite vertices");
+    throw UnreadableVisualError(what + ": mesh file " + file + ": has no finite vertices");
   const Vec3 size = box.sizes();
   int axis = 0;
   size.maxCoeff(&axis);
@@ -259,7 +334,7 @@ bool isUrdfPath(const std::string& path) {
 }
 
 RobotModel parseUrdf(const std::string& xml, const std::string& where, const std::string& dir,
-                     const UrdfChain& chain) {
+                     const UrdfChain& chain, const UrdfOptions& options, UrdfReport* report) {
   std::string messages;
   const urdf::ModelInterfaceSharedPtr um = parseWithMessages(xml, messages);
   if (!um || !um->getRoot())
@@ -388,6 +463,7 @@ RobotModel parseUrdf(const std::string& xml, const std::string& where, const std
   }
   std::set<std::string> onPath;
   for (const auto& [l, T] : todo) onPath.insert(l);
+  std::set<int> stand_in;  // bodies that lost a visual
   for (size_t k = 0; k < todo.size(); ++k) {
     const auto [name, T] = todo[k];
     const urdf::LinkConstSharedPtr l = u.getLink(name);
@@ -401,20 +477,51 @@ RobotModel parseUrdf(const std::string& xml, const std::string& where, const std
       }
     for (const auto& vis : l->visual_array) {
       if (!vis) continue;
-      Visual v = readVisual(*vis, dir, where + ": link " + inQuotes(name));
+      Visual v;
+      try {
+        v = readVisual(*vis, dir, where + ": link " + inQuotes(name));
+      } catch (const UnreadableVisualError& e) {
+        if (!options.skip_unreadable_visuals) throw;
+        if (report) report->skipped_visuals.push_back(e.what());
+        stand_in.insert(b);
+        continue;
+      }
       v.body = b;
       v.pose = frame0[b].inverse() * T * v.pose;
       m.visuals.push_back(v);
     }
   }
+  // A body whose visual was left out is drawn as the view draws a chain without visuals: a
+  // cylinder from the previous frame (the mount's base for body 0) to its own, radius as
+  // there (3.5 % of the summed link offsets, within 12..45 mm).
+  double reach = 0;
+  for (int i = 0; i < m.dof(); ++i) reach += m.linkOffset(i).lpNorm<1>();
+  const double radius = std::clamp(0.035 * reach, 0.012, 0.045);
+  for (int b : stand_in) {
+    const Vec3 from = (frame0[b].inverse() * (b == 0 ? Pose::Identity() : frame0[b - 1])).translation();
+    if (from.norm() < 1e-9) continue;  // no length to draw (the tip link sits on its joint)
+    Visual v;
+    v.kind = Visual::Kind::Cylinder;
+    v.body = b;
+    v.size = Vec3(radius, radius, from.norm());
+    v.pose.translation() = 0.5 * from;
+    v.pose.linear() = alignZ(from.normalized());
+    m.visuals.push_back(v);
+  }
+  if (report) {
+    std::set<const urdf::Joint*> used(path.begin(), path.end());
+    for (const auto& [jn, j] : u.joints_)
+      if (movable(*j) && !used.count(j.get())) report->off_chain.push_back(describeJoint(*j));
+  }
   validate(m, where);
   return m;
 }
 
-RobotModel importUrdf(const std::string& path, const UrdfChain& chain) {
+RobotModel importUrdf(const std::string& path, const UrdfChain& chain, const UrdfOptions& options,
+                      UrdfReport* report) {
   const std::string xml = readFile(path);
-  return parseUrdf(xml, path, fs::path(path).parent_path().string().empty() ? "." : fs::path(path).parent_path().string(),
-                   chain);
+  const std::string dir = fs::path(path).parent_path().string();
+  return parseUrdf(xml, path, dir.empty() ? "." : dir, chain, options, report);
 }
 
 UrdfSummary summarizeUrdf(const std::string& path) {
@@ -432,21 +539,45 @@ UrdfSummary summarizeUrdf(const std::string& path) {
   } catch (const Error& e) {
     s.default_error = e.what();
   }
-  int best = 0;
-  s.arm_tips = farthestLeaves(*um, s.default_base, best);
+  for (const ArmEnds& a : armsBelow(*um, s.default_base)) {
+    s.arm_tips.push_back(a.tip);
+    s.arm_leaves.push_back(a.leaves);
+  }
   return s;
 }
 
-std::vector<RobotModel> importUrdfArms(const std::string& path) {
+std::vector<RobotModel> importUrdfArms(const std::string& path, const UrdfOptions& options, UrdfReport* report) {
   const UrdfSummary s = summarizeUrdf(path);
-  if (s.arm_tips.size() <= 1) return {importUrdf(path)};
+  std::vector<UrdfReport> each(std::max<size_t>(s.arm_tips.size(), 1));
   std::vector<RobotModel> arms;
-  for (const std::string& tip : s.arm_tips) arms.push_back(importUrdf(path, {"", tip}));
+  if (s.arm_tips.size() <= 1) arms.push_back(importUrdf(path, {}, options, &each[0]));
+  else
+    for (size_t k = 0; k < s.arm_tips.size(); ++k) arms.push_back(importUrdf(path, {"", s.arm_tips[k]}, options, &each[k]));
+  std::map<std::string, size_t> owner;  // joint -> arm
+  for (size_t k = 0; k < arms.size(); ++k)
+    for (const JointSpec& j : arms[k].joints)
+      if (auto [it, fresh] = owner.emplace(j.name, k); !fresh)
+        throw Error(path + ": joint " + inQuotes(j.name) + " is on the chains to both " + inQuotes(s.arm_tips[it->second]) +
+                    " and " + inQuotes(s.arm_tips[k]) + "; a robot model holds each joint once, so these arms "
+                    "cannot be driven as two");
+  if (report) {
+    // Visuals of the shared base appear in every arm: list each once.
+    std::set<std::string> seen;
+    for (const UrdfReport& r : each)
+      for (const std::string& v : r.skipped_visuals)
+        if (seen.insert(v).second) report->skipped_visuals.push_back(v);
+    // Off every chain: off the first arm's and on no other.
+    for (const std::string& j : each[0].off_chain)
+      if (std::all_of(each.begin(), each.end(), [&](const UrdfReport& r) {
+            return std::find(r.off_chain.begin(), r.off_chain.end(), j) != r.off_chain.end();
+          }))
+        report->off_chain.push_back(j);
+  }
   return arms;
 }
 
 RobotModel hardwareRobotModel(const HardwareMap& h) {
-  if (isUrdfPath(h.robot)) return importUrdf(h.robot, {h.base_link, h.tip_link});
+  if (isUrdfPath(h.robot)) return importUrdf(h.robot, {h.base_link, h.tip_link}, {.skip_unreadable_visuals = true});
   return loadRobotModel(h.robot);
 }
 
@@ -454,11 +585,13 @@ RobotModel hardwareRobotModel(const HardwareMap& h) {
 
 namespace dal {
 
-Scene sceneWithUrdfArm(const Scene& current, const std::string& urdf, const UrdfChain& chain, bool new_pair) {
+Scene sceneWithUrdfArm(const Scene& current, const std::string& urdf, const UrdfChain& chain, bool new_pair,
+                       const UrdfOptions& options, UrdfReport* report) {
   using nlohmann::json;
   const std::string file = fs::absolute(urdf).lexically_normal().string();
-  const RobotModel full = importUrdf(file, chain);
+  const RobotModel full = importUrdf(file, chain, options, report);
   json arm = {{"robot", file}};
+  if (options.skip_unreadable_visuals) arm["skip_unreadable_visuals"] = true;
   if (!chain.base.empty() || !chain.tip.empty()) {
     arm["chain"] = json::object();
     if (!chain.base.empty()) arm["chain"]["base"] = chain.base;

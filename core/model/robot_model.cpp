@@ -56,6 +56,10 @@ void validate(const RobotModel& m, const std::string& where) {
       throw Error(w + ": lower limit " + std::to_string(j.lower) + " > upper limit " +
                   std::to_string(j.upper));
     if (!(j.velocity > 0)) throw Error(w + ".velocity must be > 0");
+    // A trajectory names its columns by joint: a name twice would drive one joint from two.
+    for (int k = 0; k < i; ++k)
+      if (!j.name.empty() && m.joints[k].name == j.name)
+        throw Error(w + ": joint name '" + j.name + "' is also joints[" + std::to_string(k) + "]'s");
   }
   if (!m.link.empty()) {
     if (m.link.size() != m.dh.size())

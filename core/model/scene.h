@@ -32,6 +32,9 @@ struct ArmSpec {
   /// the importer's defaults) and, for a planar sub-chain, its joints (URDF names) and the
   /// values the scene holds other joints at (the rest at defaultHold).
   std::string urdf_base, urdf_tip;
+  /// URDF arms: go on without the visuals whose meshes cannot be read (scene key
+  /// "skip_unreadable_visuals"; the headless option and the window's offer set it).
+  bool urdf_skip_unreadable_visuals = false;
   std::vector<std::string> planar_joints;
   std::vector<std::pair<std::string, double>> planar_hold;
   Pose base = Pose::Identity();  ///< world -> arm base
@@ -45,6 +48,7 @@ struct ArmSpec {
     return name == o.name && robot == o.robot && base.matrix() == o.base.matrix() &&
            q0 == o.q0 && orientation_specified == o.orientation_specified && model == o.model &&
            joint_overrides == o.joint_overrides && urdf_base == o.urdf_base && urdf_tip == o.urdf_tip &&
+           urdf_skip_unreadable_visuals == o.urdf_skip_unreadable_visuals &&
            planar_joints == o.planar_joints && planar_hold == o.planar_hold;
   }
 };

@@ -47,10 +47,63 @@ std::vector<std::string> jointNames(const std::vector<RobotModel>& models) {
 
 }  // namespace
 
-std::vector<RobotModel> modelsForRobot(const std::string& name) {
+std::vector<RobotModel> modelsForRobot(const std::string& name, const UrdfOptions& urdf) {
   if (name == "baxter") return {loadRobotModel("baxter_left"), loadRobotModel("baxter_right")};
-  if (isUrdfPath(name)) return importUrdfArms(name);  // a multi-arm URDF: every arm
+  if (isUrdfPath(name)) return importUrdfArms(name, urdf);  // a multi-arm URDF: every arm
   return {loadRobotModel(name)};
+}
+
+ReplayRobot replayRobot(const std::string& name, const UrdfOptions& urdf) {
+  ReplayRobot r;
+  r.urdf = isUrdfPath(name);
+  if (!r.urdf) {
+    r.arms = modelsForRobot(name, urdf);
+    return r;
+  }
+  r.arms = importUrdfArms(name, urdf, &r.report);
+  const UrdfSummary sum = summarizeUrdf(name);
+  r.base = sum.default_base;
+  // importUrdfArms follows arm_tips; a single-arm URDF's one tip is its default.
+  r.tips = sum.arm_tips.size() == r.arms.size() ? sum.arm_tips : std::vector<std::string>{sum.default_tip};
+  r.leaves = sum.arm_leaves.size() == r.arms.size() ? sum.arm_leaves : std::vector<std::vector<std::string>>(r.arms.size());
+  return r;
+}
+
+void ReplayRobot::pick(const Trajectory& traj) {
+  models.clear();
+  notes.clear();
+  if (!urdf) {
+    models = arms;
+    return;
+  }
+  auto column = [&](const std::string& joint) {
+    const auto it = std::find(traj.joint_names.begin(), traj.joint_names.end(), joint);
+    return it == traj.joint_names.end() ? -1 : static_cast<int>(it - traj.joint_names.begin());
+  };
+  std::vector<std::pair<int, size_t>> picked;  // first column, arm
+  for (size_t a = 0; a < arms.size(); ++a)
+    if (std::all_of(arms[a].joints.begin(), arms[a].joints.end(), [&](const JointSpec& j) { return column(j.name) >= 0; }))
+      picked.push_back({column(arms[a].joints.front().name), a});
+  if (picked.empty())
+    for (size_t a = 0; a < arms.size(); ++a) picked.push_back({static_cast<int>(a), a});
+  std::sort(picked.begin(), picked.end());
+  std::vector<bool> used(arms.size(), false);
+  for (const auto& [col, a] : picked) {
+    used[a] = true;
+    models.push_back(arms[a]);
+    std::vector<std::string> names;
+    for (const JointSpec& j : arms[a].joints) names.push_back(j.name);
+    std::string line = "chain used: " + base + " -> " + tips[a] + " (" + joinNames(names) + ")";
+    std::vector<std::string> others;
+    for (const std::string& l : leaves[a])
+      if (l != tips[a]) others.push_back(l);
+    if (!others.empty()) line += "; the arm's other leaves, same joints: " + joinNames(others);
+    notes.push_back(line);
+  }
+  for (size_t a = 0; a < arms.size(); ++a)
+    if (!used[a]) notes.push_back("arm not in the file, left alone: " + base + " -> " + tips[a]);
+  if (!report.off_chain.empty()) notes.push_back("joints on no arm, left alone: " + joinNames(report.off_chain));
+  for (const std::string& v : report.skipped_visuals) notes.push_back("visual left out: " + v);
 }
 
 std::string RobotExport::label() const { return traj.robot + " (arm " + joinNames(arm_names) + ")"; }
@@ -346,12 +399,14 @@ ReplayCheck checkReplay(const Trajectory& traj, const std::vector<RobotModel>& m
 }
 
 std::string replayReport(const std::string& file, const std::string& robot, const Trajectory& traj,
-                         const std::vector<RobotModel>& models, const ReplayCheck& c, double max_drift) {
+                         const std::vector<RobotModel>& models, const ReplayCheck& c, double max_drift,
+                         const std::vector<std::string>& notes) {
   std::string out = "replay " + file + " on " + robot + ": " + std::to_string(traj.points.size()) + " points, " +
                     fmt(c.duration) + " s";
   if (c.rate_hz > 0) out += ", about " + fmt(c.rate_hz, "%.4g") + " Hz";
   if (!traj.robot.empty() && traj.robot != robot) out += " (file says robot " + traj.robot + ")";
   out += "\n";
+  for (const std::string& n : notes) out += "INFO " + n + "\n";
   if (!c.joints_match)
     return out + "FAIL joints: the file has " + std::to_string(traj.joint_names.size()) + " joints (" +
            joinNames(traj.joint_names) + "), " + robot + " has " + std::to_string(c.model_joints.size()) + " (" +

@@ -7,13 +7,38 @@
 #include <vector>
 
 #include "core/io/trajectory_io.h"
+#include "core/io/urdf_io.h"
 #include "core/sim/simulation.h"
 
 namespace dal {
 
 /// Models of a robot name: "baxter" is both Baxter arms (left, then right, the order of
-/// Baxter's replay CSV); anything else is one model id or model file.
-std::vector<RobotModel> modelsForRobot(const std::string& name);
+/// Baxter's replay CSV); a URDF every arm it has (importUrdfArms); anything else is one
+/// model id or model file.
+std::vector<RobotModel> modelsForRobot(const std::string& name, const UrdfOptions& urdf = {});
+
+/// The robot a replay is checked against: every arm of `name` (modelsForRobot), then
+/// pick() takes those a trajectory drives.
+struct ReplayRobot {
+  std::vector<RobotModel> arms;        ///< every arm of the robot
+  std::vector<RobotModel> models;      ///< after pick(): the arms the replay uses, in file order
+  /// After pick(), for a URDF: the chains used (base -> tip, their joints, the arm's other
+  /// leaves), arms the file does not drive, joints on no arm (left alone), visuals left out.
+  std::vector<std::string> notes;
+  /// Of a URDF with several arms, the arms whose joints are all columns of the file, in
+  /// the order of their first column (all arms when none is, so the mismatch is reported
+  /// against every arm). Any other robot: all its models.
+  void pick(const Trajectory& traj);
+
+  bool urdf = false;
+  std::string base;                               ///< URDF: the arms' base link
+  std::vector<std::string> tips;                  ///< URDF: tip of arms[k]
+  std::vector<std::vector<std::string>> leaves;   ///< URDF: leaves of arms[k]
+  UrdfReport report;                              ///< URDF: joints on no arm, visuals left out
+};
+/// Loads `name` as modelsForRobot does (the URDF options for a URDF) and, for a URDF,
+/// what pick() needs to say which chains it used. Throws dal::Error as the loaders do.
+ReplayRobot replayRobot(const std::string& name, const UrdfOptions& urdf = {});
 
 /// One critical joint of the scene's joint-limit task (Tables 5.1, 5.4, 5.6), named and
 /// valued as the real robot's joint (hardware maps applied). These are the scene's limits,
@@ -112,9 +137,10 @@ ReplayCheck checkReplay(const Trajectory& traj, const std::vector<RobotModel>& m
 
 /// The check as text, one line per item ("PASS limits: ...", "result: passed"), as the
 /// headless replay prints it and the GUI's replay panel shows it. max_drift <= 0: the drift
-/// is informative only.
+/// is informative only. `notes` (ReplayRobot::notes) follow the first line, as "INFO" lines.
 std::string replayReport(const std::string& file, const std::string& robot, const Trajectory& traj,
-                         const std::vector<RobotModel>& models, const ReplayCheck& c, double max_drift = 0);
+                         const std::vector<RobotModel>& models, const ReplayCheck& c, double max_drift = 0,
+                         const std::vector<std::string>& notes = {});
 
 /// End-effector poses of every model at one point of a trajectory whose joints match.
 std::vector<Pose> replayPoses(const TrajectoryPoint& p, const std::vector<RobotModel>& models);

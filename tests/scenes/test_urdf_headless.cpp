@@ -84,7 +84,7 @@ class TestUrdfHeadless : public QObject {
   void badUrdfExits2NamingTheFile() {
     QTemporaryDir d;
     for (const char* bad : {"not_xml.urdf", "loop.urdf", "missing_limit.urdf", "too_many_joints.urdf",
-                            "unreadable_mesh.urdf", "prismatic.urdf"}) {
+                            "unreadable_mesh.urdf"}) {
       const QString path = kBad + "/" + bad;
       auto r = runApp({"--headless", "--replay", kData + "/../trajectories/none.csv", "--robot", path});
       QCOMPARE(r.code, 2);
