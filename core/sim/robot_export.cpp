@@ -176,18 +176,24 @@ std::vector<RobotExport> robotExports(const Simulation& sim) {
       out.push_back(std::move(e));
     }
   }
-  // Robot-file arms: their own joints; X_left + X_right make one robot X (Baxter).
+  // Robot-file arms: their own joints; X_left + X_right make one robot X (Baxter), and so
+  // do two chains of one multi-arm URDF (tips in name order: left_* before right_*).
   std::vector<bool> used(na, false);
+  auto urdfArmOf = [&](int x) { return isUrdfPath(sc.arms[x].robot) && !sc.arms[x].urdf_tip.empty(); };
   for (int a : spatial_arms) {
     if (used[a]) continue;
     std::vector<int> group = {a};
     std::string side_a, side_b;
     const std::string stem = sideStem(sc.arms[a].model.id, side_a);
-    for (int b : spatial_arms)
-      if (b != a && !used[b] && !side_a.empty() && sideStem(sc.arms[b].model.id, side_b) == stem &&
-          side_b != side_a)
-        group.push_back(b);
+    for (int b : spatial_arms) {
+      if (b == a || used[b]) continue;
+      const bool sides = !side_a.empty() && sideStem(sc.arms[b].model.id, side_b) == stem && side_b != side_a;
+      const bool chains = urdfArmOf(a) && urdfArmOf(b) && sc.arms[b].robot == sc.arms[a].robot &&
+                          sc.arms[b].urdf_tip != sc.arms[a].urdf_tip;
+      if (sides || chains) group.push_back(b);
+    }
     std::sort(group.begin(), group.end(), [&](int x, int y) {
+      if (urdfArmOf(x) && urdfArmOf(y)) return sc.arms[x].urdf_tip < sc.arms[y].urdf_tip;
       std::string sx, sy;
       sideStem(sc.arms[x].model.id, sx);
       sideStem(sc.arms[y].model.id, sy);

@@ -82,7 +82,8 @@ struct RobotExport {
 
 /// Every robot a finished run drives. Planar arms with a hardware map become their robot's
 /// full joint vector (core/io/hardware.h); robot-file arms give their own joints, and the
-/// left and right arm of one robot (baxter_left + baxter_right) make one trajectory.
+/// left and right arm of one robot (baxter_left + baxter_right, or two chains of one URDF)
+/// make one trajectory.
 /// Velocities are the executed ones, (q[k+1] - q[k]) / dt of the Euler step (2.27), so they
 /// agree with q exactly. Throws dal::Error if an arm stands for no real robot, naming it.
 std::vector<RobotExport> robotExports(const Simulation& sim);

@@ -15,6 +15,8 @@ using dal::testing::runApp;
 const QString kData = QStringLiteral(DAL_HEADLESS_DATA_DIR);
 const QString kRobots = QStringLiteral(DAL_ROBOTS_DIR);
 const QString kBad = QStringLiteral(DAL_URDF_BAD_DIR);
+const QString kUrdf = QDir::cleanPath(QStringLiteral(DAL_URDF_BAD_DIR) + "/../urdf");
+const QString kBaxterPkg = kUrdf + "/baxter_description";
 
 QStringList csvLines(const QString& path) {
   QFile f(path);
@@ -79,6 +81,98 @@ class TestUrdfHeadless : public QObject {
     // The JACO2 file on the LWR: the joints do not match.
     r = runApp({"--headless", "--replay", yaml, "--robot", kRobots + "/lwr4plus.urdf"});
     QCOMPARE(r.code, 1);
+  }
+
+  // The tool's own Baxter export on the makers'-shaped baxter.urdf (five leaves per wrist,
+  // head_pan off the arms): the 14 joints matched by name, the chains named.
+  void baxterExportOnTheMakersUrdf() {
+    QTemporaryDir d;
+    const QString csv = d.filePath("baxter.csv");
+    auto r = runApp({"--headless", QString(DAL_SCENES_DIR) + "/baxter_circle_case_I.json", "--duration", "2",
+                     "--export", "baxter-csv", "--out", csv});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    r = runApp({"--headless", "--replay", csv, "--robot", kBaxterPkg + "/urdf/baxter.urdf", "--max-drift", "0.001"});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    for (const char* want : {"201 points", "INFO chain used: base -> left_gripper (left_s0, left_s1, left_e0, left_e1, left_w0, "
+                                           "left_w1, left_w2); the arm's other leaves, same joints: left_hand_accelerometer",
+                             "INFO chain used: base -> right_gripper (right_s0,", "INFO joints on no arm, left alone: head_pan",
+                             "PASS limits", "PASS relative pose drift", "result: passed"})
+      QVERIFY2(r.out.contains(want), qPrintable(QString(want) + "\n" + r.out));
+  }
+
+  // A Panda trajectory (a scene on the fixture's default chain, exported as ROS YAML)
+  // replays on the Panda URDF with the prismatic fingers, and on the shipped Panda.
+  void pandaTrajectoryOnPandaWithFingers() {
+    QTemporaryDir d;
+    const QString scene = d.filePath("panda_pair.json");
+    QFile f(scene);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(QString(R"({"schema": "dualarm-lab/scene/1", "name": "panda_pair",
+      "arms": [{"name": "A", "robot": "%1", "q0": [0, -0.3, 0, -2.0, 0, 1.8, 0.8]},
+               {"name": "B", "robot": "%1", "q0": [0, -0.3, 0, -2.0, 0, 1.8, 0.8],
+                "base": {"xyz": [1.0, 0, 0], "rpy": [0, 0, 3.141592653589793]}}],
+      "tasks": [{"type": "absolute", "priority": 1, "gain": 2, "path": {"kind": "circle", "center": [0.4354, 0, 0.491], "radius": 0.05, "period": 4}},
+                {"type": "relative", "priority": 2, "gain": 10, "target": "initial"}],
+      "sim": {"dt": 0.01, "duration": 2}})").arg(kUrdf + "/panda_hand.urdf").toUtf8());
+    f.close();
+    const QString yaml = d.filePath("panda.yaml");
+    auto r = runApp({"--headless", scene, "--export", "ros-yaml", "--robot", "A", "--out", yaml});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    r = runApp({"--headless", "--replay", yaml, "--robot", kUrdf + "/panda_hand.urdf"});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    for (const char* want : {"INFO chain used: panda_link0 -> panda_hand_tcp (panda_joint1,", "the arm's other leaves, same joints: "
+                             "panda_leftfinger, panda_rightfinger", "INFO joints on no arm, left alone: panda_finger_joint1 "
+                             "(prismatic), panda_finger_joint2 (prismatic, mimics panda_finger_joint1)", "PASS limits"})
+      QVERIFY2(r.out.contains(want), qPrintable(QString(want) + "\n" + r.out));
+    r = runApp({"--headless", "--replay", yaml, "--robot", kRobots + "/panda.urdf"});
+    QVERIFY2(r.code == 0 && r.out.contains("panda_link0 -> panda_link8"), qPrintable(r.out + r.err));
+  }
+
+  // An unreadable visual: refused naming the file and the path tried, and the option that
+  // goes on; with --skip-unreadable-visuals the replay runs and lists what was left out.
+  void unreadableVisualNeedsTheOption() {
+    QTemporaryDir d;
+    const QString csv = d.filePath("baxter.csv");
+    auto r = runApp({"--headless", QString(DAL_SCENES_DIR) + "/baxter_circle_case_I.json", "--duration", "1",
+                     "--export", "baxter-csv", "--out", csv});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    const QString urdf = kBaxterPkg + "/urdf/baxter_missing_mesh.urdf";
+    const QString tried = kBaxterPkg + "/meshes/torso/base_link.DAE";
+    r = runApp({"--headless", "--replay", csv, "--robot", urdf});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("link 'torso'") && r.err.contains("file not found: " + tried) &&
+                 r.err.contains("--skip-unreadable-visuals") && !r.err.contains("not found at or above"),
+             qPrintable(r.err));
+    r = runApp({"--headless", "--replay", csv, "--robot", urdf, "--skip-unreadable-visuals"});
+    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    QVERIFY2(r.out.contains("INFO visual left out: ") && r.out.contains(tried) && r.out.contains("result: passed"),
+             qPrintable(r.out));
+    // An export from a scene on that URDF: refused without, written with the option.
+    const QString scene = d.filePath("missing_mesh.json");
+    QFile f(scene);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(QString(R"({"schema": "dualarm-lab/scene/1", "name": "missing_mesh",
+      "arms": [{"name": "A", "robot": "%1", "chain": {"tip": "left_gripper"}, "q0": [0, -0.5, 0, 1.2, 0, 0.8, 0]},
+               {"name": "B", "robot": "%1", "chain": {"tip": "right_gripper"}, "q0": [0, -0.5, 0, 1.2, 0, 0.8, 0]}],
+      "tasks": [{"type": "relative", "priority": 1, "gain": 10, "target": "initial"}],
+      "sim": {"dt": 0.01, "duration": 0.5}})").arg(urdf).toUtf8());
+    f.close();
+    const QString out = d.filePath("missing.yaml");
+    r = runApp({"--headless", scene, "--export", "ros-yaml", "--out", out});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("arms[0].robot") && r.err.contains(tried) && r.err.contains("\"skip_unreadable_visuals\": true"),
+             qPrintable(r.err));
+    r = runApp({"--headless", scene, "--export", "ros-yaml", "--out", out, "--skip-unreadable-visuals"});
+    QVERIFY2(r.code == 0 && QFile::exists(out), qPrintable(r.out + r.err));
+    QVERIFY2(r.err.contains("visual left out"), qPrintable(r.err));
+    // Both chains of the one URDF are one robot's export, and it replays on that URDF.
+    r = runApp({"--headless", "--replay", out, "--robot", urdf, "--skip-unreadable-visuals"});
+    QVERIFY2(r.code == 0 && r.out.contains("-> left_gripper") && r.out.contains("-> right_gripper"),
+             qPrintable(r.out + r.err));
+    // A plain run takes the scene's key, not the option.
+    r = runApp({"--headless", scene, "--quiet", "--skip-unreadable-visuals"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains("--skip-unreadable-visuals goes with --replay or --export"), qPrintable(r.err));
   }
 
   void badUrdfExits2NamingTheFile() {
