@@ -40,6 +40,7 @@
 #include <QUndoStack>
 
 #include "core/io/scene_io.h"
+#include "core/io/atomic_file.h"
 #include "core/io/urdf_io.h"
 
 namespace dal {
@@ -260,6 +261,20 @@ QStringList MainWindow::presetFiles() {
   return out;
 }
 
+// Asks whether to go on without the URDF visuals listed (their links drawn as cylinders).
+static bool offerToSkipVisuals(QWidget* parent, const QString& what, const std::vector<std::string>& skipped) {
+  QStringList items;
+  for (const std::string& v : skipped) items << QString::fromStdString(v);
+  QMessageBox box(QMessageBox::Question, QObject::tr("Unreadable visuals"),
+                  QObject::tr("%n visual(s) of %1 cannot be read. Go on without them? Their links are drawn as "
+                              "plain cylinders; the kinematics are unchanged.", nullptr, int(skipped.size())).arg(what),
+                  QMessageBox::Cancel, parent);
+  box.setDetailedText(items.join("\n\n"));
+  QPushButton* go = box.addButton(QObject::tr("Go on without them"), QMessageBox::AcceptRole);
+  box.exec();
+  return box.clickedButton() == go;
+}
+
 bool MainWindow::openFile(const QString& path, QString* error) {
   try {
     runner_->setPlaying(false);
@@ -268,6 +283,23 @@ bool MainWindow::openFile(const QString& path, QString* error) {
     return true;
   } catch (const std::exception& e) {
     const QString msg = QString::fromStdString(e.what());
+    // A URDF arm whose meshes cannot be read: offered to go on without them (not when a
+    // caller collects the error instead of a user being asked).
+    if (!error) {
+      try {
+        nlohmann::json j = parseSceneText(readFile(path.toStdString(), kMaxSceneBytes), path.toStdString());
+        skipUnreadableVisuals(j);
+        const LoadResult lr = parseSceneJson(j, path.toStdString());
+        if (!lr.skipped_visuals.empty() && offerToSkipVisuals(this, QFileInfo(path).fileName(), lr.skipped_visuals)) {
+          doc_->setScene(lr.scene, path);
+          addRecent(path);
+          return true;
+        }
+        if (!lr.skipped_visuals.empty()) return false;  // the user said no: the current scene is kept
+      } catch (const std::exception&) {
+        // Not only visuals: the first error is the one to show.
+      }
+    }
     if (error) *error = msg;
     QMessageBox::critical(this, tr("Cannot open scene"),
                           tr("Could not open %1:\n\n%2\n\nThe current scene is kept.").arg(QDir::toNativeSeparators(path), msg));
@@ -300,8 +332,16 @@ void MainWindow::importRobot() {
     box.exec();
     if (box.clickedButton() != add && box.clickedButton() != pair) return;
     runner_->setPlaying(false);
-    const Scene s = sceneWithUrdfArm(doc_->scene(), f.toStdString(), chain, box.clickedButton() == pair);
-    if (box.clickedButton() == pair) doc_->setScene(s, QString());
+    const bool new_pair = box.clickedButton() == pair;
+    Scene s;
+    try {
+      s = sceneWithUrdfArm(doc_->scene(), f.toStdString(), chain, new_pair);
+    } catch (const UnreadableVisualError&) {
+      UrdfReport report;
+      s = sceneWithUrdfArm(doc_->scene(), f.toStdString(), chain, new_pair, {.skip_unreadable_visuals = true}, &report);
+      if (!offerToSkipVisuals(this, QFileInfo(f).fileName(), report.skipped_visuals)) return;
+    }
+    if (new_pair) doc_->setScene(s, QString());
     else doc_->edit(s, Document::Everything, tr("import %1").arg(QFileInfo(f).fileName()));
   } catch (const std::exception& e) {
     QMessageBox::critical(this, tr("Cannot import robot"),

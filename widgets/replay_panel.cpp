@@ -81,11 +81,14 @@ void ReplayPanel::chooseFile() {
 bool ReplayPanel::load(const QString& path, const QString& robot, QString* error) {
   try {
     auto st = std::make_shared<ReplayState>();
-    st->models = modelsForRobot(robot.toStdString());
+    // Of a multi-arm URDF, the arms the file drives (the chains used are in the report).
+    ReplayRobot rr = replayRobot(robot.toStdString());
     st->traj = loadTrajectory(path.toStdString());
+    rr.pick(st->traj);
+    st->models = rr.models;
     const ReplayCheck c = checkReplay(st->traj, st->models);
-    const std::string text =
-        replayReport(QFileInfo(path).fileName().toStdString(), robot.toStdString(), st->traj, st->models, c);
+    const std::string text = replayReport(QFileInfo(path).fileName().toStdString(), robot.toStdString(), st->traj,
+                                          st->models, c, 0, rr.notes);
     report_->setPlainText(QString::fromStdString(text));
     if (!c.joints_match) {
       if (error) *error = tr("the file's joints are not %1's").arg(robot);
