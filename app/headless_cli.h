@@ -28,6 +28,7 @@ struct Options {
   std::string robot;
   std::string replay;
   std::optional<double> max_drift;      ///< m
+  bool skip_unreadable_visuals = false;  ///< URDFs: go on without visuals whose meshes cannot be read
 };
 
 /// --set, then --duration (as sim.duration): the overrides every run of this command starts from.
