@@ -40,6 +40,14 @@ find_package(assimp REQUIRED)
 set(DAL_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(DAL_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
 set(DAL_ROBOTS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/resources/robots)
+set(DAL_LESSONS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/resources/lessons)
+
+# Install layout (bin/, share/dualarm-lab/). The program finds its data from its own
+# location through the relative path bin -> data, so `cmake --install --prefix` and the
+# package work under any prefix without rebuilding.
+include(GNUInstallDirs)
+set(DAL_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/dualarm-lab)
+cmake_path(RELATIVE_PATH DAL_INSTALL_DATADIR BASE_DIRECTORY ${CMAKE_INSTALL_BINDIR} OUTPUT_VARIABLE DAL_DATA_REL)
 
 add_subdirectory(core)
 

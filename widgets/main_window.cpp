@@ -39,6 +39,7 @@
 #include <QToolBar>
 #include <QUndoStack>
 
+#include "core/io/data_dirs.h"
 #include "core/io/scene_io.h"
 #include "core/io/urdf_io.h"
 
@@ -225,11 +226,7 @@ void MainWindow::start(const QString& scene, bool ask) {
   offerRecovery(ask);
 }
 
-QString MainWindow::scenesDir() {
-  const QString beside = QCoreApplication::applicationDirPath() + "/scenes";
-  if (QDir(beside).exists()) return beside;
-  return QStringLiteral(DAL_SCENES_DIR);
-}
+QString MainWindow::scenesDir() { return QString::fromStdString(dal::scenesDir()); }
 
 namespace {
 bool inShippedScenes(const QString& dir) {

@@ -47,7 +47,8 @@ class MainWindow : public QMainWindow {
   /// Saves through core saveScene (atomic write); false + dialog on failure.
   void importRobot();
   bool saveFile(const QString& path);
-  /// Every scenes/*.json found (DAL_SCENES_DIR, or scenes/ beside the binary).
+  /// Every *.json in scenesDir() (core/io/data_dirs.h: $DAL_SCENES_DIR, the installed
+  /// share/dualarm-lab/scenes, or the source tree's scenes/).
   static QStringList presetFiles();
   static QString scenesDir();
   /// Where Save As starts: the folder of the last save (QSettings "scenes/userDir"), else

@@ -1,6 +1,5 @@
 #include "widgets/panels.h"
 
-#include <QCoreApplication>
 #include <QDesktopServices>
 #include <QDir>
 #include <QFile>
@@ -16,6 +15,7 @@
 
 #include "core/control/null_space.h"
 #include "core/control/task_table.h"
+#include "core/io/data_dirs.h"
 #include "core/io/scene_io.h"
 #include "widgets/quantities.h"
 #include "widgets/readout.h"
@@ -859,15 +859,7 @@ LessonPanel::LessonPanel(Document* doc, QWidget* parent) : QTextBrowser(parent),
   load();
 }
 
-QString LessonPanel::lessonsDir() {
-  const QString beside = QCoreApplication::applicationDirPath() + "/lessons";
-  if (QDir(beside).exists()) return beside;
-#ifdef DAL_LESSONS_DIR
-  return QStringLiteral(DAL_LESSONS_DIR);
-#else
-  return beside;
-#endif
-}
+QString LessonPanel::lessonsDir() { return QString::fromStdString(dal::lessonsDir()); }
 
 QString LessonPanel::lessonFile(const QString& id) {
   for (const char* ext : {".md", ".html"}) {

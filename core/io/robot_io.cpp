@@ -302,11 +302,6 @@ json robotModelToJson(const RobotModel& m) {
   return j;
 }
 
-std::string robotsDir() {
-  if (const char* env = std::getenv("DAL_ROBOTS_DIR"); env && *env) return env;
-  return DAL_ROBOTS_DIR;
-}
-
 std::vector<std::string> knownRobots() {
   std::vector<std::string> ids;
   std::error_code ec;
@@ -322,11 +317,17 @@ RobotModel loadRobotModel(const std::string& idOrPath) {
                       (idOrPath.size() > 5 && idOrPath.ends_with(".json"));
   std::string path = idOrPath;
   if (!byPath) {
-    path = robotsDir() + "/" + idOrPath + ".json";
+    const std::string dir = robotsDir();
+    path = dir + "/" + idOrPath + ".json";
+    std::error_code ec;
+    // A missing folder is an install problem, not a typo in the scene: say which.
+    if (!std::filesystem::is_directory(dir, ec))
+      throw Error("robot id '" + idOrPath + "': the robots directory " + dir +
+                  " does not exist (set DAL_ROBOTS_DIR to the folder of the robot files)");
     if (!std::filesystem::is_regular_file(path)) {
       std::string list;
       for (const auto& id : knownRobots()) list += (list.empty() ? "" : ", ") + id;
-      throw Error("unknown robot id '" + idOrPath + "' (known in " + robotsDir() + ": " +
+      throw Error("unknown robot id '" + idOrPath + "' (known in " + dir + ": " +
                   (list.empty() ? "none" : list) + ")");
     }
   }

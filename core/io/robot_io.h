@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/io/data_dirs.h"  // robotsDir()
 #include "core/model/robot_model.h"
 
 namespace dal {
@@ -18,8 +19,5 @@ RobotModel loadRobotModel(const std::string& idOrPath);
 
 /// Ids of the model files in the robots directory.
 std::vector<std::string> knownRobots();
-
-/// Robots directory: $DAL_ROBOTS_DIR if set, else the source tree's resources/robots.
-std::string robotsDir();
 
 }  // namespace dal
