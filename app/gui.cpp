@@ -7,6 +7,7 @@
 #include <QTimer>
 #include <cstdio>
 
+#include "app/window_options.h"
 #include "widgets/main_window.h"
 
 namespace dal {
@@ -19,21 +20,17 @@ int runGui(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setApplicationName("DualArmLab");
   QApplication::setOrganizationName("DualArmLab");
+  QApplication::setApplicationVersion(DAL_VERSION);
 
   QCommandLineParser cl;
-  cl.setApplicationDescription("DualArmLab: kinematic control of cooperative dual-arm robots");
-  cl.addHelpOption();
+  // --help and --version are answered in main.cpp, before this QApplication exists.
   cl.addPositionalArgument("scene", "Scene file to open (default: scenes/sandbox.json)");
-  QCommandLineOption shot("screenshot", "Render the window after some frames to FILE (PNG) and exit.", "FILE");
-  QCommandLineOption frames("frames", "Frames to run before the screenshot (default 90).", "N", "90");
-  QCommandLineOption size("size", "Window size WxH (default 1280x800).", "WxH", "1280x800");
-  QCommandLineOption play("play", "Start playing at once.");
-  QCommandLineOption present("presentation", "Start in presentation mode (F5).");
-  QCommandLineOption compare("comparison", "Start in compare mode with the scene's comparison N (1-based) or LABEL.",
-                             "N|LABEL");
-  QCommandLineOption split("split", "With --comparison: run A and run B side by side (View > Compare side by side).");
-  cl.addOptions({shot, frames, size, play, present, compare, split});
+  for (const WindowOption& o : kWindowOptions)
+    cl.addOption(o.value ? QCommandLineOption(o.name, o.help, o.value, o.fallback ? o.fallback : QString())
+                         : QCommandLineOption(o.name, o.help));
   cl.process(app);
+  const QString shot = "screenshot", frames = "frames", size = "size", play = "play", present = "presentation",
+                compare = "comparison", split = "split";
 
   MainWindow w;
   const QStringList sz = cl.value(size).split('x');
