@@ -48,6 +48,10 @@ set(DAL_LESSONS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/resources/lessons)
 include(GNUInstallDirs)
 set(DAL_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/dualarm-lab)
 cmake_path(RELATIVE_PATH DAL_INSTALL_DATADIR BASE_DIRECTORY ${CMAKE_INSTALL_BINDIR} OUTPUT_VARIABLE DAL_DATA_REL)
+# The AppStream component id; it also names the desktop entry and the icon, and the window
+# gives it to the desktop (Wayland matches windows to menu entries by it). AppStream wants
+# a reverse domain name: set the project's own domain here when it has one.
+set(DAL_APP_ID "io.github.dualarmlab.DualArmLab" CACHE STRING "AppStream and desktop-entry id")
 
 add_subdirectory(core)
 
@@ -67,3 +71,5 @@ endif()
 if(DAL_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+include(cmake/Install.cmake)

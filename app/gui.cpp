@@ -21,6 +21,7 @@ int runGui(int argc, char** argv) {
   QApplication::setApplicationName("DualArmLab");
   QApplication::setOrganizationName("DualArmLab");
   QApplication::setApplicationVersion(DAL_VERSION);
+  QGuiApplication::setDesktopFileName(DAL_APP_ID);  // Wayland matches the window to its menu entry (icon, name)
 
   QCommandLineParser cl;
   // --help and --version are answered in main.cpp, before this QApplication exists.

@@ -1,6 +1,7 @@
 #!/bin/sh
 # DualArmLab set-up: installs what is missing (apt-get), builds, then opens the GUI or
-# runs every test.   Usage:  sh resources/scripts/dal.sh gui [SCENE]   |   sh resources/scripts/dal.sh test
+# runs every test, or builds the Debian package.
+# Usage:  sh resources/scripts/dal.sh gui [SCENE]  |  sh resources/scripts/dal.sh test  |  sh resources/scripts/dal.sh package
 # Environment: DAL_SKIP_ASAN=1 / DAL_SKIP_FUZZ=1 skip those stages of `test`;
 # DAL_FUZZ_SECONDS (default 60) per fuzz target.
 set -eu
@@ -11,7 +12,8 @@ PACKAGES="build-essential cmake ninja-build pkg-config \
   qt6-charts-dev qt6-svg-dev libgl-dev libgl1-mesa-dri libglx-mesa0 fonts-dejavu-core \
   libeigen3-dev libbox2d-dev nlohmann-json3-dev libyaml-cpp-dev liborocos-kdl-dev \
   liburdfdom-dev libkdl-parser-dev libassimp-dev zlib1g-dev \
-  libbenchmark-dev xvfb xauth clang-14 libfuzzer-14-dev libclang-rt-14-dev"
+  libbenchmark-dev xvfb xauth clang-14 libfuzzer-14-dev libclang-rt-14-dev \
+  dpkg-dev file desktop-file-utils appstream man-db"
 
 install_missing() {
   missing=""
@@ -63,8 +65,16 @@ case "${1:-}" in
     fi
     echo "All tests passed."
     ;;
+  package)
+    # cpack -G DEB: Depends from dpkg-shlibdeps (dpkg-dev, file); cmake/Install.cmake.
+    install_missing
+    cmake --preset release
+    cmake --build --preset release -j "$(nproc)" --target dualarm-lab dal_man
+    (cd build/release && cpack -G DEB)
+    ls -l build/release/dualarm-lab_*.deb
+    ;;
   *)
-    echo "usage: sh resources/scripts/dal.sh gui [SCENE] | test" >&2
+    echo "usage: sh resources/scripts/dal.sh gui [SCENE] | test | package" >&2
     exit 2
     ;;
 esac
