@@ -53,3 +53,18 @@ foreach(scene ${DAL_PRESETS})
     endforeach()
   endif()
 endforeach()
+
+# Issue 27: cmake --install, the installed program without a display, and the Debian package
+# (tests/install/install_test.sh). Not for sanitizer builds, which are never shipped.
+if(NOT DAL_SANITIZE)
+  if(DAL_BUILD_GUI)
+    set(dal_with_gui ON)
+  else()
+    set(dal_with_gui OFF)
+  endif()
+  add_test(NAME install_package
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR}
+                   ${PROJECT_VERSION} ${DAL_APP_ID} ${CMAKE_COMMAND} ${CMAKE_CPACK_COMMAND}
+                   ${CMAKE_SOURCE_DIR} ${dal_with_gui})
+  set_tests_properties(install_package PROPERTIES LABELS install TIMEOUT 300)
+endif()
