@@ -40,6 +40,18 @@ find_package(assimp REQUIRED)
 set(DAL_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(DAL_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
 set(DAL_ROBOTS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/resources/robots)
+set(DAL_LESSONS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/resources/lessons)
+
+# Install layout (bin/, share/dualarm-lab/). The program finds its data from its own
+# location through the relative path bin -> data, so `cmake --install --prefix` and the
+# package work under any prefix without rebuilding.
+include(GNUInstallDirs)
+set(DAL_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/dualarm-lab)
+cmake_path(RELATIVE_PATH DAL_INSTALL_DATADIR BASE_DIRECTORY ${CMAKE_INSTALL_BINDIR} OUTPUT_VARIABLE DAL_DATA_REL)
+# The AppStream component id; it also names the desktop entry and the icon, and the window
+# gives it to the desktop (Wayland matches windows to menu entries by it). AppStream wants
+# a reverse domain name: set the project's own domain here when it has one.
+set(DAL_APP_ID "io.github.dualarmlab.DualArmLab" CACHE STRING "AppStream and desktop-entry id")
 
 add_subdirectory(core)
 
@@ -59,3 +71,5 @@ endif()
 if(DAL_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+include(cmake/Install.cmake)
