@@ -17,3 +17,5 @@ dal_add_app_test(test_urdf_headless.cpp DAL_URDF_BAD_DIR="${CMAKE_CURRENT_SOURCE
 # Each preset's note on its pseudo-inverse (issue 22), checked by running both readings.
 dal_add_qtest(scenes ${CMAKE_CURRENT_SOURCE_DIR}/test_readings_presets.cpp)
 set_tests_properties(scenes_test_readings_presets PROPERTIES TIMEOUT 600)
+# The catalogue of quantities names the summary, the sweep, the compare table and the figures.
+dal_add_app_test(test_catalogue.cpp DAL_SCENES_DIR="${DAL_SCENES_DIR}")

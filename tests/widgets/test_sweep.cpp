@@ -18,6 +18,7 @@
 #include "tests/common/run_app.h"
 #include "widget_test_util.h"
 #include "widgets/main_window.h"
+#include "widgets/plots.h"
 #include "widgets/sweep_dialog.h"
 
 using namespace dal;
@@ -189,6 +190,20 @@ class TestSweep : public QObject {
     clickRun(d);
     QVERIFY(waitDone(d));
     QCOMPARE(d->finishedRuns(), 1);
+  }
+
+  // The plot menus and chart titles are the catalogue's plotted quantities, in its order.
+  void plotsNameTheCatalogue() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("obstacle_wheelchair")));
+    for (int i = 0; i < 2; ++i) {
+      QComboBox* c = w.plots()->picker(i);
+      QCOMPARE(c->count(), kPlottedQuantities);
+      for (int k = 0; k < kPlottedQuantities; ++k)
+        QCOMPARE(c->itemText(k), QString::fromStdString(quantity(static_cast<QuantityId>(k)).label));
+      QVERIFY(w.plots()->chart(i)->chart()->title().startsWith(
+          QString::fromStdString(quantity(w.plots()->chart(i)->quantity()).label)));
+    }
   }
 
   // The fault lesson's Figure 6.3: Simulation > Suggested sweeps > its entry, two clicks.
