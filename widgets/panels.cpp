@@ -1,5 +1,7 @@
 #include "widgets/panels.h"
 
+#include "core/io/claims.h"
+
 #include <QDesktopServices>
 #include <QDir>
 #include <QFile>
@@ -909,15 +911,16 @@ void LessonPanel::load() {
   }
   QFile f(file);
   if (!file.isEmpty() && f.open(QIODevice::ReadOnly)) {
-    const QString text = QString::fromUtf8(f.readAll());
+    // Checked claims ({{metric = value}}, core/io/claims.h) read as their numbers.
+    const QString text = QString::fromStdString(showClaims(f.readAll().toStdString()));
     if (file.endsWith(".md")) setMarkdown(text + compare);
     else setHtml(text + (compare.isEmpty() ? QString() : QTextDocumentFragment::fromMarkdown(compare).toHtml()));
     return;
   }
   // No lesson file: show what the scene says about itself.
   QString md = "# " + QString::fromStdString(s.title.empty() ? s.name : s.title) + "\n\n" +
-               QString::fromStdString(s.description) + "\n";
-  for (const std::string& n : s.notes) md += "\n- " + QString::fromStdString(n);
+               QString::fromStdString(showClaims(s.description)) + "\n";
+  for (const std::string& n : s.notes) md += "\n- " + QString::fromStdString(showClaims(n));
   setMarkdown(md + compare);
 }
 

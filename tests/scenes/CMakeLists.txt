@@ -19,3 +19,7 @@ dal_add_qtest(scenes ${CMAKE_CURRENT_SOURCE_DIR}/test_readings_presets.cpp)
 set_tests_properties(scenes_test_readings_presets PROPERTIES TIMEOUT 600)
 # The catalogue of quantities names the summary, the sweep, the compare table and the figures.
 dal_add_app_test(test_catalogue.cpp DAL_SCENES_DIR="${DAL_SCENES_DIR}")
+# Every checked claim ({{metric = value}}) of the presets' notes and the lessons, run and checked.
+dal_add_qtest(scenes ${CMAKE_CURRENT_SOURCE_DIR}/test_claims.cpp)
+target_compile_definitions(scenes_test_claims PRIVATE DAL_LESSONS_DIR="${DAL_LESSONS_DIR}")
+set_tests_properties(scenes_test_claims PROPERTIES TIMEOUT 600)

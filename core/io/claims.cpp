@@ -1,0 +1,125 @@
+#include "core/io/claims.h"
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+
+#include "core/model/types.h"
+
+namespace dal {
+
+namespace {
+
+std::string trim(const std::string& s) {
+  size_t a = 0, b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return s.substr(a, b - a);
+}
+
+bool number(const std::string& s, double& v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() && std::isfinite(v);
+}
+
+/// Half a unit of the last digit written: "5171" 0.5, "0.407" 0.0005, "1.24e-6" 0.005e-6.
+double halfLastDigit(const std::string& s) {
+  const size_t e = s.find_first_of("eE");
+  const std::string mant = s.substr(0, e);
+  const int exp10 = e == std::string::npos ? 0 : std::atoi(s.c_str() + e + 1);
+  const size_t dot = mant.find('.');
+  const int decimals = dot == std::string::npos ? 0 : static_cast<int>(mant.size() - dot - 1);
+  return 0.5 * std::pow(10.0, exp10 - decimals);
+}
+
+Claim parseClaim(const std::string& body, const std::string& where) {
+  Claim c;
+  c.text = "{{" + body + "}}";
+  auto fail = [&](const std::string& why) -> Claim { throw Error(where + ": claim " + c.text + ": " + why); };
+  const size_t eq = body.find_first_of("=<>");
+  if (eq == std::string::npos) return fail("expected {{metric = value}} (or <, <=, >, >=)");
+  c.op = body.substr(eq, body[eq] != '=' && eq + 1 < body.size() && body[eq + 1] == '=' ? 2 : 1);
+  std::string lhs = trim(body.substr(0, eq)), rhs = trim(body.substr(eq + c.op.size()));
+  if (const size_t colon = lhs.find(':'); colon != std::string::npos) {
+    c.scene = trim(lhs.substr(0, colon));
+    lhs = trim(lhs.substr(colon + 1));
+    if (c.scene.empty()) return fail("empty scene name before ':'");
+  }
+  if (lhs.size() > 2 && lhs[0] == 'c' && std::isdigit(static_cast<unsigned char>(lhs[1]))) {
+    const size_t dot = lhs.find('.');
+    if (dot == std::string::npos) return fail("expected cN.metric");
+    c.comparison = std::atoi(lhs.c_str() + 1);
+    lhs = lhs.substr(dot + 1);
+    if (c.comparison < 1) return fail("comparisons are numbered from 1");
+  }
+  c.metric = lhs;
+  if (c.metric.empty()) return fail("no metric");
+  std::string tol;
+  if (const size_t t = rhs.find('~'); t != std::string::npos) {
+    if (c.op != "=") return fail("a bound takes no tolerance");
+    tol = trim(rhs.substr(t + 1));
+    rhs = trim(rhs.substr(0, t));
+  }
+  c.shown = rhs;
+  if (!number(rhs, c.value)) return fail("\"" + rhs + "\" is not a number");
+  if (tol.empty()) {
+    c.tolerance = halfLastDigit(rhs);
+  } else if (tol.back() == '%') {
+    double p = 0;
+    if (!number(tol.substr(0, tol.size() - 1), p) || p < 0) return fail("bad tolerance \"" + tol + "\"");
+    c.tolerance = std::abs(c.value) * p / 100;
+  } else if (!number(tol, c.tolerance) || c.tolerance < 0) {
+    return fail("bad tolerance \"" + tol + "\"");
+  }
+  return c;
+}
+
+template <class F>
+void eachClaim(const std::string& text, F&& f) {
+  size_t pos = 0;
+  while ((pos = text.find("{{", pos)) != std::string::npos) {
+    const size_t end = text.find("}}", pos + 2);
+    if (end == std::string::npos) break;
+    f(pos, end + 2, text.substr(pos + 2, end - pos - 2));
+    pos = end + 2;
+  }
+}
+
+}  // namespace
+
+bool Claim::holds(double measured) const {
+  if (!std::isfinite(measured)) return false;
+  if (op == "<") return measured < value;
+  if (op == "<=") return measured <= value;
+  if (op == ">") return measured > value;
+  if (op == ">=") return measured >= value;
+  // A little slack for the decimal-to-binary rounding of the written value itself.
+  return std::abs(measured - value) <= tolerance * (1 + 1e-9) + 1e-300;
+}
+
+std::vector<Claim> findClaims(const std::string& text, const std::string& where) {
+  std::vector<Claim> out;
+  eachClaim(text, [&](size_t, size_t, const std::string& body) { out.push_back(parseClaim(body, where)); });
+  if (const size_t open = text.rfind("{{"); open != std::string::npos && text.find("}}", open) == std::string::npos)
+    throw Error(where + ": claim opened with {{ and never closed");
+  return out;
+}
+
+std::string showClaims(const std::string& text) {
+  std::string out;
+  size_t last = 0;
+  eachClaim(text, [&](size_t a, size_t b, const std::string& body) {
+    out += text.substr(last, a - last);
+    const size_t eq = body.find_first_of("=<>");
+    const size_t len = eq != std::string::npos && body[eq] != '=' && eq + 1 < body.size() && body[eq + 1] == '=' ? 2 : 1;
+    std::string rhs = eq == std::string::npos ? body : trim(body.substr(eq + len));
+    if (const size_t t = rhs.find('~'); t != std::string::npos) rhs = trim(rhs.substr(0, t));
+    out += rhs;
+    last = b;
+  });
+  return out + text.substr(last);
+}
+
+}  // namespace dal

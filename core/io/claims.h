@@ -1,0 +1,39 @@
+#pragma once
+// Checked claims (issue 22 point 5): a number a lesson or a scene note quotes about a run,
+// written with the metric that measures it, so the scene's test can check it and the next
+// change to the controller cannot leave a lesson saying what the run no longer does.
+//
+//   {{raised_steps = 5171}}                      this scene's run
+//   {{c2.max_path_error = 1.24e-6}}              the run of the scene's comparison 2
+//   {{joint_limits_case_III:raised_steps = 0}}   another preset's run (shared lessons)
+//   {{final_r_A1 = 0.407 ~ 0.002}}               an explicit tolerance (absolute, or "5%")
+//   {{c1.min_q_B1 > -0.59}}                      a bound ("stays above"): <, <=, >, >=
+//
+// Shown as the number as written ("5171"); without an explicit tolerance the number holds
+// to the digits it is written with (half a unit of its last digit: 5171 is 5170.5-5171.5,
+// 1.24e-6 is 1.235e-6-1.245e-6). Metric names are those of Simulation::metrics().
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dal {
+
+struct Claim {
+  std::string scene;     ///< another preset's name, or "" for the text's own scene
+  int comparison = 0;    ///< 1-based comparison of that scene, 0 = the scene itself
+  std::string metric;
+  std::string shown;     ///< the number as written
+  double value = 0;
+  double tolerance = 0;  ///< absolute (an equality claim)
+  std::string op = "=";  ///< "=", "<", "<=", ">", ">="
+  std::string text;      ///< the whole {{...}} as written (for messages)
+  bool holds(double measured) const;
+};
+
+/// Every claim of `text`, in order. Throws dal::Error naming `where` and the claim for a
+/// malformed one (no '=', no number, a bad tolerance).
+std::vector<Claim> findClaims(const std::string& text, const std::string& where);
+/// `text` with each claim replaced by its number as written (what a reader sees).
+std::string showClaims(const std::string& text);
+
+}  // namespace dal
