@@ -1,5 +1,6 @@
 #include "core/sim/simulation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -358,7 +359,9 @@ void Simulation::record() {
 void Simulation::run(double duration, const std::function<void(double)>& progress) {
   const double T = duration > 0 ? duration : scene_.duration;
   const long total = std::lround(T / scene_.dt);
-  const long every = std::max(1L, total / 100);
+  // About every 1 %, and at least every 1000 steps: a cancelled sweep run (its progress
+  // callback throws) stops within a few milliseconds even when it is long.
+  const long every = std::clamp(total / 100, 1L, 1000L);
   // One clock reading around the loop instead of two per step (a clock read costs about as
   // much as a planar step's SNS); progress() time is left out as before.
   using Clock = std::chrono::steady_clock;

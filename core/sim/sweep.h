@@ -33,8 +33,8 @@ struct SweepOptions {
   unsigned workers = 0;  ///< threads, the caller's included (0: one per core)
   /// Called once per finished run (on a worker thread, one call at a time): its index.
   std::function<void(size_t index, const RunResult& result, SweepProgress)> finished;
-  /// Checked by every worker about every 1 % of a run; true stops them all (unfinished runs
-  /// keep done = false). Read, never written, by the runner.
+  /// Checked by every worker about every 1 % of a run (at most 1000 steps apart); true stops
+  /// them all (unfinished runs keep done = false). Read, never written, by the runner.
   const std::atomic<bool>* cancel = nullptr;
   /// Called first on each worker thread (the caller's included), e.g. to lower its priority
   /// so a window drawing beside the sweep keeps its frame rate.
