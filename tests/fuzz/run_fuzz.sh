@@ -7,6 +7,7 @@
 # temporary corpus directory; nothing is written into the source tree.
 #
 #   tests/fuzz/run_fuzz.sh [seconds] [build dir]     (build dir default: build/rel-fuzz)
+#   DAL_FUZZ_RUNS=1000000 DAL_FUZZ_JOBS=2 tests/fuzz/run_fuzz.sh 7200 build/asan   (the long runs)
 #
 # Prints per target: executions, corpus size, crashes (and where the crash inputs are).
 # Exit status 1 if any target crashed.
@@ -71,10 +72,9 @@ runs_for() {
   case "$1" in scene) echo 60000 ;; robot) echo 400000 ;; urdf) echo 20000 ;; *) echo 20000 ;; esac
 }
 
-status=0
-printf '\n%-16s %12s %8s %8s %s\n' target executions corpus crashes notes
-for t in scene robot trajectory urdf; do
-  dir="$WORK/$t"
+# One target: runs it, then writes its result row to $dir/row (and 1 to $dir/failed on a crash).
+fuzz_one() {
+  local t=$1 dir="$WORK/$1" seeds rc execs crashes corpus note
   seeds=$(ls "$dir/corpus" | wc -l)
   set +e
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 LSAN_OPTIONS=suppressions="$SRC/tests/lsan.supp" \
@@ -91,9 +91,23 @@ for t in scene robot trajectory urdf; do
   corpus=$(ls "$dir/corpus" | wc -l)
   note="seeds $seeds, rc $rc"
   if [ "$crashes" -gt 0 ] || [ "$rc" -ne 0 ]; then
-    status=1
+    echo 1 > "$dir/failed"
     note="$note; see $dir/log.txt: $(grep -m1 -E 'ERROR|runtime error|abort|SUMMARY' "$dir/log.txt" || true)"
   fi
-  printf '%-16s %12s %8s %8s %s\n' "fuzz_$t" "$execs" "$corpus" "$crashes" "$note"
+  printf '%-16s %12s %8s %8s %s\n' "fuzz_$t" "$execs" "$corpus" "$crashes" "$note" > "$dir/row"
+}
+
+# DAL_FUZZ_JOBS=N runs N targets at a time (the long runs: one per core); default one.
+jobs_max=${DAL_FUZZ_JOBS:-1}
+for t in scene robot trajectory urdf; do
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do sleep 1; done
+  fuzz_one "$t" &
+done
+wait
+status=0
+printf '\n%-16s %12s %8s %8s %s\n' target executions corpus crashes notes
+for t in scene robot trajectory urdf; do
+  cat "$WORK/$t/row"
+  [ -f "$WORK/$t/failed" ] && status=1
 done
 exit $status

@@ -20,6 +20,10 @@ set_tests_properties(scenes_test_readings_presets PROPERTIES TIMEOUT 600)
 # The catalogue of quantities names the summary, the sweep, the compare table and the figures.
 dal_add_app_test(test_catalogue.cpp DAL_SCENES_DIR="${DAL_SCENES_DIR}")
 # Every checked claim ({{metric = value}}) of the presets' notes and the lessons, run and checked.
-dal_add_qtest(scenes ${CMAKE_CURRENT_SOURCE_DIR}/test_claims.cpp)
-target_compile_definitions(scenes_test_claims PRIVATE DAL_LESSONS_DIR="${DAL_LESSONS_DIR}")
-set_tests_properties(scenes_test_claims PROPERTIES TIMEOUT 600)
+# Not under the sanitizers: its 74 full runs take 7 minutes there and exercise the code the
+# scene tests already run under them (14 s in release).
+if(NOT DAL_SANITIZE)
+  dal_add_qtest(scenes ${CMAKE_CURRENT_SOURCE_DIR}/test_claims.cpp)
+  target_compile_definitions(scenes_test_claims PRIVATE DAL_LESSONS_DIR="${DAL_LESSONS_DIR}")
+  set_tests_properties(scenes_test_claims PROPERTIES TIMEOUT 600)
+endif()
