@@ -5,6 +5,7 @@
 #include <QLineEdit>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 
 #include "core/io/scene_io.h"
 #include "core/io/scene_source.h"
@@ -71,7 +72,16 @@ ParameterPanel::ParameterPanel(Document* doc, QWidget* parent) : QWidget(parent)
 
 void ParameterPanel::rebuild() {
   building_ = true;
-  const std::vector<SceneParameter> ps = sceneParameters(doc_->scene());
+  std::vector<SceneParameter> ps = sceneParameters(doc_->scene());
+  // What one tunes first, first: tasks, controller, faults, sim; the geometry last.
+  auto rank = [](const std::string& path) {
+    static const char* kOrder[] = {"tasks", "controller", "faults", "sim", "obstacles", "object", "master", "arms"};
+    for (int k = 0; k < 8; ++k)
+      if (path.rfind(kOrder[k], 0) == 0) return k;
+    return 8;
+  };
+  std::stable_sort(ps.begin(), ps.end(),
+                   [&](const SceneParameter& a, const SceneParameter& b) { return rank(a.path) < rank(b.path); });
   table_->setRowCount(static_cast<int>(ps.size()));
   for (int r = 0; r < static_cast<int>(ps.size()); ++r) {
     const SceneParameter& p = ps[r];

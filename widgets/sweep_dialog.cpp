@@ -130,6 +130,7 @@ SweepDialog::SweepDialog(Document* doc, QWidget* parent) : QDialog(parent), doc_
   table_->setObjectName("sweepTable");
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->verticalHeader()->hide();
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   split->addWidget(view_);
   split->addWidget(table_);
   split->setStretchFactor(0, 3);
@@ -499,6 +500,8 @@ void SweepDialog::rebuildFigure() {
     const double px = x1 > x0 ? 0.04 * (x1 - x0) : 0.5, py = y1 > y0 ? 0.06 * (y1 - y0) : std::max(1e-9, std::abs(y0) * 0.1);
     ax->setRange(x0 - px, x1 + px);
     ay->setRange(y0 - py, y1 + py);
+    ax->applyNiceNumbers();  // ticks at round values
+    ay->applyNiceNumbers();
   }
 }
 
