@@ -50,7 +50,12 @@ urdf::ModelInterfaceSharedPtr parseWithMessages(const std::string& xml, std::str
   console_bridge::useOutputHandler(&cap);
   urdf::ModelInterfaceSharedPtr m;
   try {
-    m = urdf::parseURDF(xml);
+    // TinyXML (under urdfdom) reads up to three bytes past the end of the text when it ends
+    // in the lead byte of a UTF-8 sequence (fuzz_urdf): NULs after the text keep that read
+    // inside the buffer, and the first of them still ends the text.
+    std::string padded = xml;
+    padded.append(8, '\0');
+    m = urdf::parseURDF(padded);
   } catch (const std::exception& e) {
     cap.text += (cap.text.empty() ? "" : "; ") + std::string(e.what());
   }
@@ -335,6 +340,9 @@ bool isUrdfPath(const std::string& path) {
 
 RobotModel parseUrdf(const std::string& xml, const std::string& where, const std::string& dir,
                      const UrdfChain& chain, const UrdfOptions& options, UrdfReport* report) {
+  // TinyXML ends the text at a NUL byte: what follows one would be silently dropped.
+  if (const size_t z = xml.find('\0'); z != std::string::npos)
+    throw Error(where + ": a NUL byte at offset " + std::to_string(z) + ": a URDF is text");
   std::string messages;
   const urdf::ModelInterfaceSharedPtr um = parseWithMessages(xml, messages);
   if (!um || !um->getRoot())
@@ -526,6 +534,9 @@ RobotModel importUrdf(const std::string& path, const UrdfChain& chain, const Urd
 
 UrdfSummary summarizeUrdf(const std::string& path) {
   const std::string xml = readFile(path);
+  // TinyXML ends the text at a NUL byte: what follows one would be silently dropped.
+  if (const size_t z = xml.find('\0'); z != std::string::npos)
+    throw Error(path + ": a NUL byte at offset " + std::to_string(z) + ": a URDF is text");
   std::string messages;
   const urdf::ModelInterfaceSharedPtr um = parseWithMessages(xml, messages);
   if (!um || !um->getRoot()) throw Error(path + ": not a valid URDF" + (messages.empty() ? "" : ": " + messages));

@@ -5,6 +5,7 @@
 #include "core/io/robot_io.h"
 #include "core/io/scene_io.h"
 #include "core/io/trajectory_io.h"
+#include "core/io/urdf_io.h"
 
 using namespace dal;
 
@@ -84,6 +85,30 @@ class TestFuzzRegressions : public QObject {
     QCOMPARE(tr.joint_names.size(), size_t(2));
     QCOMPARE(tr.points.size(), size_t(2));
     QCOMPARE(tr.points[1].q[1], 0.4);
+  }
+
+  // fuzz_urdf (1e6-input run, issue 27): text ending in a UTF-8 lead byte (0xdf) made
+  // TinyXML read past the end of the buffer (an ASan heap-buffer-overflow); now refused as a
+  // URDF like any other broken XML. A NUL byte is refused, not silently cut.
+  void urdfEndingInAUtf8LeadByteIsRefused() {
+    QFile f(QStringLiteral(DAL_TEST_DATA_DIR) + "/fuzz/urdf_utf8_lead_at_end.urdf");
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const std::string text = f.readAll().toStdString();
+    QCOMPARE(static_cast<unsigned char>(text.back()), 0xdfu);
+    QString why;
+    try {
+      parseUrdf(text, "fuzz.urdf", "");
+    } catch (const Error& e) {
+      why = QString::fromUtf8(e.what());
+    }
+    QVERIFY2(why.startsWith("fuzz.urdf: "), qPrintable(why));
+    const std::string ok = "<robot name=\"r\"><link name=\"a\"/></robot>";
+    QVERIFY_THROWS_EXCEPTION(Error, parseUrdf(ok + std::string(1, '\0') + "<junk", "nul.urdf", ""));
+    try {
+      parseUrdf(ok + std::string(1, '\0'), "nul.urdf", "");
+    } catch (const Error& e) {
+      QVERIFY2(std::string(e.what()).find("NUL byte at offset") != std::string::npos, e.what());
+    }
   }
 
   void yamlInputsThatHangYamlCppAreRefused_data() {
