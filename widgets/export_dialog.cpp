@@ -1,5 +1,7 @@
 #include "widgets/export_dialog.h"
 
+#include "core/io/trajectory_io.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDialogButtonBox>
@@ -42,10 +44,14 @@ ExportDialog::ExportDialog(const Scene& scene, QWidget* parent) : QDialog(parent
   robot_->setToolTip(tr("The physical robot whose joints are written (a planar hardware arm becomes its "
                         "robot's full joint vector; Baxter's two arms make one trajectory)"));
   format_ = new QComboBox(this);
-  for (const std::string& f : trajectoryFormats()) format_->addItem(QString::fromStdString(f));
-  format_->setToolTip(tr("baxter-csv: Baxter SDK joint trajectory playback; ros-yaml: trajectory_msgs/"
-                         "JointTrajectory per arm; krl: KUKA KRL PTP list (degrees, E1 = third LWR joint); "
-                         "csv: plain CSV + JSON metadata"));
+  // The formats of the table (core/io/trajectory_io.h), each item's tooltip what its file holds.
+  QStringList what;
+  for (const TrajectoryFormat& f : trajectoryFormatTable()) {
+    format_->addItem(QString::fromStdString(f.name));
+    format_->setItemData(format_->count() - 1, QString::fromStdString(f.label + ": " + f.carries), Qt::ToolTipRole);
+    what << QString::fromStdString(f.name + ": " + f.label);
+  }
+  format_->setToolTip(what.join("; "));
   rate_ = new QDoubleSpinBox(this);
   rate_->setRange(1, 1000);
   rate_->setDecimals(1);
@@ -116,9 +122,8 @@ ExportDialog::ExportDialog(const Scene& scene, QWidget* parent) : QDialog(parent
 ExportDialog::~ExportDialog() = default;
 
 QString ExportDialog::extensionFor(const QString& format) {
-  if (format == "ros-yaml") return ".yaml";
-  if (format == "krl") return ".src";
-  return ".csv";
+  const TrajectoryFormat* f = findTrajectoryFormat(format.toStdString());
+  return f && !f->extensions.empty() ? QString::fromStdString(f->extensions.front()) : QStringLiteral(".csv");
 }
 
 int ExportDialog::progress() const { return bar_->value(); }

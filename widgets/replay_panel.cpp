@@ -13,6 +13,7 @@
 #include <algorithm>
 
 #include "core/io/robot_io.h"
+#include "core/io/trajectory_io.h"
 
 namespace dal {
 
@@ -74,7 +75,7 @@ ReplayPanel::ReplayPanel(View3D* view, QWidget* parent) : QWidget(parent), view_
 
 void ReplayPanel::chooseFile() {
   const QString f = QFileDialog::getOpenFileName(this, tr("Replay trajectory"), QString(),
-                                                 tr("Trajectories (*.csv *.yaml *.yml *.src *.krl);;All files (*)"));
+                                                 tr("Trajectories (%1);;All files (*)").arg(QString::fromStdString(trajectoryFileGlobs())));
   if (!f.isEmpty()) load(f, robot_->currentText());
 }
 

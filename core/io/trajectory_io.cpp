@@ -157,10 +157,6 @@ std::string numberList(const std::vector<double>& v, size_t from, size_t count) 
 
 }  // namespace
 
-const std::vector<std::string>& trajectoryFormats() {
-  static const std::vector<std::string> f{"baxter-csv", "ros-yaml", "krl", "csv"};
-  return f;
-}
 
 const std::vector<std::string>& baxterJointNames() {
   static const std::vector<std::string> n = [] {
@@ -719,28 +715,80 @@ Trajectory parsePlainCsv(const std::string& text, const std::string& source, con
   return tr;
 }
 
+// ------------------------------------------------------------------ the format table
+
+namespace {
+bool anyText(const std::string&) { return true; }
+bool baxterHeader(const std::string& text) { return trim(text.substr(0, text.find('\n'))) == kBaxterHeader; }
+Trajectory readPlainCsv(const std::string& text, const std::string& path) {
+  const std::string meta = path + ".json";
+  return parsePlainCsv(text, path, std::filesystem::is_regular_file(meta) ? readFile(meta) : "");
+}
+}  // namespace
+
+const std::vector<TrajectoryFormat>& trajectoryFormatTable() {
+  static const std::vector<TrajectoryFormat> t = {
+      {"baxter-csv", "Baxter SDK joint trajectory playback (CSV)", {".csv"},
+       "both arms' 14 joints in rad against time from 0, grippers in percent (written constant)", baxterHeader,
+       parseBaxterCsv, [](const Trajectory& tr, const std::vector<RobotModel>&) { return toBaxterCsv(tr); }},
+      {"ros-yaml", "ROS trajectory_msgs/JointTrajectory (YAML)", {".yaml", ".yml"},
+       "one document per arm: joint names, positions, velocities when every point has them, time_from_start",
+       anyText, parseRosYaml, toRosYaml},
+      {"krl", "KUKA KRL PTP list (LWR4+)", {".src", ".krl"},
+       "one PTP {E6AXIS} per point in degrees, E1 the LWR's third joint, times as comments", anyText, parseKrl,
+       [](const Trajectory& tr, const std::vector<RobotModel>&) { return toKrl(tr); }},
+      {"csv", "Plain CSV with JSON metadata", {".csv"},
+       "time and every joint (and its dq when every point has it), metadata (robot, scene, rate) in <file>.json",
+       anyText, readPlainCsv, [](const Trajectory& tr, const std::vector<RobotModel>&) { return toPlainCsv(tr); },
+       true},
+  };
+  return t;
+}
+
+const TrajectoryFormat* findTrajectoryFormat(const std::string& name) {
+  for (const TrajectoryFormat& f : trajectoryFormatTable())
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+const std::vector<std::string>& trajectoryFormats() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const TrajectoryFormat& f : trajectoryFormatTable()) v.push_back(f.name);
+    return v;
+  }();
+  return names;
+}
+
+std::string trajectoryFileGlobs() {
+  std::vector<std::string> seen;
+  std::string out;
+  for (const TrajectoryFormat& f : trajectoryFormatTable())
+    for (const std::string& e : f.extensions)
+      if (std::find(seen.begin(), seen.end(), e) == seen.end()) {
+        seen.push_back(e);
+        out += (out.empty() ? "*" : " *") + e;
+      }
+  return out;
+}
+
+const TrajectoryFormat& trajectoryFormatOf(const std::string& path, const std::string& text) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  for (const TrajectoryFormat& f : trajectoryFormatTable())
+    if (std::find(f.extensions.begin(), f.extensions.end(), ext) != f.extensions.end() && f.detect(text)) return f;
+  throw Error(path + ": cannot tell the format from the extension '" + ext + "' (use one of " +
+              trajectoryFileGlobs() + ", or name one of: " + joinNames(trajectoryFormats()) + ")");
+}
+
 // ------------------------------------------------------------------ loading
 
 Trajectory loadTrajectory(const std::string& path, const std::string& format) {
-  std::string f = format;
-  const std::string ext = std::filesystem::path(path).extension().string();
+  const TrajectoryFormat* f = format == "auto" ? nullptr : findTrajectoryFormat(format);
+  if (format != "auto" && !f)
+    throw Error("unknown trajectory format '" + format + "' (valid: auto, " + joinNames(trajectoryFormats()) + ")");
   const std::string text = readFile(path);
-  if (f == "auto") {
-    if (ext == ".csv") f = trim(text.substr(0, text.find('\n'))) == kBaxterHeader ? "baxter-csv" : "csv";
-    else if (ext == ".yaml" || ext == ".yml") f = "ros-yaml";
-    else if (ext == ".src" || ext == ".krl") f = "krl";
-    else
-      throw Error(path + ": cannot tell the format from the extension '" + ext +
-                  "' (use .csv, .yaml, .yml, .src, .krl or name one of: " + joinNames(trajectoryFormats()) + ")");
-  }
-  if (f == "baxter-csv") return parseBaxterCsv(text, path);
-  if (f == "ros-yaml") return parseRosYaml(text, path);
-  if (f == "krl") return parseKrl(text, path);
-  if (f == "csv") {
-    const std::string meta = path + ".json";
-    return parsePlainCsv(text, path, std::filesystem::is_regular_file(meta) ? readFile(meta) : "");
-  }
-  throw Error("unknown trajectory format '" + format + "' (valid: auto, " + joinNames(trajectoryFormats()) + ")");
+  if (!f) f = &trajectoryFormatOf(path, text);
+  return f->read(text, path);
 }
 
 // ------------------------------------------------------------------ resampling
@@ -860,22 +908,17 @@ std::string describeViolations(const std::vector<LimitViolation>& v, size_t max_
 void exportTrajectory(const Trajectory& tr, const std::string& format, const std::string& path,
                       const std::vector<RobotModel>& arms, bool force, std::string& report,
                       double vel_tolerance) {
-  const auto& formats = trajectoryFormats();
-  if (std::find(formats.begin(), formats.end(), format) == formats.end())
-    throw Error("unknown trajectory format '" + format + "' (valid: " + joinNames(formats) + ")");
+  const TrajectoryFormat* f = findTrajectoryFormat(format);
+  if (!f) throw Error("unknown trajectory format '" + format + "' (valid: " + joinNames(trajectoryFormats()) + ")");
   if (arms.empty()) throw Error(path + ": no robot model to check the limits against");
   const auto violations = checkLimits(tr, arms, vel_tolerance);
   const std::string found = describeViolations(violations);
   if (!violations.empty() && !force)
     throw Error(path + ": export refused, " + found + "(export with force to write it anyway)");
   // Render before writing, so a trajectory that does not fit the format writes nothing.
-  std::string contents;
-  if (format == "baxter-csv") contents = toBaxterCsv(tr);
-  else if (format == "ros-yaml") contents = toRosYaml(tr, arms);
-  else if (format == "krl") contents = toKrl(tr);
-  else contents = toPlainCsv(tr);
+  const std::string contents = f->write(tr, arms);
   writeFileAtomic(path, contents);
-  if (format == "csv") writeFileAtomic(path + ".json", toMetadataJson(tr, arms, violations, force && !violations.empty()));
+  if (f->sidecar) writeFileAtomic(path + ".json", toMetadataJson(tr, arms, violations, force && !violations.empty()));
   const double duration = tr.points.back().t - tr.points.front().t;
   report = "wrote " + path + " (" + format + ", " + std::to_string(tr.points.size()) + " points, " +
            fixed(duration, 3) + " s)";

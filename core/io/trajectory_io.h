@@ -22,6 +22,30 @@
 
 namespace dal {
 
+/// One trajectory format (issue 25 point 3): the table below is the one place that knows
+/// them; the export dialog, the replay panel, the headless mode and the tests read it. A
+/// new format is one entry (and its reader and writer).
+struct TrajectoryFormat {
+  std::string name;                     ///< as --export and loadTrajectory take it: "ros-yaml"
+  std::string label;                    ///< for menus: "ROS trajectory_msgs/JointTrajectory (YAML)"
+  std::vector<std::string> extensions;  ///< the first is written: {".yaml", ".yml"}
+  std::string carries;                  ///< what the file holds, for tooltips and the README
+  /// Whether `text` (a file with one of `extensions`) is this format; formats sharing an
+  /// extension are tried in table order, the last of them taking what the others refuse.
+  bool (*detect)(const std::string& text);
+  Trajectory (*read)(const std::string& text, const std::string& path);
+  std::string (*write)(const Trajectory& traj, const std::vector<RobotModel>& arms);
+  bool sidecar = false;                 ///< a <path>.json metadata file goes with it
+};
+const std::vector<TrajectoryFormat>& trajectoryFormatTable();
+/// The entry named `name`, or nullptr.
+const TrajectoryFormat* findTrajectoryFormat(const std::string& name);
+/// The entry a file of this path and text is in (by extension, then detect); throws
+/// dal::Error naming the path and the extensions that are read when none is.
+const TrajectoryFormat& trajectoryFormatOf(const std::string& path, const std::string& text);
+/// "*.csv *.yaml *.yml *.src *.krl": every extension the table reads, for file dialogs.
+std::string trajectoryFileGlobs();
+
 /// The format names accepted by exportTrajectory / loadTrajectory (besides "auto").
 const std::vector<std::string>& trajectoryFormats();
 

@@ -219,6 +219,33 @@ class TestTrajectoryIo : public QObject {
     QVERIFY(has(errorOf([&] { parsePlainCsv(csv, "x.csv", R"({"joint_names": ["a"]})"); }), "x.csv.json"));
   }
 
+  // The format table (issue 25 point 3) is what loading and exporting go by: every entry's
+  // writer and reader round-trip through exportTrajectory / loadTrajectory("auto") on its
+  // own first extension, detection names the entry, and the file globs list every extension.
+  void formatTableIsTheOnePlace() {
+    TempDir d;
+    QCOMPARE(int(trajectoryFormatTable().size()), int(trajectoryFormats().size()));
+    for (const TrajectoryFormat& f : trajectoryFormatTable()) {
+      QVERIFY2(!f.extensions.empty() && f.detect && f.read && f.write && !f.label.empty() && !f.carries.empty(),
+               f.name.c_str());
+      QCOMPARE(findTrajectoryFormat(f.name), &f);
+      for (const std::string& e : f.extensions) QVERIFY2(trajectoryFileGlobs().find("*" + e) != std::string::npos, e.c_str());
+      const bool two = f.name == "baxter-csv" || f.name == "ros-yaml";
+      const auto& arms = two ? baxter : f.name == "krl" ? lwr : jaco;
+      const Trajectory tr = smooth(arms, two ? "baxter" : f.name == "krl" ? "lwr4plus" : "jaco2", 20, 0.01);
+      const std::string path = d / ("t_" + f.name + f.extensions.front());
+      std::string report;
+      exportTrajectory(tr, f.name, path, arms, false, report);
+      QVERIFY2(has(report, f.name), report.c_str());
+      QCOMPARE(fs::exists(path + ".json"), f.sidecar);
+      QCOMPARE(trajectoryFormatOf(path, readFile(path)).name, f.name);
+      const Trajectory back = loadTrajectory(path);
+      QVERIFY2(maxDiff(tr, back) < 1e-6, f.name.c_str());  // KRL writes degrees with 6 decimals
+    }
+    QVERIFY(findTrajectoryFormat("mp4") == nullptr);
+    QVERIFY(has(errorOf([&] { trajectoryFormatOf("x.txt", ""); }), trajectoryFileGlobs()));
+  }
+
   void resampling() {
     Trajectory tr;
     tr.joint_names = {"q1", "q2"};
