@@ -17,6 +17,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/io/trajectory_io.h"
 #include "tests/common/run_app.h"
 
 namespace {
@@ -127,6 +128,8 @@ class TestHeadless : public QObject {
     QCOMPARE(r.code, 0);
     QVERIFY(r.out.contains("usage:"));
     QVERIFY(r.out.contains("--sweep"));
+    // The usage names every format of the trajectory format table.
+    for (const std::string& f : dal::trajectoryFormats()) QVERIFY2(r.out.contains(QString::fromStdString(f)), f.c_str());
   }
 
   void runWritesConsistentSummary() {
