@@ -633,18 +633,27 @@ std::vector<Expectation> readExpectations(Ctx& c, const json& v, const std::stri
   return out;
 }
 
+// An array of "PATH=..." strings (a comparison's set, a sweep's vary), split at the first
+// '='; `form` names what each must look like in the error.
+std::vector<std::pair<std::string, std::string>> readAssignments(Ctx& c, const json& j, const std::string& at,
+                                                                 const char* form) {
+  std::vector<std::pair<std::string, std::string>> out;
+  const json& list = readArray(c, j, at);
+  for (size_t m = 0; m < list.size(); ++m) {
+    const std::string where = idx(at, m);
+    const std::string a = readString(c, list[m], where);
+    const size_t eq = a.find('=');
+    if (eq == std::string::npos || eq == 0) c.fail(where, ": \"" + a + "\" is not " + form);
+    out.push_back({a.substr(0, eq), a.substr(eq + 1)});
+  }
+  return out;
+}
+
 Comparison readComparison(Ctx& c, const json& j, size_t i) {
   Obj o(c, j, idx("comparisons", i));
   Comparison k;
   k.label = readString(c, o.req("label"), o.at("label"));
-  const json& set = readArray(c, o.req("set"), o.at("set"));
-  for (size_t m = 0; m < set.size(); ++m) {
-    const std::string at = idx(o.at("set"), m);
-    const std::string a = readString(c, set[m], at);
-    const size_t eq = a.find('=');
-    if (eq == std::string::npos || eq == 0) c.fail(at, ": \"" + a + "\" is not PATH=VALUE");
-    k.set.push_back({a.substr(0, eq), a.substr(eq + 1)});
-  }
+  k.set = readAssignments(c, o.req("set"), o.at("set"), "PATH=VALUE");
   if (const json* v = o.opt("expectations"))
     k.expectations = readExpectations(c, *v, o.at("expectations"));
   o.finish();
@@ -657,16 +666,12 @@ SweepSuggestion readSweep(Ctx& c, const json& j, size_t i) {
   Obj o(c, j, idx("sweeps", i));
   SweepSuggestion k;
   k.label = readString(c, o.req("label"), o.at("label"));
-  const json& vary = readArray(c, o.req("vary"), o.at("vary"));
+  const auto vary = readAssignments(c, o.req("vary"), o.at("vary"), "PATH=v1,v2,...");
   for (size_t m = 0; m < vary.size(); ++m) {
-    const std::string at = idx(o.at("vary"), m);
-    const std::string a = readString(c, vary[m], at);
-    const size_t eq = a.find('=');
-    if (eq == std::string::npos || eq == 0) c.fail(at, ": \"" + a + "\" is not PATH=v1,v2,...");
     try {
-      k.axes.push_back({a.substr(0, eq), splitSweepValues(a.substr(0, eq), a.substr(eq + 1))});
+      k.axes.push_back({vary[m].first, splitSweepValues(vary[m].first, vary[m].second)});
     } catch (const Error& e) {
-      c.fail(at, std::string(": ") + e.what());
+      c.fail(idx(o.at("vary"), m), std::string(": ") + e.what());
     }
   }
   readString(c, o, "metric", k.metric);
@@ -741,33 +746,28 @@ Scene readScene(Ctx& c, const json& j) {
   } catch (const Error& e) {
     throw Error(c.source + ": " + e.what());
   }
-  // A comparison must make a valid scene: found when the file is read, not when a student
-  // asks for it. One that cannot is named in a warning and kept as written, so that the
-  // file still opens (a user's edit of the scene, autosaved, can take away a waypoint a
-  // comparison sets) and the comparisons keep their numbers; comparisonProblem says why.
-  // The variants carry no comparisons, so this does not recurse.
-  for (size_t i = 0; i < s.comparisons.size(); ++i) {
+  // A comparison (and a suggested sweep, by its first values) must make a valid scene: found
+  // when the file is read, not when a student asks for it. One that cannot is named in a
+  // warning and kept as written, so that the file still opens (a user's edit of the scene,
+  // autosaved, can take away a waypoint a comparison sets) and the suggestions keep their
+  // numbers; comparisonProblem says why. The variants carry no suggestions, so this does
+  // not recurse.
+  auto tryVariant = [&](const std::string& at, const Comparison& k, const std::string& label,
+                        const std::string& part) {
     try {
-      parseVariant(j, s.comparisons[i], c.source, idx("comparisons", i) + ".set");
+      parseVariant(j, k, c.source, at + part);
     } catch (const Error& e) {
       std::string what = e.what();
       if (what.rfind(c.source + ": ", 0) == 0) what = what.substr(c.source.size() + 2);
-      c.warn(idx("comparisons", i), " (\"" + s.comparisons[i].label + "\"): " + what +
-                                        "; kept in the file, it cannot be run on this scene");
+      c.warn(at, " (\"" + label + "\"): " + what + "; kept in the file, it cannot be run on this scene");
     }
-  }
-  // A suggested sweep's paths must exist: its first values are tried as a comparison is.
+  };
+  for (size_t i = 0; i < s.comparisons.size(); ++i)
+    tryVariant(idx("comparisons", i), s.comparisons[i], s.comparisons[i].label, ".set");
   for (size_t i = 0; i < s.sweeps.size(); ++i) {
     Comparison first;
-    for (const SweepAxis& a : s.sweeps[i].axes) first.set.push_back({a.path, a.values.front()});
-    try {
-      parseVariant(j, first, c.source, idx("sweeps", i) + ".vary");
-    } catch (const Error& e) {
-      std::string what = e.what();
-      if (what.rfind(c.source + ": ", 0) == 0) what = what.substr(c.source.size() + 2);
-      c.warn(idx("sweeps", i), " (\"" + s.sweeps[i].label + "\"): " + what +
-                                   "; kept in the file, it cannot be run on this scene");
-    }
+    for (const SweepAxis& ax : s.sweeps[i].axes) first.set.push_back({ax.path, ax.values.front()});
+    tryVariant(idx("sweeps", i), first, s.sweeps[i].label, ".vary");
   }
   return s;
 }

@@ -31,9 +31,9 @@ using dal::testing::randomQ;
 
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
-/// Largest difference of end-effector pose, joint positions and Jacobian between two
-/// models of one arm over random configurations.
-double chainDifference(const RobotModel& a, const RobotModel& b, int trials, unsigned seed) {
+/// Largest difference of end-effector pose, Jacobian and (with `frames`) joint positions
+/// between two models of one arm over random configurations.
+double chainDifference(const RobotModel& a, const RobotModel& b, int trials, unsigned seed, bool frames = true) {
   std::mt19937 rng(seed);
   ChainData da, db;
   double worst = 0;
@@ -43,7 +43,7 @@ double chainDifference(const RobotModel& a, const RobotModel& b, int trials, uns
     kinematics(b, Pose::Identity(), q.data(), db);
     worst = std::max(worst, (da.ee.matrix() - db.ee.matrix()).cwiseAbs().maxCoeff());
     worst = std::max(worst, (Eigen::MatrixXd(da.J) - Eigen::MatrixXd(db.J)).cwiseAbs().maxCoeff());
-    for (int i = 0; i < a.dof(); ++i)  // frames[n]: the flange of a DH model, the tip link of a URDF
+    for (int i = 0; frames && i < a.dof(); ++i)  // frames[n]: the flange of a DH model, the tip link of a URDF
       worst = std::max(worst, (da.frames[i].translation() - db.frames[i].translation()).cwiseAbs().maxCoeff());
   }
   return worst;
@@ -51,17 +51,7 @@ double chainDifference(const RobotModel& a, const RobotModel& b, int trials, uns
 
 /// The same for the end-effector pose and the Jacobian only.
 double endEffectorDifference(const RobotModel& a, const RobotModel& b, int trials, unsigned seed) {
-  std::mt19937 rng(seed);
-  ChainData da, db;
-  double worst = 0;
-  for (int t = 0; t < trials; ++t) {
-    const auto q = randomQ(a, rng);
-    kinematics(a, Pose::Identity(), q.data(), da);
-    kinematics(b, Pose::Identity(), q.data(), db);
-    worst = std::max(worst, (da.ee.matrix() - db.ee.matrix()).cwiseAbs().maxCoeff());
-    worst = std::max(worst, (Eigen::MatrixXd(da.J) - Eigen::MatrixXd(db.J)).cwiseAbs().maxCoeff());
-  }
-  return worst;
+  return chainDifference(a, b, trials, seed, false);
 }
 
 }  // namespace

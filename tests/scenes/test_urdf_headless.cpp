@@ -18,6 +18,14 @@ const QString kBad = QStringLiteral(DAL_URDF_BAD_DIR);
 const QString kUrdf = QDir::cleanPath(QStringLiteral(DAL_URDF_BAD_DIR) + "/../urdf");
 const QString kBaxterPkg = kUrdf + "/baxter_description";
 
+/// The tool's Baxter CSV export of baxter_circle_case_I's first `seconds` into `csv`.
+bool exportBaxterCsv(const QString& csv, const char* seconds) {
+  const auto r = runApp({"--headless", QString(DAL_SCENES_DIR) + "/baxter_circle_case_I.json", "--duration", seconds,
+                         "--export", "baxter-csv", "--out", csv});
+  if (r.code != 0) qWarning("%s", qPrintable(r.out + r.err));
+  return r.code == 0;
+}
+
 QStringList csvLines(const QString& path) {
   QFile f(path);
   if (!f.open(QIODevice::ReadOnly)) return {};
@@ -88,10 +96,8 @@ class TestUrdfHeadless : public QObject {
   void baxterExportOnTheMakersUrdf() {
     QTemporaryDir d;
     const QString csv = d.filePath("baxter.csv");
-    auto r = runApp({"--headless", QString(DAL_SCENES_DIR) + "/baxter_circle_case_I.json", "--duration", "2",
-                     "--export", "baxter-csv", "--out", csv});
-    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
-    r = runApp({"--headless", "--replay", csv, "--robot", kBaxterPkg + "/urdf/baxter.urdf", "--max-drift", "0.001"});
+    QVERIFY(exportBaxterCsv(csv, "2"));
+    auto r = runApp({"--headless", "--replay", csv, "--robot", kBaxterPkg + "/urdf/baxter.urdf", "--max-drift", "0.001"});
     QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
     for (const char* want : {"201 points", "INFO chain used: base -> left_gripper (left_s0, left_s1, left_e0, left_e1, left_w0, "
                                            "left_w1, left_w2); the arm's other leaves, same joints: left_hand_accelerometer",
@@ -133,12 +139,10 @@ class TestUrdfHeadless : public QObject {
   void unreadableVisualNeedsTheOption() {
     QTemporaryDir d;
     const QString csv = d.filePath("baxter.csv");
-    auto r = runApp({"--headless", QString(DAL_SCENES_DIR) + "/baxter_circle_case_I.json", "--duration", "1",
-                     "--export", "baxter-csv", "--out", csv});
-    QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+    QVERIFY(exportBaxterCsv(csv, "1"));
     const QString urdf = kBaxterPkg + "/urdf/baxter_missing_mesh.urdf";
     const QString tried = kBaxterPkg + "/meshes/torso/base_link.DAE";
-    r = runApp({"--headless", "--replay", csv, "--robot", urdf});
+    auto r = runApp({"--headless", "--replay", csv, "--robot", urdf});
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.contains("link 'torso'") && r.err.contains("file not found: " + tried) &&
                  r.err.contains("--skip-unreadable-visuals") && !r.err.contains("not found at or above"),

@@ -148,24 +148,18 @@ class TestSweep : public QObject {
     QVERIFY(openWindow(w, preset("fault_tolerance_q1_50_t5")));
     SweepDialog* d = openDialog(w);
     QVERIFY(d);
-    typeInto(part<QComboBox>(d, "sweepPath1"), "tasks[9].gain");
-    typeInto(part<QLineEdit>(d, "sweepValues1"), "1,2");
-    clickRun(d);
-    QVERIFY(!d->running());
-    QVERIFY2(d->status().contains("tasks[9]"), qPrintable(d->status()));
-    typeInto(part<QComboBox>(d, "sweepPath1"), "tasks[0].gain");
-    typeInto(part<QLineEdit>(d, "sweepValues1"), "1,,2");
-    clickRun(d);
-    QVERIFY(!d->running());
-    QVERIFY2(d->status().contains("empty value"), qPrintable(d->status()));
-    typeInto(part<QLineEdit>(d, "sweepValues1"), "fast");
-    clickRun(d);
-    QVERIFY(!d->running());
-    QVERIFY2(d->status().contains("tasks[0].gain"), qPrintable(d->status()));
-    typeInto(part<QLineEdit>(d, "sweepValues1"), "1");
-    typeInto(part<QComboBox>(d, "sweepMetric"), "no_such_metric");
-    clickRun(d);
-    QVERIFY2(d->status().contains("no_such_metric"), qPrintable(d->status()));
+    // Types path, values and quantity, clicks Run: refused, the status naming `why`.
+    auto refused = [&](const char* path, const char* values, const char* metric, const char* why) {
+      typeInto(part<QComboBox>(d, "sweepPath1"), path);
+      typeInto(part<QLineEdit>(d, "sweepValues1"), values);
+      typeInto(part<QComboBox>(d, "sweepMetric"), metric);
+      clickRun(d);
+      return !d->running() && d->status().contains(why);
+    };
+    QVERIFY2(refused("tasks[9].gain", "1,2", "final_r_*", "tasks[9]"), qPrintable(d->status()));
+    QVERIFY2(refused("tasks[0].gain", "1,,2", "final_r_*", "empty value"), qPrintable(d->status()));
+    QVERIFY2(refused("tasks[0].gain", "fast", "final_r_*", "tasks[0].gain"), qPrintable(d->status()));
+    QVERIFY2(refused("tasks[0].gain", "1", "no_such_metric", "no_such_metric"), qPrintable(d->status()));
 
     // Four long runs: cancelled mid-run.
     typeInto(part<QComboBox>(d, "sweepPath1"), "sim.duration");
