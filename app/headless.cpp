@@ -28,6 +28,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/nesting.h"
 #include "core/io/scene_io.h"
+#include "core/model/message_text.h"
 #include "core/sim/quantity.h"
 #include "core/sim/simulation.h"
 #include "core/sim/sweep.h"
@@ -96,12 +97,7 @@ const char* const kUsage =
     "Exit status: 0 every expectation (or check) passed, 1 one failed, 2 bad input or a\n"
     "failed run (the reason is printed on stderr).\n";
 
-bool isNumber(const std::string& s, double& v) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(v);
-}
+bool isNumber(const std::string& s, double& v) { return text::finiteNumber(s, v); }
 
 void ensureDir(const std::string& dir, const std::string& option) {
   std::error_code ec;

@@ -45,9 +45,6 @@ namespace dal {
 namespace {
 QString qs(const std::string& s) { return QString::fromStdString(s); }
 
-// Okabe-Ito, as the figures.
-const QColor kColors[] = {QColor(0, 114, 178),  QColor(213, 94, 0),  QColor(0, 158, 115), QColor(204, 121, 167),
-                          QColor(230, 159, 0),  QColor(86, 180, 233), QColor(0, 0, 0),    QColor(240, 228, 66)};
 const Qt::PenStyle kGroupStyle[] = {Qt::SolidLine, Qt::DashLine, Qt::DotLine, Qt::DashDotLine};
 
 /// "0.5,1,1.5": n evenly spaced values from a to b, as %.10g (what a user would type).
@@ -233,10 +230,10 @@ SweepDialog::AxisRow SweepDialog::makeAxis(int i, QGridLayout* g, int row) {
 }
 
 void SweepDialog::fillParameters() {
-  const std::vector<SceneParameter> ps = sceneParameters(doc_->scene());
+  params_ = sceneParameters(doc_->scene());
   for (AxisRow& a : axis_) {
     a.path->clear();
-    for (const SceneParameter& p : ps) {
+    for (const SceneParameter& p : params_) {
       a.path->addItem(qs(p.path));
       a.path->setItemData(a.path->count() - 1,
                           qs(p.value + (p.unit.empty() ? "" : " " + p.unit) + (p.meaning.empty() ? "" : ": " + p.meaning) +
@@ -256,7 +253,7 @@ void SweepDialog::fillParameters() {
 void SweepDialog::showCurrent(int i) {
   const std::string path = axis_[i].path->currentText().trimmed().toStdString();
   QString text;
-  for (const SceneParameter& p : sceneParameters(doc_->scene()))
+  for (const SceneParameter& p : params_)
     if (p.path == path) {
       text = qs(p.value + (p.unit.empty() ? "" : " " + p.unit));
       axis_[i].current->setToolTip(qs(p.meaning));
@@ -459,10 +456,10 @@ void SweepDialog::rebuildFigure() {
       QString name = qs(f.panels[m].metric);
       if (!s.label.empty()) name += ", " + qs(s.label);
       line->setName(name);
-      QPen pen(kColors[m % 8], 2, kGroupStyle[g % 4]);
+      QPen pen(paletteColor(m), 2, kGroupStyle[g % 4]);
       line->setPen(pen);
-      dots->setColor(kColors[m % 8]);
-      dots->setBorderColor(kColors[m % 8]);
+      dots->setColor(paletteColor(m));
+      dots->setBorderColor(paletteColor(m));
       dots->setMarkerSize(8);
       for (size_t k = 0; k < s.x.size(); ++k) {
         if (!std::isfinite(s.y[k])) continue;
@@ -586,20 +583,7 @@ QString SweepDialog::csv() const {
       runs.push_back(results_[i]);
       index.push_back(i);
     }
-  std::string text = sweepCsv(axes_, combos, runs, sweepColumns(runs, plottedMetrics()));
-  if (index.size() == combos_.size()) return qs(text);
-  // A cancelled sweep: renumber rows with the runs' own numbers.
-  std::string out;
-  size_t line = 0, pos = 0;
-  while (pos < text.size()) {
-    const size_t nl = text.find('\n', pos);
-    std::string row = text.substr(pos, nl - pos);
-    if (line > 0) row = std::to_string(index[line - 1] + 1) + row.substr(row.find(','));
-    out += row + "\n";
-    pos = nl + 1;
-    ++line;
-  }
-  return qs(out);
+  return qs(sweepCsv(axes_, combos, runs, sweepColumns(runs, plottedMetrics()), &index));
 }
 
 bool SweepDialog::exportTable(const QString& path, QString* error) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/model/scene.h"
+#include "core/io/scene_source.h"
 #include "core/sim/sweep.h"
 
 class QCheckBox;
@@ -112,6 +113,7 @@ class SweepDialog : public QDialog {
   std::vector<RunResult> results_;
   std::vector<bool> done_;
   std::string scene_name_;
+  std::vector<SceneParameter> params_;  ///< the scene's values as the path lists show them
   std::atomic<bool> cancel_flag_{false};
   std::thread thread_;
   bool running_ = false;

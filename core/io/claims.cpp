@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "core/model/message_text.h"
 #include "core/model/types.h"
 
 namespace dal {
@@ -17,12 +18,7 @@ std::string trim(const std::string& s) {
   return s.substr(a, b - a);
 }
 
-bool number(const std::string& s, double& v) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(v);
-}
+using text::finiteNumber;
 
 /// Half a unit of the last digit written: "5171" 0.5, "0.407" 0.0005, "1.24e-6" 0.005e-6.
 double halfLastDigit(const std::string& s) {
@@ -63,14 +59,14 @@ Claim parseClaim(const std::string& body, const std::string& where) {
     rhs = trim(rhs.substr(0, t));
   }
   c.shown = rhs;
-  if (!number(rhs, c.value)) return fail("\"" + rhs + "\" is not a number");
+  if (!finiteNumber(rhs, c.value)) return fail("\"" + rhs + "\" is not a number");
   if (tol.empty()) {
     c.tolerance = halfLastDigit(rhs);
   } else if (tol.back() == '%') {
     double p = 0;
-    if (!number(tol.substr(0, tol.size() - 1), p) || p < 0) return fail("bad tolerance \"" + tol + "\"");
+    if (!finiteNumber(tol.substr(0, tol.size() - 1), p) || p < 0) return fail("bad tolerance \"" + tol + "\"");
     c.tolerance = std::abs(c.value) * p / 100;
-  } else if (!number(tol, c.tolerance) || c.tolerance < 0) {
+  } else if (!finiteNumber(tol, c.tolerance) || c.tolerance < 0) {
     return fail("bad tolerance \"" + tol + "\"");
   }
   return c;

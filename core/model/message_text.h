@@ -1,6 +1,8 @@
 #pragma once
 // Pieces of error messages shared by the scene validator (model) and the parser (io), so
 // both name numbers and JSON paths the same way ("3.2", "arms[1].links[2]").
+#include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 
@@ -12,6 +14,14 @@ inline std::string num(double v) {
   s.precision(10);
   s << v;
   return s.str();
+}
+
+/// Whether the whole of `s` is a finite number (and which): "1e-3" yes, "1x", "nan", "" no.
+inline bool finiteNumber(const std::string& s, double& v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() && std::isfinite(v);
 }
 
 /// JSON path of an array element: idx("arms", 1) = "arms[1]".

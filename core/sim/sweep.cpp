@@ -9,6 +9,7 @@
 #include <mutex>
 #include <thread>
 
+#include "core/model/message_text.h"
 #include "core/sim/quantity.h"
 
 namespace dal {
@@ -122,16 +123,11 @@ std::string csvField(const std::string& s) {
   return q + "\"";
 }
 
-bool number(const std::string& s, double& v) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(v);
-}
 }  // namespace
 
 std::string sweepCsv(const std::vector<SweepAxis>& axes, const std::vector<SweepChoice>& combos,
-                     const std::vector<RunResult>& runs, const std::vector<std::string>& cols) {
+                     const std::vector<RunResult>& runs, const std::vector<std::string>& cols,
+                     const std::vector<size_t>* index) {
   std::string csv = "run";
   for (const SweepAxis& a : axes) csv += "," + csvField(a.path);
   csv += ",passed";
@@ -139,7 +135,7 @@ std::string sweepCsv(const std::vector<SweepAxis>& axes, const std::vector<Sweep
   csv += "\n";
   char buf[40];
   for (size_t i = 0; i < runs.size() && i < combos.size(); ++i) {
-    csv += std::to_string(i + 1);
+    csv += std::to_string((index ? (*index)[i] : i) + 1);
     for (size_t k = 0; k < axes.size(); ++k) csv += "," + csvField(axes[k].values[combos[i][k]]);
     csv += runs[i].passed ? ",1" : ",0";
     for (const std::string& c : cols) {
@@ -167,7 +163,7 @@ SweepFigure sweepFigure(const std::string& sceneName, const std::string& selecti
   const std::vector<std::string>& xs = axes[0].values;
   std::vector<double> xv(xs.size());
   bool numeric = true;
-  for (size_t i = 0; i < xs.size(); ++i) numeric &= number(xs[i], xv[i]);
+  for (size_t i = 0; i < xs.size(); ++i) numeric &= text::finiteNumber(xs[i], xv[i]);
   if (!numeric) {
     fig.x_categories = xs;
     for (size_t i = 0; i < xs.size(); ++i) xv[i] = double(i);

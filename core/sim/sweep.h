@@ -65,9 +65,11 @@ bool metricAppearsLater(const std::string& selection);
 /// catalogue, then `selected`, then every metric of the sweep table's per-joint families the
 /// runs have.
 std::vector<std::string> sweepColumns(const std::vector<RunResult>& runs, const std::vector<std::string>& selected);
-/// sweep.csv: one row per combination (%.17g, empty where a metric is missing or not finite).
+/// sweep.csv: one row per combination (%.17g, empty where a metric is missing or not finite),
+/// numbered 1, 2, ... or, given `index`, by index[i] + 1 (the finished runs of a cancelled one).
 std::string sweepCsv(const std::vector<SweepAxis>& axes, const std::vector<SweepChoice>& combos,
-                     const std::vector<RunResult>& runs, const std::vector<std::string>& columns);
+                     const std::vector<RunResult>& runs, const std::vector<std::string>& columns,
+                     const std::vector<size_t>* index = nullptr);
 
 /// A figure of a sweep: per metric, the value against the first axis, one line per value of
 /// the second (with three or more axes, the first value of the others).

@@ -31,7 +31,11 @@ const QColor kPalette[] = {QColor(0, 114, 178),  QColor(213, 94, 0),   QColor(0,
                            QColor(204, 121, 167), QColor(230, 159, 0), QColor(86, 180, 233),
                            QColor(120, 120, 120), QColor(0, 0, 0),     QColor(153, 79, 0),
                            QColor(0, 90, 60),     QColor(140, 40, 120), QColor(90, 90, 200)};
+}  // namespace
+
 QColor paletteColor(size_t i) { return kPalette[i % (sizeof kPalette / sizeof kPalette[0])]; }
+
+namespace {
 
 const QColor kLimitColor(200, 30, 30);
 const QColor kThresholdColor(230, 140, 0);

@@ -2,6 +2,7 @@
 // Thesis-style figures of a recorded run, drawn with QPainter into a QImage (PNG) and a
 // QSvgGenerator (SVG). No widgets and no OpenGL, so the headless runner can draw them on
 // the offscreen platform. A QGuiApplication must exist (fonts).
+#include <QColor>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,9 @@ std::vector<std::string> renderRunFigures(const Scene& scene, const std::vector<
                                           const std::string& dir);
 
 /// SweepFigure (core/sim/sweep.h): what a sweep figure shows.
+/// Colour i of the figures' palette (Okabe-Ito first, colour-blind friendly), cycling.
+QColor paletteColor(size_t i);
+
 enum FigureFormat : unsigned { kPngFigure = 1, kSvgFigure = 2 };
 /// Writes <stem>.png and <stem>.svg (or the one `formats` names): the panels in a grid, one
 /// line per series with markers at the swept values. Throws dal::Error naming the file when
