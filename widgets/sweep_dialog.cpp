@@ -170,6 +170,11 @@ SweepDialog::SweepDialog(Document* doc, QWidget* parent) : QDialog(parent), doc_
     if (i > 0) useSuggestion(i - 1);
   });
   fillParameters();
+  // Another scene, an undo or an edit: the value list, the current values and the
+  // suggestions follow (a sweep already running keeps the scenes it was built from).
+  connect(doc_, &Document::changed, this, [this] {
+    if (!running_) fillParameters();
+  });
 }
 
 SweepDialog::~SweepDialog() { cancel(); }
@@ -231,7 +236,9 @@ SweepDialog::AxisRow SweepDialog::makeAxis(int i, QGridLayout* g, int row) {
 
 void SweepDialog::fillParameters() {
   params_ = sceneParameters(doc_->scene());
-  for (AxisRow& a : axis_) {
+  for (int i = 0; i < 2; ++i) {
+    AxisRow& a = axis_[i];
+    const QString typed = a.path->currentText();  // kept: the scene changed, not the choice
     a.path->clear();
     for (const SceneParameter& p : params_) {
       a.path->addItem(qs(p.path));
@@ -241,7 +248,8 @@ void SweepDialog::fillParameters() {
                           Qt::ToolTipRole);
     }
     a.path->setCurrentIndex(-1);
-    a.path->setEditText("");
+    a.path->setEditText(typed);
+    showCurrent(i);
   }
   suggestion_->clear();
   const auto& sw = doc_->scene().sweeps;

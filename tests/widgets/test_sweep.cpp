@@ -186,6 +186,24 @@ class TestSweep : public QObject {
     QCOMPARE(d->finishedRuns(), 1);
   }
 
+  // The open dialog follows the scene: another preset opened, an edit undone.
+  void dialogFollowsTheScene() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("fault_tolerance_q1_50_t5")));
+    SweepDialog* d = openDialog(w);
+    QVERIFY(d);
+    auto* sug = part<QComboBox>(d, "sweepSuggestion");
+    QCOMPARE(sug->count(), 4);  // "(choose one)" and the scene's three
+    typeInto(part<QComboBox>(d, "sweepPath1"), "controller.damping");
+    QVERIFY(w.openFile(preset("obstacle_wheelchair")));
+    QCOMPARE(sug->count(), 1);
+    QVERIFY(!sug->isEnabled());
+    auto* path = part<QComboBox>(d, "sweepPath1");
+    QCOMPARE(path->currentText(), QString("controller.damping"));  // the choice is kept
+    QVERIFY(path->findText("tasks[2].threshold") >= 0);             // the wheelchair's obstacle task
+    QVERIFY(path->findText("faults[0].time") < 0);                  // the fault scene's fault is gone
+  }
+
   // The plot menus and chart titles are the catalogue's plotted quantities, in its order.
   void plotsNameTheCatalogue() {
     MainWindow w;
