@@ -935,7 +935,7 @@ void MainWindow::updatePresetsMenu() {
   for (const QString& f : files)
     presets_menu_->addAction(QFileInfo(f).completeBaseName(), this, [this, f] {
       if (confirmDiscard()) openFile(f);
-    });
+    })->setObjectName("preset:" + QFileInfo(f).completeBaseName());
 }
 
 void MainWindow::addRecent(const QString& path) {

@@ -194,13 +194,20 @@ void PlotChart::refresh(double t_cursor) {
     else if (simB) title += tr("; dotted: %1").arg(runner_->labelB());
     chart()->setTitle(title);
   }
+  // The time axis spans the scene's duration from the first step (further only when the run
+  // goes on past it): the curves grow across a fixed axis, and a plot shows the same axes
+  // for a scene whether it was opened first, after another one, or reset.
+  const double duration = sim->scene().duration;
   if (S.empty()) {
     for (QLineSeries* s : series_) s->clear();
     cursor_->clear();
+    pin_line_->clear();
+    ax_->setRange(0, std::max(duration, 1e-6));
+    ay_->setRange(0, 1);
     viewport()->update();
     return;
   }
-  const double t0 = S.front().t, t1 = std::max(S.back().t, t0 + 1e-6);
+  const double t0 = S.front().t, t1 = std::max({S.back().t, duration, t0 + 1e-6});
   // Decimation: one min and one max per two pixel columns (keeps the peaks).
   const int cols = std::max(50, static_cast<int>(chart()->plotArea().width()) / 2);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -292,6 +299,13 @@ QString PlotChart::readoutAt(double t) const {
   }
   const QString head = std::isfinite(pin_t_) && std::abs(t - pin_t_) < 1e-12 ? tr("pinned t = %1 s") : tr("t = %1 s");
   return head.arg(x.t, 0, 'f', 3) + ": " + parts.join(", ");
+}
+
+QString PlotChart::shownState() const {
+  QStringList out{chart()->title(), QString("t [%1, %2]").arg(ax_->min()).arg(ax_->max()),
+                  QString("y [%1, %2]").arg(ay_->min()).arg(ay_->max())};
+  for (const QLineSeries* ls : series_) out << QString("%1: %2 points").arg(ls->name()).arg(ls->count());
+  return out.join("\n");
 }
 
 QString PlotChart::readout() const { return readout_->isVisible() ? readout_->text() : QString(); }

@@ -35,6 +35,9 @@ class PlotChart : public QChartView {
   /// The plotted data as CSV: t followed by one column per series (undecimated).
   QString csv() const;
   int pointCount() const;
+  /// What the chart shows, as text: title, both axis ranges, and each series' name and
+  /// point count (tests compare it with a fresh window's).
+  QString shownState() const;
   /// The read-out shown over the chart: the hovered (or pinned) sample's time and each
   /// series' exact value; empty when the pointer is away and nothing is pinned.
   QString readout() const;

@@ -57,7 +57,9 @@ QStringList readoutLines(const Scene& s, const SimRunner& runner) {
   }
   if (!zone.isEmpty()) lines << QObject::tr("in the threshold zone: %1").arg(zone.join(", "));
   if (!s.obstacles.empty()) {
-    const ObstacleDistance& cd = r && r->closest.valid ? r->closest : sim->world().closest();
+    // After an obstacle edit the world has the new poses, the report the old ones.
+    const bool fresh_report = r && r->closest.valid && !sim->worldEditedSinceStep();
+    const ObstacleDistance& cd = fresh_report ? r->closest : sim->world().closest();
     const double d = x ? x->min_distance : (cd.valid ? cd.distance : INFINITY);
     QString l = std::isfinite(d) ? QObject::tr("closest obstacle d = %1 mm").arg(1000 * d, 0, 'f', 1)
                                  : QObject::tr("no obstacle near");

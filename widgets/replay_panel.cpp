@@ -139,7 +139,15 @@ void ReplayPanel::stop() {
   for (QWidget* w : {static_cast<QWidget*>(play_), static_cast<QWidget*>(slider_), static_cast<QWidget*>(leave_),
                      static_cast<QWidget*>(speed_)})
     w->setEnabled(false);
+  // As a fresh dock shows it: the check report belongs to the trajectory left (the robot
+  // and speed picks are the user's and stay).
   file_->setText(tr("No trajectory loaded."));
+  report_->clear();
+  {
+    const QSignalBlocker b(slider_);
+    slider_->setRange(0, 99);  // a fresh QSlider's range
+    slider_->setValue(0);
+  }
   time_->clear();
   if (was) emit stopped();
 }

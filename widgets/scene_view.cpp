@@ -90,7 +90,6 @@ SceneView::SceneView(Document* doc, SimRunner* runner, QWidget* parent)
   connect(runner_, &SimRunner::finishedChanged, this, qOverload<>(&SceneView::update));
   connect(runner_, &SimRunner::comparisonChanged, this, qOverload<>(&SceneView::update));
   connect(runner_, &SimRunner::sceneRebuilt, this, [this] {
-    obstacle_edit_step_ = -1;
     ghosts_.clear();
     preview_.reset();
   });
@@ -99,7 +98,6 @@ SceneView::SceneView(Document* doc, SimRunner* runner, QWidget* parent)
       sel_obstacle_ = -1;
       fitted_ = false;
     }
-    if ((w & Document::Obstacles) && runner_->sim()) obstacle_edit_step_ = runner_->sim()->steps();
     update();
   });
 }
@@ -373,7 +371,7 @@ QStringList SceneView::hudLines() const {
 
 bool SceneView::showsLiveContacts() const {
   const Simulation* sim = runner_->sim();
-  return sim && runner_->scrubIndex() < 0 && sim->steps() > obstacle_edit_step_;
+  return sim && runner_->scrubIndex() < 0;
 }
 
 void SceneView::drawPath(QPainter& p, const StepReport* r) {
@@ -470,12 +468,13 @@ void SceneView::drawObstacles(QPainter& p, const StepReport* r) {
     }
   }
   if (!ov_.obstacle) return;
-  // The closest pair and the contacts belong to the live state after a step: not while
-  // scrubbing (the read-out gives the recorded distance) and not after an obstacle edit
-  // until the next step (an undone move left the old contact ring behind).
+  // The closest pair and the contacts belong to the live state: not while scrubbing (the
+  // read-out gives the recorded distance). After an obstacle edit the world's are current
+  // (it recomputes them for the new poses), the report's are not.
   if (!showsLiveContacts()) return;
   // Closest link-obstacle pair (from the report when the obstacle task ran, else the world).
-  const ObstacleDistance& cd = (r && r->closest.valid) ? r->closest : w.closest();
+  const bool fresh_report = r && r->closest.valid && !runner_->sim()->worldEditedSinceStep();
+  const ObstacleDistance& cd = fresh_report ? r->closest : w.closest();
   if (cd.valid) {
     const double dT = ob ? ob->threshold : 0;
     const bool inside = ob && cd.distance < dT;
@@ -486,7 +485,7 @@ void SceneView::drawObstacles(QPainter& p, const StepReport* r) {
     p.drawEllipse(toScreen(cd.point_obstacle), 3, 3);
     // Millimetres, as the read-out says them (one unit for distances in both views).
     QString label = QString("d = %1 mm").arg(1000 * cd.distance, 0, 'f', 1);
-    if (r && r->k_a > 0) label += QString("  k_a = %1").arg(r->k_a, 0, 'g', 3);
+    if (fresh_report && r->k_a > 0) label += QString("  k_a = %1").arg(r->k_a, 0, 'g', 3);
     labels_.add(label, labelFont(8), p.pen().color(), 0.5 * (toScreen(cd.point_arm) + toScreen(cd.point_obstacle)),
                 QPointF(8, 4));
   }

@@ -85,7 +85,7 @@ class SceneView : public GlHost {
   /// The scene labels of the last paint, as placed (no two overlap), and what they avoid
   /// (the read-out box, the s gauge).
   const LabelLayout& labelLayout() const { return labels_; }
-  /// Whether the closest-pair line and contact rings are drawn now (live and fresh).
+  /// Whether the closest-pair line and contact rings are drawn now (live, not scrubbing).
   bool showsLiveContacts() const;
   int selectedObstacle() const { return sel_obstacle_; }
   void deleteSelected();
@@ -155,7 +155,6 @@ class SceneView : public GlHost {
   QPointF last_mouse_, right_press_;
   Vec3 grab_offset_ = Vec3::Zero();
   int sel_obstacle_ = -1;
-  int obstacle_edit_step_ = -1;  ///< sim steps at the last obstacle edit (contacts stale until a step)
   // Self-motion ghosts
   std::vector<VecN> ghosts_;
   std::optional<VecN> preview_;

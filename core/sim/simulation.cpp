@@ -88,6 +88,7 @@ void Simulation::reset() {
   for (size_t a = 0; a < scene_.arms.size(); ++a) ch[a] = controller_->chain(static_cast<int>(a));
   world_->syncArms(ch.data(), static_cast<int>(scene_.arms.size()));
   contact_events_start_ = world_->contactEvents();
+  world_edit_step_ = -1;
   samples_.clear();
   if (record_limit_ == 0) {
     const double steps = scene_.duration / scene_.dt;
@@ -118,10 +119,19 @@ void Simulation::setScene(const Scene& scene) {
     std::array<ChainData, 2> ch;
     for (size_t a = 0; a < scene_.arms.size(); ++a) ch[a] = controller_->chain(static_cast<int>(a));
     world_->syncArms(ch.data(), static_cast<int>(scene_.arms.size()));
+    world_->refreshContacts();
+    world_edit_step_ = steps_;
   } else {
+    bool moved = false;
     for (size_t i = 0; i < scene.obstacles.size(); ++i)
-      if (!(scene.obstacles[i].center == old.obstacles[i].center))
+      if (!(scene.obstacles[i].center == old.obstacles[i].center)) {
         world_->setObstacleCenter(static_cast<int>(i), scene.obstacles[i].center);
+        moved = true;
+      }
+    if (moved) {
+      world_->refreshContacts();
+      world_edit_step_ = steps_;
+    }
   }
   faults_ = scene_.faults;
   metricTable();

@@ -69,6 +69,10 @@ class Simulation {
   const StepReport& report() const { return report_; }
   const Controller& controller() const { return *controller_; }
   const World& world() const { return *world_; }
+  /// An obstacle was moved, added or removed since the last step: the world's distances and
+  /// contacts are those of the new poses, the report's (closest pair, k_a) of the old ones.
+  /// What is shown until the next step comes from the world.
+  bool worldEditedSinceStep() const { return world_edit_step_ == steps_; }
   const std::vector<Sample>& samples() const { return samples_; }
   /// Keep at most this many samples (GUI ring); 0 = all (headless).
   void setRecordLimit(size_t n) { record_limit_ = n; }
@@ -126,6 +130,7 @@ class Simulation {
   std::vector<double> limit_lo_, limit_hi_;  ///< per joint: model limits tightened by q_L
   bool timing_ = true;                       ///< step()/evaluate() time themselves (run() times its loop)
   int contact_events_start_ = 0;
+  int world_edit_step_ = -1;  ///< steps_ at the last obstacle edit
 };
 
 /// Checks each expectation against the metrics: value, bound, pass.

@@ -608,11 +608,32 @@ void World::step(double dt) {
     if (w.has_object) snapKinematic(w.object_body, w.object_p, w.object_angle);
   }
   refreshDistances();
+  collectContacts(true);
+}
 
-  // Touching pairs: Box2D's own contacts (movable obstacles) ...
+void World::refreshContacts() {
+  // A hand move is not a collision of the run: the pairs are recomputed where the bodies now
+  // are, but the bookkeeping the next step compares against (and the event count) is kept.
+  Impl& w = *impl_;
+  const auto touching = w.touching, was = w.was_touching;
+  const auto arm_touching = w.arm_touching, arm_was = w.arm_was_touching;
+  const int events = contact_events_;
+  collectContacts(false);
+  w.touching = touching;
+  w.was_touching = was;
+  w.arm_touching = arm_touching;
+  w.arm_was_touching = arm_was;
+  contact_events_ = events;
+}
+
+void World::collectContacts(bool stepped) {
+  Impl& w = *impl_;
+  if (!w.planar) return;
+  const int nlinks = w.linkCount();
+  // Touching pairs: Box2D's own contacts (movable obstacles; only current after its step) ...
   w.was_touching = w.touching;
   w.touching.fill(0);
-  for (b2Contact* c = w.world->GetContactList(); c; c = c->GetNext()) {
+  for (b2Contact* c = stepped ? w.world->GetContactList() : nullptr; c; c = c->GetNext()) {
     if (!c->IsTouching()) continue;
     uintptr_t ta = c->GetFixtureA()->GetUserData().pointer;
     uintptr_t tb = c->GetFixtureB()->GetUserData().pointer;
@@ -630,10 +651,11 @@ void World::step(double dt) {
     w.touching[pair] = 1;
     w.contact_point[pair] = np > 0 ? Vec2(p / np) : w.obstacleCenter(obstacle);
   }
-  // ... and explicit tests for the static ones, which Box2D never pairs with kinematic bodies.
+  // ... and explicit tests for the static ones, which Box2D never pairs with kinematic bodies
+  // (and for every one between steps, when Box2D's list predates the move).
   if (w.synced) {
     for (int j = 0; j < w.obstacle_count; ++j) {
-      if (w.obstacles[j].movable) continue;
+      if (w.obstacles[j].movable && stepped) continue;
       for (int g = 0; g < nlinks; ++g) {
         const int pair = g * kMaxObstacles + j;
         if (w.pair_distance[pair] <= 0) {

@@ -81,9 +81,14 @@ class World {
   double obstacleAngle(int i) const;
   /// Teleports an obstacle (GUI drag); velocity is reset.
   void setObstacleCenter(int i, const Vec3& c);
+  /// The touching pairs where the bodies are now, without advancing Box2D: after a hand edit
+  /// (a moved or added obstacle) the contacts reported are those of the new poses. Counts no
+  /// contact event, and the next step() still compares with the state of the last one.
+  void refreshContacts();
 
  private:
   void refreshDistances();
+  void collectContacts(bool stepped);  ///< contacts_ from the current poses (after step: Box2D's too)
   struct Impl;
   std::unique_ptr<Impl> impl_;
   ObstacleDistance closest_;

@@ -126,6 +126,7 @@ class TestWorld : public QObject {
   void badInput();
   void stepDoesNotAllocate();
   void armsTouchingEachOther();
+  void handMoveRefreshesContactsWithoutAnEvent();
 };
 
 // (1a) For random arm poses and circle positions, each arm's closest distance equals
@@ -621,6 +622,39 @@ void TestWorld::armsTouchingEachOther() {
 
   const Scene bax = loadScene(std::string(DAL_SCENES_DIR) + "/baxter_planar_box.json").scene;
   QVERIFY(!World(bax).armsShareAPlane());
+}
+
+// A hand move (the GUI's drag, undo or redo) puts an obstacle onto or off a link between
+// steps: refreshContacts gives the contacts of the new poses at once, for static and
+// movable obstacles, without counting an event; the next step counts the one that began.
+void TestWorld::handMoveRefreshesContactsWithoutAnEvent() {
+  for (const bool movable : {false, true}) {
+    Scene s = twoArmScene();
+    s.obstacles.push_back(circle(0.2, 0.5, 0.03, movable));
+    World world(s);
+    Arms arms;
+    arms.set(s, {{{0.0, 0.0, 0.0}, {1.2, 0.0, 0.0}}});  // B turned away from A
+    world.syncArms(arms.chain.data(), 2);
+    world.step(1e-3);
+    QCOMPARE(world.contactCount(), 0);
+    world.setObstacleCenter(0, Vec3(0.2, 0.0, 0));  // onto arm A's first link
+    QCOMPARE(world.contactCount(), 0);              // not until asked: a teleport is no step
+    world.refreshContacts();
+    QCOMPARE(world.contactCount(), 1);
+    QCOMPARE(world.contact(0).a_arm, 0);
+    QCOMPARE(world.contact(0).a_index, 0);
+    QVERIFY(std::abs(world.contact(0).point.x() - 0.2) < 0.04);
+    QCOMPARE(world.contactEvents(), 0);
+    world.setObstacleCenter(0, Vec3(0.2, 0.5, 0));  // and away again (an undo)
+    world.refreshContacts();
+    QCOMPARE(world.contactCount(), 0);
+    world.setObstacleCenter(0, Vec3(0.2, 0.0, 0));  // back on (a redo), then the run steps
+    world.refreshContacts();
+    world.step(1e-3);
+    QCOMPARE(world.contactCount(), 1);
+    QVERIFY(world.contact(0).began);
+    QCOMPARE(world.contactEvents(), 1);
+  }
 }
 
 QTEST_APPLESS_MAIN(TestWorld)

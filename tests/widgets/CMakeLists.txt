@@ -39,3 +39,5 @@ target_compile_definitions(widgets_test_sweep PRIVATE DAL_APP_PATH="$<TARGET_FIL
 add_dependencies(widgets_test_sweep dualarm-lab)
 # The Parameters dock: every field of every task type edited by typing, and undone.
 dal_add_widget_test(test_parameters)
+# Issue 24.2: every action that changes the document or the run leaves the views as a fresh window shows them.
+dal_add_widget_test(test_fresh_views)

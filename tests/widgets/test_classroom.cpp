@@ -167,26 +167,6 @@ class TestClassroom : public QObject {
     QCOMPARE(red->toolTip().contains("successive form, 3.26"), abs_null != h.report().dr_coupled);
   }
 
-  void undoneObstacleMoveLeavesNoContactBehind() {
-    MainWindow w;
-    QVERIFY(openWindow(w, preset("sandbox")));
-    for (int i = 0; i < 5; ++i) QTest::keyClick(&w, Qt::Key_S);
-    SceneView* v = w.view();
-    const Vec3 c = w.document()->scene().obstacles[0].center;
-    const QPoint p0 = v->toScreen(c).toPoint(), p1 = p0 + QPoint(30, 10);
-    QTest::mousePress(v, Qt::LeftButton, {}, p0);
-    for (int k = 1; k <= 4; ++k) QTest::mouseMove(v, p0 + (p1 - p0) * k / 4);
-    QTest::mouseRelease(v, Qt::LeftButton, {}, p1);
-    QVERIFY((w.document()->scene().obstacles[0].center - c).norm() > 1e-3);
-    QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
-    // Q18: after the undo the obstacle is back and no stale closest line / contact ring is
-    // drawn until the next step.
-    QVERIFY((w.document()->scene().obstacles[0].center - c).norm() < 1e-12);
-    QVERIFY(!v->showsLiveContacts());
-    QTest::keyClick(&w, Qt::Key_S);
-    QVERIFY(v->showsLiveContacts());
-  }
-
   // ---- The joint-limit cases (section 5.2.2)
   void jointLimitsWholeRunIsKeptAndReadable() {
     MainWindow w;
