@@ -17,6 +17,8 @@
 #include <QCoreApplication>
 #include <QDir>
 #include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QDropEvent>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFontMetrics>
@@ -26,6 +28,7 @@
 #include <QMenuBar>
 #include <QLocale>
 #include <QMessageBox>
+#include <QMimeData>
 #include <QPainter>
 #include <functional>
 #include <QSaveFile>
@@ -121,6 +124,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   central_->addWidget(split_);
   central_->addWidget(view3d_);
   setCentralWidget(central_);
+  setAcceptDrops(true);
   connect(view_, &SceneView::frameDrawn, this, &MainWindow::frameDrawn);
   connect(view3d_, &View3D::frameDrawn, this, &MainWindow::frameDrawn);
   base_font_ = QApplication::font();
@@ -151,6 +155,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     if (i >= 0 && i < static_cast<int>(cs.size())) compareWith(cs[i]);
   });
   connect(lesson_, &LessonPanel::sweepRequested, this, [this](int i) { openSweep(i); });
+  connect(lesson_, &LessonPanel::sceneRequested, this, [this](const QString& name) {
+    openAsked(scenesDir() + "/" + name + ".json");
+  });
   joints_ = new JointTablePanel(doc_, runner_);
   sns_ = new SnsIterationsPanel(doc_, runner_);
   replay_ = new ReplayPanel(view3d_);
@@ -334,8 +341,10 @@ void MainWindow::importRobot() {
     QPushButton* pair = box.addButton(tr("New two-arm scene"), QMessageBox::AcceptRole);
     box.exec();
     if (box.clickedButton() != add && box.clickedButton() != pair) return;
-    runner_->setPlaying(false);
     const bool new_pair = box.clickedButton() == pair;
+    // A new pair replaces the document (arm B is an undoable edit of it).
+    if (new_pair && !confirmDiscard()) return;
+    runner_->setPlaying(false);
     Scene s;
     try {
       s = sceneWithUrdfArm(doc_->scene(), f.toStdString(), chain, new_pair);
@@ -640,7 +649,7 @@ void MainWindow::buildMenus() {
     if (!confirmDiscard()) return;
     const QString f = QFileDialog::getOpenFileName(this, tr("Open scene"), scenesDir(), tr("Scenes (*.json)"));
     if (!f.isEmpty()) openFile(f);
-  });
+  })->setObjectName("fileOpen");
   presets_menu_ = file->addMenu(tr("&Presets"));
   connect(presets_menu_, &QMenu::aboutToShow, this, &MainWindow::updatePresetsMenu);
   updatePresetsMenu();
@@ -678,7 +687,7 @@ void MainWindow::buildMenus() {
       if (d->widget() == replay_) d->show(), d->raise();
     replay_->chooseFile();
   });
-  file->addAction(tr("&Import robot (URDF)..."), this, [this] { importRobot(); });
+  file->addAction(tr("&Import robot (URDF)..."), this, [this] { importRobot(); })->setObjectName("importRobot");
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
 
@@ -933,9 +942,7 @@ void MainWindow::updatePresetsMenu() {
   const QStringList files = presetFiles();
   if (files.isEmpty()) presets_menu_->addAction(tr("(no scenes in %1)").arg(scenesDir()))->setEnabled(false);
   for (const QString& f : files)
-    presets_menu_->addAction(QFileInfo(f).completeBaseName(), this, [this, f] {
-      if (confirmDiscard()) openFile(f);
-    })->setObjectName("preset:" + QFileInfo(f).completeBaseName());
+    presets_menu_->addAction(QFileInfo(f).completeBaseName(), this, [this, f] { openAsked(f); })->setObjectName("preset:" + QFileInfo(f).completeBaseName());
 }
 
 void MainWindow::addRecent(const QString& path) {
@@ -953,10 +960,8 @@ void MainWindow::updateRecentMenu() {
   if (!recent_menu_) return;
   recent_menu_->clear();
   const QStringList r = QSettings().value("recentFiles").toStringList();
-  for (const QString& f : r)
-    recent_menu_->addAction(f, this, [this, f] {
-      if (confirmDiscard()) openFile(f);
-    });
+  for (int i = 0; i < r.size(); ++i)
+    recent_menu_->addAction(r[i], this, [this, f = r[i]] { openAsked(f); })->setObjectName(QString("recent%1").arg(i));
   recent_menu_->setEnabled(!r.isEmpty());
 }
 
@@ -970,6 +975,22 @@ bool MainWindow::saveOrAsk(bool choose) {
   if (!choose && !doc_->filePath().isEmpty()) return saveFile(doc_->filePath());
   const QString f = QFileDialog::getSaveFileName(this, tr("Save scene"), saveAsStartPath(), tr("Scenes (*.json)"));
   return !f.isEmpty() && saveFile(f);
+}
+
+bool MainWindow::openAsked(const QString& path) { return confirmDiscard() && openFile(path); }
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* e) {
+  const QList<QUrl> urls = e->mimeData()->urls();
+  if (urls.size() == 1 && urls[0].isLocalFile() && urls[0].toLocalFile().endsWith(".json", Qt::CaseInsensitive))
+    e->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* e) {
+  const QList<QUrl> urls = e->mimeData()->urls();
+  if (urls.size() != 1 || !urls[0].isLocalFile()) return;
+  e->acceptProposedAction();
+  // Opened once the drop has returned: the question is a modal dialog of its own.
+  QTimer::singleShot(0, this, [this, f = urls[0].toLocalFile()] { openAsked(f); });
 }
 
 bool MainWindow::confirmDiscard() {

@@ -46,6 +46,10 @@ class MainWindow : public QMainWindow {
   /// Opens a scene file; on failure shows a dialog naming the file and the problem, keeps
   /// the current scene and returns false (error text in *error if given).
   bool openFile(const QString& path, QString* error = nullptr);
+  /// What every action that replaces the scene goes through (File > Open, Presets, Open
+  /// recent, a dropped file, a lesson's scene link): asks about unsaved edits first
+  /// (confirmDiscard), then openFile. False when cancelled or the file is refused.
+  bool openAsked(const QString& path);
   /// Saves through core saveScene (atomic write); false + dialog on failure.
   void importRobot();
   bool saveFile(const QString& path);
@@ -138,6 +142,9 @@ class MainWindow : public QMainWindow {
 
  protected:
   void closeEvent(QCloseEvent* e) override;
+  /// A scene file (*.json) dropped on the window opens, after the unsaved-edits question.
+  void dragEnterEvent(QDragEnterEvent* e) override;
+  void dropEvent(QDropEvent* e) override;
   /// Wheel turns reach a combo box, spin box or slider only when it has the focus; the
   /// simulation keys work with any control focused except a text field being typed in.
   bool eventFilter(QObject* o, QEvent* e) override;

@@ -11,6 +11,7 @@
 #include <QHeaderView>
 #include <algorithm>
 #include <QPainter>
+#include <QRegularExpression>
 #include <QTextDocumentFragment>
 #include <QUrl>
 #include <QVBoxLayout>
@@ -853,6 +854,7 @@ LessonPanel::LessonPanel(Document* doc, QWidget* parent) : QTextBrowser(parent),
   connect(this, &QTextBrowser::anchorClicked, this, [this](const QUrl& u) {
     if (u.scheme() == "compare") emit compareRequested(u.path().toInt());
     else if (u.scheme() == "sweep") emit sweepRequested(u.path().toInt());
+    else if (u.scheme() == "scene") emit sceneRequested(u.path());
     else if (u.scheme() == "http" || u.scheme() == "https") QDesktopServices::openUrl(u);
   });
   setToolTip(tr("What this scene shows, the equations behind it, and what to try"));
@@ -912,7 +914,15 @@ void LessonPanel::load() {
   QFile f(file);
   if (!file.isEmpty() && f.open(QIODevice::ReadOnly)) {
     // Checked claims ({{metric = value}}, core/io/claims.h) read as their numbers.
-    const QString text = QString::fromStdString(showClaims(f.readAll().toStdString()));
+    QString text = QString::fromStdString(showClaims(f.readAll().toStdString()));
+    // A preset the lesson names in italics (*obstacle_wheelchair_no_obstacle*) is a link that
+    // opens it (after the unsaved-edits question).
+    static const QRegularExpression named("\\*([a-z0-9_]+)\\*");
+    for (auto it = named.globalMatch(text); it.hasNext();) {
+      const QString name = it.next().captured(1);
+      if (QFileInfo::exists(QString::fromStdString(scenesDir()) + "/" + name + ".json"))
+        text.replace("*" + name + "*", QString("*[%1](scene:%1)*").arg(name));
+    }
     if (file.endsWith(".md")) setMarkdown(text + compare);
     else setHtml(text + (compare.isEmpty() ? QString() : QTextDocumentFragment::fromMarkdown(compare).toHtml()));
     return;

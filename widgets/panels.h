@@ -179,6 +179,8 @@ class LessonPanel : public QTextBrowser {
   void compareRequested(int index);
   /// A click on one of the scene's suggested sweeps (index into Scene::sweeps).
   void sweepRequested(int index);
+  /// A click on a preset the lesson names (*name* in its text): open that scene.
+  void sceneRequested(const QString& name);
 
  private:
   void load();

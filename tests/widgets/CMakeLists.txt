@@ -41,3 +41,5 @@ add_dependencies(widgets_test_sweep dualarm-lab)
 dal_add_widget_test(test_parameters)
 # Issue 24.2: every action that changes the document or the run leaves the views as a fresh window shows them.
 dal_add_widget_test(test_fresh_views)
+# Issue 24.5: every action that replaces the document asks about unsaved edits first.
+dal_add_widget_test(test_nothing_lost)

@@ -22,6 +22,8 @@
 
 using namespace dal;
 
+using dal::test::onNextModal;
+
 namespace {
 
 const char* kChildEnv = "DAL_TEST_RECOVERY_CHILD";
@@ -56,25 +58,6 @@ QList<MainWindow*> otherWindows(const MainWindow* self) {
   for (QWidget* t : QApplication::topLevelWidgets())
     if (auto* m = qobject_cast<MainWindow*>(t); m && m != self) out << m;
   return out;
-}
-
-// Runs `act` on the next modal box or dialog within a few seconds of the event loop; the
-// timer dies with `ctx`. `seen` gets the dialog's class and text.
-void onNextModal(QObject* ctx, QString* seen, std::function<void(QWidget*)> act) {
-  auto* poll = new QTimer(ctx);
-  auto left = std::make_shared<int>(100);
-  QObject::connect(poll, &QTimer::timeout, ctx, [poll, left, seen, act] {
-    QWidget* m = QApplication::activeModalWidget();
-    if (!m && --*left > 0) return;
-    poll->deleteLater();
-    if (!m) return;
-    if (auto* box = qobject_cast<QMessageBox*>(m))
-      *seen = QString("QMessageBox: ") + box->text();
-    else
-      *seen = m->metaObject()->className();
-    act(m);
-  });
-  poll->start(30);
 }
 
 void pressReturn(QWidget* m) { QTest::keyClick(m, Qt::Key_Return); }

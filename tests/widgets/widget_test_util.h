@@ -1,6 +1,12 @@
 #pragma once
 // Helpers shared by the widget suites (all run under Xvfb).
+#include <QApplication>
 #include <QMenu>
+#include <QMessageBox>
+#include <QPointer>
+#include <QTimer>
+#include <functional>
+#include <memory>
 #include <QMenuBar>
 #include <QSet>
 #include <QtTest>
@@ -58,6 +64,29 @@ inline bool clickMenuAction(MainWindow& w, const QString& title, const QString& 
   for (QAction* top : w.menuBar()->actions())
     if (top->menu() && top->text().remove('&') == title) m = top->menu();
   return clickInMenu(w, m, object);
+}
+
+/// Runs `act` on the next modal box or dialog within a few seconds of the event loop; the
+/// timer dies with `ctx`. `seen` gets the dialog's class and text. Registered from inside a
+/// dialog's handler, it waits for the dialog after that one (the current one is skipped
+/// while it closes).
+inline void onNextModal(QObject* ctx, QString* seen, std::function<void(QWidget*)> act) {
+  auto* poll = new QTimer(ctx);
+  auto left = std::make_shared<int>(100);
+  QPointer<QWidget> current = QApplication::activeModalWidget();
+  QObject::connect(poll, &QTimer::timeout, ctx, [poll, left, seen, act, current] {
+    QWidget* m = QApplication::activeModalWidget();
+    if (m && m == current) m = nullptr;
+    if (!m && --*left > 0) return;
+    poll->deleteLater();
+    if (!m) return;
+    if (auto* box = qobject_cast<QMessageBox*>(m))
+      *seen = QString("QMessageBox: ") + box->text();
+    else
+      *seen = m->metaObject()->className();
+    act(m);
+  });
+  poll->start(30);
 }
 
 }  // namespace dal::test
