@@ -36,6 +36,8 @@ find_package(yaml-cpp REQUIRED)
 # URDF import: urdfdom parses, Assimp reads mesh visuals (Debian liburdfdom-dev, libassimp-dev).
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
+# Animated GIF clips of a run (core/io/gif_writer.h; Debian libgif-dev).
+find_package(GIF REQUIRED)
 
 set(DAL_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(DAL_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/scenes)

@@ -5,7 +5,7 @@ target_include_directories(dal_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dal_core PUBLIC Eigen3::Eigen box2d::box2d nlohmann_json::nlohmann_json yaml-cpp)
 # urdfdom's config gives plain variables (its libraries plus console_bridge's).
 target_include_directories(dal_core PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(dal_core PRIVATE ${urdfdom_LIBRARIES} assimp::assimp)
+target_link_libraries(dal_core PRIVATE ${urdfdom_LIBRARIES} assimp::assimp GIF::GIF)
 # The tests name the source tree's presets and robots directly (PUBLIC); the program looks
 # its data up at run time (io/data_dirs.h), the source tree last (PRIVATE).
 target_compile_definitions(dal_core PUBLIC

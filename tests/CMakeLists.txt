@@ -14,6 +14,8 @@ file(GLOB DAL_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/test
 foreach(f ${DAL_CORE_TESTS})
   dal_add_qtest(core ${f})
 endforeach()
+# It decodes the clips it writes with giflib's reader.
+target_link_libraries(core_test_gif_writer PRIVATE GIF::GIF)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/CMakeLists.txt)
   add_subdirectory(scenes)

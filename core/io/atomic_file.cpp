@@ -23,46 +23,68 @@ std::string dirOf(const std::string& path) {
 }
 }  // namespace
 
-void writeFileAtomic(const std::string& path, const std::string& contents) {
+AtomicFile::AtomicFile(const std::string& path) : path_(path) {
   if (path.empty()) throw Error("cannot write: empty file name");
   struct stat st{};
   if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     throw Error(path + ": is a directory, not a file");
   std::string tmpl = path + ".tmp-XXXXXX";
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw Error(path + ": cannot create a file in " + dirOf(path) + ": " + reason());
-  const char* p = contents.data();
-  size_t left = contents.size();
-  while (left > 0) {
-    const ssize_t w = ::write(fd, p, left);
+  fd_ = ::mkstemp(tmpl.data());
+  if (fd_ < 0) throw Error(path + ": cannot create a file in " + dirOf(path) + ": " + reason());
+  tmp_ = tmpl;
+}
+
+AtomicFile::~AtomicFile() { discard(); }
+
+void AtomicFile::discard() noexcept {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  if (!tmp_.empty()) ::unlink(tmp_.c_str());
+  tmp_.clear();
+}
+
+void AtomicFile::fail(const std::string& what) {
+  const std::string why = reason();
+  discard();
+  throw Error(path_ + ": " + what + ": " + why);
+}
+
+void AtomicFile::write(const void* data, size_t n) {
+  if (fd_ < 0) throw Error(path_ + ": write after the file was closed");
+  const char* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t w = ::write(fd_, p, n);
     if (w < 0) {
       if (errno == EINTR) continue;
-      const std::string why = reason();
-      ::close(fd);
-      ::unlink(tmpl.c_str());
-      throw Error(path + ": write failed: " + why);
+      fail("write failed");
     }
     p += w;
-    left -= static_cast<size_t>(w);
+    n -= static_cast<size_t>(w);
+    written_ += static_cast<size_t>(w);
   }
-  if (::fsync(fd) != 0 || ::fchmod(fd, 0644) != 0) {
-    const std::string why = reason();
-    ::close(fd);
-    ::unlink(tmpl.c_str());
-    throw Error(path + ": flush failed: " + why);
-  }
-  ::close(fd);
-  if (::rename(tmpl.c_str(), path.c_str()) != 0) {
-    const std::string why = reason();
-    ::unlink(tmpl.c_str());
-    throw Error(path + ": rename failed: " + why);
-  }
+}
+
+void AtomicFile::commit() {
+  if (fd_ < 0) throw Error(path_ + ": commit after the file was closed");
+  if (::fsync(fd_) != 0 || ::fchmod(fd_, 0644) != 0) fail("flush failed");
+  // close() is where some file systems (NFS) report a full disk.
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) fail("flush failed");
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) fail("rename failed");
+  tmp_.clear();
   // Make the rename itself durable.
-  const int dfd = ::open(dirOf(path).c_str(), O_RDONLY | O_DIRECTORY);
+  const int dfd = ::open(dirOf(path_).c_str(), O_RDONLY | O_DIRECTORY);
   if (dfd >= 0) {
     ::fsync(dfd);
     ::close(dfd);
   }
+}
+
+void writeFileAtomic(const std::string& path, const std::string& contents) {
+  AtomicFile f(path);
+  f.write(contents.data(), contents.size());
+  f.commit();
 }
 
 std::string readFile(const std::string& path, size_t max_bytes) {

@@ -11,7 +11,7 @@ PACKAGES="build-essential cmake ninja-build pkg-config \
   qt6-base-dev qt6-base-dev-tools qt6-qpa-plugins libqt6opengl6-dev libqt6openglwidgets6 \
   qt6-charts-dev qt6-svg-dev libgl-dev libgl1-mesa-dri libglx-mesa0 fonts-dejavu-core \
   libeigen3-dev libbox2d-dev nlohmann-json3-dev libyaml-cpp-dev liborocos-kdl-dev \
-  liburdfdom-dev libkdl-parser-dev libassimp-dev zlib1g-dev \
+  liburdfdom-dev libkdl-parser-dev libassimp-dev zlib1g-dev libgif-dev \
   libbenchmark-dev xvfb xauth clang-14 libfuzzer-14-dev libclang-rt-14-dev \
   dpkg-dev file desktop-file-utils appstream man-db"
 

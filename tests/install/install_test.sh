@@ -113,7 +113,7 @@ echo "$(field Maintainer)" | grep -q '^[^<]* <[^>]*@[^>]*>$' || fail "Maintainer
 [ -n "$(field Description)" ] || fail "no Description"
 # Depends comes from dpkg-shlibdeps: the libraries the program links, with versions.
 deps=$(field Depends)
-libs="libc6 libstdc++6 libqt6core6 libqt6gui6 libqt6svg6 libyaml-cpp0.7 libassimp5"
+libs="libc6 libstdc++6 libqt6core6 libqt6gui6 libqt6svg6 libyaml-cpp0.7 libassimp5 libgif7"
 [ "$WITH_GUI" = ON ] && libs="$libs libqt6widgets6 libqt6opengl6 libqt6charts6"
 for lib in $libs; do
   echo "$deps" | grep -q "\(^\|, \)$lib\( (>= [^)]*)\)\?\(,\|$\)" || fail "Depends lacks $lib: $deps"
