@@ -1,5 +1,6 @@
 #include "widgets/main_window.h"
 #include "widgets/parameter_panel.h"
+#include "widgets/picture_dialog.h"
 #include "widgets/sweep_dialog.h"
 
 #include <QAbstractSpinBox>
@@ -661,6 +662,7 @@ void MainWindow::buildMenus() {
                                ? tr("The 3D view exports PNG only; choose a .png file or switch to the 2D view.")
                                : tr("Could not write %1").arg(f));
   });
+  addPictureMenu(this, file);  // at a chosen size, and clips (widgets/picture_dialog.h)
   for (int i = 0; i < 2; ++i) {
     file->addAction(tr("Export plot %1 (PNG/SVG/CSV)...").arg(i + 1), this, [this, i] {
       const QString f = QFileDialog::getSaveFileName(this, tr("Export plot"), "plot.png",

@@ -218,7 +218,10 @@ Vec3 SceneView::targetPoint() const {
   if (k < 0) return Vec3::Zero();
   const Simulation* sim = runner_->sim();
   Vec3 p, v;
-  evaluatePath(s.tasks[k].path, sim ? sim->tau() : 0.0, p, v);  // the path at its own time
+  // The path at its own time: the recorded sample's while scrubbing (a clip of the run
+  // showed the target standing at the live time while the arms moved).
+  const Sample* scrub = shownScrub();
+  evaluatePath(s.tasks[k].path, scrub ? scrub->tau : sim ? sim->tau() : 0.0, p, v);
   return p;
 }
 

@@ -59,6 +59,8 @@ class SceneView : public GlHost {
   /// Ghost configurations (self-motions computed by core/control/null_space) and the
   /// slider's configuration, drawn over the arms; empty to clear.
   void setGhosts(std::vector<VecN> ghosts, std::optional<VecN> preview);
+  const std::vector<VecN>& ghosts() const { return ghosts_; }
+  const std::optional<VecN>& ghostPreview() const { return preview_; }
 
   /// Paints the whole scene with any painter of the widget's size (screen, SVG, image).
   void paintScene(QPainter& p);

@@ -39,3 +39,6 @@ target_compile_definitions(widgets_test_sweep PRIVATE DAL_APP_PATH="$<TARGET_FIL
 add_dependencies(widgets_test_sweep dualarm-lab)
 # The Parameters dock: every field of every task type edited by typing, and undone.
 dal_add_widget_test(test_parameters)
+# File > Export picture or clip (issue 24, point 6); it decodes the clips with giflib.
+dal_add_widget_test(test_picture_export)
+target_link_libraries(widgets_test_picture_export PRIVATE GIF::GIF)
