@@ -43,3 +43,6 @@ dal_add_widget_test(test_parameters)
 dal_add_widget_test(test_fresh_views)
 # Issue 24.5: every action that replaces the document asks about unsaved edits first.
 dal_add_widget_test(test_nothing_lost)
+# File > Export picture or clip (issue 24, point 6); it decodes the clips with giflib.
+dal_add_widget_test(test_picture_export)
+target_link_libraries(widgets_test_picture_export PRIVATE GIF::GIF)
