@@ -50,6 +50,7 @@ const char* const kUsage =
     "              [--skip-unreadable-visuals]\n"
     "  dualarm-lab --headless [SCENE] --replay FILE --robot NAME [--max-drift M]\n"
     "              [--skip-unreadable-visuals]\n"
+    "  dualarm-lab --headless SCENE --exercise N|LABEL [--out DIR] [--set PATH=VALUE]...\n"
     "  dualarm-lab --help\n"
     "\n"
     "Run a scene without a window. --out DIR receives trajectory.csv and summary.json;\n"
@@ -93,6 +94,12 @@ const char* const kUsage =
     "be read (file or package missing, not a mesh) is left out and listed instead of\n"
     "refusing the file; its link is drawn as a plain cylinder. A scene run says the same\n"
     "with \"skip_unreadable_visuals\": true on its URDF arm.\n"
+    "\n"
+    "--exercise runs the scene (a student's saved file) and grades one exercise of its\n"
+    "lesson (the ```exercise blocks of resources/lessons/<lesson>.md), by number (from 1) or\n"
+    "label: prints each clause of the goal with the value the run measured, the score where\n"
+    "the exercise has one, and the verdict. Exit 0 reached, 1 not reached, 2 a bad file, an\n"
+    "unknown exercise (the lesson's are listed) or a bad goal in the lesson.\n"
     "\n"
     "Exit status: 0 every expectation (or check) passed, 1 one failed, 2 bad input or a\n"
     "failed run (the reason is printed on stderr).\n";
@@ -204,6 +211,7 @@ Options parseArgs(const std::vector<std::string>& a) {
       if (!isNumber(v, d) || d <= 0) throw Error("--max-drift " + v + ": must be metres above 0");
       o.max_drift = d;
     } else if (s == "--skip-unreadable-visuals") o.skip_unreadable_visuals = true;
+    else if (s == "--exercise") takeValue(a, i, o.exercise);
     else if (s.rfind("-", 0) == 0)
       throw Error("unknown option " + s + " (see --help)");
     else if (o.scene.empty()) o.scene = s;
@@ -212,6 +220,10 @@ Options parseArgs(const std::vector<std::string>& a) {
   if (o.skip_unreadable_visuals && o.replay.empty() && o.export_format.empty())
     throw Error("--skip-unreadable-visuals goes with --replay or --export; a scene run says it with "
                 "\"skip_unreadable_visuals\": true on its URDF arm");
+  if (!o.exercise.empty() && (!o.compares.empty() || !o.comparison.empty() || !o.sweeps.empty() ||
+                             !o.export_format.empty() || !o.replay.empty()))
+    throw Error("--exercise grades one run of the scene: it goes without --compare, --comparison, --sweep, "
+                "--export and --replay");
   return o;
 }
 
@@ -444,6 +456,7 @@ int runHeadless(const std::vector<std::string>& args) {
     }
     if (!o.replay.empty()) return cli::runReplay(o);
     if (o.scene.empty()) throw Error("no scene file given (see --help)");
+    if (!o.exercise.empty()) return cli::runExercise(o);
     if (!o.export_format.empty()) return cli::runExport(o);
     if (!o.compares.empty() || !o.comparison.empty()) return cli::runCompare(o);
     if (!o.sweeps.empty()) return runSweep(o);

@@ -29,6 +29,7 @@ struct Options {
   std::string replay;
   std::optional<double> max_drift;      ///< m
   bool skip_unreadable_visuals = false;  ///< URDFs: go on without visuals whose meshes cannot be read
+  std::string exercise;                  ///< --exercise: one of the lesson's exercises, by number or label
 };
 
 /// --set, then --duration (as sim.duration): the overrides every run of this command starts from.
@@ -73,6 +74,8 @@ int runExport(const Options& o);
 /// --compare / --comparison (app/compare.cpp).
 int runCompare(const Options& o);
 int runReplay(const Options& o);
+/// --exercise (app/headless_exercise.cpp): runs the scene and grades one of its lesson's exercises.
+int runExercise(const Options& o);
 
 extern const char* const kUsage;
 

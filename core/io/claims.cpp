@@ -30,13 +30,21 @@ double halfLastDigit(const std::string& s) {
   return 0.5 * std::pow(10.0, exp10 - decimals);
 }
 
-Claim parseClaim(const std::string& body, const std::string& where) {
+}  // namespace
+
+std::pair<size_t, size_t> claimOperator(const std::string& body) {
+  const size_t eq = body.find_first_of("=<>");
+  if (eq == std::string::npos) return {eq, 0};
+  return {eq, body[eq] != '=' && eq + 1 < body.size() && body[eq + 1] == '=' ? 2 : 1};
+}
+
+Claim parseClaim(const std::string& body, const std::string& context) {
   Claim c;
   c.text = "{{" + body + "}}";
-  auto fail = [&](const std::string& why) -> Claim { throw Error(where + ": claim " + c.text + ": " + why); };
-  const size_t eq = body.find_first_of("=<>");
+  auto fail = [&](const std::string& why) -> Claim { throw Error(context + ": " + why); };
+  const auto [eq, len] = claimOperator(body);
   if (eq == std::string::npos) return fail("expected {{metric = value}} (or <, <=, >, >=)");
-  c.op = body.substr(eq, body[eq] != '=' && eq + 1 < body.size() && body[eq + 1] == '=' ? 2 : 1);
+  c.op = body.substr(eq, len);
   std::string lhs = trim(body.substr(0, eq)), rhs = trim(body.substr(eq + c.op.size()));
   if (const size_t colon = lhs.find(':'); colon != std::string::npos) {
     c.scene = trim(lhs.substr(0, colon));
@@ -72,6 +80,8 @@ Claim parseClaim(const std::string& body, const std::string& where) {
   return c;
 }
 
+namespace {
+
 template <class F>
 void eachClaim(const std::string& text, F&& f) {
   size_t pos = 0;
@@ -97,7 +107,7 @@ bool Claim::holds(double measured) const {
 
 std::vector<Claim> findClaims(const std::string& text, const std::string& where) {
   std::vector<Claim> out;
-  eachClaim(text, [&](size_t, size_t, const std::string& body) { out.push_back(parseClaim(body, where)); });
+  eachClaim(text, [&](size_t, size_t, const std::string& body) { out.push_back(parseClaim(body, where + ": claim {{" + body + "}}")); });
   if (const size_t open = text.rfind("{{"); open != std::string::npos && text.find("}}", open) == std::string::npos)
     throw Error(where + ": claim opened with {{ and never closed");
   return out;
@@ -108,8 +118,7 @@ std::string showClaims(const std::string& text) {
   size_t last = 0;
   eachClaim(text, [&](size_t a, size_t b, const std::string& body) {
     out += text.substr(last, a - last);
-    const size_t eq = body.find_first_of("=<>");
-    const size_t len = eq != std::string::npos && body[eq] != '=' && eq + 1 < body.size() && body[eq + 1] == '=' ? 2 : 1;
+    const auto [eq, len] = claimOperator(body);
     std::string rhs = eq == std::string::npos ? body : trim(body.substr(eq + len));
     if (const size_t t = rhs.find('~'); t != std::string::npos) rhs = trim(rhs.substr(0, t));
     out += rhs;

@@ -13,6 +13,7 @@
 // to the digits it is written with (half a unit of its last digit: 5171 is 5170.5-5171.5,
 // 1.24e-6 is 1.235e-6-1.245e-6). Metric names are those of Simulation::metrics().
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,14 @@ struct Claim {
   std::string text;      ///< the whole {{...}} as written (for messages)
   bool holds(double measured) const;
 };
+
+/// One claim's body ("metric op number [~ tol]", the text between {{ and }}) read as findClaims
+/// reads it; a malformed one throws dal::Error "<context>: <why>". Exercise goals (core/sim/
+/// exercise.h) read their comparisons with it.
+Claim parseClaim(const std::string& body, const std::string& context);
+/// Where the comparison operator of `body` starts (its first '=', '<' or '>') and its length
+/// (1 or 2, for <= and >=); npos when it has none.
+std::pair<size_t, size_t> claimOperator(const std::string& body);
 
 /// Every claim of `text`, in order. Throws dal::Error naming `where` and the claim for a
 /// malformed one (no '=', no number, a bad tolerance).

@@ -1,0 +1,586 @@
+#include "core/sim/exercise.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <sstream>
+
+#include "core/io/atomic_file.h"
+#include "core/io/data_dirs.h"
+#include "core/model/message_text.h"
+#include "core/model/types.h"
+#include "core/sim/quantity.h"
+
+namespace dal {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string trim(const std::string& s) {
+  size_t a = 0, b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return s.substr(a, b - a);
+}
+
+std::string fmt(double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+bool isFence(const std::string& line) { return trim(line).rfind("```", 0) == 0; }
+bool opensExercise(const std::string& line) { return trim(line) == "```exercise"; }
+
+/// The blocks of `text`: [first body line, closing fence line) per block, and for each the
+/// line of its opening fence. Throws for an unclosed block.
+struct Block {
+  size_t open, begin, end;
+};
+std::vector<Block> blocks(const std::vector<std::string>& ls, const std::string& where) {
+  std::vector<Block> out;
+  for (size_t i = 0; i < ls.size(); ++i) {
+    if (!opensExercise(ls[i])) continue;
+    size_t j = i + 1;
+    while (j < ls.size() && !isFence(ls[j])) ++j;
+    if (j == ls.size())
+      throw Error(where + ": exercise " + std::to_string(out.size() + 1) + ": block opened with ```exercise (line " +
+                  std::to_string(i + 1) + ") and never closed");
+    out.push_back({i, i + 1, j});
+    i = j;
+  }
+  return out;
+}
+
+/// A time of a window: seconds or T.
+bool readTime(const std::string& s, double& v, bool& isT) {
+  const std::string t = trim(s);
+  isT = t == "T";
+  if (isT) {
+    v = 0;
+    return true;
+  }
+  return text::finiteNumber(t, v);
+}
+
+/// Whether `s` reads as a series name (not a number).
+bool looksLikeName(const std::string& s) { return !s.empty() && std::isalpha(static_cast<unsigned char>(s[0])); }
+
+GoalClause parseClause(const std::string& written, const std::string& ctx) {
+  GoalClause c;
+  c.text = written;
+  const std::string where = ctx + ": \"" + written + "\"";
+  auto fail = [&](const std::string& why) -> GoalClause { throw Error(where + ": " + why); };
+  std::string body = written;
+  auto starts = [&](const char* w) {
+    const size_t n = std::char_traits<char>::length(w);
+    return body.size() > n && body.compare(0, n, w) == 0 && std::isspace(static_cast<unsigned char>(body[n]));
+  };
+  if (starts("all") || starts("any") || starts("at")) {
+    const size_t colon = body.find(':');
+    if (colon == std::string::npos) return fail("expected ':' after the window (all t in [0, T]: ...)");
+    const std::string head = trim(body.substr(0, colon));
+    body = trim(body.substr(colon + 1));
+    const bool at = head.rfind("at", 0) == 0 && head.rfind("all", 0) != 0 && head.rfind("any", 0) != 0;
+    c.kind = at ? GoalClause::Kind::At : head[1] == 'l' ? GoalClause::Kind::All : GoalClause::Kind::Any;
+    std::string w = trim(head.substr(at ? 2 : 3));
+    if (w.empty() || w[0] != 't') return fail("expected a window over t (t, t in [A, B], t < B, at t = X)");
+    w = trim(w.substr(1));
+    if (at) {
+      if (w.empty() || w[0] != '=' || !readTime(w.substr(1), c.from, c.from_T))
+        return fail("expected \"at t = X\" with X in seconds or T");
+      c.to = c.from, c.to_T = c.from_T;
+      c.bounded_from = c.bounded_to = true;
+    } else if (w.rfind("in", 0) == 0) {
+      w = trim(w.substr(2));
+      const size_t comma = w.find(',');
+      if (w.size() < 5 || w.front() != '[' || w.back() != ']' || comma == std::string::npos ||
+          !readTime(w.substr(1, comma - 1), c.from, c.from_T) ||
+          !readTime(w.substr(comma + 1, w.size() - comma - 2), c.to, c.to_T))
+        return fail("expected \"t in [A, B]\" with A, B in seconds or T");
+      c.bounded_from = c.bounded_to = true;
+      if (!c.from_T && !c.to_T && c.to < c.from) return fail("the window ends before it begins");
+    } else if (!w.empty()) {
+      const auto [op, len] = claimOperator(w);
+      if (op != 0 || w[0] == '=') return fail("expected t, t in [A, B], t < B, t <= B, t > A or t >= A");
+      const bool upper = w[0] == '<';
+      double v;
+      bool isT;
+      if (!readTime(w.substr(len), v, isT)) return fail("\"" + trim(w.substr(len)) + "\" is not a time (seconds or T)");
+      (upper ? c.to : c.from) = v;
+      (upper ? c.to_T : c.from_T) = isT;
+      (upper ? c.bounded_to : c.bounded_from) = true;
+      (upper ? c.open_to : c.open_from) = len == 1;
+    }
+  }
+  const auto [op, len] = claimOperator(body);
+  if (op == std::string::npos) return fail("expected a comparison (<, <=, >, >= or =)");
+  const std::string lhs = trim(body.substr(0, op)), rhs = trim(body.substr(op + len));
+  if (c.kind != GoalClause::Kind::Metric && looksLikeName(rhs) && rhs.find('~') == std::string::npos) {
+    if (body[op] == '=') return fail("two series are compared with <, <=, > or >=, not =");
+    c.cmp.metric = lhs;
+    c.cmp.op = body.substr(op, len);
+    c.cmp.text = body;
+    c.rhs_series = rhs;
+  } else {
+    c.cmp = parseClaim(body, where);
+  }
+  if (!c.cmp.scene.empty() || c.cmp.comparison != 0)
+    return fail("a goal is about the student's own run: no other scene or comparison");
+  if (c.cmp.metric.empty()) return fail("nothing to compare");
+  return c;
+}
+
+std::vector<GoalClause> parseGoal(const std::string& goal, const std::string& ctx) {
+  std::vector<GoalClause> out;
+  // Clauses are joined by the word "and".
+  std::string rest = goal;
+  for (;;) {
+    size_t k = std::string::npos;
+    for (size_t p = rest.find("and"); p != std::string::npos; p = rest.find("and", p + 3))
+      if (p > 0 && std::isspace(static_cast<unsigned char>(rest[p - 1])) && p + 3 < rest.size() &&
+          std::isspace(static_cast<unsigned char>(rest[p + 3]))) {
+        k = p;
+        break;
+      }
+    const std::string part = trim(rest.substr(0, k));
+    if (part.empty()) throw Error(ctx + ": an empty clause (\"and\" with nothing on one side)");
+    out.push_back(parseClause(part, ctx));
+    if (k == std::string::npos) break;
+    rest = rest.substr(k + 3);
+  }
+  return out;
+}
+
+ExerciseScore parseScore(const std::string& text, const std::string& ctx) {
+  ExerciseScore s;
+  s.text = text;
+  std::istringstream in(text);
+  std::string from, to, a, b, extra;
+  in >> s.measure >> from >> a >> to >> b;
+  if (in >> extra) s.log = extra == "log";
+  if (s.measure.empty() || from != "from" || to != "to" || (!extra.empty() && !s.log) || (in >> extra))
+    throw Error(ctx + ": expected \"MEASURE from A to B\" or \"... log\"");
+  if (!text::finiteNumber(a, s.from) || !text::finiteNumber(b, s.to))
+    throw Error(ctx + ": A and B must be numbers");
+  if (s.from == s.to) throw Error(ctx + ": A and B must differ");
+  if (s.log && (s.from <= 0 || s.to <= 0)) throw Error(ctx + ": a log score needs A and B above 0");
+  return s;
+}
+
+/// A series of the catalogue by its goal name, or why not.
+struct NamedSeries {
+  std::function<double(const Sample&)> value;
+  std::string name;
+};
+std::string seriesKey(const std::string& legend) {
+  std::string k = legend.substr(0, legend.find(" ["));
+  std::replace(k.begin(), k.end(), ' ', '_');
+  return k;
+}
+std::optional<NamedSeries> findSeries(const std::string& ref, const Scene& s, std::string* why) {
+  const size_t dot = ref.find('.');
+  const std::string qn = ref.substr(0, dot), sn = dot == std::string::npos ? "" : ref.substr(dot + 1);
+  const Quantity* q = findQuantity(qn);
+  if (!q || !q->plotted()) {
+    std::string known;
+    for (const Quantity& x : quantities())
+      if (x.plotted()) known += (known.empty() ? "" : ", ") + x.name;
+    *why = "no per-sample quantity \"" + qn + "\" (known: " + known + ")";
+    return std::nullopt;
+  }
+  if (!q->applies(s)) {
+    *why = q->name + " does not apply to scene " + s.name;
+    return std::nullopt;
+  }
+  const std::vector<QuantitySeries> all = q->series(s);
+  std::string keys;
+  std::vector<const QuantitySeries*> plain;
+  for (const QuantitySeries& x : all) {
+    keys += (keys.empty() ? "" : ", ") + seriesKey(x.name);
+    if (!x.reference) plain.push_back(&x);
+    if (!sn.empty() && seriesKey(x.name) == sn) return NamedSeries{x.value, q->name + "." + sn};
+  }
+  if (sn.empty() && plain.size() == 1) return NamedSeries{plain[0]->value, q->name};
+  *why = sn.empty() ? q->name + " has several series: name one as " + q->name + ".SERIES (" + keys + ")"
+                    : q->name + " has no series \"" + sn + "\" in scene " + s.name + " (" + keys + ")";
+  return std::nullopt;
+}
+
+/// Why `metric` is not a metric a run of `s` can have, or "".
+std::string metricProblem(const std::string& metric, const Scene& s) {
+  const MetricInfo info = metricInfo(metric);
+  if (!info.form) return "unknown metric \"" + metric + "\" (the per-run forms of the quantity catalogue)";
+  if (!info.joint.empty()) {
+    for (int i = 0; i < s.dof(); ++i)
+      if (jointLabel(s, i) == info.joint) return "";
+    return "scene " + s.name + " has no joint " + info.joint;
+  }
+  return "";
+}
+
+std::string exerciseContext(const std::string& where, int index, const std::string& label) {
+  return where + ": exercise " + std::to_string(index + 1) + (label.empty() ? "" : " (" + label + ")");
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- parsing
+
+std::vector<Exercise> findExercises(const std::string& text, const std::string& where) {
+  const std::vector<std::string> ls = lines(text);
+  std::vector<Exercise> out;
+  for (const Block& b : blocks(ls, where)) {
+    Exercise e;
+    const int index = static_cast<int>(out.size());
+    std::vector<std::pair<std::string, std::string>> fields;
+    for (size_t i = b.begin; i < b.end; ++i) {
+      const std::string& l = ls[i];
+      if (trim(l).empty()) continue;
+      // An indented line continues the field above it.
+      if (std::isspace(static_cast<unsigned char>(l[0])) && !fields.empty()) {
+        fields.back().second += " " + trim(l);
+        continue;
+      }
+      const size_t colon = l.find(':');
+      if (colon == std::string::npos)
+        throw Error(exerciseContext(where, index, "") + ": line " + std::to_string(i + 1) + ": expected \"field: value\"");
+      fields.push_back({trim(l.substr(0, colon)), trim(l.substr(colon + 1))});
+    }
+    for (const auto& [k, v] : fields)
+      if (k == "label") e.label = v;
+    const std::string ctx = exerciseContext(where, index, e.label);
+    static const char* kFields[] = {"label", "task", "goal", "score", "hint", "preset", "solution"};
+    std::vector<std::string> seen;
+    for (const auto& [k, v] : fields) {
+      if (std::find(std::begin(kFields), std::end(kFields), k) == std::end(kFields))
+        throw Error(ctx + ": unknown field \"" + k + "\" (label, task, goal, score, hint, preset, solution)");
+      if (std::find(seen.begin(), seen.end(), k) != seen.end()) throw Error(ctx + ": " + k + ": written twice");
+      seen.push_back(k);
+      if (v.empty()) throw Error(ctx + ": " + k + ": empty");
+      if (k == "task") e.task = v;
+      else if (k == "hint") e.hint = v;
+      else if (k == "preset") e.preset = v;
+      else if (k == "goal") {
+        e.goal_text = v;
+        e.goal = parseGoal(v, ctx + ": goal");
+      } else if (k == "score") {
+        e.score = parseScore(v, ctx + ": score");
+      } else if (k == "solution") {
+        std::string rest = v;
+        // PATH=VALUE; PATH=VALUE (values may hold commas: [0.2, 0.7]).
+        for (size_t p; !rest.empty(); rest = p == std::string::npos ? "" : rest.substr(p + 1)) {
+          p = rest.find(';');
+          const std::string a = trim(rest.substr(0, p));
+          const size_t eq = a.find('=');
+          if (eq == std::string::npos || eq == 0) throw Error(ctx + ": solution: \"" + a + "\": expected PATH=VALUE");
+          e.solution.push_back({trim(a.substr(0, eq)), trim(a.substr(eq + 1))});
+        }
+      }
+    }
+    for (const char* k : {"label", "task", "goal", "hint"})
+      if (std::find(seen.begin(), seen.end(), k) == seen.end()) throw Error(ctx + ": " + k + ": missing");
+    for (const Exercise& x : out)
+      if (x.label == e.label) throw Error(ctx + ": label: another exercise of the lesson has it");
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+std::string showExercises(const std::string& text) {
+  const std::vector<std::string> ls = lines(text);
+  std::vector<Block> bs;
+  try {
+    bs = blocks(ls, "");
+  } catch (const Error&) {
+    return text;  // the load reports it; a reader still sees the text
+  }
+  std::string out;
+  size_t next = 0;
+  int n = 0;
+  for (const Block& b : bs) {
+    for (; next < b.open; ++next) out += ls[next] + "\n";
+    std::string label, task, goal;
+    std::string* last = nullptr;
+    for (size_t i = b.begin; i < b.end; ++i) {
+      const std::string& l = ls[i];
+      if (trim(l).empty()) continue;
+      if (std::isspace(static_cast<unsigned char>(l[0])) && last) {
+        *last += " " + trim(l);
+        continue;
+      }
+      const size_t colon = l.find(':');
+      const std::string k = trim(l.substr(0, colon));
+      last = k == "label" ? &label : k == "task" ? &task : k == "goal" ? &goal : nullptr;
+      if (last && colon != std::string::npos) *last = trim(l.substr(colon + 1));
+    }
+    out += "**Exercise " + std::to_string(++n) + ": " + label + ".** " + task + " *Goal:* `" + goal + "`\n";
+    next = b.end + 1;
+  }
+  for (; next < ls.size(); ++next) out += ls[next] + "\n";
+  return out;
+}
+
+void checkExercise(const Exercise& e, int index, const Scene& scene, const std::string& where) {
+  const std::string ctx = exerciseContext(where, index, e.label);
+  std::string why;
+  for (const GoalClause& c : e.goal) {
+    const std::string at = ctx + ": goal: \"" + c.text + "\": ";
+    if (c.kind == GoalClause::Kind::Metric) {
+      if (const std::string p = metricProblem(c.cmp.metric, scene); !p.empty()) throw Error(at + p);
+      continue;
+    }
+    if (!findSeries(c.cmp.metric, scene, &why)) throw Error(at + why);
+    if (!c.rhs_series.empty() && !findSeries(c.rhs_series, scene, &why)) throw Error(at + why);
+  }
+  if (e.score && e.score->measure != "t")
+    if (const std::string p = metricProblem(e.score->measure, scene); !p.empty())
+      throw Error(ctx + ": score: " + p + " (or t, the time the goal was reached)");
+}
+
+std::string lessonPath(const Scene& scene) {
+  namespace fs = std::filesystem;
+  const std::string dir = lessonsDir();
+  for (const std::string& id : {scene.name, scene.lesson}) {
+    if (id.empty()) continue;
+    for (const char* ext : {".md", ".html"}) {
+      const std::string f = dir + "/" + id + ext;
+      std::error_code ec;
+      if (fs::is_regular_file(f, ec)) return f;
+    }
+  }
+  return "";
+}
+
+std::vector<Exercise> loadExercises(const Scene& scene) {
+  const std::string path = lessonPath(scene);
+  if (path.empty()) return {};
+  std::vector<Exercise> list = findExercises(readFile(path), path);
+  for (size_t i = 0; i < list.size(); ++i) checkExercise(list[i], static_cast<int>(i), scene, path);
+  return list;
+}
+
+int findExercise(const std::vector<Exercise>& list, const std::string& key) {
+  double v;
+  if (text::finiteNumber(key, v) && v == std::floor(v)) return v >= 1 && v <= double(list.size()) ? int(v) - 1 : -1;
+  auto lower = [](std::string s) {
+    for (char& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return s;
+  };
+  for (size_t i = 0; i < list.size(); ++i)
+    if (lower(list[i].label) == lower(trim(key))) return static_cast<int>(i);
+  return -1;
+}
+
+// ---------------------------------------------------------------- scores
+
+std::string ExerciseScore::formula() const {
+  const std::string m = measure == "t" ? "the time the goal was reached (s)" : measure;
+  if (log)
+    return "score = log(m / " + fmt(from) + ") / log(" + fmt(to) + " / " + fmt(from) + "), clamped to 0..100 %, m = " + m;
+  return "score = (m - " + fmt(from) + ") / (" + fmt(to) + " - " + fmt(from) + "), clamped to 0..100 %, m = " + m;
+}
+
+std::optional<double> ExerciseScore::of(double m) const {
+  if (!std::isfinite(m)) return std::nullopt;
+  double f;
+  if (log)
+    f = m <= 0 ? (to > from ? 0.0 : 1.0) : std::log(m / from) / std::log(to / from);
+  else
+    f = (m - from) / (to - from);
+  return 100 * std::clamp(f, 0.0, 1.0);
+}
+
+// ---------------------------------------------------------------- evaluation
+
+std::string ClauseResult::line() const {
+  std::string s = state == State::Met ? "met at t = " + fmt(t) + " s" : state == State::Failed ? "not met" : "open";
+  s += ": " + text;
+  s += " (" + measure + (known ? " = " + fmt(measured) : std::string(": not measured")) +
+       (note.empty() ? "" : "; " + note) + ")";
+  return s;
+}
+
+std::string ExerciseResult::headline() const {
+  switch (state) {
+    case ExerciseState::NotStarted: return "not started";
+    case ExerciseState::Reached: return "reached at t = " + fmt(t_reached) + " s";
+    case ExerciseState::NotYet: break;
+  }
+  return decided ? "not reached in this run (t = " + fmt(t) + " s)" : "not yet (t = " + fmt(t) + " s)";
+}
+
+namespace {
+
+/// Worst (All) or best (Any) of the values: the side of the goal's bound it is judged by.
+struct Extreme {
+  bool worst;
+  const Claim& c;
+  double v = kNaN;
+  void take(double x) {
+    if (!std::isfinite(x)) return;
+    if (!std::isfinite(v)) {
+      v = x;
+      return;
+    }
+    const bool upper = c.op[0] == '<';  // the goal is an upper bound: large is bad
+    if (c.op == "=") {
+      const bool farther = std::abs(x - c.value) > std::abs(v - c.value);
+      if (farther == worst) v = x;
+    } else if ((x > v) == (upper == worst)) {
+      v = x;
+    }
+  }
+  std::string name() const {
+    if (c.op == "=") return worst ? "farthest" : "closest";
+    return (c.op[0] == '<') == worst ? "max" : "min";
+  }
+};
+
+ClauseResult evaluateClause(const GoalClause& g, const Scene& s, const std::vector<Sample>& samples,
+                            const Metrics& metrics, bool finished) {
+  ClauseResult r;
+  r.text = g.text;
+  const double t_last = samples.empty() ? 0 : samples.back().t;
+  if (g.kind == GoalClause::Kind::Metric) {
+    const auto it = metrics.find(g.cmp.metric);
+    r.known = it != metrics.end() && std::isfinite(it->second);
+    r.measured = r.known ? it->second : kNaN;
+    r.measure = g.cmp.metric + (finished ? "" : " so far");
+    if (finished) {
+      r.state = r.known && g.cmp.holds(r.measured) ? ClauseResult::State::Met : ClauseResult::State::Failed;
+      r.t = t_last;
+    }
+    return r;
+  }
+  std::string why;
+  const std::optional<NamedSeries> lhs = findSeries(g.cmp.metric, s, &why);
+  const std::optional<NamedSeries> rhs = g.rhs_series.empty() ? std::nullopt : findSeries(g.rhs_series, s, &why);
+  if (!lhs || (!g.rhs_series.empty() && !rhs)) {  // checked at load; a live edit can take it away
+    r.measure = why;
+    if (finished) r.state = ClauseResult::State::Failed;
+    return r;
+  }
+  const double eps = 0.25 * s.dt;
+  const double from = g.from_T ? s.duration : g.from, to = g.to_T ? s.duration : g.to;
+  auto inWindow = [&](double t) {
+    if (g.bounded_from && (g.open_from ? t <= from + eps : t < from - eps)) return false;
+    if (g.bounded_to && (g.open_to ? t >= to - eps : t > to + eps)) return false;
+    return true;
+  };
+  // Judged value of a sample: the series, or its margin over the other series.
+  auto value = [&](const Sample& x) { return rhs ? lhs->value(x) - rhs->value(x) : lhs->value(x); };
+  auto holds = [&](double v) {
+    if (!rhs) return g.cmp.holds(v);
+    if (!std::isfinite(v)) return false;
+    return g.cmp.op == "<" ? v < 0 : g.cmp.op == "<=" ? v <= 0 : g.cmp.op == ">" ? v > 0 : v >= 0;
+  };
+  const std::string what = rhs ? "(" + lhs->name + " - " + rhs->name + ")" : lhs->name;
+  // The window is over once the run is past its end (or the run is over).
+  const bool closed = finished || (g.bounded_to && t_last >= to - eps);
+  if (g.kind == GoalClause::Kind::At) {
+    r.measure = what + " at t = " + fmt(from) + " s";
+    for (const Sample& x : samples)
+      if (x.t >= from - eps) {
+        r.measured = value(x);
+        r.known = std::isfinite(r.measured);
+        r.t = x.t;
+        r.state = holds(r.measured) ? ClauseResult::State::Met : ClauseResult::State::Failed;
+        return r;
+      }
+    if (finished) r.state = ClauseResult::State::Failed;
+    return r;
+  }
+  const bool all = g.kind == GoalClause::Kind::All;
+  Extreme ex{all, g.cmp};
+  double t0 = kNaN, t1 = kNaN, first_bad = kNaN, first_good = kNaN;
+  for (const Sample& x : samples) {
+    if (!inWindow(x.t)) continue;
+    const double v = value(x);
+    if (!std::isfinite(t0)) t0 = x.t;
+    t1 = x.t;
+    const bool ok = holds(v);
+    if (all && !ok && !std::isfinite(first_bad)) first_bad = x.t;
+    if (!all && ok) {
+      first_good = x.t;
+      r.measured = v, r.known = true;
+      break;
+    }
+    ex.take(v);
+  }
+  if (!all && std::isfinite(first_good)) {
+    r.measure = what + " at t = " + fmt(first_good) + " s";
+    r.state = ClauseResult::State::Met;
+    r.t = first_good;
+    return r;
+  }
+  r.measure = std::isfinite(t0) ? ex.name() + " of " + what + " over t in [" + fmt(t0) + ", " + fmt(t1) + "] s"
+                                : what + " (no sample in the window yet)";
+  r.measured = ex.v;
+  r.known = std::isfinite(ex.v);
+  if (all && std::isfinite(first_bad)) {
+    r.state = ClauseResult::State::Failed;
+    r.t = first_bad;
+    r.note = "first broken at t = " + fmt(first_bad) + " s";
+  } else if (closed) {
+    // All: met over the whole window (a window with no sample is not met); Any: never met.
+    r.state = all && std::isfinite(t0) ? ClauseResult::State::Met : ClauseResult::State::Failed;
+    r.t = std::isfinite(t1) ? t1 : t_last;
+  }
+  return r;
+}
+
+}  // namespace
+
+ExerciseResult evaluateExercise(const Exercise& e, const Scene& scene, const std::vector<Sample>& samples,
+                                const Metrics& metrics, bool finished) {
+  ExerciseResult r;
+  r.t = samples.empty() ? 0 : samples.back().t;
+  bool failed = false, open = false;
+  for (const GoalClause& g : e.goal) {
+    r.clauses.push_back(evaluateClause(g, scene, samples, metrics, finished && !samples.empty()));
+    const ClauseResult& c = r.clauses.back();
+    failed |= c.state == ClauseResult::State::Failed;
+    open |= c.state == ClauseResult::State::Pending;
+    if (c.state == ClauseResult::State::Met) r.t_reached = std::max(r.t_reached, c.t);
+  }
+  if (samples.empty()) {
+    r.state = ExerciseState::NotStarted;
+  } else if (!failed && !open) {
+    r.state = ExerciseState::Reached;
+    r.decided = true;
+  } else {
+    r.state = ExerciseState::NotYet;
+    r.decided = failed;
+  }
+  if (e.score && !samples.empty()) {
+    const ExerciseScore& sc = *e.score;
+    std::optional<double> m;
+    bool live = !finished;
+    if (sc.measure == "t") {
+      if (r.state == ExerciseState::Reached) m = r.t_reached, live = false;
+      else if (r.decided) r.score = 0;
+    } else if (const auto it = metrics.find(sc.measure); it != metrics.end()) {
+      m = it->second;
+    }
+    if (m) r.score = sc.of(*m);
+    if (r.score)
+      r.score_line = "score " + fmt(std::round(*r.score)) + " %" + (live ? " so far" : "") + " (" + sc.formula() +
+                     (m ? " = " + fmt(*m) : std::string(": not reached")) + ")";
+  }
+  return r;
+}
+
+}  // namespace dal
