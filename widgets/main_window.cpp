@@ -1,4 +1,5 @@
 #include "widgets/main_window.h"
+#include "widgets/exercise_panel.h"
 #include "widgets/parameter_panel.h"
 #include "widgets/sweep_dialog.h"
 
@@ -161,6 +162,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   auto* dParams = dock(tr("Parameters"), params_, Qt::LeftDockWidgetArea);
   auto* dNull = dock(tr("Null space"), null_, Qt::RightDockWidgetArea);
   auto* dLesson = dock(tr("Lesson"), lesson_, Qt::RightDockWidgetArea);
+  exercises_ = new ExercisePanel(doc_, runner_);
+  auto* dExercises = dock(tr("Exercises"), exercises_, Qt::RightDockWidgetArea);
   auto* dPlots = dock(tr("Plots"), plots_, Qt::BottomDockWidgetArea);
   auto* dReplay = dock(tr("Replay"), replay_, Qt::RightDockWidgetArea);
   auto* dJoints = dock(tr("Joints"), joints_, Qt::BottomDockWidgetArea);
@@ -172,7 +175,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   tabifyDockWidget(dFault, dParams);
   dCtl->raise();
   tabifyDockWidget(dNull, dLesson);
-  tabifyDockWidget(dLesson, dReplay);
+  tabifyDockWidget(dLesson, dExercises);
+  tabifyDockWidget(dExercises, dReplay);
   dNull->raise();
   resizeDocks({dTasks, dNull}, {300, 330}, Qt::Horizontal);
   resizeDocks({dPlots}, {240}, Qt::Vertical);

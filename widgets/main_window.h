@@ -29,6 +29,7 @@ class QSplitter;
 namespace dal {
 class SweepDialog;
 class ParameterPanel;
+class ExercisePanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -98,6 +99,7 @@ class MainWindow : public QMainWindow {
   ControllerPanel* controllerPanel() { return controller_; }
   FaultPanel* faults() { return faults_; }
   ParameterPanel* parameters() { return params_; }
+  ExercisePanel* exercises() { return exercises_; }
   NullSpacePanel* nullSpace() { return null_; }
   PlotsPanel* plots() { return plots_; }
   JointTablePanel* jointTable() { return joints_; }
@@ -189,6 +191,7 @@ class MainWindow : public QMainWindow {
   QMenu *recent_menu_ = nullptr, *presets_menu_ = nullptr, *compare_menu_ = nullptr, *sweep_menu_ = nullptr;
   SweepDialog* sweep_ = nullptr;
   ParameterPanel* params_ = nullptr;
+  ExercisePanel* exercises_ = nullptr;
   QLabel *frame_label_, *status_label_;
   QAction* play_action_ = nullptr;
   double ui_scale_ = 1;

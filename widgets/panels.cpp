@@ -19,6 +19,7 @@
 #include "core/control/task_table.h"
 #include "core/io/data_dirs.h"
 #include "core/io/scene_io.h"
+#include "core/sim/exercise.h"
 #include "widgets/quantities.h"
 #include "widgets/readout.h"
 #include "widgets/scene_view.h"
@@ -864,19 +865,11 @@ LessonPanel::LessonPanel(Document* doc, QWidget* parent) : QTextBrowser(parent),
 
 QString LessonPanel::lessonsDir() { return QString::fromStdString(dal::lessonsDir()); }
 
-QString LessonPanel::lessonFile(const QString& id) {
-  for (const char* ext : {".md", ".html"}) {
-    const QString f = lessonsDir() + "/" + id + ext;
-    if (QFileInfo::exists(f)) return f;
-  }
-  return {};
-}
 
 void LessonPanel::load() {
   const Scene& s = doc_->scene();
   // A lesson named after the scene itself, else the scene's lesson id (shared by variants).
-  QString file = lessonFile(QString::fromStdString(s.name));
-  if (file.isEmpty() && !s.lesson.empty()) file = lessonFile(QString::fromStdString(s.lesson));
+  const QString file = QString::fromStdString(lessonPath(s));
   // The scene's own comparisons, each a link that runs it beside this one (issue 15).
   QString compare;
   if (!s.comparisons.empty()) {
@@ -912,7 +905,8 @@ void LessonPanel::load() {
   QFile f(file);
   if (!file.isEmpty() && f.open(QIODevice::ReadOnly)) {
     // Checked claims ({{metric = value}}, core/io/claims.h) read as their numbers.
-    const QString text = QString::fromStdString(showClaims(f.readAll().toStdString()));
+    // Exercise blocks (core/sim/exercise.h) read as their label, task and goal.
+    const QString text = QString::fromStdString(showExercises(showClaims(f.readAll().toStdString())));
     if (file.endsWith(".md")) setMarkdown(text + compare);
     else setHtml(text + (compare.isEmpty() ? QString() : QTextDocumentFragment::fromMarkdown(compare).toHtml()));
     return;

@@ -171,8 +171,6 @@ class LessonPanel : public QTextBrowser {
   LessonPanel(Document* doc, QWidget* parent = nullptr);
   /// Directory searched for lesson files.
   static QString lessonsDir();
-  /// File of a lesson id, empty if none.
-  static QString lessonFile(const QString& id);
 
  signals:
   /// A click on one of the scene's suggested comparisons (index into Scene::comparisons).

@@ -198,12 +198,7 @@ void SimRunner::tick() {
     return;
   }
   if (end) {
-    sim_->finish();  // the state reached at T is the run's last sample, as headless
-    logSns(*sim_, sns_log_);
-    if (simB_) {
-      simB_->finish();
-      logSns(*simB_, sns_log_b_);
-    }
+    finishRuns();
     playing_ = false;
     acc_ = 0;
     emit stepped();
@@ -212,6 +207,26 @@ void SimRunner::tick() {
     return;
   }
   emit stepped();
+}
+
+void SimRunner::finishRuns() {
+  sim_->finish();  // the state reached at T is the run's last sample, as headless
+  logSns(*sim_, sns_log_);
+  if (simB_) {
+    simB_->finish();
+    logSns(*simB_, sns_log_b_);
+  }
+}
+
+void SimRunner::runToEnd() {
+  if (!sim_) return;
+  setPlaying(false);
+  rebuild();
+  if (!sim_) return;
+  advance(stepsToEnd());
+  finishRuns();
+  emit stepped();
+  setFinished(true);
 }
 
 void SimRunner::stepOnce() {

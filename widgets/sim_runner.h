@@ -112,6 +112,9 @@ class SimRunner : public QObject {
   /// arm follows a dragged target.
   void settle(double seconds);
   void reset();
+  /// Runs the scene from t = 0 to its duration at once, as headless does (the run is then
+  /// finished): a verdict on the scene as it stands, without waiting in real time.
+  void runToEnd();
   void setSpeed(double s);
   void faster();
   void slower();
@@ -142,6 +145,8 @@ class SimRunner : public QObject {
   /// when the variant is refused.
   bool rebuildB();
   void setFinished(bool on);
+  /// Records the state reached at the duration as the last sample (A and B), as headless.
+  void finishRuns();
   /// Steps left before t reaches the scene's duration (0 when there).
   int stepsToEnd() const;
   /// n steps of the simulation, each step's SNS iterations logged (the only way it steps);

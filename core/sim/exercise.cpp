@@ -150,8 +150,8 @@ std::vector<GoalClause> parseGoal(const std::string& goal, const std::string& ct
   for (;;) {
     size_t k = std::string::npos;
     for (size_t p = rest.find("and"); p != std::string::npos; p = rest.find("and", p + 3))
-      if (p > 0 && std::isspace(static_cast<unsigned char>(rest[p - 1])) && p + 3 < rest.size() &&
-          std::isspace(static_cast<unsigned char>(rest[p + 3]))) {
+      if (p > 0 && std::isspace(static_cast<unsigned char>(rest[p - 1])) &&
+          (p + 3 == rest.size() || std::isspace(static_cast<unsigned char>(rest[p + 3])))) {
         k = p;
         break;
       }

@@ -27,3 +27,5 @@ if(NOT DAL_SANITIZE)
   target_compile_definitions(scenes_test_claims PRIVATE DAL_LESSONS_DIR="${DAL_LESSONS_DIR}")
   set_tests_properties(scenes_test_claims PROPERTIES TIMEOUT 600)
 endif()
+# Headless --exercise (issue 26): every lesson's exercises graded on their preset and solution.
+dal_add_app_test(test_exercises.cpp DAL_SCENES_DIR="${DAL_SCENES_DIR}")

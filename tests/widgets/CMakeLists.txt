@@ -39,3 +39,7 @@ target_compile_definitions(widgets_test_sweep PRIVATE DAL_APP_PATH="$<TARGET_FIL
 add_dependencies(widgets_test_sweep dualarm-lab)
 # The Parameters dock: every field of every task type edited by typing, and undone.
 dal_add_widget_test(test_parameters)
+# The Exercises dock (issue 26): every lesson's exercises solved by input, checked against --exercise.
+dal_add_widget_test(test_exercises)
+target_compile_definitions(widgets_test_exercises PRIVATE DAL_APP_PATH="$<TARGET_FILE:dualarm-lab>")
+add_dependencies(widgets_test_exercises dualarm-lab)

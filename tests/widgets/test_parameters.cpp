@@ -22,6 +22,7 @@
 
 using namespace dal;
 using dal::test::openWindow;
+using dal::test::typeValue;
 
 namespace {
 
@@ -44,20 +45,6 @@ QString nudged(const std::string& key, const nlohmann::json& v) {
     return QString::fromStdString(out.dump());
   }
   return {};
-}
-
-/// Types `text` into the value cell of `row` as a user does: double-click, select all, type, Enter.
-void typeValue(QTableWidget* t, int row, const QString& text) {
-  t->scrollToItem(t->item(row, 1));
-  const QRect r = t->visualItemRect(t->item(row, 1));
-  QTest::mouseClick(t->viewport(), Qt::LeftButton, {}, r.center());
-  QTest::mouseDClick(t->viewport(), Qt::LeftButton, {}, r.center());
-  QLineEdit* e = t->viewport()->findChild<QLineEdit*>();
-  QVERIFY2(e, "no editor opened");
-  e->selectAll();
-  QTest::keyClicks(e, text);
-  QTest::keyClick(e, Qt::Key_Return);
-  QTest::qWait(10);
 }
 
 std::string valueAt(const Scene& s, const std::string& path) {

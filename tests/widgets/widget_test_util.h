@@ -1,8 +1,10 @@
 #pragma once
 // Helpers shared by the widget suites (all run under Xvfb).
+#include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
 #include <QSet>
+#include <QTableWidget>
 #include <QtTest>
 
 #include "widgets/main_window.h"
@@ -58,6 +60,21 @@ inline bool clickMenuAction(MainWindow& w, const QString& title, const QString& 
   for (QAction* top : w.menuBar()->actions())
     if (top->menu() && top->text().remove('&') == title) m = top->menu();
   return clickInMenu(w, m, object);
+}
+
+/// Types `text` into the value cell of `row` of a table (the Parameters dock's) as a user
+/// does: double-click, select all, type, Enter.
+inline void typeValue(QTableWidget* t, int row, const QString& text) {
+  t->scrollToItem(t->item(row, 1));
+  const QRect r = t->visualItemRect(t->item(row, 1));
+  QTest::mouseClick(t->viewport(), Qt::LeftButton, {}, r.center());
+  QTest::mouseDClick(t->viewport(), Qt::LeftButton, {}, r.center());
+  QLineEdit* e = t->viewport()->findChild<QLineEdit*>();
+  QVERIFY2(e, "no editor opened");
+  e->selectAll();
+  QTest::keyClicks(e, text);
+  QTest::keyClick(e, Qt::Key_Return);
+  QTest::qWait(10);
 }
 
 }  // namespace dal::test
