@@ -388,9 +388,8 @@ int findExercise(const std::vector<Exercise>& list, const std::string& key) {
 
 std::string ExerciseScore::formula() const {
   const std::string m = measure == "t" ? "the time the goal was reached (s)" : measure;
-  if (log)
-    return "score = log(m / " + fmt(from) + ") / log(" + fmt(to) + " / " + fmt(from) + "), clamped to 0..100 %, m = " + m;
-  return "score = (m - " + fmt(from) + ") / (" + fmt(to) + " - " + fmt(from) + "), clamped to 0..100 %, m = " + m;
+  const std::string ab = ", A = " + fmt(from) + ", B = " + fmt(to) + ", clamped to 0..100 %, m = " + m;
+  return (log ? "score = log(m / A) / log(B / A)" : "score = (m - A) / (B - A)") + ab;
 }
 
 std::optional<double> ExerciseScore::of(double m) const {

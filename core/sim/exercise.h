@@ -60,7 +60,7 @@ struct ExerciseScore {
   double from = 0, to = 1;
   bool log = false;
   std::string text;
-  /// "score = (m - A) / (B - A), clamped to 0..100 %, m = max_path_error".
+  /// "score = (m - A) / (B - A), A = 0.4, B = 0.001, clamped to 0..100 %, m = max_path_error".
   std::string formula() const;
   /// 0..100, or nullopt when m is not known.
   std::optional<double> of(double m) const;

@@ -201,7 +201,7 @@ class TestExercise : public QObject {
     const Exercise lin = one("max_path_error < 0.01", "max_path_error from 0.05 to 0.01");
     const ExerciseResult r = evaluateExercise(lin, s, full, Metrics{{"max_path_error", 0.02}}, true);
     QVERIFY(r.score && std::abs(*r.score - 75) < 1e-9);  // (0.02 - 0.05) / (0.01 - 0.05)
-    QVERIFY2(r.score_line.find("(m - 0.05) / (0.01 - 0.05)") != std::string::npos, r.score_line.c_str());
+    QVERIFY2(r.score_line.find("score = (m - A) / (B - A), A = 0.05, B = 0.01") != std::string::npos, r.score_line.c_str());
     const Exercise lg = one("max_path_error < 0.01", "max_path_error from 0.1 to 0.001 log");
     QVERIFY(std::abs(*evaluateExercise(lg, s, full, Metrics{{"max_path_error", 0.01}}, true).score - 50) < 1e-9);
     QCOMPARE(*evaluateExercise(lg, s, full, Metrics{{"max_path_error", 1.0}}, true).score, 0.0);

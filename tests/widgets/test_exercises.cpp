@@ -4,6 +4,7 @@
 // scene view, or typing into the Parameters dock) and the dock turns it "reached"; saved, the
 // file graded by headless --exercise gives the same verdict and the same measured lines. A
 // hint opens on request; a reached exercise is remembered per user until Reset progress.
+#include <QDockWidget>
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QTemporaryDir>
