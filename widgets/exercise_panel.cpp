@@ -58,6 +58,7 @@ ExercisePanel::ExercisePanel(Document* doc, SimRunner* runner, QWidget* parent)
   });
   connect(reset_, &QPushButton::clicked, this, [this] {
     QSettings().remove(settingsGroup());
+    was_reached_.assign(list_.size(), false);
     refresh();
   });
   connect(doc_, &Document::changed, this, [this](Document::Changes w) {
@@ -84,6 +85,7 @@ QString ExercisePanel::settingsGroup() const {
 
 void ExercisePanel::reload() {
   list_.clear();
+  was_reached_.clear();
   error_.clear();
   try {
     list_ = loadExercises(doc_->scene());
@@ -168,6 +170,7 @@ QString ExercisePanel::note() const {
 
 void ExercisePanel::refresh() {
   results_.resize(list_.size());
+  was_reached_.resize(list_.size(), false);
   const Simulation* sim = runner_->sim();
   static const std::vector<Sample> kNone;
   const std::vector<Sample>& samples = sim ? sim->samples() : kNone;
@@ -175,7 +178,10 @@ void ExercisePanel::refresh() {
   const Scene& s = sim ? sim->scene() : doc_->scene();
   for (size_t i = 0; i < list_.size(); ++i) {
     results_[i] = evaluateExercise(list_[i], s, samples, metrics, runner_->finished());
-    if (results_[i].state == ExerciseState::Reached && edited_at_ < 0) remember(static_cast<int>(i));
+    // Written once per reached run (the verdict stays reached while the finished run is shown).
+    const bool reached = results_[i].state == ExerciseState::Reached;
+    if (reached && edited_at_ < 0 && !(i < was_reached_.size() && was_reached_[i])) remember(static_cast<int>(i));
+    if (i < was_reached_.size()) was_reached_[i] = reached;
     const Row& r = rows_[i];
     const QString color = results_[i].state == ExerciseState::Reached ? "#1a7f37"
                           : results_[i].state == ExerciseState::NotYet ? "#b35900" : "#555555";

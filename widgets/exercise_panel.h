@@ -63,6 +63,7 @@ class ExercisePanel : public QWidget {
   SimRunner* runner_;
   std::vector<Exercise> list_;
   std::vector<ExerciseResult> results_;
+  std::vector<bool> was_reached_;  ///< reached at the last refresh (remembered then)
   std::vector<Row> rows_;
   QString error_;
   double edited_at_ = -1;  ///< t of the last live edit of this run (-1: none)
