@@ -20,6 +20,7 @@
 #include "core/control/task_table.h"
 #include "core/io/data_dirs.h"
 #include "core/io/scene_io.h"
+#include "core/sim/exercise.h"
 #include "widgets/quantities.h"
 #include "widgets/readout.h"
 #include "widgets/scene_view.h"
@@ -866,19 +867,11 @@ LessonPanel::LessonPanel(Document* doc, QWidget* parent) : QTextBrowser(parent),
 
 QString LessonPanel::lessonsDir() { return QString::fromStdString(dal::lessonsDir()); }
 
-QString LessonPanel::lessonFile(const QString& id) {
-  for (const char* ext : {".md", ".html"}) {
-    const QString f = lessonsDir() + "/" + id + ext;
-    if (QFileInfo::exists(f)) return f;
-  }
-  return {};
-}
 
 void LessonPanel::load() {
   const Scene& s = doc_->scene();
   // A lesson named after the scene itself, else the scene's lesson id (shared by variants).
-  QString file = lessonFile(QString::fromStdString(s.name));
-  if (file.isEmpty() && !s.lesson.empty()) file = lessonFile(QString::fromStdString(s.lesson));
+  const QString file = QString::fromStdString(lessonPath(s));
   // The scene's own comparisons, each a link that runs it beside this one (issue 15).
   QString compare;
   if (!s.comparisons.empty()) {
@@ -914,7 +907,8 @@ void LessonPanel::load() {
   QFile f(file);
   if (!file.isEmpty() && f.open(QIODevice::ReadOnly)) {
     // Checked claims ({{metric = value}}, core/io/claims.h) read as their numbers.
-    QString text = QString::fromStdString(showClaims(f.readAll().toStdString()));
+    // Exercise blocks (core/sim/exercise.h) read as their label, task and goal.
+    QString text = QString::fromStdString(showExercises(showClaims(f.readAll().toStdString())));
     // A preset the lesson names in italics (*obstacle_wheelchair_no_obstacle*) is a link that
     // opens it (after the unsaved-edits question).
     static const QRegularExpression named("\\*([a-z0-9_]+)\\*");

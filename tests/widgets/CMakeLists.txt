@@ -46,3 +46,7 @@ dal_add_widget_test(test_nothing_lost)
 # File > Export picture or clip (issue 24, point 6); it decodes the clips with giflib.
 dal_add_widget_test(test_picture_export)
 target_link_libraries(widgets_test_picture_export PRIVATE GIF::GIF)
+# The Exercises dock (issue 26): every lesson's exercises solved by input, checked against --exercise.
+dal_add_widget_test(test_exercises)
+target_compile_definitions(widgets_test_exercises PRIVATE DAL_APP_PATH="$<TARGET_FILE:dualarm-lab>")
+add_dependencies(widgets_test_exercises dualarm-lab)

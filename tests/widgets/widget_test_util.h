@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the widget suites (all run under Xvfb).
 #include <QApplication>
+#include <QLineEdit>
 #include <QMenu>
 #include <QMessageBox>
 #include <QPointer>
@@ -9,6 +10,7 @@
 #include <memory>
 #include <QMenuBar>
 #include <QSet>
+#include <QTableWidget>
 #include <QtTest>
 
 #include "widgets/main_window.h"
@@ -87,6 +89,21 @@ inline void onNextModal(QObject* ctx, QString* seen, std::function<void(QWidget*
     act(m);
   });
   poll->start(30);
+}
+
+/// Types `text` into the value cell of `row` of a table (the Parameters dock's) as a user
+/// does: double-click, select all, type, Enter.
+inline void typeValue(QTableWidget* t, int row, const QString& text) {
+  t->scrollToItem(t->item(row, 1));
+  const QRect r = t->visualItemRect(t->item(row, 1));
+  QTest::mouseClick(t->viewport(), Qt::LeftButton, {}, r.center());
+  QTest::mouseDClick(t->viewport(), Qt::LeftButton, {}, r.center());
+  QLineEdit* e = t->viewport()->findChild<QLineEdit*>();
+  QVERIFY2(e, "no editor opened");
+  e->selectAll();
+  QTest::keyClicks(e, text);
+  QTest::keyClick(e, Qt::Key_Return);
+  QTest::qWait(10);
 }
 
 }  // namespace dal::test
