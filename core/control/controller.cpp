@@ -146,6 +146,8 @@ void Controller::buildLevels(const ControlInput& in, StepReport& out) {
     lv.tasks = 0;
     lv.J_vel.resize(0, n_);
     lv.x_vel.resize(0);
+    lv.xdot_d.resize(0);
+    lv.Ke.resize(0);
     lv.J_proj.resize(0, n_);
     lv.v_js.setZero(n_);
     lv.v_jl.setZero(n_);
@@ -584,6 +586,7 @@ void Controller::teachSuccessive(StepReport& out) const {
     }
     for (int j = top; j >= 0; --j) projectSuccessive(j, c);
     out.level[k].contribution = c;
+    out.level[k].term = w[k];
   }
   // Own nested terms u_k = w_k + P_k u_k+1, and J_k (dq_N + u_k) against s_k x_k (printed:
   // J_k (P*_k ... P*_L q_f + u_k)).
@@ -652,6 +655,7 @@ void Controller::teachStrict(StepReport& out) const {
     }
     dq += c;
     out.level[k].contribution = c;
+    out.level[k].term = c;
     out.level[k].null_rank = free_count - cols;  // P_k = W - Q_k Q_k^T exactly
     if (k == 0) {
       out.P_R = F().wmask.asDiagonal();
@@ -691,8 +695,21 @@ void Controller::report(StepReport& out) const {
   }
   if (scene_.controller.hierarchy == Hierarchy::Successive) teachSuccessive(out);
   else teachStrict(out);
+  // The terms as the levels were built (the Equations dock writes them out).
+  out.q_f = dqN_;
+  for (int k = 0; k < L_; ++k) {
+    LevelReport& r = out.level[k];
+    const TaskLevel& lv = lv_[k];
+    r.J = lv.J_vel;
+    r.xdot_d = lv.xdot_d;
+    r.Ke = lv.Ke;
+    r.q_plus = lv.v_js + lv.v_jl;
+  }
   // A level the SNS left out (infeasible even at s = 0, with those below it) adds nothing.
-  for (int k = kept_; k < L_; ++k) out.level[k].contribution.setZero(n_);
+  for (int k = kept_; k < L_; ++k) {
+    out.level[k].contribution.setZero(n_);
+    out.level[k].term.setZero(n_);
+  }
   bool shared = false;  // (5.16): raised joints share the absolute level's priority
   if (abs_level_ >= 0 && abs_level_ + 1 < L_ && limitBelowAbsolute(abs_level_ + 1))
     for (int i = 0; i < n_; ++i)

@@ -59,6 +59,17 @@ struct LevelReport {
   /// the successive form its own nested term dq_k = dq_N + v_k + P_k (v_k+1 + ...) as
   /// (3.26, 5.12, 6.16) compose it (for the top level that is dq itself).
   double task_error = 0;
+  /// The terms of the level's equation as the step used them, for the Equations dock: its
+  /// task rows J_k (J_R for the grasp, [J_A 0] for the path), the desired task velocity
+  /// split into its feed-forward xdot_d and its feedback K e (x_k = xdot_d + K e, 2.29,
+  /// 4.9, 5.2), the joint-space velocity entering at the level (k_a grad|w| 5.5,
+  /// H W (q_T - q) 5.9-5.10, grad H 6.14; before any projector) and the level's own term
+  /// before the projectors of the levels above (successive: v_k + P_k q^+_k, 4.15 / 6.16;
+  /// strict: the same as contribution).
+  MatTN J;
+  VecT xdot_d, Ke;
+  VecN q_plus;
+  VecN term;
 };
 
 /// The flags of StepReport::degraded as words ("damped scaled ..."), empty when none.
@@ -100,7 +111,8 @@ struct StepReport {
   std::array<bool, kMaxDof> critical{}, raised{};
   // SNS
   double s = 1;                  ///< smallest scale factor over the levels
-  std::array<bool, kMaxDof> saturated{};
+  std::array<bool, kMaxDof> saturated{};  ///< zero columns of W_R (6.17): joints SNS holds at q_f
+  VecN q_f;                      ///< teaching: the velocities the saturated joints are held at (6.16)
   VecN lower, upper;             ///< velocity bounds used (after faults)
   int sns_iterations = 0;
   /// Every intermediate command of the SNS search (whole dq, level being saturated, joint
@@ -135,6 +147,9 @@ struct ControlInput {
   /// caller has it (the simulation computes it for the world): the step then only adds the
   /// Jacobians. Null: the step computes it.
   const ChainData* frames = nullptr;
+  /// The closest obstacle pair to use instead of world->closest(): a recorded step
+  /// evaluated again (Simulation::reevaluate) has the pair the step had, not a world.
+  const ObstacleDistance* closest = nullptr;
   /// Also compute the teaching quantities (StepReport::teaching). Off for sweeps and
   /// benchmarks: the command is the same either way.
   bool report = true;
@@ -146,6 +161,7 @@ struct TaskLevel {
   unsigned tasks = 0;
   MatTN J_vel;   ///< rows that carry a desired velocity
   VecT x_vel;    ///< desired velocity with feedback (xdot_d + K e)
+  VecT xdot_d, Ke;  ///< its two parts, kept for the report (LevelReport::xdot_d, Ke)
   MatTN J_proj;  ///< rows whose null space the lower levels must respect (superset)
   VecN v_js;     ///< joint-space velocity of objectives at this level
   VecN v_jl;     ///< joint-limit repulsive velocity at this level
@@ -171,11 +187,20 @@ struct TaskBuild {
   void armRows(int a, bool orientation, MatTN& J) const;
   /// Orientation rows of arm a and their desired velocity K e_o toward R_d (4.10, 2.29).
   void orientationTask(int a, const Mat3& R_d, double gain, MatTN& J, VecT& x) const;
-  /// Appends task rows J with desired velocity x to the level, both to the rows it meets and
-  /// to the rows whose null space the lower levels keep.
-  void addTaskRows(const MatTN& J, const VecT& x);
+  /// Appends task rows J with desired velocity xdot_d + Ke (feed-forward and feedback) to the
+  /// level, both to the rows it meets and to the rows whose null space the lower levels keep.
+  void addTaskRows(const MatTN& J, const VecT& xdot_d, const VecT& Ke);
   /// Appends rows that only bound the lower levels (P_ab of 4.16).
   void addProjectorRows(const MatTN& J);
+};
+
+/// What the supervisor remembers from one step to the next (5.17, Fig. 5.21): the detection
+/// order of the critical joints and which are raised. With the scene, the initial q and a
+/// step's input, it is all a step depends on (a recorded step can be evaluated again).
+struct SupervisorMemory {
+  std::array<int, kMaxDof> detect_order{};
+  std::array<bool, kMaxDof> raised{};
+  int detect_counter = 0;
 };
 
 class Controller : private SnsStack {
@@ -197,6 +222,13 @@ class Controller : private SnsStack {
   const ChainData& chain(int a) const { return chain_[a]; }
   /// Relative pose being held (B_e in A_e).
   const Pose& relativeTarget() const { return rel_d_; }
+  /// The supervisor's memory after the last step, and to set before a step is evaluated again.
+  SupervisorMemory supervisorMemory() const { return {detect_order_, raised_, detect_counter_}; }
+  void setSupervisorMemory(const SupervisorMemory& m) {
+    detect_order_ = m.detect_order;
+    raised_ = m.raised;
+    detect_counter_ = m.detect_counter;
+  }
 
  private:
   // One level's factorisation for the current saturation set.

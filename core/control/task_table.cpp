@@ -45,9 +45,11 @@ void TaskBuild::orientationTask(int a, const Mat3& R_d, double gain, MatTN& J, V
   x = gain * e.tail(orientationRows(space));
 }
 
-void TaskBuild::addTaskRows(const MatTN& J, const VecT& x) {
+void TaskBuild::addTaskRows(const MatTN& J, const VecT& xdot_d, const VecT& Ke) {
   appendRows(lv.J_vel, J);
-  appendVec(lv.x_vel, x);
+  appendVec(lv.x_vel, VecT(xdot_d + Ke));
+  appendVec(lv.xdot_d, xdot_d);
+  appendVec(lv.Ke, Ke);
   appendRows(lv.J_proj, J);
   lv.task = true;
 }
@@ -79,7 +81,7 @@ void buildRelative(TaskBuild& b, const TaskSpec& t) {
   VecT e;
   poseError(b.space, b.rel_d, relativePose(b.chain[m], b.chain[sl]), e);
   b.out.e_R = e;
-  b.addTaskRows(J_R, VecT(t.gain * e));
+  b.addTaskRows(J_R, VecT::Zero(e.size()), VecT(t.gain * e));
 }
 
 // Master end-effector along the path: [J_A 0] dq = xdot_d + K e (5.2).
@@ -89,16 +91,19 @@ void buildAbsolute(TaskBuild& b, const TaskSpec& t) {
   MatTN rows;
   b.armRows(m, ori, rows);
   const Vec3 ep = b.in.p_Ad - b.chain[m].ee.translation();
-  VecT x(rows.rows());
+  VecT xdot = VecT::Zero(rows.rows()), Ke = VecT::Zero(rows.rows());
   const int pr = positionRows(b.space);
-  for (int i = 0; i < pr; ++i) x(i) = b.in.v_Ad(i) + t.gain * ep(i);
-  if (ori) {
+  for (int i = 0; i < pr; ++i) {
+    xdot(i) = b.in.v_Ad(i);
+    Ke(i) = t.gain * ep(i);
+  }
+  if (ori) {  // hold the initial orientation: feedback only
     MatTN o;
     VecT xo;
     b.orientationTask(m, b.R0[m], t.gain, o, xo);
-    x.tail(xo.size()) = xo;
+    Ke.tail(xo.size()) = xo;
   }
-  b.addTaskRows(rows, x);
+  b.addTaskRows(rows, xdot, Ke);
   if (b.arms == 2) {
     const bool ori_s = b.scene.arms[sl].orientation_specified;
     if (b.scene.controller.hierarchy == Hierarchy::Successive) {
@@ -113,7 +118,7 @@ void buildAbsolute(TaskBuild& b, const TaskSpec& t) {
       MatTN o;
       VecT xo;
       b.orientationTask(sl, b.R0[sl], t.gain, o, xo);
-      b.addTaskRows(o, xo);
+      b.addTaskRows(o, VecT::Zero(xo.size()), xo);
     }
   }
   b.out.path_error = ep.head(pr).norm();
@@ -131,13 +136,13 @@ void buildOrientation(TaskBuild& b, const TaskSpec& t) {
   MatTN o;
   VecT xo;
   b.orientationTask(m, R_d, t.gain, o, xo);
-  b.addTaskRows(o, xo);
+  b.addTaskRows(o, VecT::Zero(xo.size()), xo);
 }
 
 // Closest arm only (5.4, 5.5); the gain falls linearly to 0 at d_T (5.6).
 void buildObstacle(TaskBuild& b, const TaskSpec& t) {
-  if (!b.in.world) return;
-  const ObstacleDistance& c = b.in.world->closest();
+  if (!b.in.closest && !b.in.world) return;
+  const ObstacleDistance& c = b.in.closest ? *b.in.closest : b.in.world->closest();
   b.out.closest = c;
   if (!c.valid || c.distance >= t.threshold) return;
   const double k_a = (1.0 - c.distance / t.threshold) * t.gain;

@@ -211,6 +211,40 @@ void Simulation::faultBounds(double t, VecN& lower, VecN& upper,
   }
 }
 
+// A faulty joint physically cannot exceed its reduced bound, whatever is commanded: the
+// velocity integrated, and the flag when it differs from the command.
+static void faultClip(StepReport& r, const std::array<bool, kMaxDof>& faulty, int n, VecN& dq_exec) {
+  dq_exec = r.dq;
+  for (int i = 0; i < n; ++i)
+    if (faulty[i]) {
+      dq_exec(i) = std::min(r.upper(i), std::max(r.lower(i), dq_exec(i)));
+      if (std::abs(dq_exec(i) - r.dq(i)) > 1e-12) r.degraded |= kFaultClipped;
+    }
+}
+
+StepReport Simulation::reevaluate(const Sample& x, const StepContext& c) const {
+  const int n = scene_.dof();
+  if (x.q.size() != n || x.lower.size() != n || x.upper.size() != n)
+    throw Error("reevaluate: the sample does not belong to this scene's arms");
+  Controller ctl(scene_, q0_.data());
+  ctl.setSupervisorMemory(c.supervisor);
+  ControlInput in;
+  in.t = x.t;
+  in.q = x.q.data();
+  in.lower = &x.lower;
+  in.upper = &x.upper;
+  in.faulty = &c.faulty;
+  in.closest = &c.closest;
+  in.p_Ad = c.p_Ad;
+  in.v_Ad = c.v_Ad;
+  in.report = true;
+  StepReport r;
+  ctl.step(in, r);
+  VecN dq_exec;
+  faultClip(r, c.faulty, n, dq_exec);
+  return r;
+}
+
 void Simulation::evaluate() {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point t0 = timing_ ? Clock::now() : Clock::time_point{};
@@ -232,14 +266,13 @@ void Simulation::evaluate() {
   } else {
     in.p_Ad = controller_->chain(scene_.master).ee.translation();
   }
+  context_.supervisor = controller_->supervisorMemory();
+  context_.p_Ad = in.p_Ad;
+  context_.v_Ad = in.v_Ad;
+  context_.closest = world_->closest();
+  context_.faulty = faulty;
   controller_->step(in, report_);
-  // A faulty joint physically cannot exceed its reduced bound, whatever is commanded.
-  dq_exec_ = report_.dq;
-  for (int i = 0; i < n; ++i)
-    if (faulty[i]) {
-      dq_exec_(i) = std::min(upper_(i), std::max(lower_(i), dq_exec_(i)));
-      if (std::abs(dq_exec_(i) - report_.dq(i)) > 1e-12) report_.degraded |= kFaultClipped;
-    }
+  faultClip(report_, faulty, n, dq_exec_);
   record();
   evaluated_ = true;
   if (timing_) wall_s_ += std::chrono::duration<double>(Clock::now() - t0).count();

@@ -32,6 +32,17 @@ struct Sample {
   VecN lower, upper;            ///< velocity bounds in force (faults applied)
 };
 
+/// What a recorded step's controller read besides its Sample (q, t, velocity bounds): the
+/// supervisor's memory before the step (5.17), the desired motion of the master (the path
+/// at tau, or a dragged target), the closest obstacle pair (5.4) and the faulty joints.
+/// With the Sample, enough to evaluate that step again (Simulation::reevaluate).
+struct StepContext {
+  SupervisorMemory supervisor;
+  Vec3 p_Ad = Vec3::Zero(), v_Ad = Vec3::Zero();
+  ObstacleDistance closest;
+  std::array<bool, kMaxDof> faulty{};
+};
+
 /// Summary metrics of a run, by name (the names expectations refer to).
 using Metrics = std::map<std::string, double>;
 
@@ -67,6 +78,14 @@ class Simulation {
   int steps() const { return steps_; }
   const VecN& q() const { return q_; }
   const StepReport& report() const { return report_; }
+  /// The context of the last evaluated step (that of report() and of the last sample).
+  const StepContext& context() const { return context_; }
+  /// The report of a recorded step, evaluated again with the teaching quantities on: a new
+  /// controller on the scene as it is now, from the initial q, given the step's context and
+  /// its sample's q, t and velocity bounds. Equal to the report the step had (dq to round-off)
+  /// unless the tasks, gains or switches were edited live since; a target drag, obstacle
+  /// motion or fault is in the context and is reproduced.
+  StepReport reevaluate(const Sample& x, const StepContext& c) const;
   const Controller& controller() const { return *controller_; }
   const World& world() const { return *world_; }
   const std::vector<Sample>& samples() const { return samples_; }
@@ -97,6 +116,7 @@ class Simulation {
   double lag_ = 0;  ///< integral of (1 - s) dt under the scaled law, 0 under the clock law
   int steps_ = 0;
   StepReport report_;
+  StepContext context_;
   VecN lower_, upper_, dq_exec_;  ///< bounds in force at t_ and the dq integrated from t_
   bool evaluated_ = false;        ///< the state at t_ has been evaluated and recorded
   bool fault_r_taken_ = false;    ///< fault_r_* (r_i at the first fault's instant) recorded
