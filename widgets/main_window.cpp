@@ -160,6 +160,23 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   params_ = new ParameterPanel(doc_);
   auto* dParams = dock(tr("Parameters"), params_, Qt::LeftDockWidgetArea);
   auto* dNull = dock(tr("Null space"), null_, Qt::RightDockWidgetArea);
+  equations_ = new EquationsPanel(doc_, runner_);
+  auto* dEquations = dock(tr("Equations"), equations_, Qt::RightDockWidgetArea);
+  // A level chosen in the null-space table is the level the equations write out.
+  connect(null_->levelTable(), &QTableWidget::currentCellChanged, this, [this](int row) {
+    if (!runner_->comparison()) equations_->setLevel(row);
+  });
+  // Shown, the dock widens to its matrices (n columns of numbers), at most 40 % of the
+  // window: a matrix cut at the dock's edge would hide the joints a student asks about.
+  auto fitEquations = [this, dEquations] {
+    if (!equations_->isVisible()) return;
+    const int want = std::min(equations_->preferredWidth() + 24, width() * 2 / 5);
+    if (dEquations->width() < want) resizeDocks({dEquations}, {want}, Qt::Horizontal);
+  };
+  connect(dEquations, &QDockWidget::visibilityChanged, this, [this, fitEquations](bool on) {
+    if (on) QTimer::singleShot(0, this, fitEquations);
+  });
+  connect(runner_, &SimRunner::sceneRebuilt, this, fitEquations);
   auto* dLesson = dock(tr("Lesson"), lesson_, Qt::RightDockWidgetArea);
   auto* dPlots = dock(tr("Plots"), plots_, Qt::BottomDockWidgetArea);
   auto* dReplay = dock(tr("Replay"), replay_, Qt::RightDockWidgetArea);
@@ -171,7 +188,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   tabifyDockWidget(dCtl, dFault);
   tabifyDockWidget(dFault, dParams);
   dCtl->raise();
-  tabifyDockWidget(dNull, dLesson);
+  tabifyDockWidget(dNull, dEquations);
+  tabifyDockWidget(dEquations, dLesson);
   tabifyDockWidget(dLesson, dReplay);
   dNull->raise();
   resizeDocks({dTasks, dNull}, {300, 330}, Qt::Horizontal);

@@ -16,6 +16,7 @@
 #include "widgets/replay_panel.h"
 #include "widgets/scene_view.h"
 #include "widgets/sim_runner.h"
+#include "widgets/equations_panel.h"
 #include "widgets/sns_panel.h"
 #include "widgets/view3d.h"
 
@@ -102,6 +103,7 @@ class MainWindow : public QMainWindow {
   PlotsPanel* plots() { return plots_; }
   JointTablePanel* jointTable() { return joints_; }
   SnsIterationsPanel* snsIterations() { return sns_; }
+  EquationsPanel* equations() { return equations_; }
   LessonPanel* lesson() { return lesson_; }
 
   /// Crash recovery: while the scene has unsaved edits it is written every few seconds to
@@ -176,6 +178,7 @@ class MainWindow : public QMainWindow {
   PlotsPanel* plots_;
   JointTablePanel* joints_;
   SnsIterationsPanel* sns_;
+  EquationsPanel* equations_;
   LessonPanel* lesson_;
   // Presentation mode: what leaving it restores.
   bool presenting_ = false;

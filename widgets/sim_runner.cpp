@@ -54,6 +54,7 @@ void SimRunner::rebuild() {
   acc_ = 0;
   sns_log_.clear();
   sns_log_b_.clear();
+  recorded_t_ = -1;
   setFinished(false);
   emit sceneRebuilt();
   emit stepped();
@@ -125,6 +126,7 @@ void SimRunner::onDocChanged(Document::Changes what) {
     rebuild();
     return;
   }
+  recorded_t_ = -1;  // a re-evaluation reads the scene as it is now
   try {
     sim_->setScene(doc_->scene());
     error_.clear();
@@ -254,6 +256,7 @@ void SimRunner::logSns(const Simulation& sim, std::deque<SnsSteps>& log) {
   e.truncated = r.sns.truncated;
   e.levels = std::min(r.levels, kMaxLevels);
   e.k_a = r.k_a;
+  e.context = sim.context();
   e.level_rows.resize(e.levels);
   for (int k = 0; k < e.levels; ++k) {
     const LevelReport& L = r.level[k];
@@ -280,6 +283,22 @@ const SnsSteps* SimRunner::snsIn(const std::deque<SnsSteps>& log, double t) {
 }
 
 const SnsSteps* SimRunner::snsAt(double t) const { return snsIn(sns_log_, t); }
+
+const StepReport* SimRunner::reportAt(int i) {
+  if (!sim_ || i < 0 || i >= static_cast<int>(sim_->samples().size())) return nullptr;
+  const Sample& x = sim_->samples()[i];
+  if (recorded_t_ >= 0 && std::abs(recorded_t_ - x.t) < 1e-12) return &recorded_;
+  const SnsSteps* e = snsAt(x.t);
+  if (!e) return nullptr;
+  try {
+    recorded_ = sim_->reevaluate(x, e->context);
+  } catch (const std::exception&) {
+    recorded_t_ = -1;
+    return nullptr;
+  }
+  recorded_t_ = x.t;
+  return &recorded_;
+}
 const SnsSteps* SimRunner::snsAtB(double t) const { return simB_ ? snsIn(sns_log_b_, t) : nullptr; }
 
 void SimRunner::reset() { rebuild(); }

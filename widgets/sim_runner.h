@@ -39,6 +39,9 @@ struct SnsSteps {
   double k_a = 0;                    ///< the obstacle gain at this step (5.6)
   std::vector<int> level, joint;
   std::vector<double> s, dq;    ///< dq row i = entries [i n, (i + 1) n)
+  /// What the step read besides its sample: with it the step can be evaluated again
+  /// (Simulation::reevaluate), for the Equations dock while scrubbing.
+  StepContext context;
   int count() const { return static_cast<int>(level.size()); }
   double dqAt(int i, int j) const { return dq[static_cast<size_t>(i) * n + j]; }
 };
@@ -85,6 +88,12 @@ class SimRunner : public QObject {
   /// The same for run B in compare mode (B's sample times; null when not comparing).
   const SnsSteps* snsAtB(double t) const;
   const SnsSteps* snsLastB() const { return sns_log_b_.empty() ? nullptr : &sns_log_b_.back(); }
+
+  /// The controller's whole report of recorded sample i, evaluated again from the sample and
+  /// the context logged with it (Simulation::reevaluate): what the step reported, the
+  /// teaching terms included. Null when the sample's step was not logged. The last one is
+  /// kept, so the panels showing one instant evaluate it once; an edit or a new run drops it.
+  const StepReport* reportAt(int i);
 
   /// Last error of a live edit the simulation refused (empty if none).
   const QString& lastError() const { return error_; }
@@ -173,6 +182,8 @@ class SimRunner : public QObject {
   QString error_;
   std::deque<SnsSteps> sns_log_;  ///< one per recorded sample, in time order
   std::deque<SnsSteps> sns_log_b_;  ///< the same for run B
+  StepReport recorded_;      ///< reportAt's last answer
+  double recorded_t_ = -1;   ///< its sample's t (-1: none kept)
 };
 
 }  // namespace dal

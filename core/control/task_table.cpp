@@ -235,25 +235,32 @@ void buildFaultTolerance(TaskBuild& b, const TaskSpec& t) {
 }
 
 // In the order of the TaskType enum (checked below).
-// type, word, label, equation, two_arms, rows, build
+// type, word, label, equation, two_arms, rows, build, symbols {J, x, P, q^+, equation}
 constexpr TaskKind kTaskKinds[] = {
     {TaskType::Relative, "relative", "Relative (grasp)",
-     "J_R dq = xdot_R + K_R e_R  (4.7, 4.10)", true, relativeRows, buildRelative},
+     "J_R dq = xdot_R + K_R e_R  (4.7, 4.10)", true, relativeRows, buildRelative,
+     {"J_R", "xdot_R + K_R e_R", "P_R", "", "(4.9)"}},
     {TaskType::Absolute, "absolute", "Absolute (path)",
-     "master end-effector along the path, K = gain  (5.2)", false, absoluteRows, buildAbsolute},
+     "master end-effector along the path, K = gain  (5.2)", false, absoluteRows, buildAbsolute,
+     {"[J_A 0]", "xdot_A + K e", "P_AB", "", "(5.2)"}},
     {TaskType::Obstacle, "obstacle", "Obstacle",
-     "k_a grad d, active inside d_T  (5.4-5.6)", false, noRows, buildObstacle},
+     "k_a grad d, active inside d_T  (5.4-5.6)", false, noRows, buildObstacle,
+     {"", "", "", "k_a grad|w|", "(5.5)"}},
     {TaskType::JointLimits, "joint_limits", "Joint limits",
-     "repulsive H W (q_T - q), smooth activation  (5.9-5.11)", false, noRows, buildJointLimits},
+     "repulsive H W (q_T - q), smooth activation  (5.9-5.11)", false, noRows, buildJointLimits,
+     {"", "", "", "H W (q_T - q)", "(5.9)-(5.10)"}},
     {TaskType::Manipulability, "manipulability", "Manipulability",
-     "gradient of sqrt(det J J^T)  (3.18)", false, noRows, buildManipulability},
+     "gradient of sqrt(det J J^T)  (3.18)", false, noRows, buildManipulability,
+     {"", "", "", "k grad w", "(3.18)"}},
     {TaskType::MidRange, "mid_range", "Mid-range",
-     "gradient of the mid-range objective  (3.19)", false, noRows, buildMidRange},
+     "gradient of the mid-range objective  (3.19)", false, noRows, buildMidRange,
+     {"", "", "", "k grad w", "(3.19)"}},
     {TaskType::FaultTolerance, "fault_tolerance", "Fault tolerance",
      "gradient of H toward the fault-tolerant configuration  (6.12-6.14)", false, noRows,
-     buildFaultTolerance},
+     buildFaultTolerance, {"", "", "", "q_H = k_q grad H", "(6.12)-(6.14)"}},
     {TaskType::Orientation, "orientation", "Orientation",
-     "master end-effector orientation alone (3.2.5)", false, orientationRowsOf, buildOrientation},
+     "master end-effector orientation alone (3.2.5)", false, orientationRowsOf, buildOrientation,
+     {"J_O", "K e_O", "P_O", "", "(3.2.5)"}},
 };
 static_assert(oneEntryPerTaskType(kTaskKinds), "one entry per TaskType, in its order");
 }  // namespace

@@ -13,6 +13,13 @@ namespace dal {
 
 struct TaskBuild;  // a step's view of the controller for the builders (controller.h)
 
+/// How the Equations dock writes a task's part of its level: for task rows, the Jacobian J,
+/// the desired velocity x and the projector P onto their null space; for a joint-space task
+/// (rows 0), its velocity q^+; with the equation numbers.
+struct TaskSymbols {
+  std::string_view J, x, P, q_plus, eq;
+};
+
 struct TaskKind {
   TaskType type;
   std::string_view word;      ///< scene files ("relative", "joint_limits", ...)
@@ -25,6 +32,7 @@ struct TaskKind {
   /// Adds the task's rows and desired velocity, or its joint-space velocity, to the level
   /// being built (TaskBuild::lv), and its quantities to the step's report.
   void (*build)(TaskBuild& b, const TaskSpec& task);
+  TaskSymbols symbols;
 };
 
 /// Every task type, in the order of the TaskType enum.

@@ -39,3 +39,5 @@ target_compile_definitions(widgets_test_sweep PRIVATE DAL_APP_PATH="$<TARGET_FIL
 add_dependencies(widgets_test_sweep dualarm-lab)
 # The Parameters dock: every field of every task type edited by typing, and undone.
 dal_add_widget_test(test_parameters)
+# The Equations dock (issue 26): its numbers are the step's report, live and scrubbed.
+dal_add_widget_test(test_equations)
