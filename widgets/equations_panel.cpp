@@ -50,7 +50,8 @@ LevelSymbols levelSymbols(const Scene& s, const LevelReport& L, int k) {
     if (!y.q_plus.empty()) q << sv(y.q_plus);
     eq << sv(y.eq);
   }
-  (void)s;
+  // One arm: the path's rows are the arm's own Jacobian, with no zero block beside it (3.12).
+  if (!s.dualArm()) J.replaceInStrings("[J_A 0]", "J_A");
   o.task = !J.isEmpty() && L.rows > 0;
   o.js = !q.isEmpty();
   o.J = J.size() == 1 ? J[0] : "[" + J.join("; ") + "]";
@@ -211,7 +212,8 @@ QString EquationsPanel::hierarchyHtml(const StepReport& r, int sel) const {
   if (printed && !inner.isEmpty()) inner += esc(" + P* ... q_f");
   QString eq;
   const bool jl = s.findTask(TaskType::JointLimits) != nullptr;
-  if (sns) eq = printed ? tr("(6.16) as printed") : tr("(6.16)-(6.19), every level scaled by its own s_k (3.21)");
+  if (sns && !s.dualArm() && L == 1) eq = "(3.21)";
+  else if (sns) eq = printed ? tr("(6.16) as printed") : tr("(6.16)-(6.19), every level scaled by its own s_k (3.21)");
   else if (jl && s.controller.supervisor) eq = "(5.16)-(5.17)";
   else if (jl) eq = "(5.12)";
   else if (s.dualArm()) eq = "(4.15)";
@@ -340,8 +342,9 @@ void EquationsPanel::refresh() {
   }
   fillLevels(r);
   const int k = std::clamp(level_->currentIndex(), 0, r.levels - 1);
-  header_->setText(x ? tr("recorded step t = %1 s: the controller evaluated again at its sample").arg(r.t, 0, 'f', 3)
-                     : tr("live, last step t = %1 s").arg(r.t, 0, 'f', 3));
+  header_->setText((x ? tr("recorded step t = %1 s: the controller evaluated again at its sample").arg(r.t, 0, 'f', 3)
+                      : tr("live, last step t = %1 s").arg(r.t, 0, 'f', 3)) +
+                   (runner_->comparison() ? tr(" (run A)") : QString()));
   const int n = r.n;
   QStringList joints;
   for (int j = 0; j < n; ++j) joints << jointName(s, j);

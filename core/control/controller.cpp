@@ -701,8 +701,10 @@ void Controller::report(StepReport& out) const {
     LevelReport& r = out.level[k];
     const TaskLevel& lv = lv_[k];
     r.J = lv.J_vel;
-    r.xdot_d = lv.xdot_d;
-    r.Ke = lv.Ke;
+    // Split by the builders only for a step that asked for the report (in.report).
+    const bool split = lv.xdot_d.size() == lv.x_vel.size();
+    r.xdot_d = split ? lv.xdot_d : VecT();
+    r.Ke = split ? lv.Ke : VecT();
     r.q_plus = lv.v_js + lv.v_jl;
   }
   // A level the SNS left out (infeasible even at s = 0, with those below it) adds nothing.

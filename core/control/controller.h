@@ -65,7 +65,8 @@ struct LevelReport {
   /// 4.9, 5.2), the joint-space velocity entering at the level (k_a grad|w| 5.5,
   /// H W (q_T - q) 5.9-5.10, grad H 6.14; before any projector) and the level's own term
   /// before the projectors of the levels above (successive: v_k + P_k q^+_k, 4.15 / 6.16;
-  /// strict: the same as contribution).
+  /// strict: the same as contribution). xdot_d and K e are split only by a step whose input
+  /// asked for the report (ControlInput::report); report() after another step leaves them empty.
   MatTN J;
   VecT xdot_d, Ke;
   VecN q_plus;

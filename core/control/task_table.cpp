@@ -48,8 +48,10 @@ void TaskBuild::orientationTask(int a, const Mat3& R_d, double gain, MatTN& J, V
 void TaskBuild::addTaskRows(const MatTN& J, const VecT& xdot_d, const VecT& Ke) {
   appendRows(lv.J_vel, J);
   appendVec(lv.x_vel, VecT(xdot_d + Ke));
-  appendVec(lv.xdot_d, xdot_d);
-  appendVec(lv.Ke, Ke);
+  if (in.report) {  // the split is only for the report's teaching terms
+    appendVec(lv.xdot_d, xdot_d);
+    appendVec(lv.Ke, Ke);
+  }
   appendRows(lv.J_proj, J);
   lv.task = true;
 }

@@ -269,6 +269,22 @@ class TestEquations : public QObject {
     }
   }
 
+  // One arm, one task, SNS: the term is (3.21), dq = q_f + (J_A W_R)^+ (s_1 x - J_A q_f), and
+  // at the first step of the worked example A1 and A3 are saturated (3.24).
+  void oneTaskSnsIsTheEquation321() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("sns_example")));
+    EquationsPanel* eq = w.equations();
+    raiseDockOf(w, eq);
+    stepKeys(w, 1);
+    const QString text = eq->view()->toPlainText();
+    QVERIFY2(text.contains("Hierarchy (3.21)"), qPrintable(text.left(300)));
+    QVERIFY(text.contains("dq = q_f + (J_A W_R)^+ (s_1 (xdot_A + K e) - J_A q_f)"));
+    QVERIFY(text.contains("column 1 of W_R is zero: joint A1 saturated"));
+    QVERIFY(text.contains("column 3 of W_R is zero: joint A3 saturated"));
+    QCOMPARE(worstAgainst(eq, w.runner()->sim()->report(), 0), 0.0);
+  }
+
   // The null-space table's chosen row is the level the equations write out.
   void nullSpaceRowChoosesTheLevel() {
     MainWindow w;
