@@ -50,3 +50,5 @@ target_link_libraries(widgets_test_picture_export PRIVATE GIF::GIF)
 dal_add_widget_test(test_exercises)
 target_compile_definitions(widgets_test_exercises PRIVATE DAL_APP_PATH="$<TARGET_FILE:dualarm-lab>")
 add_dependencies(widgets_test_exercises dualarm-lab)
+# The Equations dock (issue 26): its numbers are the step's report, live and scrubbed.
+dal_add_widget_test(test_equations)
