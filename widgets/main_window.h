@@ -24,6 +24,7 @@ class QDockWidget;
 class QLabel;
 class QMenu;
 class QStackedWidget;
+class QTableWidget;
 
 class QSplitter;
 
@@ -129,13 +130,22 @@ class MainWindow : public QMainWindow {
   void setUiScale(double s);
   double uiScale() const { return ui_scale_; }
 
-  /// Presentation mode (F5): the window goes full screen, the scene view takes it, the
-  /// docks chosen under View > Presentation keeps float beside it (the others are hidden),
-  /// text everywhere (scene labels, docks, plots, legends) scales by presentationScale();
-  /// leaving restores the window, the docks and the text scale exactly as they were.
+  /// Presentation mode (F5): the window fills the screen (with or without a window manager),
+  /// the scene view takes it above the docks chosen under View > Presentation keeps (the
+  /// others are hidden), text everywhere scales to presentationScale() and the read-out and
+  /// the s gauge to a third more, and the view fits the arms and the path below the
+  /// read-out; leaving restores the window, every dock and every selection as they were.
   void setPresentation(bool on);
   bool presentation() const { return presenting_; }
-  static constexpr double presentationScale() { return 1.6; }
+  /// The text scale of presentation mode on this window's screen: the smallest text (the
+  /// plots' ticks and legends, kSmallestTextPt at scale 1) of 24 px on a 1080-line screen,
+  /// in proportion on others (16 px at 720 lines), so text takes the same share of the
+  /// projected picture; never below the current scale.
+  double presentationScale() const;
+  /// Text sizes presentation mode promises at 1080 lines (scaled by lines / 1080): every
+  /// text, and the read-out and the s gauge.
+  static constexpr double kPresentTextPx = 24, kPresentHudPx = 32;
+  static constexpr double kSmallestTextPt = 7;
   /// The docks kept in presentation mode (by object name; default: Plots).
   QStringList presentationDocks() const { return present_docks_; }
   void setPresentationDocks(const QStringList& names) { present_docks_ = names; }
@@ -168,6 +178,8 @@ class MainWindow : public QMainWindow {
   bool saveOrAsk(bool choose);
   void fitFrameLabel();
   void restoreNormalDocks();
+  /// Puts back the tables' picks and the raised dock tabs saved when presentation began.
+  void restorePicks();
 
   Document* doc_;
   std::unique_ptr<Autosave> autosave_;
@@ -196,6 +208,17 @@ class MainWindow : public QMainWindow {
   Qt::WindowStates saved_window_state_;
   double saved_scale_ = 1;
   bool saved_status_visible_ = true;
+  /// Each table's current cell and selected rows, and the docks shown, before presentation.
+  struct TablePick {
+    QPointer<QTableWidget> table;
+    int row = -1, column = -1;
+    QList<int> selected;
+  };
+  std::vector<TablePick> saved_picks_;
+  std::vector<QPointer<QDockWidget>> saved_raised_;
+  std::vector<std::pair<QPointer<QDockWidget>, QRect>> saved_dock_rects_;  ///< those on screen
+  Vec3 saved_centre_ = Vec3::Zero();  ///< the scene view's region before presentation
+  double saved_ppm_ = 0;
   QStringList present_docks_{QStringLiteral("Plots")};
   QAction* present_action_ = nullptr;
   QMenu *recent_menu_ = nullptr, *presets_menu_ = nullptr, *compare_menu_ = nullptr, *sweep_menu_ = nullptr;

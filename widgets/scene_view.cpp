@@ -150,11 +150,12 @@ QFont SceneView::labelFont(double pt) const {
   return f;
 }
 
-void SceneView::fitScene() {
+void SceneView::fitScene(bool tight) {
   const Scene& s = doc_->scene();
   if (s.arms.empty() || width() <= 0) return;
   Eigen::AlignedBox2d box;
   for (const ArmSpec& a : s.arms) {
+    if (tight) break;
     double reach = 0;
     for (const DHRow& r : a.model.dh) reach += std::hypot(r.a, r.d);
     reach += a.model.tool.translation().norm();
@@ -186,6 +187,17 @@ void SceneView::fitScene() {
     for (int j = 0; j <= ch[a].n; ++j) extend(ch[a].frames[j].translation());
     extend(ch[a].ee.translation());
   }
+  if (const Simulation* sim = runner_->sim(); tight && sim) {
+    chainsAt(sim->q(), ch);
+    for (size_t a = 0; a < s.arms.size() && a < 2; ++a)
+      for (int j = 0; j <= ch[a].n; ++j) extend(ch[a].frames[j].translation());
+  }
+  for (const Obstacle& o : s.obstacles) {
+    if (!tight) break;
+    const double r = o.shape == Shape::Circle ? o.radius : 0.5 * std::hypot(o.width, o.height);
+    box.extend(o.center.head<2>() - Eigen::Vector2d::Constant(r));
+    box.extend(o.center.head<2>() + Eigen::Vector2d::Constant(r));
+  }
   if (const TaskSpec* abs = s.findTask(TaskType::Absolute)) {
     const Path& P = abs->path;
     if (P.kind == Path::Kind::Line) extend(P.from), extend(P.to);
@@ -193,9 +205,18 @@ void SceneView::fitScene() {
       extend(P.center - Vec3(P.radius, P.radius, 0)), extend(P.center + Vec3(P.radius, P.radius, 0));
     for (const Vec3& w : P.points) extend(w);
   }
+  // Fitted into the view below the read-out's first three lines and left of the s gauge,
+  // so that at large text (presentation) neither covers an arm or the path.
+  // (as many read-out lines as it has now, wrapped to the view's width).
+  const QFontMetrics hud(hudFont());
+  const double right = ov_.sns ? hud.height() * 1.6 + 24 : 0;
+  const int lines = std::max<int>(3, wrapToWidth(hudLines(), hud, std::max(40, int(width() - right) - 24)).size());
+  const double top = ov_.hud ? lines * hud.height() + 18 : 0;
+  const double w = std::max(50.0, width() - right), h = std::max(50.0, height() - top);
   const Eigen::Vector2d c = box.center(), d = box.sizes();
-  centre_ = Vec3(c.x(), c.y(), 0);
-  scale_ = std::min(width() / std::max(0.1, d.x() * 1.1), height() / std::max(0.1, d.y() * 1.1));
+  scale_ = std::min(w / std::max(0.1, d.x() * 1.1), h / std::max(0.1, d.y() * 1.1));
+  // The box's centre at the centre of that free area.
+  centre_ = Vec3(c.x() + (0.5 * width() - 0.5 * w) / scale_, c.y() + 0.5 * top / scale_, 0);
   fitted_ = true;
   update();
   emit regionChanged();
@@ -695,7 +716,10 @@ void SceneView::drawHud(QPainter& p, const StepReport* r, const Sample*) {
   // SNS scale factor s as a gauge (3.21): full = 1, the task is not scaled. Placed first:
   // the read-out wraps to stay left of it (a split half is too narrow for its lines).
   if (r && ov_.sns) {
-    const QRectF g(width() - 34, 14, 16, 120);
+    // The bar grows with the text (16 x 120 px at the normal size).
+    const double em = QFontMetricsF(hudFont()).height() / QFontMetricsF(labelFont(9)).height() * font_scale_;
+    const double gw = 16 * std::max(1.0, em), gh = 120 * std::max(1.0, 0.6 * em);
+    const QRectF g(width() - gw - 18, 14, gw, gh);
     p.setPen(QPen(QColor(60, 60, 60), 1));
     p.setBrush(QColor(255, 255, 255, 200));
     p.drawRect(g);
@@ -703,7 +727,7 @@ void SceneView::drawHud(QPainter& p, const StepReport* r, const Sample*) {
     p.setBrush(sv < 1 ? QColor(0, 120, 220) : QColor(120, 190, 120));
     p.drawRect(QRectF(g.left(), g.bottom() - g.height() * sv, g.width(), g.height() * sv));
     p.setPen(QColor(30, 30, 30));
-    p.setFont(labelFont(8));
+    p.setFont(hud_emphasis_ ? hudFont() : labelFont(8));
     const QString st = QString("s=%1").arg(r->s, 0, 'f', 2);
     const QFontMetricsF fm8(p.font());
     // Inside the view at any text size (at presentation size it ran off the right edge).
@@ -712,7 +736,7 @@ void SceneView::drawHud(QPainter& p, const StepReport* r, const Sample*) {
     gauge_rect_ = g.united(QRectF(sx, g.bottom(), fm8.horizontalAdvance(st), fm8.height() + 4));
     labels_.block(gauge_rect_);
   }
-  p.setFont(labelFont(9));
+  p.setFont(hudFont());
   const QFontMetrics fm(p.font());
   const double right = gauge_rect_.isNull() ? width() - 8 : gauge_rect_.left() - 8;
   const QStringList lines = wrapToWidth(hudLines(), fm, std::max(40, int(right) - 8 - 16));
@@ -791,6 +815,7 @@ void SceneView::mouseMoveEvent(QMouseEvent* e) {
   const QPointF d = e->position() - last_mouse_;
   last_mouse_ = e->position();
   if (panning_) {
+    keep_fitted_ = false;
     centre_ -= Vec3(d.x() / scale_, -d.y() / scale_, 0);
     update();
     emit regionChanged();
@@ -833,7 +858,17 @@ void SceneView::mouseReleaseEvent(QMouseEvent* e) {
   }
 }
 
+void SceneView::setKeepFitted(bool on) {
+  keep_fitted_ = on;
+  if (on) fitScene(true);
+}
+
+void SceneView::resizeGL(int, int) {
+  if (keep_fitted_) fitScene(true);
+}
+
 void SceneView::wheelEvent(QWheelEvent* e) {
+  keep_fitted_ = false;  // the hand's zoom wins
   // Zoom about the cursor: the world point under it stays put.
   const Vec3 before = toWorld(e->position());
   const double f = std::pow(1.0015, e->angleDelta().y());

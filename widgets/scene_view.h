@@ -53,9 +53,21 @@ class SceneView : public GlHost {
   void setOverlays(const Overlays& o) { ov_ = o; update(); }
   /// Label size multiplier (projectors).
   void setFontScale(double s) { font_scale_ = s; update(); }
+  /// The read-out and the s gauge's text a third larger than the window's smallest text
+  /// (presentation mode: 32 px where the smallest is 24 px, MainWindow::kSmallestTextPt);
+  /// off, the read-out is 9 pt and the gauge text 8 pt.
+  void setHudEmphasis(bool on) { hud_emphasis_ = on; update(); }
+  /// The read-out's font (the gauge's text uses it too when emphasised).
+  QFont hudFont() const { return labelFont(hud_emphasis_ ? 7 * 4.0 / 3 : 9); }
   double fontScale() const { return font_scale_; }
   /// Fits the arms' reach, obstacles and path into the view.
-  void fitScene();
+  /// Fits the view to the scene: the arms' reach (room to drag the target anywhere), or,
+  /// tight, the arms as they start and as they stand now, the path and the obstacles only
+  /// (presentation: the class sees the scene as large as the view allows).
+  void fitScene(bool tight = false);
+  /// Presentation: fit tightly again whenever the view's size changes (the full-screen
+  /// window and its docks settle over several layouts), until a pan or zoom by hand.
+  void setKeepFitted(bool on);
   /// Ghost configurations (self-motions computed by core/control/null_space) and the
   /// slider's configuration, drawn over the arms; empty to clear.
   void setGhosts(std::vector<VecN> ghosts, std::optional<VecN> preview);
@@ -101,6 +113,7 @@ class SceneView : public GlHost {
 
  protected:
   void paintGL() override;
+  void resizeGL(int w, int h) override;
   void mousePressEvent(QMouseEvent* e) override;
   void mouseMoveEvent(QMouseEvent* e) override;
   void mouseReleaseEvent(QMouseEvent* e) override;
@@ -148,6 +161,8 @@ class SceneView : public GlHost {
   double scale_ = 150;          ///< pixels per metre
   Vec3 centre_ = Vec3::Zero();  ///< world point at the widget centre
   double font_scale_ = 1;
+  bool hud_emphasis_ = false;
+  bool keep_fitted_ = false;
   LabelLayout labels_;  ///< filled while painting, placed and drawn last
   QRectF hud_rect_, gauge_rect_;  ///< of the last paint
   bool fitted_ = false;

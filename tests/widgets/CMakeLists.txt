@@ -52,3 +52,15 @@ target_compile_definitions(widgets_test_exercises PRIVATE DAL_APP_PATH="$<TARGET
 add_dependencies(widgets_test_exercises dualarm-lab)
 # The Equations dock (issue 26): its numbers are the step's report, live and scrubbed.
 dal_add_widget_test(test_equations)
+# Presentation mode (issue 24.1) on a projector's 1920x1080 and on 1280x720: text sizes, overlaps,
+# the fit and the way back, on the screen it runs on.
+dal_add_widget_test(test_presentation)
+if(DAL_XVFB_RUN)
+  set_tests_properties(widgets_test_presentation PROPERTIES DISABLED TRUE)
+  foreach(screen 1920x1080 1280x720)
+    add_test(NAME widgets_test_presentation_${screen}
+             COMMAND ${DAL_XVFB_RUN} -a -s "-screen 0 ${screen}x24" $<TARGET_FILE:widgets_test_presentation>)
+    set_tests_properties(widgets_test_presentation_${screen} PROPERTIES LABELS widgets TIMEOUT 600
+                         ENVIRONMENT "DAL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery_presentation_${screen}")
+  endforeach()
+endif()

@@ -343,60 +343,7 @@ class TestClassroom : public QObject {
     QVERIFY(!w.runner()->playing());
     QCOMPARE(w.runner()->sim()->steps(), 0);
   }
-
-  // ---- Presentation mode (problem 5)
-  void presentationModeAndBack() {
-    MainWindow w;
-    QVERIFY(openWindow(w, preset("obstacle_wheelchair")));
-    QTest::qWait(100);
-    struct DockPlace {
-      bool visible, floating;
-      Qt::DockWidgetArea area;
-      QRect rect;
-    };
-    auto places = [&w] {
-      std::map<QString, DockPlace> m;
-      for (QDockWidget* d : w.findChildren<QDockWidget*>())
-        m[d->objectName()] = {d->isVisible(), d->isFloating(), w.dockWidgetArea(d), d->geometry()};
-      return m;
-    };
-    const auto before = places();
-    const QRect geom = w.geometry();
-    const double scale = w.uiScale();
-    QTest::keyClick(&w, Qt::Key_F5);
-    QTest::qWait(200);
-    QVERIFY(w.presentation());
-    // The scene view takes the window; only the kept docks show, floating; text scaled.
-    const QSize vs = w.view()->size(), ws = w.size();
-    QVERIFY2(vs.width() * vs.height() > 0.8 * ws.width() * ws.height(),
-             qPrintable(QString("%1x%2 of %3x%4").arg(vs.width()).arg(vs.height()).arg(ws.width()).arg(ws.height())));
-    for (QDockWidget* d : w.findChildren<QDockWidget*>())
-      QCOMPARE(d->isVisible(), d->objectName() == "Plots");
-    QCOMPARE(w.uiScale(), scale * MainWindow::presentationScale());
-    QCOMPARE(w.view()->fontScale(), w.uiScale());
-    QVERIFY(w.plots()->chart(0)->chart()->legend()->font().pointSizeF() > 7 * 1.5);
-    QTest::keyClick(&w, Qt::Key_F5);
-    QTest::qWait(200);
-    QVERIFY(!w.presentation());
-    QCOMPARE(w.uiScale(), scale);
-    QTRY_COMPARE_WITH_TIMEOUT(w.geometry(), geom, 3000);
-    QTest::qWait(300);
-    // Every dock back where it was, shown or hidden as it was; sizes within a few pixels (the
-    // bottom dock area came back 8 px taller under Xvfb in every run here).
-    const auto after = places();
-    for (const auto& [name, b] : before) {
-      const DockPlace& a = after.at(name);
-      QCOMPARE(a.visible, b.visible);
-      QCOMPARE(a.floating, b.floating);
-      QCOMPARE(a.area, b.area);
-      if (b.visible && a.visible)
-        QVERIFY2(std::abs(a.rect.top() - b.rect.top()) <= 40 && std::abs(a.rect.height() - b.rect.height()) <= 40 &&
-                     std::abs(a.rect.left() - b.rect.left()) <= 40 && std::abs(a.rect.width() - b.rect.width()) <= 40,
-                 qPrintable(QString("%1: (%2,%3 %4x%5) was (%6,%7 %8x%9)").arg(name).arg(a.rect.x()).arg(a.rect.y())
-                                .arg(a.rect.width()).arg(a.rect.height()).arg(b.rect.x()).arg(b.rect.y())
-                                .arg(b.rect.width()).arg(b.rect.height())));
-    }
-  }
+  // Presentation mode: widgets_test_presentation.
 };
 
 QTEST_MAIN(TestClassroom)
