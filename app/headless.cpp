@@ -28,6 +28,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/nesting.h"
 #include "core/io/scene_io.h"
+#include "core/io/trajectory_io.h"
 #include "core/model/message_text.h"
 #include "core/sim/quantity.h"
 #include "core/sim/simulation.h"
@@ -38,7 +39,7 @@ namespace dal {
 
 namespace cli {
 
-const char* const kUsage =
+const char* const kUsageTemplate =
     "usage:\n"
     "  dualarm-lab --headless SCENE [--duration S] [--out DIR] [--figures DIR]\n"
     "              [--set PATH=VALUE]... [--sweep PATH=v1,v2,...]... [--sweep-metric NAME]\n"
@@ -77,7 +78,7 @@ const char* const kUsage =
     "--export runs the scene and writes the joint trajectory of the real robot (robot-file\n"
     "arms directly, hardware-configured planar arms through their hardware map), resampled\n"
     "to --rate (default 100 Hz) and checked against the robot's limits; FORMAT is one of\n"
-    "baxter-csv, ros-yaml, krl, csv. A trajectory over the limits is refused unless --force.\n"
+    "@FORMATS@. A trajectory over the limits is refused unless --force.\n"
     "--robot picks one robot when the scene drives two.\n"
     "\n"
     "--replay loads a trajectory file (format from its extension) and checks it against a\n"
@@ -447,11 +448,20 @@ int runSweep(const Options& o) {
 
 }  // namespace
 
+std::string cli::usage() {
+  // The FORMAT list is the trajectory format table's (a new format is one entry there).
+  std::string names;
+  for (const std::string& f : trajectoryFormats()) names += (names.empty() ? "" : ", ") + f;
+  std::string u = kUsageTemplate;
+  u.replace(u.find("@FORMATS@"), 9, names);
+  return u;
+}
+
 int runHeadless(const std::vector<std::string>& args) {
   try {
     const Options o = parseArgs(args);
     if (o.help) {
-      std::printf("%s", kUsage);
+      std::printf("%s", usage().c_str());
       return 0;
     }
     if (!o.replay.empty()) return cli::runReplay(o);

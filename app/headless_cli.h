@@ -77,6 +77,7 @@ int runReplay(const Options& o);
 /// --exercise (app/headless_exercise.cpp): runs the scene and grades one of its lesson's exercises.
 int runExercise(const Options& o);
 
-extern const char* const kUsage;
+/// The headless --help text; its FORMAT list is the trajectory format table's.
+std::string usage();
 
 }  // namespace dal::cli

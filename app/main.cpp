@@ -39,7 +39,7 @@ void printHelp() {
       "\n"
       "Headless runs, without a window or a display:\n",
       dal::scenesDir().c_str());
-  std::printf("%s", dal::cli::kUsage);
+  std::printf("%s", dal::cli::usage().c_str());
 }
 
 void printVersion() {
