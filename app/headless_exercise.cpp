@@ -6,7 +6,7 @@
 #include "app/headless_cli.h"
 #include "core/io/atomic_file.h"
 #include "core/model/types.h"
-#include "core/sim/exercise.h"
+#include "core/io/exercise.h"
 
 namespace dal::cli {
 

@@ -11,7 +11,7 @@
 #include "app/headless_cli.h"
 #include "core/io/robot_io.h"
 #include "core/io/trajectory_io.h"
-#include "core/sim/robot_export.h"
+#include "core/export/robot_export.h"
 
 namespace dal::cli {
 

@@ -1,5 +1,5 @@
 #pragma once
-// Exercises dock (issue 26 point 2): the exercises of the scene's lesson (core/sim/exercise.h)
+// Exercises dock (issue 26 point 2): the exercises of the scene's lesson (core/io/exercise.h)
 // with their state, re-checked as the run goes (on the panels' tick) and after each edit:
 // not started; not yet, with the measured value against the goal; reached, at which time;
 // the score with its formula where the exercise has one. A hint per exercise on request.
@@ -9,7 +9,7 @@
 #include <QWidget>
 #include <vector>
 
-#include "core/sim/exercise.h"
+#include "core/io/exercise.h"
 #include "widgets/document.h"
 #include "widgets/sim_runner.h"
 

@@ -10,7 +10,7 @@
 #include <optional>
 #include <vector>
 
-#include "core/sim/robot_export.h"
+#include "core/export/robot_export.h"
 #include "widgets/document.h"
 
 class QCheckBox;

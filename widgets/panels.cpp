@@ -20,7 +20,7 @@
 #include "core/control/task_table.h"
 #include "core/io/data_dirs.h"
 #include "core/io/scene_io.h"
-#include "core/sim/exercise.h"
+#include "core/io/exercise.h"
 #include "widgets/quantities.h"
 #include "widgets/readout.h"
 #include "widgets/scene_view.h"
@@ -907,7 +907,7 @@ void LessonPanel::load() {
   QFile f(file);
   if (!file.isEmpty() && f.open(QIODevice::ReadOnly)) {
     // Checked claims ({{metric = value}}, core/io/claims.h) read as their numbers.
-    // Exercise blocks (core/sim/exercise.h) read as their label, task and goal.
+    // Exercise blocks (core/io/exercise.h) read as their label, task and goal.
     QString text = QString::fromStdString(showExercises(showClaims(f.readAll().toStdString())));
     // A preset the lesson names in italics (*obstacle_wheelchair_no_obstacle*) is a link that
     // opens it (after the unsaved-edits question).

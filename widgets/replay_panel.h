@@ -8,7 +8,7 @@
 #include <memory>
 #include <optional>
 
-#include "core/sim/robot_export.h"
+#include "core/export/robot_export.h"
 #include "widgets/view3d.h"
 
 class QComboBox;

@@ -9,7 +9,7 @@
 #include <set>
 
 #include "core/io/scene_io.h"
-#include "core/sim/exercise.h"
+#include "core/io/exercise.h"
 
 using namespace dal;
 

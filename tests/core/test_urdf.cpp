@@ -15,7 +15,7 @@
 #include "core/io/hardware.h"
 #include "core/kinematics/chain.h"
 #include "core/kinematics/planar_subchain.h"
-#include "core/sim/robot_export.h"
+#include "core/export/robot_export.h"
 #include "tests/common/chain_checks.h"
 #include "tests/common/error_text.h"
 

@@ -12,7 +12,7 @@
 #include "tests/common/run_app.h"
 #include "core/io/atomic_file.h"
 #include "core/io/scene_io.h"
-#include "core/sim/exercise.h"
+#include "core/io/exercise.h"
 
 using namespace dal;
 using dal::testing::runApp;

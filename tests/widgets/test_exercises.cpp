@@ -15,7 +15,7 @@
 
 #include "tests/common/run_app.h"
 #include "core/io/scene_io.h"
-#include "core/sim/exercise.h"
+#include "core/io/exercise.h"
 #include "widget_test_util.h"
 #include "widgets/exercise_panel.h"
 #include "widgets/main_window.h"

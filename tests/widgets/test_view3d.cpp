@@ -10,7 +10,7 @@
 #include "core/control/path.h"
 #include "core/io/scene_io.h"
 #include "core/io/trajectory_io.h"
-#include "core/sim/robot_export.h"
+#include "core/export/robot_export.h"
 #include "widgets/main_window.h"
 #include "widget_test_util.h"
 

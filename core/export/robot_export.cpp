@@ -1,4 +1,4 @@
-#include "core/sim/robot_export.h"
+#include "core/export/robot_export.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "core/sim/exercise.h"
+#include "core/io/exercise.h"
 
 #include <algorithm>
 #include <cctype>
