@@ -741,7 +741,7 @@ void Controller::step(const ControlInput& in, StepReport& out) {
   out.sns.truncated = false;
   out.e_R.setZero(arms_ == 2 ? poseRows(space_) : 0);
   out.rel_pos_error = out.rel_ori_error = 0;
-  out.path_error = 0;
+  out.path_error = out.orientation_error = 0;
   out.p_Ad = in.p_Ad;
   out.v_Ad = in.v_Ad;
   out.P_R.setIdentity(n_, n_);

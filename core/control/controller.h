@@ -106,6 +106,7 @@ struct StepReport {
   // Absolute task
   Vec3 p_Ad = Vec3::Zero(), v_Ad = Vec3::Zero();
   double path_error = 0;         ///< |p_Ad - p_Ae|, m
+  double orientation_error = 0;  ///< |e_O| of the orientation task (3.2.5) toward its target, rad
   // Joint limits (5.9-5.11) and supervisor (5.16-5.17)
   VecN w;                        ///< activation per joint (0 when not critical)
   VecN dq_limits;                ///< repulsive velocity H W (q_T - q)
@@ -187,7 +188,8 @@ struct TaskBuild {
   /// Rows of arm a's own task (position, plus orientation if asked), embedded in n columns.
   void armRows(int a, bool orientation, MatTN& J) const;
   /// Orientation rows of arm a and their desired velocity K e_o toward R_d (4.10, 2.29).
-  void orientationTask(int a, const Mat3& R_d, double gain, MatTN& J, VecT& x) const;
+  /// Rows and gain * error of arm a's orientation toward R_d; |error| (rad) into *error if given.
+  void orientationTask(int a, const Mat3& R_d, double gain, MatTN& J, VecT& x, double* error = nullptr) const;
   /// Appends task rows J with desired velocity xdot_d + Ke (feed-forward and feedback) to the
   /// level, both to the rows it meets and to the rows whose null space the lower levels keep.
   void addTaskRows(const MatTN& J, const VecT& xdot_d, const VecT& Ke);

@@ -54,4 +54,10 @@ double activation(double alpha, double beta) {
   return 0.5 * (1.0 - std::tanh(x));
 }
 
+LimitZone limitZone(const CriticalJoint& cj, double q) {
+  const double a_lo = q - cj.limit_lower, a_hi = cj.limit_upper - q;
+  if (a_lo <= a_hi) return {a_lo, cj.threshold_lower - cj.limit_lower, cj.threshold_lower};
+  return {a_hi, cj.limit_upper - cj.threshold_upper, cj.threshold_upper};
+}
+
 }  // namespace dal

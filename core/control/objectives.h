@@ -2,6 +2,7 @@
 // Objective functions and their gradients for the gradient projection method (3.16), and
 // the joint-limit repulsive velocity with smooth activation (5.9-5.11).
 #include "core/kinematics/chain.h"
+#include "core/model/scene.h"
 
 namespace dal {
 
@@ -20,5 +21,14 @@ void midRangeGradient(const RobotModel& m, const double* q, double* grad);
 /// Smooth activation (5.11): w(alpha) = 1/2 [1 - tanh(1/(1 - alpha/beta) - beta/alpha)]
 /// for alpha in (0, beta), 1 at alpha <= 0, 0 at alpha >= beta.
 double activation(double alpha, double beta);
+
+/// Where a watched joint stands against its nearer limit (5.2.1): alpha its distance to that
+/// limit, beta the width of that side's threshold zone |q_T - q_L|, q_T that threshold.
+/// The joint is critical when alpha < beta.
+struct LimitZone {
+  double alpha = 0, beta = 0, q_T = 0;
+  bool critical() const { return alpha < beta; }
+};
+LimitZone limitZone(const CriticalJoint& cj, double q);
 
 }  // namespace dal

@@ -33,7 +33,7 @@ void TaskBuild::armRows(int a, bool orientation, MatTN& J) const {
   taskRows(space, chain[a].J, orientation, J, offset(a), n);
 }
 
-void TaskBuild::orientationTask(int a, const Mat3& R_d, double gain, MatTN& J, VecT& x) const {
+void TaskBuild::orientationTask(int a, const Mat3& R_d, double gain, MatTN& J, VecT& x, double* error) const {
   MatTN full;
   armRows(a, true, full);
   J = full.bottomRows(orientationRows(space));
@@ -43,6 +43,7 @@ void TaskBuild::orientationTask(int a, const Mat3& R_d, double gain, MatTN& J, V
   VecT e;
   poseError(space, D, A, e);
   x = gain * e.tail(orientationRows(space));
+  if (error) *error = e.tail(orientationRows(space)).norm();
 }
 
 void TaskBuild::addTaskRows(const MatTN& J, const VecT& xdot_d, const VecT& Ke) {
@@ -137,7 +138,7 @@ void buildOrientation(TaskBuild& b, const TaskSpec& t) {
     R_d = rotationFromVector(Vec3(v[0], v[1], v[2]));
   MatTN o;
   VecT xo;
-  b.orientationTask(m, R_d, t.gain, o, xo);
+  b.orientationTask(m, R_d, t.gain, o, xo, &b.out.orientation_error);
   b.addTaskRows(o, VecT::Zero(xo.size()), xo);
 }
 
@@ -161,22 +162,13 @@ void buildJointLimits(TaskBuild& b, const TaskSpec& t) {
   for (const CriticalJoint& cj : t.joints) {
     const int i = b.offset(cj.arm) + cj.joint;
     const double q = b.in.q[i];
-    const double a_lo = q - cj.limit_lower, a_hi = cj.limit_upper - q;
-    double qT = q, alpha = a_lo, beta = 0;
-    if (a_lo <= a_hi) {
-      beta = cj.threshold_lower - cj.limit_lower;
-      qT = cj.threshold_lower;
-    } else {
-      alpha = a_hi;
-      beta = cj.limit_upper - cj.threshold_upper;
-      qT = cj.threshold_upper;
-    }
-    const double w = activation(alpha, beta);
+    const LimitZone z = limitZone(cj, q);
+    const double w = activation(z.alpha, z.beta);
     b.out.w(i) = w;
     // Critical by the definition (alpha < beta, 5.2.1), not by w > 0: just inside the
     // threshold (5.11) rounds to exactly 0 in double precision.
-    b.out.critical[i] = alpha < beta;
-    const double v = cj.h * w * (qT - q);
+    b.out.critical[i] = z.critical();
+    const double v = cj.h * w * (z.q_T - q);
     b.out.dq_limits(i) += v;
     b.lv.v_jl(i) += v;
   }

@@ -131,12 +131,35 @@ std::vector<Quantity> build() {
   c.push_back({QuantityId::Contacts, "contacts", "Contacts (Box2D)", "",
                "Touching link-object and link-obstacle pairs at the step; per run: contacts begun", "", always,
                [](const Scene&) { return Series{{"pairs", [](const Sample& x) { return double(x.contacts); }}}; },
-               {{"contacts", "contacts begun over the run", false, true, kAll}}});
+               {{"contacts", "contacts begun over the run", false, true, kAll},
+                {"contacts_object", "contacts the held object began", false, true, 0},
+                // Link k of an arm is named by the joint that moves it last (A3: arm A's third link).
+                {"contacts_link_", "contacts this link began", true, true, 0}}});
   c.push_back({QuantityId::NullDiag, "null_diag_critical", "Null-space diagonal of a critical joint (5.17)", "",
                "(P_X)_jj of the arm's own null-space projector P_X = I - J_X^+ J_X (5.15) at a joint the "
                "joint-limit task watches, while it is critical: ~0 = the arm's redundancy cannot move it",
                "", [](const Scene& s) { return s.findTask(TaskType::JointLimits) != nullptr; }, {},
-               {{"max_null_diag_critical_", "max while critical", true, false, 0}}});
+               {{"max_null_diag_critical_", "max while critical", true, false, 0},
+                {"min_null_diag_critical_", "min while critical", true, false, 0},
+                {"null_diag_first_critical_", "at its first critical instant", true, false, 0}}});
+  c.push_back({QuantityId::OrientationError, "orientation_error", "Orientation task error |e_O| (3.2.5)", "rad",
+               "Angle between the master's end-effector orientation and the orientation task's target "
+               "(the third link's angle from horizontal in the 3.2.5 example)",
+               "", [](const Scene& s) { return s.findTask(TaskType::Orientation) != nullptr; }, {},
+               {{"max_orientation_error", "max over the run", false, false, kSummaryCompare},
+                {"final_orientation_error", "at t = T", false, false, kSummaryCompare}}});
+  c.push_back({QuantityId::Events, "events", "Event times", "s",
+               "Time of the first (last) sample at which an event holds: a watched joint critical "
+               "(alpha < beta, 5.2.1; read from its threshold zone also while the joint-limit task is off), "
+               "a joint saturated by SNS (3.22), a task raised by the supervisor (5.16), a contact, the "
+               "damped inverse in use (3.11); absent when it never happens",
+               "", always, {},
+               {{"first_critical_t_", "first instant critical", true, false, 0},
+                {"last_critical_t_", "last instant critical", true, false, 0},
+                {"first_saturated_t_", "first instant saturated", true, false, 0},
+                {"first_raised_t", "first instant the supervisor raises a joint", false, false, 0},
+                {"first_contact_t", "first instant with a contact", false, false, 0},
+                {"first_damped_t", "first instant the damped inverse acts", false, false, 0}}});
   c.push_back({QuantityId::Degraded, "degraded", "Degraded levels", "",
                "Steps the controller flagged as degraded but safe: a level lost rank, DLS damping, SNS scaling, a raised joint, infeasible bounds, a clipped faulty joint, a lost grasp", "", always,
                {}, {{"degraded_steps", "steps with a degraded level", false, true, kSummaryTable}}});

@@ -24,7 +24,7 @@ enum class QuantityId {
   RelativeError, PathError, MinDistance, JointPositions, JointVelocities, Scale, RelManip, Manipulability,
   AbsoluteShare, Contacts,
   // Per run only.
-  NullDiag, Degraded, Supervisor, PathTime, Steps, WallTime
+  NullDiag, OrientationError, Events, Degraded, Supervisor, PathTime, Steps, WallTime
 };
 constexpr int kQuantities = static_cast<int>(QuantityId::WallTime) + 1;
 /// The quantities with a per-sample form come first: RelativeError .. Contacts.

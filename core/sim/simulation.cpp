@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "core/control/objectives.h"
 #include "core/control/path.h"
 #include "core/sim/quantity.h"
 
@@ -144,9 +145,13 @@ void Simulation::metricTable() {
       "max_relative_position_error", "max_relative_orientation_error", "max_path_error", "final_path_error",
       "sum_path_error", "recorded", "min_obstacle_distance", "min_task_scaling", "velocity_bound_violations",
       "joint_limit_violations", "max_joint_limit_violation", "max_velocity_bound_excess", "raised_steps",
-      "degraded_steps", "final_tau"};
-  static const char* kJoint[kJointMetrics] = {"max_q_",   "min_q_",   "max_abs_dq_", "final_r_", "fault_r_",
-                                              "final_q_", "max_joint_limit_violation_", "max_null_diag_critical_"};
+      "degraded_steps", "final_tau", "max_orientation_error", "final_orientation_error", "first_raised_t",
+      "first_contact_t", "first_damped_t", "contacts_object"};
+  static const char* kJoint[kJointMetrics] = {
+      "max_q_",          "min_q_",         "max_abs_dq_",       "final_r_",
+      "fault_r_",        "final_q_",       "max_joint_limit_violation_", "max_null_diag_critical_",
+      "min_null_diag_critical_", "null_diag_first_critical_", "first_critical_t_", "last_critical_t_",
+      "first_saturated_t_", "contacts_link_"};
   const int n = scene_.dof();
   const size_t slots = kGlobalMetrics + static_cast<size_t>(kJointMetrics) * n;
   if (acc_.size() != slots) acc_.assign(slots, Acc{});
@@ -154,6 +159,10 @@ void Simulation::metricTable() {
   limit_lo_.assign(n, 0);
   limit_hi_.assign(n, 0);
   const TaskSpec* jl = scene_.findTask(TaskType::JointLimits);
+  watched_.clear();
+  if (jl)
+    for (const CriticalJoint& c : jl->joints)
+      watched_.push_back({(c.arm ? scene_.arms[0].model.dof() : 0) + c.joint, c});
   for (int a = 0, i = 0; a < static_cast<int>(scene_.arms.size()); ++a) {
     const RobotModel& m = scene_.arms[a].model;
     for (int j = 0; j < m.dof(); ++j, ++i) {
@@ -358,6 +367,33 @@ void Simulation::record() {
   addTo(acc(kDegradedSteps), s.degraded != 0 ? 1 : 0);
   // Only a scaled run has a path time of its own: clock runs keep their summaries as before.
   if (scene_.controller.time_law == TimeLaw::Scaled) setTo(acc(kFinalTau), s.tau);
+  if (scene_.findTask(TaskType::Orientation)) {
+    maxInto(acc(kMaxOri), r.orientation_error);
+    setTo(acc(kFinalOri), r.orientation_error);
+  }
+  // Event times: the first (last) sample at which the event holds.
+  auto first = [&](Acc& a) {
+    if (!a.set) setTo(a, s.t);
+  };
+  if (s.contacts > 0) first(acc(kFirstContactT));
+  if (s.degraded & kDamped) first(acc(kFirstDampedT));
+  for (const auto& [i, cj] : watched_)
+    if (limitZone(cj, s.q(i)).critical()) {
+      first(acc(i, kFirstCriticalT));
+      setTo(acc(i, kLastCriticalT), s.t);
+    }
+  // Contacts begun, by the bodies in them (a contact already there at t = 0 is not begun
+  // over the run, as for the contacts count).
+  if (scene_.object) addTo(acc(kContactsObject), 0);
+  if (steps_ > 0)
+    for (int k = 0; k < world_->contactCount(); ++k) {
+      const Contact& c = world_->contact(k);
+      if (!c.began) continue;
+      const int off1 = scene_.arms.size() > 1 ? scene_.arms[0].model.dof() : 0;
+      if (c.a == Contact::Body::Object) addTo(acc(kContactsObject), 1);
+      if (c.a == Contact::Body::Link) addTo(acc((c.a_arm ? off1 : 0) + c.a_index, kContactsLink), 1);
+      if (c.b == Contact::Body::Link) addTo(acc((c.b_arm ? off1 : 0) + c.b_index, kContactsLink), 1);
+    }
   bool raised = false;
   // The first sample at or after the earliest fault's time holds r_i(q(t_f)): the
   // configuration the fault meets, the x of Figures 6.3-6.4 (section 6.5.1).
@@ -389,11 +425,20 @@ void Simulation::record() {
         maxInto(acc(kMaxVelExcess), vex);
       }
       raised |= s.raised[i];
+      if (s.saturated[i]) first(acc(i, kFirstSaturatedT));
       // (P_X)_jj while the joint is critical: the self-motion its avoidance can use (5.17).
-      if (r.critical[i] && j < r.arm[a].P_diag.size()) maxInto(acc(i, kMaxNullDiagCritical), r.arm[a].P_diag(j));
+      if (r.critical[i] && j < r.arm[a].P_diag.size()) {
+        const double p = r.arm[a].P_diag(j);
+        maxInto(acc(i, kMaxNullDiagCritical), p);
+        minInto(acc(i, kMinNullDiagCritical), p);
+        if (!acc(i, kNullDiagFirstCritical).set) setTo(acc(i, kNullDiagFirstCritical), p);
+      }
     }
   }
-  if (raised) addTo(acc(kRaisedSteps), 1);
+  if (raised) {
+    addTo(acc(kRaisedSteps), 1);
+    first(acc(kFirstRaisedT));
+  }
   if (record_limit_ > 0 && samples_.size() >= record_limit_)
     samples_.erase(samples_.begin(), samples_.begin() + static_cast<long>(samples_.size() / 4));
   samples_.push_back(std::move(s));

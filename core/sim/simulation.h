@@ -137,10 +137,12 @@ class Simulation {
   enum GlobalMetric : int {
     kMaxRelPos, kMaxRelOri, kMaxPath, kFinalPath, kSumPath, kRecorded, kMinObstacle, kMinScaling,
     kVelViolations, kJlViolations, kMaxJlViolation, kMaxVelExcess, kRaisedSteps, kDegradedSteps, kFinalTau,
-    kGlobalMetrics
+    kMaxOri, kFinalOri, kFirstRaisedT, kFirstContactT, kFirstDampedT, kContactsObject, kGlobalMetrics
   };
   enum JointMetric : int {
-    kMaxQ, kMinQ, kMaxAbsDq, kFinalR, kFaultR, kFinalQ, kMaxJlViolationJ, kMaxNullDiagCritical, kJointMetrics
+    kMaxQ, kMinQ, kMaxAbsDq, kFinalR, kFaultR, kFinalQ, kMaxJlViolationJ, kMaxNullDiagCritical,
+    kMinNullDiagCritical, kNullDiagFirstCritical, kFirstCriticalT, kLastCriticalT, kFirstSaturatedT, kContactsLink,
+    kJointMetrics
   };
   void metricTable();  ///< names and joint limits of the slots, from scene_
   Acc& acc(int g) { return acc_[g]; }
@@ -148,6 +150,9 @@ class Simulation {
   std::vector<Acc> acc_;
   std::vector<std::string> acc_names_;
   std::vector<double> limit_lo_, limit_hi_;  ///< per joint: model limits tightened by q_L
+  /// The joint-limit task's watched joints (column, spec), kept also when the task is off:
+  /// first_critical_t_ and last_critical_t_ read their threshold zones (5.2.1) either way.
+  std::vector<std::pair<int, CriticalJoint>> watched_;
   bool timing_ = true;                       ///< step()/evaluate() time themselves (run() times its loop)
   int contact_events_start_ = 0;
   int world_edit_step_ = -1;  ///< steps_ at the last obstacle edit
