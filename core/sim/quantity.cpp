@@ -133,7 +133,8 @@ std::vector<Quantity> build() {
                [](const Scene&) { return Series{{"pairs", [](const Sample& x) { return double(x.contacts); }}}; },
                {{"contacts", "contacts begun over the run", false, true, kAll},
                 {"contacts_object", "contacts the held object began", false, true, 0},
-                // Link k of an arm is named by the joint that moves it last (A3: arm A's third link).
+                // Link k of an arm is named by the joint that moves it last (A3: arm A's third link);
+                // a contact between two links counts for both.
                 {"contacts_link_", "contacts this link began", true, true, 0}}});
   c.push_back({QuantityId::NullDiag, "null_diag_critical", "Null-space diagonal of a critical joint (5.17)", "",
                "(P_X)_jj of the arm's own null-space projector P_X = I - J_X^+ J_X (5.15) at a joint the "

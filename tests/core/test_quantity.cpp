@@ -3,6 +3,7 @@
 // order; a sweep in core equals the same runs one by one, bit for bit, and cancels promptly.
 #include <QtTest>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -63,12 +64,17 @@ class TestQuantity : public QObject {
     std::vector<std::pair<const char*, double>> runs = {{"fault_tolerance_q1_50_t5", 6},
                                                         {"obstacle_wheelchair", 3},
                                                         {"joint_limits_case_I", 3},
-                                                        {"sns_example", 2}};
+                                                        {"sns_example", 2},
+                                                        {"hierarchy_example_no_priority", 7.1},  // damped from 7.04 s
+                                                        {"obstacle_wheelchair_no_obstacle", 5},  // links touch the bottle
+                                                        {"joint_limits_case_II", 38}};  // raised (orientations below)
     runs.push_back({"joint_limits_case_I", 1});  // again, with q0 below a q_L: a violation
     for (size_t k = 0; k < runs.size(); ++k) {
       const auto& [name, T] = runs[k];
       Scene s = preset(name);
       if (std::string(name) == "sns_example") s.controller.time_law = TimeLaw::Scaled;
+      if (std::string(name) == "joint_limits_case_II")
+        for (ArmSpec& a : s.arms) a.orientation_specified = true;
       if (k + 1 == runs.size()) {
         CriticalJoint& cj = s.tasks[2].joints[0];  // A2 starts at -1.01 rad
         cj.limit_lower = -0.9;
@@ -93,6 +99,82 @@ class TestQuantity : public QObject {
              std::string("Relative manipulability r_i (6.2), joint B3, at t = T"));
     QCOMPARE(metricInfo("max_path_error").describe("max_path_error"),
              std::string("Path error |p_Ad - p_Ae|, max over the run [m]"));
+  }
+
+  // The event times, contact pairs and the orientation error (issue 22 point 5) read back
+  // from the recorded samples, each by its own definition.
+  void eventMetricsAreTheSamples() {
+    auto firstT = [](const Simulation& sim, auto pred) {
+      for (const Sample& x : sim.samples())
+        if (pred(x)) return x.t;
+      return -1.0;
+    };
+    {  // Orientation task of 3.2.5: the third link's angle q1 + q2 + q3 from horizontal.
+      Simulation sim(preset("hierarchy_example"));
+      sim.run();
+      double worst = 0, last = 0;
+      for (const Sample& x : sim.samples()) {
+        last = std::abs(std::remainder(x.q.sum(), 2 * M_PI));
+        worst = std::max(worst, last);
+      }
+      const Metrics m = sim.metrics();
+      QVERIFY(worst > 0.5);  // the link cannot stay horizontal late in the path
+      QVERIFY(std::abs(m.at("max_orientation_error") - worst) < 1e-12);
+      QVERIFY(std::abs(m.at("final_orientation_error") - last) < 1e-12);
+      QVERIFY(!runFor(preset("sns_example"), 0.01).count("max_orientation_error"));  // no orientation task
+    }
+    {  // Critical (alpha < beta, 5.2.1) and raised: q_A2 enters its zone, the supervisor raises it.
+      Scene s = preset("joint_limits_case_II");
+      for (ArmSpec& a : s.arms) a.orientation_specified = true;
+      s.duration = 40;
+      Simulation sim(s);
+      sim.run();
+      const CriticalJoint cj = s.tasks[2].joints[0];
+      QCOMPARE(cj.arm, 0);
+      const int col = cj.joint;
+      const double tc = firstT(sim, [&](const Sample& x) {
+        const double q = x.q(col), lo = q - cj.limit_lower, hi = cj.limit_upper - q;
+        return lo <= hi ? lo < cj.threshold_lower - cj.limit_lower : hi < cj.limit_upper - cj.threshold_upper;
+      });
+      const double tr = firstT(sim, [](const Sample& x) {
+        return std::any_of(x.raised.begin(), x.raised.end(), [](bool b) { return b; });
+      });
+      const Metrics m = sim.metrics();
+      const std::string lab = jointLabel(s, col);
+      QVERIFY(tc > 30 && tr >= tc);
+      QCOMPARE(m.at("first_critical_t_" + lab), tc);
+      QCOMPARE(m.at("first_raised_t"), tr);
+      QCOMPARE(m.at("last_critical_t_" + lab), 40.0);  // critical to the end
+      // The same instants with the joint-limit task off: read from the zone, not the task.
+      s.tasks[2].enabled = false;
+      Simulation off(s);
+      off.run();
+      const Metrics mo = off.metrics();
+      QVERIFY(mo.count("first_critical_t_" + lab));
+      QVERIFY(!mo.count("first_raised_t") && !mo.count("null_diag_first_critical_" + lab));
+    }
+    {  // Contacts: which links, when.
+      Simulation sim(preset("obstacle_wheelchair_no_obstacle"));
+      sim.run();
+      const Metrics m = sim.metrics();
+      QCOMPARE(m.at("first_contact_t"), firstT(sim, [](const Sample& x) { return x.contacts > 0; }));
+      double links = 0;
+      for (const auto& [k, v] : m)
+        if (k.rfind("contacts_link_", 0) == 0) links += v;
+      QCOMPARE(links + m.at("contacts_object"), m.at("contacts"));  // no link-link pair here
+      QCOMPARE(m.at("contacts_link_A3"), 1.0);
+    }
+    {  // Saturated by SNS (the zero columns of W, 3.22).
+      Simulation sim(preset("sns_example"));
+      sim.run();
+      const Metrics m = sim.metrics();
+      for (int i = 0; i < 4; ++i) {
+        const double t = firstT(sim, [i](const Sample& x) { return x.saturated[i]; });
+        const std::string k = "first_saturated_t_" + jointLabel(sim.scene(), i);
+        QCOMPARE(m.count(k) ? m.at(k) : -1.0, t);
+      }
+      QCOMPARE(m.at("first_saturated_t_A1"), 0.0);  // row 0 of the worked example saturates joint 1
+    }
   }
 
   void tablesFollowTheCatalogue() {
