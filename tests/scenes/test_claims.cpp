@@ -109,7 +109,7 @@ class TestClaims : public QObject {
     }
     qInfo("%zu claims over %zu runs", claims.size(), runs.size());
     QVERIFY2(failed.isEmpty(), qPrintable(failed.join("\n")));
-    QVERIFY(claims.size() >= 18);  // the ones written so far: a lost claim is a lost check
+    QVERIFY(claims.size() >= 420);  // the ones written so far: a lost claim is a lost check
   }
 };
 
