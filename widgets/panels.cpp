@@ -531,12 +531,13 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
   bars_ = new LevelBars(runner_, this);
   lay->addWidget(bars_, 2);
   levels_ = new QTableWidget(0, kLevelColumns, this);
-  levels_->setHorizontalHeaderLabels({tr("Level"), tr("Rows"), tr("Rank"), tr("Null rank"), tr("s")});
-  levels_->verticalHeader()->hide();
+  setLevelHeaders(false);
   levels_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  levels_->verticalHeader()->hide();
   levels_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  levels_->setToolTip(tr("Per level: task rows, rank of the level's Jacobian, rank of the projector "
-                         "after it (the remaining redundancy, 3.14) and the SNS scale s (3.21): a live Table 5.2"));
+  levels_->setToolTip(tr("Per level: task rows, rank of the level's Jacobian, the null rank the successive "
+                         "projector leaves (3.26), the coupled degree of redundancy dr the thesis counts "
+                         "(5.3, 5.8) and the SNS scale s (3.21): a live Table 5.2"));
   // Four levels tall, fixed (more scroll): the dock's height goes to the lines below (the
   // redundancy note, the absolute task's share), not to empty rows, and a new level count
   // does not re-lay out the dock (compare mode: see fillLevels).
@@ -663,6 +664,34 @@ void NullSpacePanel::refresh() {
   updateSelfMotion();
 }
 
+QStringList NullSpacePanel::levelColumnTips(bool compare) const {
+  const QString null_tip =
+      doc_->scene().controller.hierarchy == Hierarchy::Successive
+          ? tr("Null rank of the successive projector: the rank of the product P_1 ... P_k of the levels' projectors "
+               "down to this one, the form (3.26) this run uses. The product is not a projector: it can pass more "
+               "directions than the levels together leave free, so it may exceed dr")
+          : tr("Null rank of the augmented projector down to this level (recursive form): the redundancy left; "
+               "for task levels it equals dr");
+  const QString dr_tip =
+      tr("dr: the coupled degree of redundancy the thesis counts after this level (5.3, 5.8): n minus the rank of "
+         "the task rows of this and the higher levels together ([J_R; J_A ...]), minus one for each scalar objective "
+         "(s* = 1: obstacle, manipulability, mid-range, fault tolerance) and each critical joint");
+  return {compare ? tr("Run A (the scene), run B (%1, violet) and B's value minus A's").arg(runner_->labelB())
+                  : tr("Priority and the tasks of this level"),
+          tr("Task rows of the level's Jacobian"), tr("Rank of the level's Jacobian after the levels above (3.14)"),
+          null_tip, dr_tip, tr("SNS task scale factor of this level (3.21): 1 = met in full"),
+          tr("The level's task error |J_k dq_k - s_k x_k|_inf (m/s or rad/s)")};
+}
+
+void NullSpacePanel::setLevelHeaders(bool compare) {
+  // Two-line names: seven columns (compare mode's error needs the room for "-6.35e-17").
+  levels_->setHorizontalHeaderLabels(
+      compare ? QStringList{tr("Run"), tr("Rows"), tr("Rank"), tr("Null\nrank"), tr("dr"), tr("s"), tr("error")}
+              : QStringList{tr("Level"), tr("Rows"), tr("Rank"), tr("Null rank\n(3.26)"), tr("dr\n(5.3)"), tr("s")});
+  const QStringList tips = levelColumnTips(compare);
+  for (int c = 0; c < levels_->columnCount(); ++c) levels_->horizontalHeaderItem(c)->setToolTip(tips.value(c));
+}
+
 void NullSpacePanel::fillLevels() {
   const Simulation* sim = runner_->sim();
   if (!sim) return;
@@ -681,14 +710,7 @@ void NullSpacePanel::fillLevels() {
     levels_->clearSpans();
     levels_->setRowCount(0);
     levels_->setColumnCount(cols);
-    // "Null rank" on two lines: the error column needs the room for "-6.35e-17".
-    levels_->setHorizontalHeaderLabels(b ? QStringList{tr("Run"), tr("Rows"), tr("Rank"), tr("Null\nrank"), tr("s"), tr("error")}
-                                         : QStringList{tr("Level"), tr("Rows"), tr("Rank"), tr("Null rank"), tr("s")});
-    if (b) {
-      levels_->horizontalHeaderItem(0)->setToolTip(tr("Run A (the scene), run B (%1, violet) and B's value minus A's")
-                                                       .arg(runner_->labelB()));
-      levels_->horizontalHeaderItem(5)->setToolTip(tr("The level's task error |J_k dq_k - s_k x_k|_inf (m/s or rad/s)"));
-    }
+    setLevelHeaders(b != nullptr);
     // Numbers sized to their text, the error (the longest) takes the rest; the title rows span.
     // The Run column is as wide as its own words: sized to contents it would take the
     // spanning titles' width.
@@ -720,14 +742,10 @@ void NullSpacePanel::fillLevels() {
     }
   if (b) levels_->clearSpans();  // the level titles' spans are set again below
   const double k_a = ea ? ea->k_a : 0;
-  const QString tip_rank = tr("Rank of the level's Jacobian after the levels above (3.14)");
-  const QString tip_null =
-      s.controller.hierarchy == Hierarchy::Successive
-          ? tr("Rank of the product of the projectors down to this level (3.26). In the successive form this "
-               "product is not a projector: it can pass more directions than the levels together leave "
-               "free, so it may exceed the coupled dr below")
-          : tr("Rank of the augmented projector down to this level (recursive form): the redundancy left");
-  const QString tip_s = tr("SNS task scale factor of this level (3.21): 1 = met in full");
+  const QStringList tips = levelColumnTips(b != nullptr);
+  for (int c = 0; c < cols; ++c)  // the hierarchy (and so the null rank's meaning) may have changed
+    if (levels_->horizontalHeaderItem(c)->toolTip() != tips[c]) levels_->horizontalHeaderItem(c)->setToolTip(tips[c]);
+  const QString tip_rank = tips[2], tip_null = tips[kNullRankColumn], tip_dr = tips[kDrColumn], tip_s = tips[5];
   // One table row: its cells from column 0, its colour; every property set, as rows are reused.
   int row = 0;
   auto put = [&](const QStringList& cells, const QStringList& tips, const QColor& colour, bool bold) {
@@ -761,7 +779,7 @@ void NullSpacePanel::fillLevels() {
   auto err = [](double v) { return QString::number(v, 'g', 3); };
   auto values = [&](const LevelRow& L) {
     return QStringList{QString::number(L.rows), QString::number(L.rank), QString::number(L.null_rank),
-                       QString::number(L.s, 'f', 3), err(L.task_error)};
+                       QString::number(L.dr), QString::number(L.s, 'f', 3), err(L.task_error)};
   };
   const QString tip_level = tr("Priority and the tasks of this level");
   for (const Line& l : lines) {
@@ -769,8 +787,8 @@ void NullSpacePanel::fillLevels() {
     const LevelRow* B = l.b;
     if (!b) {
       put({QString("%1: %2").arg(A->priority).arg(levelTaskNames(s, A->tasks)), rowsText(*A), QString::number(A->rank),
-           QString::number(A->null_rank), QString::number(A->s, 'f', 3)},
-          {tip_level, rowsTip(*A), tip_rank, tip_null, tip_s}, palette().color(QPalette::Text), false);
+           QString::number(A->null_rank), QString::number(A->dr), QString::number(A->s, 'f', 3)},
+          {tip_level, rowsTip(*A), tip_rank, tip_null, tip_dr, tip_s}, palette().color(QPalette::Text), false);
       continue;
     }
     // Compare mode: the level's name across the table, then a row per run and B - A, so each
@@ -785,12 +803,12 @@ void NullSpacePanel::fillLevels() {
     if (!notes.isEmpty()) title += QString(" (%1)").arg(notes.join("; "));
     put({title}, {tip_level}, palette().color(QPalette::Text), true);
     levels_->setSpan(row - 1, 0, 1, cols);  // once the row exists
-    const QStringList tips{QString(), rowsTip(N), tip_rank, tip_null, tip_s, levels_->horizontalHeaderItem(5)->toolTip()};
-    if (A) put(QStringList{tr("A")} + values(*A), tips, palette().color(QPalette::Text), false);
-    if (B) put(QStringList{tr("B")} + values(*B), tips, QColor(kRunBColor.rgb()), false);
+    const QStringList run_tips{QString(), rowsTip(N), tip_rank, tip_null, tip_dr, tip_s, tips[6]};
+    if (A) put(QStringList{tr("A")} + values(*A), run_tips, palette().color(QPalette::Text), false);
+    if (B) put(QStringList{tr("B")} + values(*B), run_tips, QColor(kRunBColor.rgb()), false);
     if (A && B)
       put({tr("B - A"), QString::number(B->rows - A->rows), QString::number(B->rank - A->rank),
-           QString::number(B->null_rank - A->null_rank), QString::number(B->s - A->s, 'f', 3),
+           QString::number(B->null_rank - A->null_rank), QString::number(B->dr - A->dr), QString::number(B->s - A->s, 'f', 3),
            err(B->task_error - A->task_error)},
           QStringList(cols, tr("B's value minus A's at the same instant")), QColor(110, 110, 110), false);
   }

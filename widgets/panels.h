@@ -130,16 +130,21 @@ class NullSpacePanel : public QWidget {
   double previewError() const { return preview_err_; }
   /// The absolute task's share (absoluteShareText) of the sample the timeline shows.
   QLabel* shareLabel() { return share_; }
-  /// The per-level table: Level, Rows, Rank, Null rank, s of run A. In compare mode each
+  /// The per-level table: Level, Rows, Rank, Null rank, dr, s of run A. In compare mode each
   /// level is a title row (spanning, "priority: tasks") and rows "A", "B" (violet) and
-  /// "B - A" (the last only when both runs have the level) of Run, Rows, Rank, Null rank, s,
-  /// error: six columns that fit the dock.
+  /// "B - A" (the last only when both runs have the level) of Run, Rows, Rank, Null rank, dr,
+  /// s, error: seven columns that fit the dock. Null rank is the successive projector's
+  /// (3.26), dr the thesis's coupled count (5.3, 5.8); the header tooltips say which is which.
   QTableWidget* levelTable() { return levels_; }
-  static constexpr int kLevelColumns = 5, kCompareColumns = 6;
+  static constexpr int kLevelColumns = 6, kCompareColumns = 7;
+  enum LevelColumn { kNullRankColumn = 3, kDrColumn = 4 };
 
  private:
   /// The per-level table at the instant the timeline shows (A, and B in compare mode).
   void fillLevels();
+  /// The level table's column names and their tooltips (the equations they read).
+  void setLevelHeaders(bool compare);
+  QStringList levelColumnTips(bool compare) const;
   void updateSelfMotion();
   void updateShare();
   Document* doc_;

@@ -275,7 +275,7 @@ void SimRunner::logSns(const Simulation& sim, std::deque<SnsSteps>& log) {
   e.level_rows.resize(e.levels);
   for (int k = 0; k < e.levels; ++k) {
     const LevelReport& L = r.level[k];
-    e.level_rows[k] = {L.priority, L.tasks, L.rows, L.rank, L.null_rank, L.s, L.task_error};
+    e.level_rows[k] = {L.priority, L.tasks, L.rows, L.rank, L.null_rank, L.s, L.task_error, L.dr};
   }
   const int c = r.sns.count;
   if (c > 0) {

@@ -23,6 +23,7 @@ struct LevelRow {
   unsigned tasks = 0;  ///< LevelReport::tasks bits
   int rows = 0, rank = 0, null_rank = 0;
   double s = 1, task_error = 0;
+  int dr = 0;  ///< LevelReport::dr: the thesis's coupled degree of redundancy left (5.3, 5.8)
 };
 
 /// The SNS iterations and the levels of one step (StepReport::sns, ::level), kept compactly

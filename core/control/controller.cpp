@@ -251,21 +251,32 @@ void Controller::armRedundancy(StepReport& out, bool rank) const {
 }
 
 // Coupled redundancy left by the task levels down to the absolute one: n minus the rank of
-// their stacked rows, counted level by level on the part each adds (no SVD of P).
-void Controller::coupledRedundancy(StepReport& out) const {
+// their stacked rows, counted level by level on the part each adds (no SVD of P). With
+// `levels`, every level's dr as the thesis counts it (5.3, 5.8): a joint-space level takes
+// one degree per scalar objective (s*) and per critical joint, whether it pushes now or not.
+void Controller::coupledRedundancy(StepReport& out, bool levels) const {
   MatN Q(n_, n_);
-  int cols = 0;
+  int cols = 0, used = 0;  // rank of the stacked task rows; degrees the joint-space levels take
   MatTN JP;
   MatNT B;
-  for (int k = 0; k < L_ && k <= abs_level_; ++k) {
-    if (!lv_[k].task) continue;
-    JP = lv_[k].J_vel;
-    if (cols) JP.noalias() -= (lv_[k].J_vel * Q.leftCols(cols)) * Q.leftCols(cols).transpose();
-    const int r = rowSpaceBasis(JP, scene_.controller.rank_tolerance, B);
-    if (cols) B.noalias() -= Q.leftCols(cols) * (Q.leftCols(cols).transpose() * B);
-    for (int j = 0; j < r && cols < n_; ++j) Q.col(cols++) = B.col(j).normalized();
+  const int last = levels ? L_ - 1 : std::min(L_ - 1, abs_level_);
+  out.dr_coupled = n_;
+  for (int k = 0; k <= last; ++k) {
+    if (lv_[k].task) {
+      JP = lv_[k].J_vel;
+      if (cols) JP.noalias() -= (lv_[k].J_vel * Q.leftCols(cols)) * Q.leftCols(cols).transpose();
+      const int r = rowSpaceBasis(JP, scene_.controller.rank_tolerance, B);
+      if (cols) B.noalias() -= Q.leftCols(cols) * (Q.leftCols(cols).transpose() * B);
+      for (int j = 0; j < r && cols < n_; ++j) Q.col(cols++) = B.col(j).normalized();
+    }
+    if (k == abs_level_) out.dr_coupled = n_ - cols;
+    if (!levels) continue;
+    for (TaskType t : {TaskType::Obstacle, TaskType::Manipulability, TaskType::MidRange, TaskType::FaultTolerance})
+      if (lv_[k].tasks & bit(t)) ++used;
+    if (lv_[k].jl)
+      for (int i = 0; i < n_; ++i) used += out.critical[i];
+    out.level[k].dr = std::max(0, n_ - cols - used);
   }
-  out.dr_coupled = n_ - cols;
 }
 
 // ------------------------------------------------------------------ the hierarchy
@@ -689,10 +700,8 @@ void Controller::report(StepReport& out) const {
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxDof> Jpos = J_R.topRows(pr);
     ellipse(Jpos, out.rel_ellipse_axes, out.rel_ellipse_dirs, pr);
   }
-  if (jl_level_ < 0) {  // else the step computed them for the supervisor
-    armRedundancy(out, true);
-    coupledRedundancy(out);
-  }
+  if (jl_level_ < 0) armRedundancy(out, true);  // else the step computed them for the supervisor
+  coupledRedundancy(out, true);  // and every level's dr (5.3, 5.8)
   if (scene_.controller.hierarchy == Hierarchy::Successive) teachSuccessive(out);
   else teachStrict(out);
   // The terms as the levels were built (the Equations dock writes them out).

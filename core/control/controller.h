@@ -51,6 +51,13 @@ struct LevelReport {
   int sns_count = 0;       ///<   [sns_first, sns_first + sns_count)
   // Teaching (StepReport::teaching):
   int null_rank = 0;       ///< rank of the projector after this level = remaining redundancy
+  /// The thesis's coupled degree of redundancy left after this level (5.3, 5.8): n minus
+  /// the rank of the task rows of this and the higher levels, minus one for each scalar
+  /// objective of a joint-space level (s* = 1 of 5.8: obstacle, manipulability, mid-range,
+  /// fault tolerance) and one per critical joint of the joint-limit task (what the supervisor
+  /// counts against rank P, 5.17); never below 0. Unlike null_rank of the successive form
+  /// (3.26), which is the rank of a product of projectors, it is what the tasks together leave.
+  int dr = 0;
   VecN contribution;       ///< this level's share of dq
   /// True when the level is met exactly: task rows, s > 0, full rank, undamped, and no
   /// raised joint shares its priority (5.16). Then task_error is round-off.
@@ -242,7 +249,8 @@ class Controller : private SnsStack {
 
   void buildLevels(const ControlInput& in, StepReport& out);
   void armRedundancy(StepReport& out, bool rank) const;
-  void coupledRedundancy(StepReport& out) const;
+  /// dr_coupled down to the absolute level; with `levels`, also every level's dr (teaching).
+  void coupledRedundancy(StepReport& out, bool levels = false) const;
   // SnsStack: the hierarchy's command for a saturation set, dq = c + sum_k s_k a_k.
   int levels() const override { return printed() ? std::min(L_, 1) : L_; }
   /// (6.16) read as printed: one scale, on the top level (SnsComposition::Printed).

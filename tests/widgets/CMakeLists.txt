@@ -52,3 +52,6 @@ target_compile_definitions(widgets_test_exercises PRIVATE DAL_APP_PATH="$<TARGET
 add_dependencies(widgets_test_exercises dualarm-lab)
 # The Equations dock (issue 26): its numbers are the step's report, live and scrubbed.
 dal_add_widget_test(test_equations)
+# Issue 24.4: what the numbers mean (both redundancy counts, who raised a joint, the robot's
+# ranges in the export dialog, lesson times as timeline links).
+dal_add_widget_test(test_meaning)

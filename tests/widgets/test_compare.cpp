@@ -369,14 +369,16 @@ class TestCompare : public QObject {
         QCOMPARE(at(r, 1), QString::number(L->rows));
         QCOMPARE(at(r, 2), QString::number(L->rank));
         QCOMPARE(at(r, 3), QString::number(L->null_rank));
-        QCOMPARE(at(r, 4), QString::number(L->s, 'f', 3));
-        QCOMPARE(at(r, 5).toDouble(), QString::number(L->task_error, 'g', 3).toDouble());
+        QCOMPARE(at(r, 4), QString::number(L->dr));
+        QCOMPARE(at(r, 5), QString::number(L->s, 'f', 3));
+        QCOMPARE(at(r, 6).toDouble(), QString::number(L->task_error, 'g', 3).toDouble());
       }
       QCOMPARE(at(3, 1), QString::number(B->rows - A->rows));
       QCOMPARE(at(3, 2), QString::number(B->rank - A->rank));
       QCOMPARE(at(3, 3), QString::number(B->null_rank - A->null_rank));
-      QCOMPARE(at(3, 4), QString::number(B->s - A->s, 'f', 3));
-      QVERIFY(std::abs(at(3, 5).toDouble() - (B->task_error - A->task_error)) <=
+      QCOMPARE(at(3, 4), QString::number(B->dr - A->dr));
+      QCOMPARE(at(3, 5), QString::number(B->s - A->s, 'f', 3));
+      QVERIFY(std::abs(at(3, 6).toDouble() - (B->task_error - A->task_error)) <=
               5e-3 * std::abs(B->task_error - A->task_error) + 1e-15);
       QCOMPARE(B->s, 1.0);  // the pseudo-inverse never scales
       if (A->s < 0.99) scaled = true;
