@@ -36,7 +36,7 @@ JointTablePanel::JointTablePanel(Document* doc, SimRunner* runner, QWidget* pare
   auto* lay = new QVBoxLayout(this);
   table_ = new QTableWidget(0, kColumns, this);
   table_->setHorizontalHeaderLabels({tr("Joint"), tr("q [rad]"), tr("dq [rad/s]"), tr("bound [rad/s]"), tr("saturated"),
-                                     tr("w_i"), tr("r_i"), tr("limits q_L [rad]"), tr("thresholds q_T [rad]")});
+                                     tr("w_i"), tr("raised by"), tr("r_i"), tr("limits q_L [rad]"), tr("thresholds q_T [rad]")});
   const QString tips[kColumns] = {
       tr("Arm and joint of the equivalent manipulator (arm A then arm B)"),
       tr("Joint position q_i"),
@@ -45,6 +45,10 @@ JointTablePanel::JointTablePanel(Document* doc, SimRunner* runner, QWidget* pare
       tr("Left at a bound by SNS at this step (3.21)"),
       tr("Activation w_i (5.9-5.11): 0 outside the threshold zone, 1 at the limit; '-' for joints the "
          "joint-limit task does not watch"),
+      tr("The rule that gives a critical joint's repulsive velocity the path's priority instead of its null "
+         "space: P_IB or P_IA (5.14) when arm A or arm B has no redundancy (its block of P_AB becomes I), "
+         "identity (5.14) when neither has (I_AB), supervisor (5.17) when the arm's redundancy is used by "
+         "joints detected before; empty when the joint is not raised"),
       tr("Relative manipulability r_i (6.2): the arm's manipulability with joint i removed over its full one"),
       tr("Joint limits q_L (Tables 5.1, 5.4, 5.6; the model's limits when the task lists none)"),
       tr("Thresholds q_T where the joint-limit task activates (5.9)")};
@@ -136,6 +140,8 @@ void JointTablePanel::refresh() {
         cells[Saturated] = x->saturated[k] ? tr("yes") : tr("no"), keys[Saturated] = x->saturated[k] ? 1 : 0;
         if (c) cells[W] = num(x->w(k), 3), keys[W] = x->w(k);
         else cells[W] = QStringLiteral("-"), keys[W] = -1;
+        if (x->raised[k]) cells[Raised] = raisedByText(x->raised_by[k]);
+        keys[Raised] = static_cast<int>(x->raised_by[k]);
         cells[R] = num(r, 3), keys[R] = r;
       }
       const double lo = c ? c->limit_lower : m.joints[j].lower, hi = c ? c->limit_upper : m.joints[j].upper;

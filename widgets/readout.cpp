@@ -11,6 +11,10 @@ const Sample* scrubbedSample(const SimRunner& runner) {
   return &sim->samples()[i];
 }
 
+QString raisedByText(RaisedBy by) {
+  return QString("%1 %2").arg(QString::fromLatin1(raisedByName(by)), QString::fromLatin1(raisedByEquation(by)));
+}
+
 QString runStateText(const SimRunner& runner) {
   if (scrubbedSample(runner)) return QObject::tr("recorded (scrubbing)");
   if (runner.playing()) return QObject::tr("running");
@@ -49,9 +53,11 @@ QStringList readoutLines(const Scene& s, const SimRunner& runner) {
       const VecN& w = x ? x->w : r->w;
       const bool raised = x ? x->raised[k] : r->raised[k];
       const bool in = (k < w.size() && w(k) > 0) || (r && r->critical[k]);
+      // Which arm, and which rule put the joint at the path's priority (5.14 or 5.17).
       if (in || raised)
-        zone << QString("%1%2").arg(QString::fromStdString(a.model.joints[j].name),
-                                    raised ? QObject::tr(" (raised)") : QString());
+        zone << QString("%1 %2%3").arg(QString::fromStdString(a.name), QString::fromStdString(a.model.joints[j].name),
+                                       raised ? QObject::tr(" raised by %1").arg(raisedByText(x ? x->raised_by[k] : r->raised_by[k]))
+                                              : QString());
     }
     off += a.model.dof();
   }

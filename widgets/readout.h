@@ -13,6 +13,9 @@ namespace dal {
 /// The recorded sample the timeline shows, or null when live.
 const Sample* scrubbedSample(const SimRunner& runner);
 
+/// The rule that raised a joint with its equation: "supervisor (5.17)", "P_IB (5.14)", ...
+QString raisedByText(RaisedBy by);
+
 /// "running", "paused", "finished at T = 6 s (Play starts again)", "recorded (scrubbing)".
 QString runStateText(const SimRunner& runner);
 

@@ -630,7 +630,9 @@ void SceneView::drawLimits(QPainter& p, const std::array<ChainData, 2>& ch, cons
         p.setPen(QPen(r.raised[i] ? QColor(170, 0, 200) : QColor(220, 30, 30), r.raised[i] ? 3.5 : 2.5));
         p.setBrush(Qt::NoBrush);
         p.drawEllipse(c, 8, 8);
-        labels_.add(QString("w=%1%2").arg(w, 0, 'f', 2).arg(r.raised[i] ? tr(" raised") : QString()), labelFont(8),
+        // The rule that raised it (5.14's P_IB / P_IA / identity, or the supervisor's 5.17).
+        labels_.add(QString("w=%1%2").arg(w, 0, 'f', 2).arg(r.raised[i] ? tr(" raised: %1").arg(raisedByName(r.raised_by[i])) : QString()),
+                    labelFont(8),
                     p.pen().color(), c, QPointF(10, 16));
       }
     }

@@ -35,6 +35,20 @@ void supervisedProjector(const MatN& P_X, const MatN& I_free, const std::array<b
   }
 }
 
+const char* raisedByName(RaisedBy r) {
+  switch (r) {
+    case RaisedBy::Supervisor: return "supervisor";
+    case RaisedBy::P_IB: return "P_IB";
+    case RaisedBy::P_IA: return "P_IA";
+    case RaisedBy::Identity: return "identity";
+    case RaisedBy::None: break;
+  }
+  return "";
+}
+const char* raisedByEquation(RaisedBy r) {
+  return r == RaisedBy::None ? "" : r == RaisedBy::Supervisor ? "(5.17)" : "(5.14)";
+}
+
 Controller::Controller(const Scene& scene, const double* q_init) {
   scene_ = scene;
   arms_ = static_cast<int>(scene.arms.size());
@@ -177,12 +191,20 @@ void Controller::updateSupervisor(StepReport& out) {
     return;
   }
   const auto& ctl = scene_.controller;
+  // Which matrix of (5.14) takes P_AB's place: I_AB when no arm is redundant (or the rule
+  // says identity), else P_IB (A's block I) or P_IA (B's block I) for the one that is not.
+  std::array<bool, 2> identity_block{};
+  for (int a = 0; a < arms_; ++a)
+    identity_block[a] = rule == LimitRule::Identity || (rule == LimitRule::Auto && out.arm[a].dr == 0);
+  const bool all = identity_block[0] && (arms_ < 2 || identity_block[1]);
+  std::array<RaisedBy, 2> by_rule{};
+  for (int a = 0; a < arms_; ++a)
+    by_rule[a] = !identity_block[a] ? RaisedBy::None : all ? RaisedBy::Identity : a == 0 ? RaisedBy::P_IB : RaisedBy::P_IA;
   for (int a = 0; a < arms_; ++a) {
     const int off = a ? nA_ : 0, na = a ? nB_ : nA_;
-    const bool nonredundant = out.arm[a].dr == 0;
     for (int j = 0; j < na; ++j) {
-      if (rule == LimitRule::Identity || (rule == LimitRule::Auto && nonredundant))
-        limit_raised_[off + j] = true;
+      limit_raised_[off + j] = identity_block[a];
+      if (identity_block[a] && out.critical[off + j]) out.raised_by[off + j] = by_rule[a];
     }
   }
   if (!ctl.supervisor) {
@@ -224,6 +246,7 @@ void Controller::updateSupervisor(StepReport& out) {
     // B and C act on the critical joints' entries only (5.16).
     raised_now_[i] = raised_[i] && !limit_raised_[i] && out.critical[i];
     out.raised[i] = (limit_raised_[i] || raised_[i]) && out.critical[i];
+    if (raised_now_[i]) out.raised_by[i] = RaisedBy::Supervisor;
     if (raised_[i] && out.critical[i]) out.degraded |= kSupervisorRaised;
   }
 }
@@ -744,6 +767,7 @@ void Controller::step(const ControlInput& in, StepReport& out) {
   out.dq.setZero(n_);
   out.saturated.fill(false);
   out.raised.fill(false);
+  out.raised_by.fill(RaisedBy::None);
   out.s = 1;
   out.sns_iterations = 0;
   out.sns.count = 0;

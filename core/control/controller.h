@@ -33,6 +33,20 @@ enum Degraded : unsigned {
                                 ///< the object is no longer held, whatever caused it
 };
 
+/// The rule that put a critical joint's repulsive velocity at the absolute task's priority
+/// instead of through its null space (section 5.2): StepReport::raised_by, per joint.
+enum class RaisedBy : unsigned char {
+  None,
+  Supervisor,  ///< (5.16)-(5.17): B_AB, C_AB; the arm's redundancy was used up by joints detected before
+  P_IB,        ///< (5.14): arm A non-redundant, P_AB replaced by P_IB = [I 0; 0 P_B]
+  P_IA,        ///< (5.14): arm B non-redundant, P_AB replaced by P_IA = [P_A 0; 0 I]
+  Identity,    ///< (5.14): I_AB in place of P_AB (no arm redundant, or the scene's rule says identity)
+};
+/// The rule's name, "supervisor", "P_IB", "P_IA" or "identity" (empty for None), and the
+/// equation that defines it, "(5.17)" or "(5.14)".
+const char* raisedByName(RaisedBy r);
+const char* raisedByEquation(RaisedBy r);
+
 /// Grasp tolerance of kGraspLost: a relative pose error beyond this no longer holds an
 /// object. Every preset stays below it (the identity-wrench drift of 5.1 reaches 4.9 mm);
 /// unbounded rates on a far target (Euler's (2.27) residual) go past it.
@@ -117,6 +131,7 @@ struct StepReport {
   VecN w;                        ///< activation per joint (0 when not critical)
   VecN dq_limits;                ///< repulsive velocity H W (q_T - q)
   std::array<bool, kMaxDof> critical{}, raised{};
+  std::array<RaisedBy, kMaxDof> raised_by{};  ///< why each raised joint is raised (None when not)
   // SNS
   double s = 1;                  ///< smallest scale factor over the levels
   std::array<bool, kMaxDof> saturated{};  ///< zero columns of W_R (6.17): joints SNS holds at q_f

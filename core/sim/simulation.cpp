@@ -337,6 +337,7 @@ void Simulation::record() {
   s.manipulability_B = r.arms > 1 ? r.arm[1].manipulability : 0;
   s.saturated = r.saturated;
   s.raised = r.raised;
+  s.raised_by = r.raised_by;
   s.degraded = r.degraded;
   s.lower = r.lower;
   s.upper = r.upper;

@@ -28,6 +28,7 @@ struct Sample {
   VecN w, r;                    ///< activations; relative manipulability (arm A then B)
   double manipulability_A = 0, manipulability_B = 0;
   std::array<bool, kMaxDof> saturated{}, raised{};
+  std::array<RaisedBy, kMaxDof> raised_by{};  ///< StepReport::raised_by: the rule of each raised joint
   unsigned degraded = 0;
   VecN lower, upper;            ///< velocity bounds in force (faults applied)
 };
