@@ -16,8 +16,11 @@
 #include <QLineEdit>
 #include <QPlainTextEdit>
 #include <QProgressBar>
+#include <QHeaderView>
 #include <QPushButton>
+#include <QTableWidget>
 #include <QVBoxLayout>
+#include <cmath>
 
 namespace dal {
 
@@ -73,9 +76,29 @@ ExportDialog::ExportDialog(const Scene& scene, QWidget* parent) : QDialog(parent
   form->addRow(tr("File"), pathRow);
   form->addRow(QString(), force_);
   lay->addLayout(form);
+  // Each joint against the robot's own limits, with the scene's task limit beside it.
+  ranges_ = new QTableWidget(0, kRangeColumns, this);
+  ranges_->setHorizontalHeaderLabels({tr("Joint"), tr("robot range [rad]"), tr("run min, max [rad]"), tr("margin [rad]"),
+                                      tr("task limit (scene) [rad]"), tr("max |dq| / bound [rad/s]")});
+  const QString tips[kRangeColumns] = {
+      tr("The robot's joint, as its driver names it"),
+      tr("Position limits of the robot file or URDF the arm stands for (hover a cell for the file)"),
+      tr("Lowest and highest q of the resampled trajectory"),
+      tr("How far the run stays inside the robot's range: min(q_min - lower, upper - q_max); negative (red) "
+         "means the trajectory leaves it and the export is refused unless forced"),
+      tr("The scene's joint-limit task limit of this joint (Tables 5.1, 5.4, 5.6), usually tighter than the "
+         "robot's: crossing it is reported, never refused"),
+      tr("The fastest |dq| of the trajectory and the robot's velocity bound (1 % tolerance)")};
+  for (int c = 0; c < kRangeColumns; ++c) ranges_->horizontalHeaderItem(c)->setToolTip(tips[c]);
+  ranges_->verticalHeader()->hide();
+  ranges_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  ranges_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  ranges_->horizontalHeader()->setStretchLastSection(true);
+  ranges_->setMinimumHeight(160);
+  lay->addWidget(ranges_, 2);
   report_ = new QPlainTextEdit(this);
   report_->setReadOnly(true);
-  report_->setMinimumHeight(150);
+  report_->setMinimumHeight(110);
   lay->addWidget(report_, 1);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, this);
   export_ = buttons->addButton(tr("Export"), QDialogButtonBox::AcceptRole);
@@ -214,6 +237,44 @@ void ExportDialog::updateButtons() {
   }
   if (!last_result_.isEmpty()) text += "\n\n" + last_result_;
   report_->setPlainText(text);
+  fillRanges();
+}
+
+void ExportDialog::fillRanges() {
+  const std::vector<JointRange> none;
+  const std::vector<JointRange>& r = prepared_ ? prepared_->ranges : none;
+  ranges_->setRowCount(static_cast<int>(r.size()));
+  auto num = [](double v) { return std::isfinite(v) ? QString::number(v, 'f', 4) : QString(v > 0 ? "inf" : "-inf"); };
+  for (int i = 0; i < static_cast<int>(r.size()); ++i) {
+    const JointRange& j = r[i];
+    QString task = tr("-");
+    QString task_tip;
+    if (prepared_)
+      for (const TaskLimitCrossing& c : prepared_->task_limits)
+        if (c.limit.joint == j.joint) {
+          task = QString("[%1, %2]").arg(num(c.limit.lower), num(c.limit.upper)) +
+                 (c.points ? tr(" crossed by %1").arg(c.worst_excess, 0, 'f', 4) : tr(" kept"));
+          task_tip = tr("scene joint %1").arg(QString::fromStdString(c.limit.scene_joint));
+        }
+    const QString cells[kRangeColumns] = {
+        QString::fromStdString(j.joint),
+        j.continuous ? tr("continuous") : QString("[%1, %2]").arg(num(j.lower), num(j.upper)),
+        QString("%1, %2").arg(num(j.min), num(j.max)),
+        j.continuous ? tr("-") : num(j.margin),
+        task,
+        QString("%1 / %2").arg(num(j.max_speed), num(j.velocity))};
+    for (int c = 0; c < kRangeColumns; ++c) {
+      auto* it = ranges_->item(i, c);
+      if (!it) ranges_->setItem(i, c, it = new QTableWidgetItem);
+      it->setText(cells[c]);
+      it->setForeground(palette().color(QPalette::Text));
+    }
+    ranges_->item(i, RobotRange)->setToolTip(tr("%1 (%2)").arg(QString::fromStdString(j.model),
+                                                                 QString::fromStdString(j.source)));
+    ranges_->item(i, TaskLimitColumn)->setToolTip(task_tip);
+    if (!j.continuous && j.margin < 0) ranges_->item(i, Margin)->setForeground(QColor(200, 0, 0));
+    if (j.max_speed > j.velocity * 1.01) ranges_->item(i, Speed)->setForeground(QColor(200, 0, 0));
+  }
 }
 
 bool ExportDialog::exportNow() {

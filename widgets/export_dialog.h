@@ -21,6 +21,7 @@ class QLineEdit;
 class QPlainTextEdit;
 class QProgressBar;
 class QPushButton;
+class QTableWidget;
 
 namespace dal {
 
@@ -47,6 +48,11 @@ class ExportDialog : public QDialog {
   QString report() const;
   /// Violations of the prepared trajectory (empty when within the limits or not prepared).
   const std::vector<LimitViolation>& violations() const;
+  /// One row per joint of the prepared trajectory: the robot's range (robot file or URDF),
+  /// the run's min and max, the margin left, the scene's task limit beside it, and the
+  /// fastest |dq| against the bound (PreparedExport::ranges, ::task_limits).
+  enum RangeColumn { RangeJoint, RobotRange, RunRange, Margin, TaskLimitColumn, Speed, kRangeColumns };
+  QTableWidget* rangeTable() const { return ranges_; }
 
  signals:
   void exported(const QString& path);
@@ -56,6 +62,7 @@ class ExportDialog : public QDialog {
   void onRunFinished();
   void prepare();
   void updateButtons();
+  void fillRanges();
   static QString extensionFor(const QString& format);
 
   Scene scene_;
@@ -73,6 +80,7 @@ class ExportDialog : public QDialog {
   QLineEdit* path_;
   QCheckBox* force_;
   QPlainTextEdit* report_;
+  QTableWidget* ranges_;
   QPushButton *export_, *browse_;
 };
 

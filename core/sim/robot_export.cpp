@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 
 #include "core/io/hardware.h"
 #include "core/io/robot_io.h"
@@ -248,7 +249,41 @@ PreparedExport prepareExport(const RobotExport& e, double rate_hz, const std::st
   p.models = e.models;
   p.violations = checkLimits(p.traj, p.models, 0.01);
   p.task_limits = checkTaskLimits(p.traj, task_limits);
+  p.ranges = jointRanges(p.traj, p.models);
   return p;
+}
+
+std::vector<JointRange> jointRanges(const Trajectory& tr, const std::vector<RobotModel>& models) {
+  checkLimits(tr, models, 0);  // the same structural and joint-name checks, same errors
+  std::vector<JointRange> out;
+  for (const RobotModel& m : models)
+    for (const JointSpec& j : m.joints) {
+      JointRange r;
+      r.joint = j.name;
+      r.model = m.id;
+      r.source = m.source;
+      r.continuous = j.continuous;
+      r.lower = j.lower;
+      r.upper = j.upper;
+      r.velocity = j.velocity;
+      r.min = std::numeric_limits<double>::infinity();
+      r.max = -r.min;
+      out.push_back(r);
+    }
+  for (size_t k = 0; k < tr.points.size(); ++k) {
+    const TrajectoryPoint& p = tr.points[k];
+    for (size_t i = 0; i < out.size(); ++i) {
+      out[i].min = std::min(out[i].min, p.q[i]);
+      out[i].max = std::max(out[i].max, p.q[i]);
+      const double v = !p.dq.empty() ? p.dq[i]
+                       : k > 0       ? (p.q[i] - tr.points[k - 1].q[i]) / (p.t - tr.points[k - 1].t)
+                                     : 0.0;
+      out[i].max_speed = std::max(out[i].max_speed, std::abs(v));
+    }
+  }
+  for (JointRange& r : out)
+    r.margin = r.continuous ? std::numeric_limits<double>::infinity() : std::min(r.min - r.lower, r.upper - r.max);
+  return out;
 }
 
 std::vector<TaskLimit> sceneTaskLimits(const Scene& sc) {

@@ -70,6 +70,23 @@ std::vector<TaskLimitCrossing> checkTaskLimits(const Trajectory& traj, const std
 /// limits, not the robot's. Empty without task limits.
 std::string describeTaskLimits(const std::vector<TaskLimitCrossing>& c);
 
+/// One joint of a trajectory against its robot's limits: the range the robot file or URDF
+/// gives, the range the trajectory uses and the margin left, and the same for velocity.
+struct JointRange {
+  std::string joint;
+  std::string model;                 ///< the model's id (robot file stem or URDF name)
+  std::string source;                ///< RobotModel::source: where its limits come from
+  bool continuous = false;           ///< no position limits (margin is +inf)
+  double lower = 0, upper = 0;       ///< the robot's position limits, rad
+  double min = 0, max = 0;           ///< the trajectory's q range, rad
+  double margin = 0;                 ///< min(min - lower, upper - max), rad; < 0: past a limit
+  double velocity = 0;               ///< the robot's |dq| bound, rad/s
+  double max_speed = 0;              ///< the fastest |dq| (dq, else backward differences of q)
+};
+/// Per joint of `traj`, in order (its joints must be the models' joints in order, as
+/// checkLimits requires; throws dal::Error otherwise).
+std::vector<JointRange> jointRanges(const Trajectory& traj, const std::vector<RobotModel>& models);
+
 /// One physical robot a run drives: its full joint trajectory at the simulation's dt and
 /// the models whose limits it must respect, in joint order.
 struct RobotExport {
@@ -100,6 +117,7 @@ struct PreparedExport {
   std::vector<RobotModel> models;
   std::vector<LimitViolation> violations;
   std::vector<TaskLimitCrossing> task_limits;  ///< the scene's task limits on this robot
+  std::vector<JointRange> ranges;              ///< each joint's robot range, run range and margin
 };
 /// `task_limits` (sceneTaskLimits of the run's scene) are checked on the resampled
 /// trajectory and reported beside the robot's limits.
