@@ -157,6 +157,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     if (i >= 0 && i < static_cast<int>(cs.size())) compareWith(cs[i]);
   });
   connect(lesson_, &LessonPanel::sweepRequested, this, [this](int i) { openSweep(i); });
+  connect(lesson_, &LessonPanel::timeRequested, runner_, &SimRunner::showTime);
   connect(lesson_, &LessonPanel::sceneRequested, this, [this](const QString& name) {
     openAsked(scenesDir() + "/" + name + ".json");
   });

@@ -874,6 +874,7 @@ LessonPanel::LessonPanel(Document* doc, QWidget* parent) : QTextBrowser(parent),
     if (u.scheme() == "compare") emit compareRequested(u.path().toInt());
     else if (u.scheme() == "sweep") emit sweepRequested(u.path().toInt());
     else if (u.scheme() == "scene") emit sceneRequested(u.path());
+    else if (u.scheme() == "time") emit timeRequested(u.path().toDouble());
     else if (u.scheme() == "http" || u.scheme() == "https") QDesktopServices::openUrl(u);
   });
   setToolTip(tr("What this scene shows, the equations behind it, and what to try"));
@@ -884,6 +885,30 @@ LessonPanel::LessonPanel(Document* doc, QWidget* parent) : QTextBrowser(parent),
 }
 
 QString LessonPanel::lessonsDir() { return QString::fromStdString(dal::lessonsDir()); }
+
+namespace {
+/// The lesson's times as time: links: "t = 2.5 s" whole, and the time after at / from /
+/// after / until / to ("at 24.27 s", "from about 50 s"). Not inside code spans or links.
+QString linkTimes(const QString& md) {
+  static const QRegularExpression time(
+      "(`[^`]*`|\\[[^\\]]*\\]\\([^)]*\\))"                                     // code span or link: kept
+      "|(?<![\\w.])(t = )(\\d+(?:\\.\\d+)?)( s)\\b"                          // t = 2.5 s
+      "|\\b((?:at|from|after|until|to) (?:about )?)(\\d+(?:\\.\\d+)?)( s)\\b");  // at 24.27 s
+  QString out;
+  qsizetype last = 0;
+  for (auto it = time.globalMatch(md); it.hasNext();) {
+    const QRegularExpressionMatch m = it.next();
+    out += md.mid(last, m.capturedStart() - last);
+    last = m.capturedEnd();
+    if (m.capturedLength(1)) out += m.captured(1);
+    else if (m.capturedLength(3))
+      out += QString("[%1%2%3](time:%2)").arg(m.captured(2), m.captured(3), m.captured(4));
+    else
+      out += QString("%1[%2%3](time:%2)").arg(m.captured(5), m.captured(6), m.captured(7));
+  }
+  return out + md.mid(last);
+}
+}  // namespace
 
 
 void LessonPanel::load() {
@@ -935,7 +960,7 @@ void LessonPanel::load() {
       if (QFileInfo::exists(QString::fromStdString(scenesDir()) + "/" + name + ".json"))
         text.replace("*" + name + "*", QString("*[%1](scene:%1)*").arg(name));
     }
-    if (file.endsWith(".md")) setMarkdown(text + compare);
+    if (file.endsWith(".md")) setMarkdown(linkTimes(text) + compare);
     else setHtml(text + (compare.isEmpty() ? QString() : QTextDocumentFragment::fromMarkdown(compare).toHtml()));
     return;
   }
@@ -943,7 +968,7 @@ void LessonPanel::load() {
   QString md = "# " + QString::fromStdString(s.title.empty() ? s.name : s.title) + "\n\n" +
                QString::fromStdString(showClaims(s.description)) + "\n";
   for (const std::string& n : s.notes) md += "\n- " + QString::fromStdString(showClaims(n));
-  setMarkdown(md + compare);
+  setMarkdown(linkTimes(md) + compare);
 }
 
 }  // namespace dal

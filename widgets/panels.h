@@ -169,7 +169,8 @@ class NullSpacePanel : public QWidget {
   void showEvent(QShowEvent* e) override;
 };
 
-/// Lesson text of the scene (resources/lessons/<lesson or name>.md).
+/// Lesson text of the scene (resources/lessons/<lesson or name>.md). Times in it ("t = 2.5 s",
+/// "at 24.27 s", "from t = 3.341 s") are links (time:2.5) that move the timeline there.
 class LessonPanel : public QTextBrowser {
   Q_OBJECT
  public:
@@ -184,6 +185,8 @@ class LessonPanel : public QTextBrowser {
   void sweepRequested(int index);
   /// A click on a preset the lesson names (*name* in its text): open that scene.
   void sceneRequested(const QString& name);
+  /// A click on a time the lesson gives ("t = 2.5 s", "at 24.27 s"): show the run there.
+  void timeRequested(double t);
 
  private:
   void load();

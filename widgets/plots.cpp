@@ -452,7 +452,11 @@ PlotsPanel::PlotsPanel(Document* doc, SimRunner* runner, QWidget* parent)
     const Simulation* sim = runner_->sim();
     if (!sim) return;
     const int n = static_cast<int>(sim->samples().size());
-    runner_->setScrubIndex(v >= n ? -1 : v);
+    runner_->setScrubIndex(v >= n ? -1 : v);  // scrubChanged refreshes
+    if (dirty_) refresh();
+  });
+  // A scrub from elsewhere (a lesson's time link) moves the timeline and the cursor too.
+  connect(runner_, &SimRunner::scrubChanged, this, [this] {
     dirty_ = true;
     refresh();
   });

@@ -231,6 +231,32 @@ void SimRunner::runToEnd() {
   setFinished(true);
 }
 
+void SimRunner::showTime(double t) {
+  if (!sim_ || !std::isfinite(t)) return;
+  setPlaying(false);
+  const double dt = sim_->scene().dt;
+  auto reached = [&] { return !sim_->samples().empty() && sim_->samples().back().t >= t - 0.5 * dt; };
+  if (!reached()) {
+    // On from the state the run is in (edits made while it ran are kept), counted in steps
+    // as the headless run counts them.
+    const int want = static_cast<int>(std::ceil((t - sim_->t()) / dt - 1e-9)) + 1;
+    advance(std::clamp(want, 0, stepsToEnd()));
+    if (!reached() && stepsToEnd() == 0 && !finished_) {
+      finishRuns();
+      emit stepped();
+      setFinished(true);
+    } else {
+      emit stepped();
+    }
+  }
+  const auto& S = sim_->samples();
+  if (S.empty()) return;
+  const auto it = std::lower_bound(S.begin(), S.end(), t, [](const Sample& x, double v) { return x.t < v; });
+  size_t i = static_cast<size_t>(it - S.begin());
+  if (i == S.size() || (i > 0 && t - S[i - 1].t <= S[i].t - t)) --i;
+  setScrubIndex(static_cast<int>(i));
+}
+
 void SimRunner::stepOnce() {
   if (!sim_) return;
   setPlaying(false);

@@ -125,6 +125,10 @@ class SimRunner : public QObject {
   /// Runs the scene from t = 0 to its duration at once, as headless does (the run is then
   /// finished): a verdict on the scene as it stands, without waiting in real time.
   void runToEnd();
+  /// Shows time t on the timeline (a lesson's time link): if the run has no sample at t yet,
+  /// it runs on from where it is (to the scene's duration at most, where the state at T is
+  /// recorded as runToEnd does); then scrubs to the recorded sample nearest t.
+  void showTime(double t);
   void setSpeed(double s);
   void faster();
   void slower();
