@@ -745,7 +745,7 @@ void NullSpacePanel::fillLevels() {
   const QStringList tips = levelColumnTips(b != nullptr);
   for (int c = 0; c < cols; ++c)  // the hierarchy (and so the null rank's meaning) may have changed
     if (levels_->horizontalHeaderItem(c)->toolTip() != tips[c]) levels_->horizontalHeaderItem(c)->setToolTip(tips[c]);
-  const QString tip_rank = tips[2], tip_null = tips[kNullRankColumn], tip_dr = tips[kDrColumn], tip_s = tips[5];
+  const QString tip_rank = tips[2], tip_null = tips[kNullRankColumn], tip_dr = tips[kDrColumn], tip_s = tips[kScaleColumn];
   // One table row: its cells from column 0, its colour; every property set, as rows are reused.
   int row = 0;
   auto put = [&](const QStringList& cells, const QStringList& tips, const QColor& colour, bool bold) {

@@ -137,7 +137,7 @@ class NullSpacePanel : public QWidget {
   /// (3.26), dr the thesis's coupled count (5.3, 5.8); the header tooltips say which is which.
   QTableWidget* levelTable() { return levels_; }
   static constexpr int kLevelColumns = 6, kCompareColumns = 7;
-  enum LevelColumn { kNullRankColumn = 3, kDrColumn = 4 };
+  enum LevelColumn { kNullRankColumn = 3, kDrColumn = 4, kScaleColumn = 5 };
 
  private:
   /// The per-level table at the instant the timeline shows (A, and B in compare mode).

@@ -52,7 +52,7 @@ class TestClassroom : public QObject {
     w.nullSpace()->refresh();
     auto* lv = w.nullSpace()->findChild<QTableWidget*>();
     QVERIFY(lv && lv->rowCount() >= 1);
-    QCOMPARE(lv->item(0, 4)->text().toDouble(), std::round(h[1].s * 1e3) / 1e3);
+    QCOMPARE(lv->item(0, NullSpacePanel::kScaleColumn)->text().toDouble(), std::round(h[1].s * 1e3) / 1e3);
     // Q4: the plot of two steps shows its points (not an empty chart).
     pick(w, 0, PlotQuantity::Scale);
     QCOMPARE(w.plots()->chart(0)->pointCount(), 2);
