@@ -35,6 +35,20 @@ void supervisedProjector(const MatN& P_X, const MatN& I_free, const std::array<b
   }
 }
 
+const char* raisedByName(RaisedBy r) {
+  switch (r) {
+    case RaisedBy::Supervisor: return "supervisor";
+    case RaisedBy::P_IB: return "P_IB";
+    case RaisedBy::P_IA: return "P_IA";
+    case RaisedBy::Identity: return "identity";
+    case RaisedBy::None: break;
+  }
+  return "";
+}
+const char* raisedByEquation(RaisedBy r) {
+  return r == RaisedBy::None ? "" : r == RaisedBy::Supervisor ? "(5.17)" : "(5.14)";
+}
+
 Controller::Controller(const Scene& scene, const double* q_init) {
   scene_ = scene;
   arms_ = static_cast<int>(scene.arms.size());
@@ -177,12 +191,20 @@ void Controller::updateSupervisor(StepReport& out) {
     return;
   }
   const auto& ctl = scene_.controller;
+  // Which matrix of (5.14) takes P_AB's place: I_AB when no arm is redundant (or the rule
+  // says identity), else P_IB (A's block I) or P_IA (B's block I) for the one that is not.
+  std::array<bool, 2> identity_block{};
+  for (int a = 0; a < arms_; ++a)
+    identity_block[a] = rule == LimitRule::Identity || (rule == LimitRule::Auto && out.arm[a].dr == 0);
+  const bool all = identity_block[0] && (arms_ < 2 || identity_block[1]);
+  std::array<RaisedBy, 2> by_rule{};
+  for (int a = 0; a < arms_; ++a)
+    by_rule[a] = !identity_block[a] ? RaisedBy::None : all ? RaisedBy::Identity : a == 0 ? RaisedBy::P_IB : RaisedBy::P_IA;
   for (int a = 0; a < arms_; ++a) {
     const int off = a ? nA_ : 0, na = a ? nB_ : nA_;
-    const bool nonredundant = out.arm[a].dr == 0;
     for (int j = 0; j < na; ++j) {
-      if (rule == LimitRule::Identity || (rule == LimitRule::Auto && nonredundant))
-        limit_raised_[off + j] = true;
+      limit_raised_[off + j] = identity_block[a];
+      if (identity_block[a] && out.critical[off + j]) out.raised_by[off + j] = by_rule[a];
     }
   }
   if (!ctl.supervisor) {
@@ -224,6 +246,7 @@ void Controller::updateSupervisor(StepReport& out) {
     // B and C act on the critical joints' entries only (5.16).
     raised_now_[i] = raised_[i] && !limit_raised_[i] && out.critical[i];
     out.raised[i] = (limit_raised_[i] || raised_[i]) && out.critical[i];
+    if (raised_now_[i]) out.raised_by[i] = RaisedBy::Supervisor;
     if (raised_[i] && out.critical[i]) out.degraded |= kSupervisorRaised;
   }
 }
@@ -251,21 +274,32 @@ void Controller::armRedundancy(StepReport& out, bool rank) const {
 }
 
 // Coupled redundancy left by the task levels down to the absolute one: n minus the rank of
-// their stacked rows, counted level by level on the part each adds (no SVD of P).
-void Controller::coupledRedundancy(StepReport& out) const {
+// their stacked rows, counted level by level on the part each adds (no SVD of P). With
+// `levels`, every level's dr as the thesis counts it (5.3, 5.8): a joint-space level takes
+// one degree per scalar objective (s*) and per critical joint, whether it pushes now or not.
+void Controller::coupledRedundancy(StepReport& out, bool levels) const {
   MatN Q(n_, n_);
-  int cols = 0;
+  int cols = 0, used = 0;  // rank of the stacked task rows; degrees the joint-space levels take
   MatTN JP;
   MatNT B;
-  for (int k = 0; k < L_ && k <= abs_level_; ++k) {
-    if (!lv_[k].task) continue;
-    JP = lv_[k].J_vel;
-    if (cols) JP.noalias() -= (lv_[k].J_vel * Q.leftCols(cols)) * Q.leftCols(cols).transpose();
-    const int r = rowSpaceBasis(JP, scene_.controller.rank_tolerance, B);
-    if (cols) B.noalias() -= Q.leftCols(cols) * (Q.leftCols(cols).transpose() * B);
-    for (int j = 0; j < r && cols < n_; ++j) Q.col(cols++) = B.col(j).normalized();
+  const int last = levels ? L_ - 1 : std::min(L_ - 1, abs_level_);
+  out.dr_coupled = n_;
+  for (int k = 0; k <= last; ++k) {
+    if (lv_[k].task) {
+      JP = lv_[k].J_vel;
+      if (cols) JP.noalias() -= (lv_[k].J_vel * Q.leftCols(cols)) * Q.leftCols(cols).transpose();
+      const int r = rowSpaceBasis(JP, scene_.controller.rank_tolerance, B);
+      if (cols) B.noalias() -= Q.leftCols(cols) * (Q.leftCols(cols).transpose() * B);
+      for (int j = 0; j < r && cols < n_; ++j) Q.col(cols++) = B.col(j).normalized();
+    }
+    if (k == abs_level_) out.dr_coupled = n_ - cols;
+    if (!levels) continue;
+    for (TaskType t : {TaskType::Obstacle, TaskType::Manipulability, TaskType::MidRange, TaskType::FaultTolerance})
+      if (lv_[k].tasks & bit(t)) ++used;
+    if (lv_[k].jl)
+      for (int i = 0; i < n_; ++i) used += out.critical[i];
+    out.level[k].dr = std::max(0, n_ - cols - used);
   }
-  out.dr_coupled = n_ - cols;
 }
 
 // ------------------------------------------------------------------ the hierarchy
@@ -689,10 +723,8 @@ void Controller::report(StepReport& out) const {
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxDof> Jpos = J_R.topRows(pr);
     ellipse(Jpos, out.rel_ellipse_axes, out.rel_ellipse_dirs, pr);
   }
-  if (jl_level_ < 0) {  // else the step computed them for the supervisor
-    armRedundancy(out, true);
-    coupledRedundancy(out);
-  }
+  if (jl_level_ < 0) armRedundancy(out, true);  // else the step computed them for the supervisor
+  coupledRedundancy(out, true);  // and every level's dr (5.3, 5.8)
   if (scene_.controller.hierarchy == Hierarchy::Successive) teachSuccessive(out);
   else teachStrict(out);
   // The terms as the levels were built (the Equations dock writes them out).
@@ -735,6 +767,7 @@ void Controller::step(const ControlInput& in, StepReport& out) {
   out.dq.setZero(n_);
   out.saturated.fill(false);
   out.raised.fill(false);
+  out.raised_by.fill(RaisedBy::None);
   out.s = 1;
   out.sns_iterations = 0;
   out.sns.count = 0;

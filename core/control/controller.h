@@ -33,6 +33,20 @@ enum Degraded : unsigned {
                                 ///< the object is no longer held, whatever caused it
 };
 
+/// The rule that put a critical joint's repulsive velocity at the absolute task's priority
+/// instead of through its null space (section 5.2): StepReport::raised_by, per joint.
+enum class RaisedBy : unsigned char {
+  None,
+  Supervisor,  ///< (5.16)-(5.17): B_AB, C_AB; the arm's redundancy was used up by joints detected before
+  P_IB,        ///< (5.14): arm A non-redundant, P_AB replaced by P_IB = [I 0; 0 P_B]
+  P_IA,        ///< (5.14): arm B non-redundant, P_AB replaced by P_IA = [P_A 0; 0 I]
+  Identity,    ///< (5.14): I_AB in place of P_AB (no arm redundant, or the scene's rule says identity)
+};
+/// The rule's name, "supervisor", "P_IB", "P_IA" or "identity" (empty for None), and the
+/// equation that defines it, "(5.17)" or "(5.14)".
+const char* raisedByName(RaisedBy r);
+const char* raisedByEquation(RaisedBy r);
+
 /// Grasp tolerance of kGraspLost: a relative pose error beyond this no longer holds an
 /// object. Every preset stays below it (the identity-wrench drift of 5.1 reaches 4.9 mm);
 /// unbounded rates on a far target (Euler's (2.27) residual) go past it.
@@ -51,6 +65,13 @@ struct LevelReport {
   int sns_count = 0;       ///<   [sns_first, sns_first + sns_count)
   // Teaching (StepReport::teaching):
   int null_rank = 0;       ///< rank of the projector after this level = remaining redundancy
+  /// The thesis's coupled degree of redundancy left after this level (5.3, 5.8): n minus
+  /// the rank of the task rows of this and the higher levels, minus one for each scalar
+  /// objective of a joint-space level (s* = 1 of 5.8: obstacle, manipulability, mid-range,
+  /// fault tolerance) and one per critical joint of the joint-limit task (what the supervisor
+  /// counts against rank P, 5.17); never below 0. Unlike null_rank of the successive form
+  /// (3.26), which is the rank of a product of projectors, it is what the tasks together leave.
+  int dr = 0;
   VecN contribution;       ///< this level's share of dq
   /// True when the level is met exactly: task rows, s > 0, full rank, undamped, and no
   /// raised joint shares its priority (5.16). Then task_error is round-off.
@@ -111,6 +132,7 @@ struct StepReport {
   VecN w;                        ///< activation per joint (0 when not critical)
   VecN dq_limits;                ///< repulsive velocity H W (q_T - q)
   std::array<bool, kMaxDof> critical{}, raised{};
+  std::array<RaisedBy, kMaxDof> raised_by{};  ///< why each raised joint is raised (None when not)
   // SNS
   double s = 1;                  ///< smallest scale factor over the levels
   std::array<bool, kMaxDof> saturated{};  ///< zero columns of W_R (6.17): joints SNS holds at q_f
@@ -244,7 +266,8 @@ class Controller : private SnsStack {
 
   void buildLevels(const ControlInput& in, StepReport& out);
   void armRedundancy(StepReport& out, bool rank) const;
-  void coupledRedundancy(StepReport& out) const;
+  /// dr_coupled down to the absolute level; with `levels`, also every level's dr (teaching).
+  void coupledRedundancy(StepReport& out, bool levels = false) const;
   // SnsStack: the hierarchy's command for a saturation set, dq = c + sum_k s_k a_k.
   int levels() const override { return printed() ? std::min(L_, 1) : L_; }
   /// (6.16) read as printed: one scale, on the top level (SnsComposition::Printed).
