@@ -95,16 +95,11 @@ EquationsPanel::EquationsPanel(Document* doc, SimRunner* runner, QWidget* parent
   view_->setToolTip(tr("The numbers are the controller's at the instant shown; bold and coloured: the shown digits "
                        "changed since the last instant shown"));
   lay->addWidget(view_, 1);
+  followRun(this, runner_, &dirty_, [this] { refresh(); });
   auto mark = [this] {
     dirty_ = true;
     if (isVisible()) refresh();
   };
-  connect(runner_, &SimRunner::stepped, this, [this] { dirty_ = true; });
-  connect(runner_, &SimRunner::panelsDue, this, [this] {
-    if (dirty_ && isVisible()) refresh();
-  });
-  connect(runner_, &SimRunner::scrubChanged, this, mark);
-  connect(runner_, &SimRunner::sceneRebuilt, this, mark);
   connect(level_, &QComboBox::currentIndexChanged, this, mark);
 }
 

@@ -72,18 +72,7 @@ JointTablePanel::JointTablePanel(Document* doc, SimRunner* runner, QWidget* pare
   row->addWidget(summary_, 1);
   row->addWidget(copy);
   lay->addLayout(row);
-  connect(runner_, &SimRunner::stepped, this, [this] { dirty_ = true; });
-  connect(runner_, &SimRunner::panelsDue, this, [this] {
-    if (dirty_ && isVisible()) refresh();
-  });
-  connect(runner_, &SimRunner::scrubChanged, this, [this] {
-    dirty_ = true;
-    if (isVisible()) refresh();
-  });
-  connect(runner_, &SimRunner::sceneRebuilt, this, [this] {
-    dirty_ = true;
-    if (isVisible()) refresh();
-  });
+  followRun(this, runner_, &dirty_, [this] { refresh(); });
   connect(runner_, &SimRunner::comparisonChanged, this, [this] {
     dirty_ = true;
     if (isVisible()) refresh();

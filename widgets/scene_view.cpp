@@ -205,13 +205,13 @@ void SceneView::fitScene(bool tight) {
       extend(P.center - Vec3(P.radius, P.radius, 0)), extend(P.center + Vec3(P.radius, P.radius, 0));
     for (const Vec3& w : P.points) extend(w);
   }
-  // Fitted into the view below the read-out's first three lines and left of the s gauge,
-  // so that at large text (presentation) neither covers an arm or the path.
-  // (as many read-out lines as it has now, wrapped to the view's width).
+  // Tight (presentation), fitted below the read-out (as many lines as it has now, wrapped
+  // to the view's width, three at least) and left of the s gauge, so that at large text
+  // neither covers an arm or the path; the reach box leaves room for them otherwise.
   const QFontMetrics hud(hudFont());
-  const double right = ov_.sns ? hud.height() * 1.6 + 24 : 0;
+  const double right = tight && ov_.sns ? hud.height() * 1.6 + 24 : 0;
   const int lines = std::max<int>(3, wrapToWidth(hudLines(), hud, std::max(40, int(width() - right) - 24)).size());
-  const double top = ov_.hud ? lines * hud.height() + 18 : 0;
+  const double top = tight && ov_.hud ? lines * hud.height() + 18 : 0;
   const double w = std::max(50.0, width() - right), h = std::max(50.0, height() - top);
   const Eigen::Vector2d c = box.center(), d = box.sizes();
   scale_ = std::min(w / std::max(0.1, d.x() * 1.1), h / std::max(0.1, d.y() * 1.1));

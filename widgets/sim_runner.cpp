@@ -393,4 +393,17 @@ void SimRunner::clearFaults() {
   doc_->edit(s, Document::Faults, tr("Clear faults"));
 }
 
+void followRun(QWidget* panel, SimRunner* runner, bool* dirty, const std::function<void()>& refresh) {
+  QObject::connect(runner, &SimRunner::stepped, panel, [dirty] { *dirty = true; });
+  QObject::connect(runner, &SimRunner::panelsDue, panel, [panel, dirty, refresh] {
+    if (*dirty && panel->isVisible()) refresh();
+  });
+  auto now = [panel, dirty, refresh] {
+    *dirty = true;
+    if (panel->isVisible()) refresh();
+  };
+  QObject::connect(runner, &SimRunner::scrubChanged, panel, now);
+  QObject::connect(runner, &SimRunner::sceneRebuilt, panel, now);
+}
+
 }  // namespace dal

@@ -6,8 +6,10 @@
 #include <QElapsedTimer>
 #include <QObject>
 #include <QTimer>
+#include <QWidget>
 #include <algorithm>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -195,5 +197,10 @@ class SimRunner : public QObject {
   StepReport recorded_;      ///< reportAt's last answer
   double recorded_t_ = -1;   ///< its sample's t (-1: none kept)
 };
+
+/// How a dock follows the run: `*dirty` is set at every step and `refresh` runs on the
+/// runner's 10 Hz panel tick when the state changed, and at once on a scrub or a new run,
+/// in each case only while `panel` is shown (a hidden panel refreshes when shown again).
+void followRun(QWidget* panel, SimRunner* runner, bool* dirty, const std::function<void()>& refresh);
 
 }  // namespace dal

@@ -26,16 +26,7 @@ SnsIterationsPanel::SnsIterationsPanel(Document* doc, SimRunner* runner, QWidget
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Interactive);
   lay->addWidget(table_, 1);
-  auto mark = [this] {
-    dirty_ = true;
-    if (isVisible()) refresh();
-  };
-  connect(runner_, &SimRunner::stepped, this, [this] { dirty_ = true; });
-  connect(runner_, &SimRunner::panelsDue, this, [this] {
-    if (dirty_ && isVisible()) refresh();
-  });
-  connect(runner_, &SimRunner::scrubChanged, this, mark);
-  connect(runner_, &SimRunner::sceneRebuilt, this, mark);
+  followRun(this, runner_, &dirty_, [this] { refresh(); });
 }
 
 void SnsIterationsPanel::showEvent(QShowEvent* e) {
