@@ -654,6 +654,8 @@ void MainWindow::setPresentation(bool on) {
       }
       d->setFloating(false);
       addDockWidget(Qt::BottomDockWidgetArea, d);
+      // No title bar: its small print is of no use to the room (F5 gives it back).
+      if (!d->titleBarWidget()) d->setTitleBarWidget(new QWidget(d));
       d->show();
       kept << d;
     }
@@ -676,6 +678,11 @@ void MainWindow::setPresentation(bool on) {
   } else {
     view_->setHudEmphasis(false);
     view_->setKeepFitted(false);
+    for (QDockWidget* d : findChildren<QDockWidget*>())
+      if (QWidget* bar = d->titleBarWidget()) {
+        d->setTitleBarWidget(nullptr);
+        delete bar;
+      }
     if (view_b_) view_b_->setHudEmphasis(false), view_b_->setKeepFitted(false);
     setUiScale(saved_scale_);
     statusBar()->setVisible(saved_status_visible_);

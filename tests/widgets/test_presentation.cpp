@@ -9,7 +9,13 @@
 //   from the gauge, inside the view; plot tick labels fit their axis, titles fit their chart;
 // - the view is fitted to the arms and the path, below the read-out;
 // - leaving gives back the window, every dock's place and size, and each table's pick.
+#include <QAbstractButton>
+#include <QComboBox>
 #include <QDockWidget>
+#include <QHeaderView>
+#include <QLabel>
+#include <QMenuBar>
+#include <QTabBar>
 #include <QGuiApplication>
 #include <QLegendMarker>
 #include <QScreen>
@@ -106,6 +112,17 @@ class TestPresentation : public QObject {
     for (const auto& l : L.labels())
       QVERIFY2(pixelSize(l.font) >= px(24) - 0.5, qPrintable(QString("label '%1' %2 px").arg(l.text).arg(pixelSize(l.font))));
     QVERIFY2(pixelSize(QApplication::font()) >= px(24) - 0.5, "dock text");
+    // Every text widget shown (labels, buttons, combo boxes, tabs, headers, the menu bar),
+    // and the title of each dock shown with a title bar.
+    for (QWidget* c : w.findChildren<QWidget*>()) {
+      if (!c->isVisible() || c->visibleRegion().isEmpty()) continue;
+      const bool text = qobject_cast<QLabel*>(c) || qobject_cast<QAbstractButton*>(c) || qobject_cast<QComboBox*>(c) ||
+                        qobject_cast<QTabBar*>(c) || qobject_cast<QHeaderView*>(c) || qobject_cast<QMenuBar*>(c) ||
+                        (qobject_cast<QDockWidget*>(c) && !qobject_cast<QDockWidget*>(c)->titleBarWidget());
+      if (text)
+        QVERIFY2(pixelSize(c->font()) >= px(24) - 0.5,
+                 qPrintable(QString("%1 '%2': %3 px").arg(c->metaObject()->className(), c->objectName()).arg(pixelSize(c->font()))));
+    }
     for (int i = 0; i < 2; ++i) {
       QChart* c = w.plots()->chart(i)->chart();
       QVERIFY2(pixelSize(c->titleFont()) >= px(24) - 0.5, "plot title");
