@@ -14,6 +14,14 @@ file(GLOB DAL_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/test
 foreach(f ${DAL_CORE_TESTS})
   dal_add_qtest(core ${f})
 endforeach()
+# The soak checks that memory stays flat over a run. Under AddressSanitizer freed blocks wait in
+# a quarantine (256 MB by default) before they are reused, so the resident size grows with what
+# a run frees, not with what it keeps: a small quarantine there, so the check still means that
+# (LeakSanitizer checks the leaks themselves).
+if(DAL_SANITIZE)
+  set_tests_properties(core_test_soak PROPERTIES
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:quarantine_size_mb=8")
+endif()
 # It decodes the clips it writes with giflib's reader.
 target_link_libraries(core_test_gif_writer PRIVATE GIF::GIF)
 

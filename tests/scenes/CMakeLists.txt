@@ -28,4 +28,8 @@ if(NOT DAL_SANITIZE)
   set_tests_properties(scenes_test_claims PROPERTIES TIMEOUT 600)
 endif()
 # Headless --exercise (issue 26): every lesson's exercises graded on their preset and solution.
-dal_add_app_test(test_exercises.cpp DAL_SCENES_DIR="${DAL_SCENES_DIR}")
+# Not under the sanitizers either: its 50 full runs of the program passed 600 s there (33 s in
+# release); the exercise parser and evaluator run under them in core_test_exercise.
+if(NOT DAL_SANITIZE)
+  dal_add_app_test(test_exercises.cpp DAL_SCENES_DIR="${DAL_SCENES_DIR}")
+endif()
