@@ -38,8 +38,10 @@ QMenu* fileSubMenu(MainWindow& w, const QString& sub) {
 
 /// An unsaved edit whose mark (the bottle's x) tells whether it survived.
 double edit(MainWindow& w) {
-  const Vec3 c = w.document()->scene().obstacles.at(0).center + Vec3(0.07, 0, 0);
+  const Vec3 c = w.document()->scene().obstacles.at(0).center + Vec3(0.07, -0.1, 0);
   w.document()->moveObstacle(0, c);
+  // Without an edit no question comes and the file dialog would wait for nobody.
+  if (!w.document()->isModified()) qFatal("the edit did not take: %s", qPrintable(w.runner()->lastError()));
   return c.x();
 }
 bool editKept(MainWindow& w, double mark) {

@@ -74,7 +74,9 @@ inline bool clickMenuAction(MainWindow& w, const QString& title, const QString& 
 /// while it closes).
 inline void onNextModal(QObject* ctx, QString* seen, std::function<void(QWidget*)> act) {
   auto* poll = new QTimer(ctx);
-  auto left = std::make_shared<int>(100);
+  // Up to 30 s: a file dialog on a loaded machine took longer than the 3 s this once waited,
+  // and a dialog nobody answers hangs the suite.
+  auto left = std::make_shared<int>(1000);
   QPointer<QWidget> current = QApplication::activeModalWidget();
   QObject::connect(poll, &QTimer::timeout, ctx, [poll, left, seen, act, current] {
     QWidget* m = QApplication::activeModalWidget();
