@@ -344,7 +344,9 @@ bool MainWindow::openFile(const QString& path, QString* error) {
 // File > Import robot (URDF): the core builds the whole new scene first, so a bad file
 // changes nothing; the import is one undoable edit (or a new document for a new pair).
 void MainWindow::importRobot() {
-  const QString f = QFileDialog::getOpenFileName(this, tr("Import robot"), QString(), tr("URDF (*.urdf)"));
+  // Starts where the shipped robot files are (the cwd means nothing to a student).
+  const QString f = QFileDialog::getOpenFileName(this, tr("Import robot"), QString::fromStdString(robotsDir()),
+                                                 tr("URDF (*.urdf)"));
   if (f.isEmpty()) return;
   try {
     const UrdfSummary sum = summarizeUrdf(f.toStdString());

@@ -43,12 +43,6 @@ dal_add_widget_test(test_parameters)
 dal_add_widget_test(test_fresh_views)
 # Issue 24.5: every action that replaces the document asks about unsaved edits first.
 dal_add_widget_test(test_nothing_lost)
-# Disabled for now: since d322cd0's tree fileOpenAsksFirst waits in File > Open's file dialog (the
-# unsaved question did not come first, or was not seen), a hang that would hold CI for 600 s. It
-# passed on dfccf8a..3993405 (3.8-6.8 s); under investigation (session 9 closing note).
-if(DAL_XVFB_RUN)
-  set_tests_properties(widgets_test_nothing_lost PROPERTIES DISABLED TRUE)
-endif()
 # File > Export picture or clip (issue 24, point 6); it decodes the clips with giflib.
 dal_add_widget_test(test_picture_export)
 target_link_libraries(widgets_test_picture_export PRIVATE GIF::GIF)

@@ -10,6 +10,7 @@
 #include <QInputDialog>
 #include <QMimeData>
 #include <QPushButton>
+#include <QLineEdit>
 #include <QSettings>
 #include <QTemporaryDir>
 #include <QTextBlock>
@@ -69,8 +70,25 @@ std::function<void(QWidget*)> pickFile(const QString& file, std::function<void(Q
       return;
     }
     if (next) onNextModal(ctx, seen_next, next);
-    fd->selectFile(file);
-    static_cast<QDialog*>(fd)->accept();  // QFileDialog::accept, as its Open button
+    // As a user does: the path pasted into the file name field, then Enter. (selectFile does not
+    // write that field while it has the focus, and typing it key by key into a field without the
+    // focus leaves every folder on the way selected in the list, so the dialog refuses to open
+    // "several files": on a loaded machine either made this suite hang.) Again every 200 ms until
+    // the dialog closes, for an Enter that comes before the dialog has taken the text.
+    QPointer<QFileDialog> dialog(fd);
+    auto open = [dialog, file] {
+      auto* name = dialog->findChild<QLineEdit*>("fileNameEdit");
+      QVERIFY2(name, "QFileDialog without its file name field (a native dialog?)");
+      name->setText(QFileInfo(file).canonicalFilePath());
+      QTest::keyClick(name, Qt::Key_Return);
+    };
+    auto* again = new QTimer(fd);
+    QObject::connect(again, &QTimer::timeout, fd, [dialog, again, open] {
+      if (!dialog->isVisible()) return again->stop();
+      open();
+    });
+    again->start(200);
+    open();
   };
 }
 
