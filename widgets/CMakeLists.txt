@@ -1,6 +1,7 @@
 # dal_figures: QPainter figures of a run (PNG + SVG). Built always: the headless runner
 # draws them on the offscreen platform, so it needs neither widgets nor OpenGL.
-add_library(dal_figures STATIC figures/figures.cpp figures/figures.h)
+add_library(dal_figures STATIC figures/figures.cpp figures/figures.h figures/plot_engine.cpp figures/plot_engine.h
+            figures/sweep_figure.cpp)
 target_include_directories(dal_figures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(dal_figures PUBLIC dal_core Qt6::Gui Qt6::Svg)
 
