@@ -1,8 +1,45 @@
 #include "widgets/readout.h"
 
+#include <QFontMetrics>
 #include <cmath>
 
 namespace dal {
+
+namespace {
+/// Greedy packing of `parts` joined by `sep` into lines of at most `w` px; continuation
+/// lines start with `indent`.
+QStringList pack(const QStringList& parts, const QString& sep, const QString& indent, const QFontMetrics& fm, int w) {
+  QStringList out;
+  QString cur;
+  for (const QString& x : parts) {
+    const QString next = cur.isEmpty() ? (out.isEmpty() ? x : indent + x) : cur + sep + x;
+    if (!cur.isEmpty() && fm.horizontalAdvance(next) > w) {
+      out << cur;
+      cur = indent + x;
+    } else {
+      cur = next;
+    }
+  }
+  if (!cur.isEmpty()) out << cur;
+  return out;
+}
+
+}  // namespace
+
+QStringList wrapReadout(const QStringList& lines, const QFontMetrics& fm, int w) {
+  QStringList out;
+  for (const QString& line : lines) {
+    for (const QString& item : pack(line.split("   ", Qt::SkipEmptyParts), "   ", "  ", fm, w)) {
+      if (fm.horizontalAdvance(item) <= w) {
+        out << item;
+        continue;
+      }
+      for (const QString& piece : pack(item.split(' ', Qt::SkipEmptyParts), " ", "  ", fm, w))
+        out << fm.elidedText(piece, Qt::ElideRight, w);
+    }
+  }
+  return out;
+}
 
 const Sample* scrubbedSample(const SimRunner& runner) {
   const Simulation* sim = runner.sim();

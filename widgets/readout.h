@@ -6,9 +6,15 @@
 #include <QString>
 #include <QStringList>
 
+class QFontMetrics;
+
 #include "widgets/sim_runner.h"
 
 namespace dal {
+
+/// The read-out's lines broken to `w` px: between its "   "-separated items first, then
+/// between words; what still does not fit (one long word) is elided.
+QStringList wrapReadout(const QStringList& lines, const QFontMetrics& fm, int w);
 
 /// The recorded sample the timeline shows, or null when live.
 const Sample* scrubbedSample(const SimRunner& runner);
