@@ -1013,8 +1013,14 @@ SweepDialog* MainWindow::openSweep(int suggestion) {
     sweep_ = new SweepDialog(doc_, this);
     connect(sweep_, &SweepDialog::openRun, this, [this](const Comparison& c) { compareWith(c); });
     // 30 frames a second while a sweep runs: the window stays live, the cores go to the runs.
-    connect(sweep_, &SweepDialog::sweepStarted, this, [this] { runner_->setTickInterval(33); });
-    connect(sweep_, &SweepDialog::sweepFinished, this, [this] { runner_->setTickInterval(10); });
+    connect(sweep_, &SweepDialog::sweepStarted, this, [this] {
+      runner_->setTickInterval(33);
+      runner_->setPanelInterval(300);
+    });
+    connect(sweep_, &SweepDialog::sweepFinished, this, [this] {
+      runner_->setTickInterval(10);
+      runner_->setPanelInterval(SimRunner::kPanelIntervalMs);
+    });
   }
   if (!sweep_->running()) sweep_->refreshScene();
   sweep_->show();

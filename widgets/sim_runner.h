@@ -77,8 +77,11 @@ class SimRunner : public QObject {
   /// Samples kept for the plots and the timeline at least; a run to its duration is always
   /// kept whole (only running on past it with EndMode::Continue trims the oldest).
   static constexpr size_t kRecordLimit = 40000;
-  /// Period of panelsDue() (10 Hz).
+  /// Period of panelsDue() and of plotsDue() (10 Hz each, half a period apart).
   static constexpr int kPanelIntervalMs = 100;
+  /// That period while the cores are shared with a sweep (the docks' text layout costs the
+  /// GUI thread more than the scene's frames): 3.3 Hz.
+  void setPanelInterval(int ms) { panel_timer_.setInterval(std::clamp(ms, 20, 1000) / 2); }
 
   /// Scrubbing: index into sim()->samples() shown instead of the live state (-1 = live).
   int scrubIndex() const { return scrub_; }
