@@ -1,7 +1,6 @@
 #include "widgets/quantities.h"
 
 #include <QObject>
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -40,14 +39,6 @@ QString absoluteShareText(const Scene& s, const Sample& x) {
   if (!a.valid) return {};
   return QObject::tr("absolute task (5.2): J_A dq gives %1 % of xdot_A + K e_A (%2 of %3 m/s)")
       .arg(100 * a.share, 0, 'f', 1).arg(a.delivered, 0, 'f', 3).arg(a.asked, 0, 'f', 3);
-}
-
-int sampleNear(const std::vector<Sample>& S, double t) {
-  if (S.empty()) return -1;
-  const auto it = std::lower_bound(S.begin(), S.end(), t, [](const Sample& x, double v) { return x.t < v; });
-  if (it == S.end()) return static_cast<int>(S.size()) - 1;
-  const int i = static_cast<int>(it - S.begin());
-  return (i > 0 && t - S[i - 1].t < it->t - t) ? i - 1 : i;
 }
 
 }  // namespace dal

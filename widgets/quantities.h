@@ -42,7 +42,6 @@ inline QString jointName(const Scene& s, int i) { return QString::fromStdString(
 /// not cause).
 QString absoluteShareText(const Scene& s, const Sample& x);
 
-/// Index of the sample nearest to time t (samples are in time order); -1 if none.
-int sampleNear(const std::vector<Sample>& S, double t);
+// sampleNear (the sample nearest a time) is the catalogue's, core/sim/quantity.h.
 
 }  // namespace dal

@@ -1,5 +1,6 @@
 #include "core/io/claims.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -33,10 +34,49 @@ double halfLastDigit(const std::string& s) {
 }  // namespace
 
 std::pair<size_t, size_t> claimOperator(const std::string& body) {
-  const size_t eq = body.find_first_of("=<>");
-  if (eq == std::string::npos) return {eq, 0};
-  return {eq, body[eq] != '=' && eq + 1 < body.size() && body[eq + 1] == '=' ? 2 : 1};
+  // A measure's condition (first_t(scale < 1)) is inside its brackets.
+  int depth = 0;
+  for (size_t eq = 0; eq < body.size(); ++eq) {
+    const char c = body[eq];
+    if (c == '(') ++depth;
+    if (c == ')') --depth;
+    if (depth == 0 && (c == '=' || c == '<' || c == '>'))
+      return {eq, c != '=' && eq + 1 < body.size() && body[eq + 1] == '=' ? 2 : 1};
+  }
+  return {std::string::npos, 0};
 }
+
+namespace {
+
+/// Where `lhs` splits into two terms (a '-' or '/' outside brackets, between blanks as
+/// written: "a - c1.a"), npos when it is one term.
+size_t combineAt(const std::string& lhs) {
+  int depth = 0;
+  for (size_t i = 1; i + 1 < lhs.size(); ++i) {
+    if (lhs[i] == '(') ++depth;
+    if (lhs[i] == ')') --depth;
+    if (depth == 0 && (lhs[i] == '-' || lhs[i] == '/') && lhs[i - 1] == ' ' && lhs[i + 1] == ' ') return i;
+  }
+  return std::string::npos;
+}
+
+/// "c2.metric" -> 2, "metric"; "metric" -> 0. Returns the failure, or "".
+std::string readTerm(std::string t, int& comparison, std::string& metric, const std::string& context) {
+  comparison = 0;
+  if (t.size() > 2 && t[0] == 'c' && std::isdigit(static_cast<unsigned char>(t[1]))) {
+    const size_t dot = t.find('.');
+    if (dot == std::string::npos) return "expected cN.metric";
+    comparison = std::atoi(t.c_str() + 1);
+    t = t.substr(dot + 1);
+    if (comparison < 1) return "comparisons are numbered from 1";
+  }
+  metric = t;
+  if (metric.empty()) return "no metric";
+  parseMeasure(metric, context);  // a malformed measure throws here, at load
+  return "";
+}
+
+}  // namespace
 
 Claim parseClaim(const std::string& body, const std::string& context) {
   Claim c;
@@ -51,15 +91,14 @@ Claim parseClaim(const std::string& body, const std::string& context) {
     lhs = trim(lhs.substr(colon + 1));
     if (c.scene.empty()) return fail("empty scene name before ':'");
   }
-  if (lhs.size() > 2 && lhs[0] == 'c' && std::isdigit(static_cast<unsigned char>(lhs[1]))) {
-    const size_t dot = lhs.find('.');
-    if (dot == std::string::npos) return fail("expected cN.metric");
-    c.comparison = std::atoi(lhs.c_str() + 1);
-    lhs = lhs.substr(dot + 1);
-    if (c.comparison < 1) return fail("comparisons are numbered from 1");
+  if (const size_t k = combineAt(lhs); k != std::string::npos) {
+    c.combine = lhs[k];
+    if (c.op != "=") return fail("a difference or ratio is claimed with =");
+    if (const std::string why = readTerm(trim(lhs.substr(k + 1)), c.other_comparison, c.other_metric, context); !why.empty())
+      return fail(why);
+    lhs = trim(lhs.substr(0, k));
   }
-  c.metric = lhs;
-  if (c.metric.empty()) return fail("no metric");
+  if (const std::string why = readTerm(lhs, c.comparison, c.metric, context); !why.empty()) return fail(why);
   std::string tol;
   if (const size_t t = rhs.find('~'); t != std::string::npos) {
     if (c.op != "=") return fail("a bound takes no tolerance");
@@ -103,6 +142,45 @@ bool Claim::holds(double measured) const {
   if (op == ">=") return measured >= value;
   // A little slack for the decimal-to-binary rounding of the written value itself.
   return std::abs(measured - value) <= tolerance * (1 + 1e-9) + 1e-300;
+}
+
+std::vector<int> claimRuns(const Claim& c) {
+  std::vector<int> out;
+  auto add = [&](int k) {
+    if (k >= 0 && std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
+  };
+  auto term = [&](int k, const std::string& metric) {
+    add(k);
+    if (const auto m = parseMeasure(metric, c.text)) add(m->other);
+  };
+  term(c.comparison, c.metric);
+  if (c.combine) term(c.other_comparison, c.other_metric);
+  return out;
+}
+
+bool claimReadsSamples(const Claim& c) {
+  return parseMeasure(c.metric, c.text) || (c.combine && parseMeasure(c.other_metric, c.text));
+}
+
+double claimValue(const Claim& c, const std::function<ClaimRun(int)>& run) {
+  auto term = [&](int k, const std::string& metric) {
+    const ClaimRun r = run(k);
+    if (const auto m = parseMeasure(metric, c.text)) {
+      const RecordedRun self{r.scene, r.samples};
+      if (m->other < 0) return evaluateMeasure(*m, self, nullptr);
+      const ClaimRun o = run(m->other);
+      const RecordedRun other{o.scene, o.samples};
+      return evaluateMeasure(*m, self, &other);
+    }
+    if (!r.metrics) throw Error(c.text + ": no metrics of the run");
+    const auto it = r.metrics->find(metric);
+    if (it == r.metrics->end()) throw Error("the run has no metric " + metric);
+    return it->second;
+  };
+  const double a = term(c.comparison, c.metric);
+  if (!c.combine) return a;
+  const double b = term(c.other_comparison, c.other_metric);
+  return c.combine == '-' ? a - b : a / b;
 }
 
 std::vector<Claim> findClaims(const std::string& text, const std::string& where) {

@@ -137,7 +137,7 @@ GoalClause parseClause(const std::string& written, const std::string& ctx) {
   } else {
     c.cmp = parseClaim(body, where);
   }
-  if (!c.cmp.scene.empty() || c.cmp.comparison != 0)
+  if (!c.cmp.scene.empty() || c.cmp.comparison != 0 || c.cmp.combine)
     return fail("a goal is about the student's own run: no other scene or comparison");
   if (c.cmp.metric.empty()) return fail("nothing to compare");
   return c;
@@ -180,43 +180,11 @@ ExerciseScore parseScore(const std::string& text, const std::string& ctx) {
   return s;
 }
 
-/// A series of the catalogue by its goal name, or why not.
-struct NamedSeries {
-  std::function<double(const Sample&)> value;
-  std::string name;
-};
-std::string seriesKey(const std::string& legend) {
-  std::string k = legend.substr(0, legend.find(" ["));
-  std::replace(k.begin(), k.end(), ' ', '_');
-  return k;
-}
-std::optional<NamedSeries> findSeries(const std::string& ref, const Scene& s, std::string* why) {
-  const size_t dot = ref.find('.');
-  const std::string qn = ref.substr(0, dot), sn = dot == std::string::npos ? "" : ref.substr(dot + 1);
-  const Quantity* q = findQuantity(qn);
-  if (!q || !q->plotted()) {
-    std::string known;
-    for (const Quantity& x : quantities())
-      if (x.plotted()) known += (known.empty() ? "" : ", ") + x.name;
-    *why = "no per-sample quantity \"" + qn + "\" (known: " + known + ")";
-    return std::nullopt;
-  }
-  if (!q->applies(s)) {
-    *why = q->name + " does not apply to scene " + s.name;
-    return std::nullopt;
-  }
-  const std::vector<QuantitySeries> all = q->series(s);
-  std::string keys;
-  std::vector<const QuantitySeries*> plain;
-  for (const QuantitySeries& x : all) {
-    keys += (keys.empty() ? "" : ", ") + seriesKey(x.name);
-    if (!x.reference) plain.push_back(&x);
-    if (!sn.empty() && seriesKey(x.name) == sn) return NamedSeries{x.value, q->name + "." + sn};
-  }
-  if (sn.empty() && plain.size() == 1) return NamedSeries{plain[0]->value, q->name};
-  *why = sn.empty() ? q->name + " has several series: name one as " + q->name + ".SERIES (" + keys + ")"
-                    : q->name + " has no series \"" + sn + "\" in scene " + s.name + " (" + keys + ")";
-  return std::nullopt;
+/// The one series of the catalogue a goal names (core/sim/quantity.h), or why not.
+std::optional<NamedSeries> goalSeries(const std::string& ref, const Scene& s, std::string* why) {
+  std::vector<NamedSeries> one = findSeries(ref, s, why);
+  if (one.empty()) return std::nullopt;
+  return std::move(one.front());
 }
 
 /// Why `metric` is not a metric a run of `s` can have, or "".
@@ -270,8 +238,10 @@ std::vector<Exercise> findExercises(const std::string& text, const std::string& 
       if (std::find(seen.begin(), seen.end(), k) != seen.end()) throw Error(ctx + ": " + k + ": written twice");
       seen.push_back(k);
       if (v.empty()) throw Error(ctx + ": " + k + ": empty");
-      if (k == "task") e.task = v;
-      else if (k == "hint") e.hint = v;
+      // A number the task quotes about a run is a checked claim (scenes_test_claims checks
+      // it with the lesson's others); the reader sees it as written.
+      if (k == "task") e.task = showClaims(v);
+      else if (k == "hint") e.hint = showClaims(v);
       else if (k == "preset") e.preset = v;
       else if (k == "goal") {
         e.goal_text = v;
@@ -342,8 +312,8 @@ void checkExercise(const Exercise& e, int index, const Scene& scene, const std::
       if (const std::string p = metricProblem(c.cmp.metric, scene); !p.empty()) throw Error(at + p);
       continue;
     }
-    if (!findSeries(c.cmp.metric, scene, &why)) throw Error(at + why);
-    if (!c.rhs_series.empty() && !findSeries(c.rhs_series, scene, &why)) throw Error(at + why);
+    if (!goalSeries(c.cmp.metric, scene, &why)) throw Error(at + why);
+    if (!c.rhs_series.empty() && !goalSeries(c.rhs_series, scene, &why)) throw Error(at + why);
   }
   if (e.score && e.score->measure != "t")
     if (const std::string p = metricProblem(e.score->measure, scene); !p.empty())
@@ -465,8 +435,8 @@ ClauseResult evaluateClause(const GoalClause& g, const Scene& s, const std::vect
     return r;
   }
   std::string why;
-  const std::optional<NamedSeries> lhs = findSeries(g.cmp.metric, s, &why);
-  const std::optional<NamedSeries> rhs = g.rhs_series.empty() ? std::nullopt : findSeries(g.rhs_series, s, &why);
+  const std::optional<NamedSeries> lhs = goalSeries(g.cmp.metric, s, &why);
+  const std::optional<NamedSeries> rhs = g.rhs_series.empty() ? std::nullopt : goalSeries(g.rhs_series, s, &why);
   if (!lhs || (!g.rhs_series.empty() && !rhs)) {  // checked at load; a live edit can take it away
     r.measure = why;
     if (finished) r.state = ClauseResult::State::Failed;

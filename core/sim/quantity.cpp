@@ -1,11 +1,13 @@
 #include "core/sim/quantity.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <stdexcept>
 
 #include "core/control/task_share.h"
+#include "core/kinematics/chain.h"
 
 namespace dal {
 
@@ -136,6 +138,48 @@ std::vector<Quantity> build() {
                 // Link k of an arm is named by the joint that moves it last (A3: arm A's third link);
                 // a contact between two links counts for both.
                 {"contacts_link_", "contacts this link began", true, true, 0}}});
+  c.push_back({QuantityId::EndEffector, "end_effector", "Master end effector p_Ae (2.10)", "m, rad",
+               "Where the master's end effector (its tool point) is, in the world frame: x, y (and z in "
+               "space), and in the plane its angle from the x axis; from q by forward kinematics (2.10)",
+               "", [](const Scene& s) { return !s.arms.empty(); },
+               [](const Scene& s) {
+                 // One copy of the master's model and base per reader; each sample's pose by FK.
+                 struct Arm {
+                   RobotModel model;
+                   Pose base;
+                   int off;
+                 };
+                 auto arm = std::make_shared<const Arm>(
+                     Arm{s.arms[s.master].model, s.arms[s.master].base, s.master ? s.arms[0].model.dof() : 0});
+                 auto pose = [arm](const Sample& x) {
+                   ChainData c;
+                   if (x.q.size() < arm->off + arm->model.dof()) return Pose(Pose::Identity());
+                   forwardKinematics(arm->model, arm->base, x.q.data() + arm->off, c);
+                   return c.ee;
+                 };
+                 Series out;
+                 const char* axis[] = {"x [m]", "y [m]", "z [m]"};
+                 const bool planar = s.space() == Space::Planar;
+                 for (int k = 0; k < (planar ? 2 : 3); ++k)
+                   out.push_back({axis[k], [pose, k](const Sample& x) { return pose(x).translation()(k); }});
+                 if (planar) out.push_back({"angle [rad]", [pose](const Sample& x) { return planarAngle(pose(x)); }});
+                 return out;
+               },
+               {}});
+  c.push_back({QuantityId::Activation, "activation", "Joint-limit activation w_i (5.11)", "",
+               "Smooth activation w_i of each joint the joint-limit task watches: 0 outside its threshold "
+               "zone, rising to 1 at its limit (5.11)",
+               "", [](const Scene& s) { return s.findTask(TaskType::JointLimits) != nullptr; },
+               [](const Scene& s) {
+                 Series out;
+                 if (const TaskSpec* jl = s.findTask(TaskType::JointLimits))
+                   for (const CriticalJoint& cj : jl->joints) {
+                     const int col = (cj.arm ? s.arms[0].model.dof() : 0) + cj.joint;
+                     out.push_back({jointLabel(s, col), [col](const Sample& x) { return entry(x.w, col); }, false, col});
+                   }
+                 return out;
+               },
+               {}});
   c.push_back({QuantityId::NullDiag, "null_diag_critical", "Null-space diagonal of a critical joint (5.17)", "",
                "(P_X)_jj of the arm's own null-space projector P_X = I - J_X^+ J_X (5.15) at a joint the "
                "joint-limit task watches, while it is critical: ~0 = the arm's redundancy cannot move it",
@@ -238,6 +282,54 @@ std::vector<std::string> jointFamilies() {
     for (const RunForm& f : q.runs)
       if (f.per_joint) out.push_back(f.metric);
   return out;
+}
+
+int sampleNear(const std::vector<Sample>& S, double t) {
+  if (S.empty()) return -1;
+  const auto it = std::lower_bound(S.begin(), S.end(), t, [](const Sample& x, double v) { return x.t < v; });
+  if (it == S.end()) return static_cast<int>(S.size()) - 1;
+  const int i = static_cast<int>(it - S.begin());
+  return (i > 0 && t - S[i - 1].t < it->t - t) ? i - 1 : i;
+}
+
+namespace {
+std::string seriesKey(const std::string& legend) {
+  std::string k = legend.substr(0, legend.find(" ["));
+  std::replace(k.begin(), k.end(), ' ', '_');
+  return k;
+}
+}  // namespace
+
+std::vector<NamedSeries> findSeries(const std::string& ref, const Scene& s, std::string* why, bool every) {
+  const size_t dot = ref.find('.');
+  const std::string qn = ref.substr(0, dot), sn = dot == std::string::npos ? "" : ref.substr(dot + 1);
+  const Quantity* q = findQuantity(qn);
+  if (!q || !q->plotted()) {
+    std::string known;
+    for (const Quantity& x : quantities())
+      if (x.plotted()) known += (known.empty() ? "" : ", ") + x.name;
+    *why = "no per-sample quantity \"" + qn + "\" (known: " + known + ")";
+    return {};
+  }
+  if (!q->applies(s)) {
+    *why = q->name + " does not apply to scene " + s.name;
+    return {};
+  }
+  const std::vector<QuantitySeries> all = q->series(s);
+  std::string keys;
+  std::vector<NamedSeries> plain;
+  for (const QuantitySeries& x : all) {
+    keys += (keys.empty() ? "" : ", ") + seriesKey(x.name);
+    if (!sn.empty() && seriesKey(x.name) == sn) return {{x.value, q->name + "." + sn}};
+    if (!x.reference) plain.push_back({x.value, q->name + (all.size() > 1 ? "." + seriesKey(x.name) : "")});
+  }
+  if (sn.empty() && (plain.size() == 1 || (every && !plain.empty()))) {
+    if (plain.size() == 1) plain[0].name = q->name;
+    return plain;
+  }
+  *why = sn.empty() ? q->name + " has several series: name one as " + q->name + ".SERIES (" + keys + ")"
+                    : q->name + " has no series \"" + sn + "\" in scene " + s.name + " (" + keys + ")";
+  return {};
 }
 
 std::array<QuantityId, 2> defaultPlots(const Scene& s) {

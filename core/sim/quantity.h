@@ -22,13 +22,13 @@ std::string jointLabel(const Scene& s, int i);
 enum class QuantityId {
   // With a per-sample form (plotted), in the order the plot menus list them.
   RelativeError, PathError, MinDistance, JointPositions, JointVelocities, Scale, RelManip, Manipulability,
-  AbsoluteShare, Contacts,
+  AbsoluteShare, Contacts, EndEffector, Activation,
   // Per run only.
   NullDiag, OrientationError, Events, Degraded, Supervisor, PathTime, Steps, WallTime
 };
 constexpr int kQuantities = static_cast<int>(QuantityId::WallTime) + 1;
-/// The quantities with a per-sample form come first: RelativeError .. Contacts.
-constexpr int kPlottedQuantities = static_cast<int>(QuantityId::Contacts) + 1;
+/// The quantities with a per-sample form come first: RelativeError .. Activation.
+constexpr int kPlottedQuantities = static_cast<int>(QuantityId::Activation) + 1;
 
 /// One line a quantity draws for a scene.
 struct QuantitySeries {
@@ -91,6 +91,22 @@ std::vector<std::string> tableMetrics(RunTable table, const Scene* scene = nullp
 std::vector<std::string> tableFamilies(RunTable table);
 /// Every per-joint family prefix of the catalogue.
 std::vector<std::string> jointFamilies();
+
+/// Index of the sample nearest to time t (samples in time order; of two equally near, the
+/// later); -1 if none.
+int sampleNear(const std::vector<Sample>& samples, double t);
+
+/// A per-sample series picked by name, as goals and claims write it: QUANTITY.SERIES, the
+/// series' legend name without its unit and spaces written '_' (joint_positions.A2,
+/// relative_error.position, min_distance.d_T), or QUANTITY when it draws one line.
+struct NamedSeries {
+  std::function<double(const Sample&)> value;
+  std::string name;  ///< as written back: "joint_positions.A2"
+};
+/// The series `ref` names in scene s; with `every`, a bare QUANTITY names all its lines but
+/// the dashed references (limits, bounds, thresholds). Empty, with *why set, when it names
+/// none: an unknown or per-run-only quantity, one that does not apply to s, no such series.
+std::vector<NamedSeries> findSeries(const std::string& ref, const Scene& s, std::string* why, bool every = false);
 
 /// The quantities a scene's plots start with: grasp error (path error for one arm) and
 /// joint positions, or the obstacle distance for scenes with obstacles.

@@ -85,29 +85,49 @@ class TestClaims : public QObject {
         claims.push_back({"lessons/" + f.toStdString(), c, scene});
       }
     }
-    // One run per (scene, comparison).
-    std::map<std::pair<std::string, int>, Metrics> runs;
+    // One run per (scene, comparison); a scene's runs are made together (a claim may compare
+    // two of them) and their samples kept only while that scene's claims are checked.
+    std::map<std::string, std::vector<const Where*>> byScene;
+    for (const Where& w : claims) byScene[w.scene].push_back(&w);
     QStringList failed;
-    for (const Where& w : claims) {
-      const auto key = std::make_pair(w.scene, w.claim.comparison);
-      if (!runs.count(key)) {
-        const Scene& s = presets.at(w.scene);
-        QVERIFY2(w.claim.comparison <= static_cast<int>(s.comparisons.size()),
-                 (w.file + ": " + w.claim.text + ": " + w.scene + " has no such comparison").c_str());
-        Simulation sim(w.claim.comparison ? variantOf(s, s.comparisons[w.claim.comparison - 1], s.name) : s);
+    size_t runCount = 0;
+    for (const auto& [name, list] : byScene) {
+      const Scene& s = presets.at(name);
+      struct Run {
+        Scene scene;
+        std::vector<Sample> samples;
+        Metrics metrics;
+      };
+      std::map<int, Run> runs;
+      std::map<int, bool> keep;  // the run's samples are read by a measure
+      for (const Where* w : list)
+        for (int k : claimRuns(w->claim)) keep[k] = keep[k] || claimReadsSamples(w->claim);
+      for (const auto& [k, samples] : keep) {
+        QVERIFY2(k <= static_cast<int>(s.comparisons.size()),
+                 (name + " has no comparison " + std::to_string(k) + " (claimed in " + list.front()->file + ")").c_str());
+        Run& r = runs[k];
+        r.scene = k ? variantOf(s, s.comparisons[k - 1], s.name) : s;
+        Simulation sim(r.scene);
         sim.run();
-        runs[key] = sim.metrics();
+        r.metrics = sim.metrics();
+        if (samples) r.samples = sim.samples();
+        ++runCount;
       }
-      const Metrics& m = runs.at(key);
-      const auto it = m.find(w.claim.metric);
-      const QString at = QString::fromStdString(w.file + ": " + w.claim.text);
-      if (it == m.end()) {
-        failed << at + ": the run has no metric " + QString::fromStdString(w.claim.metric);
-      } else if (!w.claim.holds(it->second)) {
-        failed << at + QString(": the run gives %1").arg(it->second, 0, 'g', 8);
+      for (const Where* w : list) {
+        const QString at = QString::fromStdString(w->file + ": " + w->claim.text);
+        try {
+          const double v = claimValue(w->claim, [&](int k) {
+            const Run& r = runs.at(k);
+            return ClaimRun{&r.scene, &r.samples, &r.metrics};
+          });
+          if (!w->claim.holds(v)) failed << at + QString(": the run gives %1").arg(v, 0, 'g', 8);
+        } catch (const Error& e) {
+          failed << at + ": " + e.what();
+        }
       }
     }
-    qInfo("%zu claims over %zu runs", claims.size(), runs.size());
+    qInfo("%zu claims over %zu runs", claims.size(), runCount);
+    for (const QString& f : failed) qWarning("%s", qPrintable(f));  // each in full (QVERIFY2 cuts a long message)
     QVERIFY2(failed.isEmpty(), qPrintable(failed.join("\n")));
     QVERIFY(claims.size() >= 420);  // the ones written so far: a lost claim is a lost check
   }
