@@ -50,7 +50,16 @@ class TestClaims : public QObject {
     QVERIFY(b[0].holds(-0.584) && !b[0].holds(-0.59) && !b[0].holds(-0.6));
     QCOMPARE(b[1].op, std::string("<="));
     QVERIFY(b[1].holds(1e-7) && !b[1].holds(1.1e-7));
-    for (const char* bad : {"{{raised_steps}}", "{{raised_steps = many}}", "{{x = 1 ~ -2}}", "{{c0.x = 1}}", "{{x = 1", "{{x < 1 ~ 0.1}}"}) {
+    // A measure of the samples (core/sim/measure.h) and a difference of two runs' metrics.
+    const auto m = findClaims("{{c1.part_t(joint_positions, c2, 1e-3) = 25.75}} {{fault_r_B2 - c4.fault_r_B2 = 0.011}}", "t");
+    QCOMPARE(m[0].comparison, 1);
+    QCOMPARE(m[0].metric, std::string("part_t(joint_positions, c2, 1e-3)"));
+    QCOMPARE(claimRuns(m[0]), (std::vector<int>{1, 2}));
+    QCOMPARE(m[1].combine, '-');
+    QCOMPARE(m[1].other_comparison, 4);
+    QCOMPARE(claimRuns(m[1]), (std::vector<int>{0, 4}));
+    for (const char* bad : {"{{raised_steps}}", "{{raised_steps = many}}", "{{x = 1 ~ -2}}", "{{c0.x = 1}}", "{{x = 1", "{{x < 1 ~ 0.1}}",
+                            "{{max(path_error = 1}}", "{{gap(joint_positions, 2) = 0}}"}) {
       bool threw = false;
       try {
         findClaims(bad, "lesson.md");
@@ -129,7 +138,7 @@ class TestClaims : public QObject {
     qInfo("%zu claims over %zu runs", claims.size(), runCount);
     for (const QString& f : failed) qWarning("%s", qPrintable(f));  // each in full (QVERIFY2 cuts a long message)
     QVERIFY2(failed.isEmpty(), qPrintable(failed.join("\n")));
-    QVERIFY(claims.size() >= 420);  // the ones written so far: a lost claim is a lost check
+    QVERIFY(claims.size() >= 556);  // the ones written so far: a lost claim is a lost check
   }
 };
 
