@@ -50,7 +50,16 @@ class TestClaims : public QObject {
     QVERIFY(b[0].holds(-0.584) && !b[0].holds(-0.59) && !b[0].holds(-0.6));
     QCOMPARE(b[1].op, std::string("<="));
     QVERIFY(b[1].holds(1e-7) && !b[1].holds(1.1e-7));
-    for (const char* bad : {"{{raised_steps}}", "{{raised_steps = many}}", "{{x = 1 ~ -2}}", "{{c0.x = 1}}", "{{x = 1", "{{x < 1 ~ 0.1}}"}) {
+    // A measure of the samples (core/sim/measure.h) and a difference of two runs' metrics.
+    const auto m = findClaims("{{c1.part_t(joint_positions, c2, 1e-3) = 25.75}} {{fault_r_B2 - c4.fault_r_B2 = 0.011}}", "t");
+    QCOMPARE(m[0].comparison, 1);
+    QCOMPARE(m[0].metric, std::string("part_t(joint_positions, c2, 1e-3)"));
+    QCOMPARE(claimRuns(m[0]), (std::vector<int>{1, 2}));
+    QCOMPARE(m[1].combine, '-');
+    QCOMPARE(m[1].other_comparison, 4);
+    QCOMPARE(claimRuns(m[1]), (std::vector<int>{0, 4}));
+    for (const char* bad : {"{{raised_steps}}", "{{raised_steps = many}}", "{{x = 1 ~ -2}}", "{{c0.x = 1}}", "{{x = 1", "{{x < 1 ~ 0.1}}",
+                            "{{max(path_error = 1}}", "{{gap(joint_positions, 2) = 0}}"}) {
       bool threw = false;
       try {
         findClaims(bad, "lesson.md");
@@ -85,31 +94,51 @@ class TestClaims : public QObject {
         claims.push_back({"lessons/" + f.toStdString(), c, scene});
       }
     }
-    // One run per (scene, comparison).
-    std::map<std::pair<std::string, int>, Metrics> runs;
+    // One run per (scene, comparison); a scene's runs are made together (a claim may compare
+    // two of them) and their samples kept only while that scene's claims are checked.
+    std::map<std::string, std::vector<const Where*>> byScene;
+    for (const Where& w : claims) byScene[w.scene].push_back(&w);
     QStringList failed;
-    for (const Where& w : claims) {
-      const auto key = std::make_pair(w.scene, w.claim.comparison);
-      if (!runs.count(key)) {
-        const Scene& s = presets.at(w.scene);
-        QVERIFY2(w.claim.comparison <= static_cast<int>(s.comparisons.size()),
-                 (w.file + ": " + w.claim.text + ": " + w.scene + " has no such comparison").c_str());
-        Simulation sim(w.claim.comparison ? variantOf(s, s.comparisons[w.claim.comparison - 1], s.name) : s);
+    size_t runCount = 0;
+    for (const auto& [name, list] : byScene) {
+      const Scene& s = presets.at(name);
+      struct Run {
+        Scene scene;
+        std::vector<Sample> samples;
+        Metrics metrics;
+      };
+      std::map<int, Run> runs;
+      std::map<int, bool> keep;  // the run's samples are read by a measure
+      for (const Where* w : list)
+        for (int k : claimRuns(w->claim)) keep[k] = keep[k] || claimReadsSamples(w->claim);
+      for (const auto& [k, samples] : keep) {
+        QVERIFY2(k <= static_cast<int>(s.comparisons.size()),
+                 (name + " has no comparison " + std::to_string(k) + " (claimed in " + list.front()->file + ")").c_str());
+        Run& r = runs[k];
+        r.scene = k ? variantOf(s, s.comparisons[k - 1], s.name) : s;
+        Simulation sim(r.scene);
         sim.run();
-        runs[key] = sim.metrics();
+        r.metrics = sim.metrics();
+        if (samples) r.samples = sim.samples();
+        ++runCount;
       }
-      const Metrics& m = runs.at(key);
-      const auto it = m.find(w.claim.metric);
-      const QString at = QString::fromStdString(w.file + ": " + w.claim.text);
-      if (it == m.end()) {
-        failed << at + ": the run has no metric " + QString::fromStdString(w.claim.metric);
-      } else if (!w.claim.holds(it->second)) {
-        failed << at + QString(": the run gives %1").arg(it->second, 0, 'g', 8);
+      for (const Where* w : list) {
+        const QString at = QString::fromStdString(w->file + ": " + w->claim.text);
+        try {
+          const double v = claimValue(w->claim, [&](int k) {
+            const Run& r = runs.at(k);
+            return ClaimRun{&r.scene, &r.samples, &r.metrics};
+          });
+          if (!w->claim.holds(v)) failed << at + QString(": the run gives %1").arg(v, 0, 'g', 8);
+        } catch (const Error& e) {
+          failed << at + ": " + e.what();
+        }
       }
     }
-    qInfo("%zu claims over %zu runs", claims.size(), runs.size());
+    qInfo("%zu claims over %zu runs", claims.size(), runCount);
+    for (const QString& f : failed) qWarning("%s", qPrintable(f));  // each in full (QVERIFY2 cuts a long message)
     QVERIFY2(failed.isEmpty(), qPrintable(failed.join("\n")));
-    QVERIFY(claims.size() >= 420);  // the ones written so far: a lost claim is a lost check
+    QVERIFY(claims.size() >= 556);  // the ones written so far: a lost claim is a lost check
   }
 };
 
