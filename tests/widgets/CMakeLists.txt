@@ -52,3 +52,5 @@ target_compile_definitions(widgets_test_exercises PRIVATE DAL_APP_PATH="$<TARGET
 add_dependencies(widgets_test_exercises dualarm-lab)
 # The Equations dock (issue 26): its numbers are the step's report, live and scrubbed.
 dal_add_widget_test(test_equations)
+# Issue 24.3: nothing elided or clipped at 1280x800 (labels, headers, legends, read-outs, scene labels).
+dal_add_widget_test(test_nothing_cut)

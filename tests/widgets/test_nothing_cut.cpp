@@ -1,0 +1,110 @@
+// Nothing cut at 1280x800 (issue 24, point 3): the window at 1280x800 on presets of every
+// size (a sandbox, the wheelchair, a 110 s joint-limit run, Baxter's 14 joints, a fault),
+// run a little, each dock tab clicked in turn; then every shown label, button, combo box,
+// table header and cell, text view, plot legend, plot read-out and scene label is checked
+// for elided or clipped text (cut_text_util.h). Compare mode side by side too, both halves.
+#include <QMenuBar>
+#include <QTabBar>
+#include <QtTest>
+
+#include "classroom_util.h"
+#include "cut_text_util.h"
+#include "widget_test_util.h"
+#include "widgets/main_window.h"
+
+using namespace dal;
+using namespace dal::test;
+
+namespace {
+
+/// Everything cut in what the window shows now (no input).
+QStringList cutsNow(MainWindow& w) {
+  QStringList out = cutTexts(&w);
+  for (int i = 0; i < 2; ++i) out << legendCuts(w.plots()->chart(i));
+  if (!w.is3D()) {
+    out << labelCuts(w.view(), w.compareSplit() ? "scene view (run A)" : "scene view");
+    if (w.compareSplit()) out << labelCuts(w.viewB(), "scene view (run B)");
+  }
+  return out;
+}
+
+/// Clicks each tab of each dock tab bar in turn and collects what is cut on each; hovers the
+/// plots once while they show. Findings once each, in the order found.
+QStringList walkTabs(MainWindow& w) {
+  QStringList out;
+  auto add = [&out](const QStringList& l) {
+    for (const QString& s : l)
+      if (!out.contains(s)) out << s;
+  };
+  add(cutsNow(w));
+  bool hovered = false;
+  for (QTabBar* bar : w.findChildren<QTabBar*>()) {
+    if (bar->parentWidget() != &w || !bar->isVisible()) continue;  // the dock areas' tab bars
+    for (int i = 0; i < bar->count(); ++i) {
+      QTest::mouseClick(bar, Qt::LeftButton, {}, bar->tabRect(i).center());
+      QTest::qWait(80);
+      add(cutsNow(w));
+      if (!hovered && w.plots()->isVisible() && !w.plots()->visibleRegion().isEmpty()) {
+        hovered = true;
+        for (int k = 0; k < 2; ++k) add(hoverCuts(w.plots()->chart(k)));
+      }
+    }
+  }
+  return out;
+}
+
+QMenu* compareMenu(MainWindow& w) {
+  for (QAction* top : w.menuBar()->actions())
+    if (top->menu() && top->text().remove('&') == "Simulation")
+      for (QAction* a : top->menu()->actions())
+        if (a->menu() && a->text().remove('&') == "Compare with") return a->menu();
+  return nullptr;
+}
+
+}  // namespace
+
+class TestNothingCut : public QObject {
+  Q_OBJECT
+ private slots:
+  void initTestCase() { QCoreApplication::setOrganizationName("DualArmLabTest"); }
+
+  void presets_data() {
+    QTest::addColumn<QString>("scene");
+    for (const char* s : {"sandbox", "obstacle_wheelchair", "joint_limits_case_III", "baxter_circle_case_III",
+                          "fault_tolerance_q1_50_t5", "hierarchy_example"})
+      QTest::newRow(s) << QString(s);
+  }
+  void presets() {
+    QFETCH(QString, scene);
+    MainWindow w;
+    QVERIFY(openWindow(w, preset(scene)));
+    QCOMPARE(w.size(), QSize(1280, 800));
+    // Play a little (the read-outs, tables and plots fill), then pause and step.
+    QTest::keyClick(&w, Qt::Key_Space);
+    QTest::qWait(700);
+    QTest::keyClick(&w, Qt::Key_Space);
+    for (int i = 0; i < 5; ++i) QTest::keyClick(&w, Qt::Key_S);
+    QTest::qWait(300);  // the panel and plot ticks
+    QVERIFY(w.runner()->sim()->steps() > 5);
+    const QStringList cuts = walkTabs(w);
+    for (const QString& c : cuts) qWarning().noquote() << c;
+    QVERIFY2(cuts.isEmpty(), qPrintable(QString("%1 cut at 1280x800 (listed above)").arg(cuts.size())));
+  }
+
+  void compareSideBySide() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("obstacle_wheelchair")));
+    QVERIFY(clickInMenu(w, compareMenu(w), "compare0"));
+    QVERIFY(w.runner()->simB());
+    for (int i = 0; i < 40; ++i) QTest::keyClick(&w, Qt::Key_S);
+    QVERIFY(clickMenuAction(w, "View", "compareSplit"));
+    QTest::qWait(300);
+    QVERIFY(w.compareSplit() && w.viewB()->isVisible());
+    const QStringList cuts = walkTabs(w);
+    for (const QString& c : cuts) qWarning().noquote() << c;
+    QVERIFY2(cuts.isEmpty(), qPrintable(QString("%1 cut at 1280x800 in compare mode (listed above)").arg(cuts.size())));
+  }
+};
+
+QTEST_MAIN(TestNothingCut)
+#include "test_nothing_cut.moc"
