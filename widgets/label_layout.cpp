@@ -6,6 +6,10 @@
 
 namespace dal {
 
+namespace {
+constexpr double kGap = 2;  ///< px kept between two label boxes, and from a blocked region
+}  // namespace
+
 void LabelLayout::reset(const QRectF& bounds) {
   bounds_ = bounds;
   blocks_.clear();
@@ -29,10 +33,13 @@ void LabelLayout::place() {
   placed_ = true;
   std::vector<QRectF> taken = blocks_;
   auto cost = [&](const QRectF& r) {
-    // Area covered of what is taken, plus what leaves the view (a free spot costs 0).
+    // Area covered of what is taken, plus what leaves the view (a free spot costs 0). Boxes
+    // that only touch read as one label (the bottle's and w_A's in a split half): a free
+    // spot keeps a pixel or two from every other box.
     double c = 0;
+    const QRectF g = r.adjusted(-kGap, -kGap, kGap, kGap);
     for (const QRectF& t : taken) {
-      const QRectF i = r.intersected(t);
+      const QRectF i = g.intersected(t);
       if (!i.isEmpty()) c += i.width() * i.height() + 1;
     }
     const QRectF in = r.intersected(bounds_);

@@ -8,6 +8,7 @@
 #include <QWheelEvent>
 #include <QVBoxLayout>
 #include <QtCharts/QChart>
+#include <QtCharts/QLegend>
 #include <QtCharts/QLegendMarker>
 #include <algorithm>
 #include <cmath>
@@ -185,8 +186,7 @@ void PlotChart::refresh(double t_cursor) {
           else ++traces;
         }
     }
-    const bool below = traces > 8;
-    chart()->legend()->setAlignment(below ? Qt::AlignBottom : Qt::AlignRight);
+    traces_ = traces;
     QString title = plotName(q_);
     const QString ref = quantityInfo(q_).reference;
     if (!ref.isEmpty()) title += QString(" (%1)").arg(ref);
@@ -194,6 +194,7 @@ void PlotChart::refresh(double t_cursor) {
     else if (simB) title += tr("; dotted: %1").arg(runner_->labelB());
     chart()->setTitle(title);
   }
+  placeLegend();
   // The time axis spans the scene's duration from the first step (further only when the run
   // goes on past it): the curves grow across a fixed axis, and a plot shows the same axes
   // for a scene whether it was opened first, after another one, or reset.
@@ -271,6 +272,17 @@ void PlotChart::refresh(double t_cursor) {
   viewport()->update();
 }
 
+void PlotChart::placeLegend() {
+  // Beside the plot while every trace's marker fits the plot's height, else below it, where
+  // the markers wrap into rows: six joints' markers beside a 1280x800 plot dropped B3.
+  QLegend* lg = chart()->legend();
+  const double row = QFontMetricsF(lg->font()).height() + 9;  // a marker's row, Qt Charts' padding included
+  double room = chart()->plotArea().height();
+  if (lg->alignment() == Qt::AlignBottom) room += lg->geometry().height();
+  const Qt::Alignment a = traces_ * row > room ? Qt::AlignBottom : Qt::AlignRight;
+  if (lg->alignment() != a) lg->setAlignment(a);
+}
+
 QString PlotChart::readoutAt(double t) const {
   const Simulation* sim = runner_->sim();
   if (!sim || !std::isfinite(t)) return {};
@@ -317,10 +329,36 @@ void PlotChart::showReadout(double t) {
     return;
   }
   readout_->setText(text);
-  const QRectF area = chart()->plotArea();
-  readout_->setFixedWidth(std::max(120, static_cast<int>(area.width()) - 8));
+  // In the corner of the plot area opposite the pointer (or the pin), on the far side of the
+  // time shown: the hovered points all lie on that time's vertical, so the box never covers
+  // the values it lists (across the plot's top it hid them).
+  const QPoint off = viewport()->pos();
+  auto toView = [&](const QPointF& c) { return QPointF(mapFromScene(chart()->mapToScene(c)) + off); };
+  const QRectF plot = chart()->plotArea();
+  const QRectF area(toView(plot.topLeft()), toView(plot.bottomRight()));
+  // Keep clear of the sample's time and of the pointer (past the run's end they differ):
+  // the box takes the widest stretch of the plot left free by both, at its outer edge.
+  const Simulation* sim = runner_->sim();
+  const int i = sim ? sampleNear(sim->samples(), t) : -1;
+  const double ts = i >= 0 ? sim->samples()[i].t : t;
+  auto xOf = [&](double tt) { return toView(chart()->mapToPosition(QPointF(tt, ay_->min()), cursor_)).x(); };
+  const double x0 = std::min(xOf(ts), xOf(t)), x1 = std::max(xOf(ts), xOf(t));
+  const double y = std::isfinite(hover_t_) ? hover_y_ + off.y() : area.top();
+  const double gap = 10;
+  struct Span { double a, b; int edge; };  // edge: -1 left, 0 centred, +1 right
+  const Span spans[] = {{area.left() + 4, x0 - gap, -1}, {x0 + gap, x1 - gap, 0}, {x1 + gap, area.right() - 4, +1}};
+  Span best = spans[0];
+  for (const Span& sp : spans)
+    if (sp.b - sp.a > best.b - best.a) best = sp;
+  const QFontMetrics fm(readout_->font());
+  const int natural = fm.horizontalAdvance(text) + 12;  // padding and border
+  readout_->setFixedWidth(std::max(60, std::min(natural, static_cast<int>(best.b - best.a))));
   readout_->adjustSize();
-  readout_->move(static_cast<int>(area.left()) + 4, static_cast<int>(area.top()) + 2);
+  const int bx = static_cast<int>(best.edge < 0 ? best.a : best.edge > 0 ? best.b - readout_->width()
+                                                                         : 0.5 * (best.a + best.b - readout_->width()));
+  const bool below = y < area.center().y();
+  const int by = below ? static_cast<int>(area.bottom()) - 2 - readout_->height() : static_cast<int>(area.top()) + 2;
+  readout_->move(bx, std::max(0, by));
   readout_->show();
   readout_->raise();
 }
@@ -333,6 +371,7 @@ double PlotChart::timeAt(const QPointF& pos) const {
 void PlotChart::mouseMoveEvent(QMouseEvent* e) {
   if (chart()->plotArea().contains(e->position())) {
     hover_t_ = timeAt(e->position());
+    hover_y_ = e->position().y();
     showReadout(hover_t_);
   } else {
     hover_t_ = std::numeric_limits<double>::quiet_NaN();

@@ -73,6 +73,10 @@ class PlotChart : public QChartView {
   QLabel* readout_ = nullptr;
   double pin_t_ = std::numeric_limits<double>::quiet_NaN();
   double hover_t_ = std::numeric_limits<double>::quiet_NaN();
+  double hover_y_ = 0;  ///< the pointer's height over the plot (viewport px): the read-out goes opposite
+  int traces_ = 0;      ///< series with a legend marker
+  /// Legend beside the plot or below it, by whether the markers fit (see plots.cpp).
+  void placeLegend();
   double font_scale_ = 1;
 };
 
