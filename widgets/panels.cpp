@@ -454,7 +454,8 @@ void FaultPanel::inject() {
 
 // ---------------------------------------------------------------- LevelBars
 LevelBars::LevelBars(SimRunner* runner, QWidget* parent) : QWidget(parent), runner_(runner) {
-  setMinimumHeight(120);
+  // Low enough that the Null space dock shows all its lines at 1280x800; it takes any room left.
+  setMinimumHeight(72);
   setAttribute(Qt::WA_OpaquePaintEvent);  // paints every pixel: the dock behind needs no repaint
   setToolTip(tr("Each level's share of dq per joint (StepReport level contributions): the successive "
                 "projection sums them (3.26, 4.15)"));
@@ -796,9 +797,17 @@ void NullSpacePanel::fillLevels() {
   }
   levels_->setRowCount(row);
   // Compare mode: tall enough for three levels of four rows (more scroll); else four levels.
-  const int shown = b ? std::clamp(row, 4, 12) : 4;
+  // Else the levels' rows, each as tall as its wrapped text (a joint-space level's note takes
+  // three lines in the 1280x800 dock and was cut at two), at least three rows' room.
+  int rows_h = 0;
+  if (!b) {
+    levels_->resizeRowsToContents();
+    for (int r = 0; r < row; ++r) rows_h += levels_->rowHeight(r);
+  }
+  const int shown = b ? std::clamp(row, 4, 12) : 0;
   const int h = levels_->horizontalHeader()->sizeHint().height() +
-                shown * levels_->verticalHeader()->defaultSectionSize() + 2 * levels_->frameWidth() + 2;
+                std::max(shown * levels_->verticalHeader()->defaultSectionSize(), b ? 0 : std::max(rows_h, 3 * row_height_)) +
+                2 * levels_->frameWidth() + 2;
   if (levels_->maximumHeight() != h) levels_->setFixedHeight(h);
 }
 

@@ -232,6 +232,17 @@ inline QString textViewCut(const QAbstractScrollArea* a) {
   return {};
 }
 
+/// A dock whose content is taller than the dock (its scroll bar shows and the last lines
+/// are cut at its edge until scrolled): for the docks a student reads whole while it runs.
+inline QString dockScrolls(const QDockWidget* d) {
+  auto* sa = qobject_cast<const QAbstractScrollArea*>(d->widget());
+  if (!sa || !shownOnScreen(d)) return {};
+  const int over = sa->verticalScrollBar()->maximum();
+  if (over <= 0) return {};
+  return QString("dock '%1': content %2 px taller than its %3 px (the last lines are cut until scrolled)")
+      .arg(d->windowTitle()).arg(over).arg(sa->viewport()->height());
+}
+
 /// Every shown text under `root` that is elided or clipped (see the file's comment).
 inline QStringList cutTexts(QWidget* root) {
   QStringList out;

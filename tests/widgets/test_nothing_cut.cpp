@@ -20,6 +20,12 @@ namespace {
 /// Everything cut in what the window shows now (no input).
 QStringList cutsNow(MainWindow& w) {
   QStringList out = cutTexts(&w);
+  // The docks read whole while a run plays show all of their lines (compare mode's level
+  // table holds three runs' rows and scrolls).
+  for (QDockWidget* d : w.findChildren<QDockWidget*>())
+    if (d->windowTitle() == "Task stack" || d->windowTitle() == "Plots" ||
+        (d->windowTitle() == "Null space" && !w.runner()->simB()))
+      if (const QString s = dockScrolls(d); !s.isEmpty()) out << s;
   for (int i = 0; i < 2; ++i) out << legendCuts(w.plots()->chart(i));
   if (!w.is3D()) {
     out << labelCuts(w.view(), w.compareSplit() ? "scene view (run A)" : "scene view");
