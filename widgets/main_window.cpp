@@ -5,7 +5,6 @@
 #include "widgets/sweep_dialog.h"
 
 #include <QAbstractSpinBox>
-#include <algorithm>
 #include <memory>
 #include <QAction>
 #include <QActionGroup>
@@ -55,32 +54,6 @@
 namespace dal {
 
 namespace {
-
-/// A dock's scroll area that asks the dock layout for its content's width, so at 1280x800
-/// no dock is read by scrolling sideways (the task stack's Gain column, the controller's
-/// combo boxes were cut at the dock's edge); at most a third of the screen, so on a small
-/// screen or with large text the dock scrolls instead of pushing the window off the screen
-/// (issue 18). The height still scrolls: a dock's further lines are below.
-class DockScroll : public QScrollArea {
- public:
-  using QScrollArea::QScrollArea;
-  QSize minimumSizeHint() const override {
-    QSize m = QScrollArea::minimumSizeHint();
-    if (!widget()) return m;
-    const QScreen* sc = screen();
-    const int cap = sc ? sc->availableGeometry().width() / 3 : 400;
-    const int want = widget()->minimumSizeHint().width() + verticalScrollBar()->sizeHint().width() + 2 * frameWidth();
-    m.setWidth(std::max(m.width(), std::min(want, cap)));
-    return m;
-  }
-
- protected:
-  bool eventFilter(QObject* o, QEvent* e) override {
-    // The content's minimum changes with its text (a longer task name, a larger font).
-    if (o == widget() && e->type() == QEvent::LayoutRequest) updateGeometry();
-    return QScrollArea::eventFilter(o, e);
-  }
-};
 
 /// A text field the user is typing in: there Space, S, R, [ and ] are characters.
 bool editingText(const QWidget* w) {
@@ -165,7 +138,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   auto dock = [this](const QString& title, QWidget* w, Qt::DockWidgetArea area) {
     auto* d = new QDockWidget(title, this);
     d->setObjectName(title);
-    auto* sa = new DockScroll(d);
+    auto* sa = new QScrollArea(d);
     sa->setWidget(w);
     sa->setWidgetResizable(true);
     sa->setFrameShape(QFrame::NoFrame);
