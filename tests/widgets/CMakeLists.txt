@@ -54,3 +54,15 @@ add_dependencies(widgets_test_exercises dualarm-lab)
 dal_add_widget_test(test_equations)
 # Issue 24.3: nothing elided or clipped at 1280x800 (labels, headers, legends, read-outs, scene labels).
 dal_add_widget_test(test_nothing_cut)
+# Presentation mode (issue 24.1) on a projector's 1920x1080 and on 1280x720: text sizes, overlaps,
+# the fit and the way back, on the screen it runs on.
+dal_add_widget_test(test_presentation)
+if(DAL_XVFB_RUN)
+  set_tests_properties(widgets_test_presentation PROPERTIES DISABLED TRUE)
+  foreach(screen 1920x1080 1280x720)
+    add_test(NAME widgets_test_presentation_${screen}
+             COMMAND ${DAL_XVFB_RUN} -a -s "-screen 0 ${screen}x24" $<TARGET_FILE:widgets_test_presentation>)
+    set_tests_properties(widgets_test_presentation_${screen} PROPERTIES LABELS widgets TIMEOUT 600
+                         ENVIRONMENT "DAL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery_presentation_${screen}")
+  endforeach()
+endif()
