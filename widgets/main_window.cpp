@@ -178,7 +178,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   // Shown, the dock widens to its matrices (n columns of numbers), at most 40 % of the
   // window: a matrix cut at the dock's edge would hide the joints a student asks about.
   auto fitEquations = [this, dEquations] {
-    if (!equations_->isVisible()) return;
+    // A tab behind another stays "visible", moved off the window: only the shown tab widens
+    // (compare mode's rebuild widened the Null space tab to 468 px, squeezing the split halves).
+    if (!equations_->isVisible() || dEquations->visibleRegion().isEmpty()) return;
     const int want = std::min(equations_->preferredWidth() + 24, width() * 2 / 5);
     if (dEquations->width() < want) resizeDocks({dEquations}, {want}, Qt::Horizontal);
   };
@@ -531,6 +533,10 @@ void MainWindow::setCompareSplit(bool on) {
     const QSignalBlocker b(split_action_);
     split_action_->setChecked(on);
   }
+  // Side by side each half may be narrower than a lone view: the window's 1280 px then keep
+  // the left docks at their width (Task stack, Controller read whole, issue 24.3).
+  for (SceneView* v : {view_, view_b_})
+    if (v) v->setMinimumWidth(on ? 240 : 320);
   if (on) {
     const int half = std::max(1, split_->width() / 2);
     split_->setSizes({half, half});

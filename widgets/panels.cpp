@@ -55,7 +55,6 @@ TaskPanel::TaskPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(doc
   table_->setHorizontalHeaderLabels({tr("On"), tr("Task"), tr("Priority"), tr("Gain")});
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
-  table_->setMinimumWidth(330);
   table_->verticalHeader()->hide();
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
@@ -144,6 +143,9 @@ void TaskPanel::setEnabled(int row, bool on) {
 // ---------------------------------------------------------------- ControllerPanel
 ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
   auto* f = new QFormLayout(this);
+  // A row too long for the dock puts its field under its label: the dock stays at its width
+  // and every choice reads whole (issue 24.3).
+  f->setRowWrapPolicy(QFormLayout::WrapLongRows);
   solver_ = new QComboBox(this);
   solver_->addItems({tr("Pseudo-inverse"), tr("Damped least squares"), tr("SNS")});
   solver_->setToolTip(tr("Inverse used at every level: J^+ (3.10), DLS J^T(JJ^T+k^2 I)^-1 (3.11), "
@@ -352,6 +354,7 @@ void ControllerPanel::commit(const QString& what) {
 FaultPanel::FaultPanel(Document* doc, SimRunner* runner, QWidget* parent)
     : QWidget(parent), doc_(doc), runner_(runner) {
   auto* f = new QFormLayout(this);
+  f->setRowWrapPolicy(QFormLayout::WrapLongRows);  // as the controller's
   arm_ = new QComboBox(this);
   arm_->setToolTip(tr("Arm of the faulty joint"));
   joint_ = new QSpinBox(this);
@@ -532,9 +535,12 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
   bars_ = new LevelBars(runner_, this);
   lay->addWidget(bars_, 2);
   levels_ = new QTableWidget(0, kLevelColumns, this);
-  levels_->setHorizontalHeaderLabels({tr("Level"), tr("Rows"), tr("Rank"), tr("Null rank"), tr("s")});
+  levels_->setHorizontalHeaderLabels({tr("Level"), tr("Rows"), tr("Rank"), tr("Null\nrank"), tr("s")});
   levels_->verticalHeader()->hide();
-  levels_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  // The numbers as wide as their text; the level's names ("2: Orientation") and the rows
+  // ("0 (joint space, k_a = 0.796)") share the rest, wrapped.
+  levels_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  for (int c : {0, 1}) levels_->horizontalHeader()->setSectionResizeMode(c, QHeaderView::Stretch);
   levels_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   levels_->setToolTip(tr("Per level: task rows, rank of the level's Jacobian, rank of the projector "
                          "after it (the remaining redundancy, 3.14) and the SNS scale s (3.21): a live Table 5.2"));
@@ -682,20 +688,23 @@ void NullSpacePanel::fillLevels() {
     levels_->clearSpans();
     levels_->setRowCount(0);
     levels_->setColumnCount(cols);
-    // "Null rank" on two lines: the error column needs the room for "-6.35e-17".
+    // "Null rank" on two lines: the error column needs the room for "-6.35e-17" (and the
+    // level names theirs outside compare mode).
     levels_->setHorizontalHeaderLabels(b ? QStringList{tr("Run"), tr("Rows"), tr("Rank"), tr("Null\nrank"), tr("s"), tr("error")}
-                                         : QStringList{tr("Level"), tr("Rows"), tr("Rank"), tr("Null rank"), tr("s")});
+                                         : QStringList{tr("Level"), tr("Rows"), tr("Rank"), tr("Null\nrank"), tr("s")});
     if (b) {
       levels_->horizontalHeaderItem(0)->setToolTip(tr("Run A (the scene), run B (%1, violet) and B's value minus A's")
                                                        .arg(runner_->labelB()));
       levels_->horizontalHeaderItem(5)->setToolTip(tr("The level's task error |J_k dq_k - s_k x_k|_inf (m/s or rad/s)"));
     }
-    // Numbers sized to their text, the error (the longest) takes the rest; the title rows span.
+    // Numbers sized to their text; the level's name and rows (as in the constructor) or in
+    // compare mode the error (the longest) take the rest; the title rows span.
     // The Run column is as wide as its own words: sized to contents it would take the
     // spanning titles' width.
     for (int c = 0; c < cols; ++c)
       levels_->horizontalHeader()->setSectionResizeMode(
-          c, !b || c == cols - 1 ? QHeaderView::Stretch : c == 0 ? QHeaderView::Fixed : QHeaderView::ResizeToContents);
+          c, b ? (c == cols - 1 ? QHeaderView::Stretch : c == 0 ? QHeaderView::Fixed : QHeaderView::ResizeToContents)
+               : (c <= 1 ? QHeaderView::Stretch : QHeaderView::ResizeToContents));
     if (b) {
       const QFontMetrics fm(levels_->font());
       int run_w = levels_->horizontalHeader()->fontMetrics().horizontalAdvance(tr("Run"));

@@ -107,7 +107,9 @@ class LevelBars : public QWidget {
   Q_OBJECT
  public:
   LevelBars(SimRunner* runner, QWidget* parent = nullptr);
-  QSize sizeHint() const override { return {320, 160}; }
+  // As tall as its minimum: the Null space dock's lines below come first at 1280x800, the
+  // bars take whatever height is left (stretch).
+  QSize sizeHint() const override { return {320, minimumHeight()}; }
 
  protected:
   void paintEvent(QPaintEvent*) override;

@@ -40,10 +40,11 @@ ParameterPanel::ParameterPanel(Document* doc, QWidget* parent) : QWidget(parent)
   table_->setObjectName("parameterTable");
   table_->setHorizontalHeaderLabels({tr("Parameter"), tr("Value"), tr("Unit"), tr("Accepted")});
   table_->verticalHeader()->hide();
-  table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
-  table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
-  table_->horizontalHeader()->setSectionResizeMode(2, QHeaderView::ResizeToContents);
-  table_->horizontalHeader()->setSectionResizeMode(3, QHeaderView::ResizeToContents);
+  // Every column as wide as its longest text, a vector value too (a stretched Value column
+  // got what the others left, 94 px, and cut a joint vector): the table scrolls sideways to
+  // the range column (issue 24.3).
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->setHorizontalScrollMode(QAbstractItemView::ScrollPerPixel);
   table_->setToolTip(tr("Every value of the scene; double-click a value to change it (one undo step, as --set does)"));
   v->addWidget(table_, 1);
   message_ = new QLabel(this);

@@ -126,8 +126,9 @@ inline QString lineEditCut(const QLineEdit* e) {
 }
 
 /// A table's header sections and cells each wide (and tall) enough for their text, the
-/// columns and rows either inside the viewport or reachable by a scroll bar.
-inline QStringList tableCuts(const QTableView* t) {
+/// columns and rows either inside the viewport or reachable by a scroll bar; unless
+/// `sideways_ok`, all columns inside the viewport (read side by side, without scrolling).
+inline QStringList tableCuts(const QTableView* t, bool sideways_ok = false) {
   QStringList out;
   const QAbstractItemModel* m = t->model();
   if (!m) return out;
@@ -202,7 +203,7 @@ inline QStringList tableCuts(const QTableView* t) {
       out << QString("%1: last column ends at %2 px, the viewport is %3 px wide and does not scroll there").arg(whereIs(t)).arg(right).arg(vp->width());
     // A student reads a table's columns side by side: one that needs the scroll bar to be
     // read (the task stack's Gain) is cut too.
-    else if (right > vp->width())
+    else if (right > vp->width() && !sideways_ok)
       out << QString("%1: columns need %2 px, the viewport shows %3 (scroll to read '%4')").arg(whereIs(t)).arg(right).arg(vp->width())
                  .arg(m->headerData(last_col, Qt::Horizontal).toString().simplified());
   }
@@ -243,8 +244,10 @@ inline QString dockScrolls(const QDockWidget* d) {
       .arg(d->windowTitle()).arg(over).arg(sa->viewport()->height());
 }
 
-/// Every shown text under `root` that is elided or clipped (see the file's comment).
-inline QStringList cutTexts(QWidget* root) {
+/// Every shown text under `root` that is elided or clipped (see the file's comment). Tables
+/// named in `scroll_sideways` (object names) may need their horizontal scroll bar to reach
+/// the last column; their cells are still checked whole (the caller says why it allows it).
+inline QStringList cutTexts(QWidget* root, const QStringList& scroll_sideways = {}) {
   QStringList out;
   QList<QWidget*> all = root->findChildren<QWidget*>();
   all.prepend(root);
@@ -266,7 +269,7 @@ inline QStringList cutTexts(QWidget* root) {
       text = e->displayText();
       why = lineEditCut(e);
     } else if (auto* t = qobject_cast<QTableView*>(w)) {
-      more = tableCuts(t);
+      more = tableCuts(t, !t->objectName().isEmpty() && scroll_sideways.contains(t->objectName()));
     } else if (auto* a = qobject_cast<QAbstractScrollArea*>(w)) {
       why = textViewCut(a);
     }

@@ -19,7 +19,12 @@ namespace {
 
 /// Everything cut in what the window shows now (no input).
 QStringList cutsNow(MainWindow& w) {
-  QStringList out = cutTexts(&w);
+  // The Parameters dock lists every value of the scene (60-100 rows, found by its filter),
+  // a row read at a time: a path and a 7-joint vector alone are over 500 px, so no four
+  // columns fit its 300 px dock. Its columns are as wide as their longest text and its
+  // horizontal scroll bar reaches the range column: sideways scrolling is allowed for it,
+  // every cell is still checked whole. Every other table is read side by side.
+  QStringList out = cutTexts(&w, {"parameterTable"});
   // The docks read whole while a run plays show all of their lines (compare mode's level
   // table holds three runs' rows and scrolls).
   for (QDockWidget* d : w.findChildren<QDockWidget*>())
