@@ -2,6 +2,7 @@
 
 #include <QFontMetricsF>
 #include <QPainter>
+#include <algorithm>
 #include <cmath>
 
 namespace dal {
@@ -42,9 +43,17 @@ void LabelLayout::place() {
       const QRectF i = g.intersected(t);
       if (!i.isEmpty()) c += i.width() * i.height() + 1;
     }
+    // What leaves the view is not read at all: it costs more than an overlap.
     const QRectF in = r.intersected(bounds_);
-    c += r.width() * r.height() - (in.isEmpty() ? 0 : in.width() * in.height());
+    c += 10 * (r.width() * r.height() - (in.isEmpty() ? 0 : in.width() * in.height()));
     return c;
+  };
+  // A box moved inside the view where it fits (a label cut at the view's edge, issue 24.3).
+  auto inside = [this](QRectF r) {
+    if (bounds_.isEmpty()) return r;
+    if (r.width() <= bounds_.width()) r.moveLeft(std::clamp(r.left(), bounds_.left(), bounds_.right() - r.width()));
+    if (r.height() <= bounds_.height()) r.moveTop(std::clamp(r.top(), bounds_.top(), bounds_.bottom() - r.height()));
+    return r;
   };
   for (Label& l : labels_) {
     const QRectF want = l.rect;
@@ -55,7 +64,7 @@ void LabelLayout::place() {
     for (int k = 1; best_cost > 0 && k <= 36; ++k)
       for (int d = 0; d < 16; ++d) {
         const double a = d * M_PI / 8;
-        const QRectF r = want.translated(k * step * std::cos(a) * 1.5, k * step * std::sin(a));
+        const QRectF r = inside(want.translated(k * step * std::cos(a) * 1.5, k * step * std::sin(a)));
         const double c = cost(r);
         if (c < best_cost) best_cost = c, best = r;
         if (c == 0) break;

@@ -40,6 +40,8 @@ class LabelLayout {
   void draw(QPainter& p, const std::function<void(QPainter&, const Label&)>& draw_text = {});
   const std::vector<Label>& labels() const { return labels_; }
   const std::vector<QRectF>& blocks() const { return blocks_; }
+  /// The view's rectangle the labels were last placed in.
+  const QRectF& bounds() const { return bounds_; }
 
  private:
   QRectF bounds_;

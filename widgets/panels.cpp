@@ -556,9 +556,9 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
   redundancy_tip_ = tr("dr = rank P_X of each arm (5.15): the redundancy of the arm's own absolute task; "
                        "coupled dr = n - rank[J_R; J_A]: what the relative and absolute tasks leave together");
   redundancy_->setToolTip(redundancy_tip_);
-  // Room for the longest text (per-arm line, coupled dr, the note when they differ), so a
-  // changing text does not re-lay out the dock (and repaint the bars) at every tick.
-  redundancy_->setMinimumHeight(redundancy_->fontMetrics().lineSpacing() * 5);
+  // As tall as its text: it changes only with a dr (QLabel::setText ignores the same text),
+  // so this does not re-lay out the dock at every tick; room kept for five lines pushed the
+  // dock's last lines out of a 1280x800 window.
   lay->addWidget(redundancy_);
   share_ = new QLabel(this);
   share_->setWordWrap(true);

@@ -1,6 +1,7 @@
 #include "widgets/sns_panel.h"
 
 #include <QHeaderView>
+#include <QStyle>
 #include <QVBoxLayout>
 
 #include "widgets/panels.h"
@@ -97,7 +98,17 @@ void SnsIterationsPanel::refresh() {
   }
   // Column widths follow the contents when the table's shape changes, not at every step
   // (resizing to contents on every change re-laid out the dock 10 times a second).
-  if (new_head || new_rows) table_->resizeColumnsToContents();
+  if (new_head || new_rows) {
+    table_->resizeColumnsToContents();
+    // A joint's dq changes every step: its column has room for any value the format gives
+    // (bold, signed, two digits before the point), not only those shown when it was sized.
+    QFont bold = table_->font();
+    bold.setBold(true);
+    const int margin = 2 * (table_->style()->pixelMetric(QStyle::PM_FocusFrameHMargin, nullptr, table_) + 1);
+    const int dq_w = QFontMetrics(bold).horizontalAdvance(QStringLiteral("-00.0000")) + margin + 2;
+    for (int c = kFirstJoint; c < table_->columnCount(); ++c)
+      if (table_->columnWidth(c) < dq_w) table_->setColumnWidth(c, dq_w);
+  }
   QString when;
   if (x)
     when = e ? tr("recorded step t = %1 s").arg(x->t, 0, 'f', 3) : tr("recorded t = %1 s: not logged").arg(x->t, 0, 'f', 3);

@@ -380,6 +380,13 @@ inline QStringList hoverCuts(PlotChart* c) {
 inline QStringList labelCuts(SceneView* v, const QString& name = "scene view") {
   QStringList out;
   if (!shownOnScreen(v)) return out;
+  // Labels placed for another size (the view was just resized by a dock): judge them once
+  // the frame at this size is drawn.
+  if (v->labelLayout().bounds() != QRectF(v->rect())) {
+    QSignalSpy drawn(v, &SceneView::frameDrawn);
+    v->update();
+    drawn.wait(1000);
+  }
   const auto& L = v->labelLayout().labels();
   const QRectF view(QPointF(0, 0), QSizeF(v->size()));
   auto box = [](const QRectF& r) {
