@@ -66,3 +66,6 @@ if(DAL_XVFB_RUN)
                          ENVIRONMENT "DAL_RECOVERY_DIR=${CMAKE_CURRENT_BINARY_DIR}/recovery_presentation_${screen}")
   endforeach()
 endif()
+# Issue 24.4: what the numbers mean (both redundancy counts, who raised a joint, the robot's
+# ranges in the export dialog, lesson times as timeline links).
+dal_add_widget_test(test_meaning)
