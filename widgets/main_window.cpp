@@ -207,7 +207,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   tabifyDockWidget(dLesson, dExercises);
   tabifyDockWidget(dExercises, dReplay);
   dNull->raise();
-  resizeDocks({dTasks, dNull}, {300, 330}, Qt::Horizontal);
+  // 360 px: the level table's six columns with "2: Orientation" unbroken (issue 24.3).
+  resizeDocks({dTasks, dNull}, {300, 360}, Qt::Horizontal);
   resizeDocks({dPlots}, {240}, Qt::Vertical);
 
   frame_label_ = new QLabel(this);

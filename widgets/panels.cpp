@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <QPainter>
 #include <QRegularExpression>
+#include <QStyle>
 #include <QTextDocumentFragment>
 #include <QUrl>
 #include <QVBoxLayout>
@@ -46,6 +47,23 @@ QString taskEquation(TaskType t) { return fromView(taskKind(t).equation); }
 const QColor kLevelColors[] = {QColor(70, 110, 200), QColor(220, 120, 40), QColor(60, 160, 90),
                                QColor(190, 60, 140), QColor(120, 120, 120), QColor(40, 170, 190),
                                QColor(180, 160, 40), QColor(120, 70, 40)};
+
+/// The level table's columns outside compare mode: the numbers as wide as their text, Rows
+/// as wide as the longest word of its joint-space note ("0 (joint space, k_a = 0.0123)"
+/// wraps there), the level's names ("2: Orientation") the rest. Rows' width comes from the
+/// font, not from the values shown, so a changing k_a does not re-lay out the table.
+void fitLevelColumns(QTableWidget* t) {
+  QHeaderView* h = t->horizontalHeader();
+  h->setSectionResizeMode(QHeaderView::ResizeToContents);
+  h->setSectionResizeMode(0, QHeaderView::Stretch);
+  h->setSectionResizeMode(1, QHeaderView::Fixed);
+  const QFontMetrics fm(t->font());
+  const int margin = 2 * (t->style()->pixelMetric(QStyle::PM_FocusFrameHMargin, nullptr, t) + 1) + 2;
+  int w = h->sectionSizeHint(1);
+  for (const QString& word : {QStringLiteral("(joint"), QStringLiteral("space,"), QStringLiteral("0.0000)")})
+    w = std::max(w, fm.horizontalAdvance(word) + margin);
+  t->setColumnWidth(1, w);
+}
 }  // namespace
 
 // ---------------------------------------------------------------- TaskPanel
@@ -533,33 +551,33 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
     : QWidget(parent), doc_(doc), runner_(runner), view_(view) {
   auto* lay = new QVBoxLayout(this);
   bars_ = new LevelBars(runner_, this);
-  lay->addWidget(bars_, 2);
+  // At its own height, the room left over below the last line: a line below that wraps
+  // anew (the first fill, a note) then moves nothing above it and does not resize (and
+  // repaint) the bars (widgets_test_mainwindow docksRefreshAtPanelRate).
+  lay->addWidget(bars_);
   levels_ = new QTableWidget(0, kLevelColumns, this);
   setLevelHeaders(false);
   levels_->verticalHeader()->hide();
-  // The numbers as wide as their text; the level's names ("2: Orientation") and the rows
-  // ("0 (joint space, k_a = 0.796)") share the rest, wrapped.
-  levels_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  for (int c : {0, 1}) levels_->horizontalHeader()->setSectionResizeMode(c, QHeaderView::Stretch);
+  fitLevelColumns(levels_);
   levels_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   levels_->setToolTip(tr("Per level: task rows, rank of the level's Jacobian, the null rank the successive "
                          "projector leaves (3.26), the coupled degree of redundancy dr the thesis counts "
                          "(5.3, 5.8) and the SNS scale s (3.21): a live Table 5.2"));
-  // Four levels tall, fixed (more scroll): the dock's height goes to the lines below (the
+  // Three levels tall, fixed (more scroll): the dock's height goes to the lines below (the
   // redundancy note, the absolute task's share), not to empty rows, and a new level count
   // does not re-lay out the dock (compare mode: see fillLevels).
   row_height_ = levels_->verticalHeader()->defaultSectionSize();
-  levels_->setFixedHeight(levels_->horizontalHeader()->sizeHint().height() + 4 * row_height_ +
-                          2 * levels_->frameWidth() + 2);
+  levels_->setFixedHeight(levels_->horizontalHeader()->sizeHint().height() + 3 * row_height_ +
+                          2 * levels_->frameWidth() + 2);  // fillLevels' least: the first fill keeps it
   lay->addWidget(levels_);
   redundancy_ = new QLabel(this);
   redundancy_->setWordWrap(true);
   redundancy_tip_ = tr("dr = rank P_X of each arm (5.15): the redundancy of the arm's own absolute task; "
                        "coupled dr = n - rank[J_R; J_A]: what the relative and absolute tasks leave together");
   redundancy_->setToolTip(redundancy_tip_);
-  // As tall as its text: it changes only with a dr (QLabel::setText ignores the same text),
-  // so this does not re-lay out the dock at every tick; room kept for five lines pushed the
-  // dock's last lines out of a 1280x800 window.
+  // Room for the longest text (per-arm line, coupled dr, the note when they differ), so a
+  // changing text does not re-lay out the dock (and repaint the bars) at every tick.
+  redundancy_->setMinimumHeight(redundancy_->fontMetrics().lineSpacing() * 5);
   lay->addWidget(redundancy_);
   share_ = new QLabel(this);
   share_->setWordWrap(true);
@@ -590,7 +608,11 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
   lay->addLayout(row2);
   motion_label_ = new QLabel(this);
   motion_label_->setWordWrap(true);
+  // Two lines' room from the start, the self-motion line's (the first step does not re-lay
+  // out the dock).
+  motion_label_->setMinimumHeight(motion_label_->fontMetrics().lineSpacing() * 2);
   lay->addWidget(motion_label_);
+  lay->addStretch(1);
   connect(slider_, &QSlider::valueChanged, this, &NullSpacePanel::updateSelfMotion);
   connect(direction_, &QSpinBox::valueChanged, this, &NullSpacePanel::updateSelfMotion);
   connect(ghosts_, &QCheckBox::toggled, this, &NullSpacePanel::updateSelfMotion);
@@ -718,14 +740,14 @@ void NullSpacePanel::fillLevels() {
     levels_->setRowCount(0);
     levels_->setColumnCount(cols);
     setLevelHeaders(b != nullptr);
-    // Numbers sized to their text; the level's name and rows (as in the constructor) or in
-    // compare mode the error (the longest) take the rest; the title rows span.
+    // Compare mode: numbers sized to their text, the error (the longest) takes the rest; the
+    // title rows span. Else as in the constructor (fitLevelColumns).
     // The Run column is as wide as its own words: sized to contents it would take the
     // spanning titles' width.
-    for (int c = 0; c < cols; ++c)
+    if (!b) fitLevelColumns(levels_);
+    for (int c = 0; b && c < cols; ++c)
       levels_->horizontalHeader()->setSectionResizeMode(
-          c, b ? (c == cols - 1 ? QHeaderView::Stretch : c == 0 ? QHeaderView::Fixed : QHeaderView::ResizeToContents)
-               : (c <= 1 ? QHeaderView::Stretch : QHeaderView::ResizeToContents));
+          c, c == cols - 1 ? QHeaderView::Stretch : c == 0 ? QHeaderView::Fixed : QHeaderView::ResizeToContents);
     if (b) {
       const QFontMetrics fm(levels_->font());
       int run_w = levels_->horizontalHeader()->fontMetrics().horizontalAdvance(tr("Run"));
@@ -750,6 +772,7 @@ void NullSpacePanel::fillLevels() {
       else lines.push_back({nullptr, &L});
     }
   if (b) levels_->clearSpans();  // the level titles' spans are set again below
+  const int rows_before = levels_->rowCount();
   const double k_a = ea ? ea->k_a : 0;
   const QStringList tips = levelColumnTips(b != nullptr);
   for (int c = 0; c < cols; ++c)  // the hierarchy (and so the null rank's meaning) may have changed
@@ -834,7 +857,9 @@ void NullSpacePanel::fillLevels() {
   const int h = levels_->horizontalHeader()->sizeHint().height() +
                 std::max(shown * levels_->verticalHeader()->defaultSectionSize(), b ? 0 : std::max(rows_h, 3 * row_height_)) +
                 2 * levels_->frameWidth() + 2;
-  if (levels_->maximumHeight() != h) levels_->setFixedHeight(h);
+  // With the same rows the table only grows: a note that wraps to one line less as k_a
+  // changes would re-lay out the dock (and repaint its bars) at every tick.
+  if (levels_->maximumHeight() != h && !(row == rows_before && h < levels_->maximumHeight())) levels_->setFixedHeight(h);
 }
 
 void NullSpacePanel::updateSelfMotion() {

@@ -107,8 +107,7 @@ class LevelBars : public QWidget {
   Q_OBJECT
  public:
   LevelBars(SimRunner* runner, QWidget* parent = nullptr);
-  // As tall as its minimum: the Null space dock's lines below come first at 1280x800, the
-  // bars take whatever height is left (stretch).
+  // As tall as its minimum: the Null space dock's lines below come first at 1280x800.
   QSize sizeHint() const override { return {320, minimumHeight()}; }
 
  protected:
