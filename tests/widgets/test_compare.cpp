@@ -515,10 +515,10 @@ class TestCompare : public QObject {
       const int mid = va->width();
       const int a_blue = pixelsNear(img, blueA, 0, mid), a_violet = pixelsNear(img, violetB, 0, mid);
       const int b_violet = pixelsNear(img, violetB, mid, img.width());
-      // Since the fit keeps the arms clear of the read-out's lines and the s gauge (presentation
-      // mode, issue 24.1) a 320 px half draws them smaller: 215-235 px of their colour where the
-      // old fit gave over 300. 150 still tells a drawn half from an empty or a wrong one (< 20).
-      QVERIFY2(a_blue > 150 && b_violet > 150 && a_violet < 20,
+      // 250, not 300: at 1280x800 the left docks now keep their 300 px and the halves are about
+      // 307 px wide, not 320 (issue 24.3), so the arms are drawn a little smaller (275-285 px of
+      // their colour); 250 still tells a drawn half from an empty or a wrong one (< 20).
+      QVERIFY2(a_blue > 250 && b_violet > 250 && a_violet < 20,
                qPrintable(QString("A: %1 blue, %2 violet; B: %3 violet").arg(a_blue).arg(a_violet).arg(b_violet)));
     };
     const QString png = dir.filePath("split.png");
