@@ -25,7 +25,9 @@
 #include <QFileInfo>
 #include <QFontMetrics>
 #include <QInputDialog>
+#include <QProxyStyle>
 #include <QPushButton>
+#include <QTabBar>
 #include <QLabel>
 #include <QMenuBar>
 #include <QLocale>
@@ -75,7 +77,35 @@ QWidget* wheelControl(QObject* o) {
   return nullptr;
 }
 
+/// The style of the dock areas' tab bars: the application's, with half its room beside a
+/// tab's text (Fusion gives 12 px a side). At 1280x800 the right column's five tabs (Null
+/// space, Equations, Lesson, Exercises, Replay: 259 px of text) need 379 px with the full
+/// room and got 360: every title was elided ("Null sp...", issue 24.3). One for all windows,
+/// owned by the application (a widget's style is not owned by the widget).
+QStyle* dockTabStyle() {
+  class DockTabStyle : public QProxyStyle {
+   public:
+    int pixelMetric(PixelMetric m, const QStyleOption* o, const QWidget* w) const override {
+      const int v = QProxyStyle::pixelMetric(m, o, w);
+      return m == PM_TabBarTabHSpace ? v / 2 : v;
+    }
+  };
+  static QPointer<QStyle> style;
+  if (!style) {
+    style = new DockTabStyle;  // no base style: one of the application style's kind
+    style->setParent(qApp);
+  }
+  return style;
+}
+
 }  // namespace
+
+void MainWindow::childEvent(QChildEvent* e) {
+  // Polished: constructed whole, so it is known to be a tab bar.
+  if (e->type() == QEvent::ChildPolished)
+    if (auto* bar = qobject_cast<QTabBar*>(e->child()); bar && bar->style() != dockTabStyle()) bar->setStyle(dockTabStyle());
+  QMainWindow::childEvent(e);
+}
 
 bool MainWindow::eventFilter(QObject* o, QEvent* e) {
   if (e->type() == QEvent::Wheel) {

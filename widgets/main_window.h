@@ -162,6 +162,9 @@ class MainWindow : public QMainWindow {
   /// Wheel turns reach a combo box, spin box or slider only when it has the focus; the
   /// simulation keys work with any control focused except a text field being typed in.
   bool eventFilter(QObject* o, QEvent* e) override;
+  /// The dock areas' tab bars (made by the main window's layout as docks are tabified) get
+  /// tabs that fit their text more closely (see dockTabStyle in the .cpp).
+  void childEvent(QChildEvent* e) override;
 
  private:
   void buildMenus();

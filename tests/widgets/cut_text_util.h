@@ -1,6 +1,6 @@
 #pragma once
 // Nothing cut (issue 24, point 3): walks what a window shows and names every text that is
-// elided or clipped, every plot legend that drops a trace, a plot read-out that covers the
+// elided or clipped (a dock tab's title too), every plot legend that drops a trace, a plot read-out that covers the
 // point it describes, and scene labels that touch each other or the read-out. Each finding
 // names the dock, the widget and the widths; an empty list means nothing is cut. Shared by
 // the suites that check a layout (1280x800, presentation mode).
@@ -16,6 +16,8 @@
 #include <QScrollBar>
 #include <QStyleOptionComboBox>
 #include <QStyleOptionHeader>
+#include <QStyleOptionTab>
+#include <QTabBar>
 #include <QTableView>
 #include <QTextEdit>
 #include <QtCharts/QChart>
@@ -244,6 +246,36 @@ inline QString dockScrolls(const QDockWidget* d) {
       .arg(d->windowTitle()).arg(over).arg(sa->viewport()->height());
 }
 
+/// A tab bar's tabs (the dock areas' "Null space | Equations | ..."): each tab's text whole in
+/// the room the style gives it inside its tab (the room QTabBar elides to when it paints),
+/// and each tab inside the bar (not scrolled away behind its arrows).
+inline QStringList tabBarCuts(const QTabBar* bar) {
+  QStringList out;
+  const QFontMetrics fm = bar->fontMetrics();
+  for (int i = 0; i < bar->count(); ++i) {
+    if (!bar->isTabVisible(i)) continue;
+    const QString text = bar->tabText(i);
+    if (text.isEmpty()) continue;
+    const QString where = QString("%1 tab '%2'").arg(whereIs(bar), text);
+    QStyleOptionTab opt;
+    opt.initFrom(bar);
+    opt.rect = bar->tabRect(i);
+    opt.text = text;
+    opt.shape = bar->shape();
+    opt.documentMode = bar->documentMode();
+    opt.icon = bar->tabIcon(i);
+    opt.iconSize = bar->iconSize();
+    const QRect room = bar->style()->subElementRect(QStyle::SE_TabBarTabText, &opt, bar);
+    const bool vertical = opt.shape == QTabBar::RoundedWest || opt.shape == QTabBar::RoundedEast ||
+                          opt.shape == QTabBar::TriangularWest || opt.shape == QTabBar::TriangularEast;
+    const int have = vertical ? room.height() : room.width();
+    const int need = fm.horizontalAdvance(text);
+    if (need > have) out << QString("%1: text needs %2 px, the tab gives it %3 (tab %4 px wide)").arg(where).arg(need).arg(have).arg(vertical ? opt.rect.height() : opt.rect.width());
+    if (!bar->rect().contains(opt.rect)) out << QString("%1: tab at %2..%3 px lies outside the %4 px bar").arg(where).arg(opt.rect.left()).arg(opt.rect.right()).arg(bar->width());
+  }
+  return out;
+}
+
 /// Every shown text under `root` that is elided or clipped (see the file's comment). Tables
 /// named in `scroll_sideways` (object names) may need their horizontal scroll bar to reach
 /// the last column; their cells are still checked whole (the caller says why it allows it).
@@ -268,6 +300,8 @@ inline QStringList cutTexts(QWidget* root, const QStringList& scroll_sideways = 
     } else if (auto* e = qobject_cast<QLineEdit*>(w)) {
       text = e->displayText();
       why = lineEditCut(e);
+    } else if (auto* tb = qobject_cast<QTabBar*>(w)) {
+      more = tabBarCuts(tb);
     } else if (auto* t = qobject_cast<QTableView*>(w)) {
       more = tableCuts(t, !t->objectName().isEmpty() && scroll_sideways.contains(t->objectName()));
     } else if (auto* a = qobject_cast<QAbstractScrollArea*>(w)) {

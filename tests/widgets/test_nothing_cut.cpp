@@ -1,7 +1,7 @@
 // Nothing cut at 1280x800 (issue 24, point 3): the window at 1280x800 on presets of every
 // size (a sandbox, the wheelchair, a 110 s joint-limit run, Baxter's 14 joints, a fault),
 // run a little, each dock tab clicked in turn; then every shown label, button, combo box,
-// table header and cell, text view, plot legend, plot read-out and scene label is checked
+// dock tab, table header and cell, text view, plot legend, plot read-out and scene label is checked
 // for elided or clipped text (cut_text_util.h). Compare mode side by side too, both halves.
 #include <QMenuBar>
 #include <QTabBar>
