@@ -260,7 +260,7 @@ void SceneView::paintScene(QPainter& p) {
   p.setRenderHint(QPainter::Antialiasing);
   p.fillRect(rect(), kBg);
   labels_.reset(rect());
-  hud_rect_ = gauge_rect_ = QRectF();
+  hud_rect_ = gauge_rect_ = scale_rect_ = QRectF();
   const Scene& s = doc_->scene();
   const Simulation* sim = shownSim();
   if (ov_.grid) drawGrid(p);
@@ -301,45 +301,55 @@ void SceneView::paintScene(QPainter& p) {
   if (r && ov_.ellipses) drawEllipses(p, ch, *r);
   if (r && ov_.r_bars) drawRBars(p, ch, *r);
   if (ov_.hud) drawHud(p, r, scrub);
-  if (b) labels_.block(compareLegendBox());  // scene labels keep off the legend
+  const CompareLegend legend = compareLegend();
+  if (!legend.rows.empty()) labels_.block(legend.box);  // scene labels keep off the legend
   labels_.draw(p);
-  if (b) drawCompareLegend(p);
+  if (!legend.rows.empty()) drawCompareLegend(p, legend);
 }
 
-std::vector<std::pair<QColor, QString>> SceneView::compareLegendRows() const {
+SceneView::CompareLegend SceneView::compareLegend() const {
+  CompareLegend L;
+  if (!runner_->simB()) return L;
+  L.font = labelFont(9);
   std::vector<std::pair<QColor, QString>> rows;
   if (shows_ != Shows::RunB)
     rows.emplace_back(kArmColor[0], shows_ == Shows::RunA ? tr("A: the scene as it is")
                                                           : tr("A: the scene as it is (solid arms)"));
   if (shows_ != Shows::RunA) rows.emplace_back(kRunBColor, runner_->labelB());
-  return rows;
+  // Each label wraps at spaces to what the view leaves beside the colour swatch (8 px
+  // margins, 38 px swatch before the text, 10 after), anywhere in a word longer than that.
+  const QFontMetrics fm(L.font);
+  const int room = std::max(40, width() - 16 - 48);
+  double y = 6, wmax = 0;
+  for (const auto& [colour, text] : rows) {
+    int flags = Qt::TextWordWrap;
+    QRect br = fm.boundingRect(QRect(0, 0, room, 100000), flags, text);
+    if (br.width() > room) flags = Qt::TextWrapAnywhere, br = fm.boundingRect(QRect(0, 0, room, 100000), flags, text);
+    L.rows.push_back({colour, text, QRectF(38, y, br.width(), br.height()), flags});
+    y += br.height();
+    wmax = std::max<double>(wmax, br.width());
+  }
+  // Bottom left, 28 px above the view's bottom and clear of the scale bar's label (a label
+  // wrapped to the view's width reaches the bar's columns).
+  const double bottom = scale_rect_.isNull() ? height() - 28 : std::min<double>(height() - 28, scale_rect_.top() - 2);
+  L.box = QRectF(8, bottom - (y + 6), wmax + 48, y + 6);
+  for (LegendRow& r : L.rows) r.text_rect.translate(L.box.topLeft());
+  return L;
 }
 
-QRectF SceneView::compareLegendBox() const {
-  const QFontMetrics fm(labelFont(9));
-  const auto rows = compareLegendRows();
-  int wmax = 0;
-  for (const auto& r : rows) wmax = std::max(wmax, fm.horizontalAdvance(r.second));
-  const int lh = fm.height(), n = static_cast<int>(rows.size());
-  return QRectF(8, height() - n * lh - 40, wmax + 48, n * lh + 12);
-}
-
-void SceneView::drawCompareLegend(QPainter& p) {
+void SceneView::drawCompareLegend(QPainter& p, const CompareLegend& L) {
   // Which drawing is which run: A solid in the arms' colours, B violet (translucent overlaid).
-  p.setFont(labelFont(9));
+  p.setFont(L.font);
   const QFontMetrics fm(p.font());
-  const auto rows = compareLegendRows();
-  const int lh = fm.height();
-  const QRectF box = compareLegendBox();
   p.setPen(Qt::NoPen);
   p.setBrush(QColor(255, 255, 255, 215));
-  p.drawRoundedRect(box, 4, 4);
-  for (size_t i = 0; i < rows.size(); ++i) {
-    const double y = box.top() + 6 + i * lh + lh / 2.0;
-    p.setPen(QPen(rows[i].first, 5, Qt::SolidLine, Qt::RoundCap));
-    p.drawLine(QPointF(box.left() + 8, y), QPointF(box.left() + 30, y));
+  p.drawRoundedRect(L.box, 4, 4);
+  for (const LegendRow& r : L.rows) {
+    const double y = r.text_rect.top() + fm.height() / 2.0;  // beside the label's first line
+    p.setPen(QPen(r.colour, 5, Qt::SolidLine, Qt::RoundCap));
+    p.drawLine(QPointF(L.box.left() + 8, y), QPointF(L.box.left() + 30, y));
     p.setPen(QColor(30, 30, 30));
-    p.drawText(QPointF(box.left() + 38, y + fm.ascent() / 2.0 - 1), rows[i].second);
+    p.drawText(r.text_rect, r.flags, r.text);
   }
 }
 
@@ -376,7 +386,8 @@ void SceneView::drawGrid(QPainter& p) {
   p.drawLine(b0, b0 + QPointF(bar_px, 0));
   p.drawText(b0 + QPointF(0, -5), QString::number(bar_m, 'g', 3) + " m");
   const QFontMetricsF fm(p.font());
-  labels_.block(QRectF(b0.x(), b0.y() - 5 - fm.ascent(), std::max(bar_px, fm.horizontalAdvance("0.000 m")), fm.ascent() + 8));
+  scale_rect_ = QRectF(b0.x(), b0.y() - 5 - fm.ascent(), std::max(bar_px, fm.horizontalAdvance("0.000 m")), fm.ascent() + 8);
+  labels_.block(scale_rect_);
 }
 
 QString SceneView::readoutText() const { return hudLines().join('\n'); }

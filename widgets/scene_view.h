@@ -99,6 +99,22 @@ class SceneView : public GlHost {
   /// The scene labels of the last paint, as placed (no two overlap), and what they avoid
   /// (the read-out box, the s gauge).
   const LabelLayout& labelLayout() const { return labels_; }
+  /// Compare mode's legend (which drawing is which run), laid out for the view's size: its
+  /// box at the bottom left, and per run its colour, label and the rectangle the label is
+  /// drawn in, wrapped (with `flags`) to the view's width (a long label in a split half went
+  /// past the view's edge). No rows outside compare mode.
+  struct LegendRow {
+    QColor colour;
+    QString text;
+    QRectF text_rect;
+    int flags = 0;
+  };
+  struct CompareLegend {
+    QRectF box;
+    QFont font;
+    std::vector<LegendRow> rows;
+  };
+  CompareLegend compareLegend() const;
   /// Whether the closest-pair line and contact rings are drawn now (live, not scrubbing).
   bool showsLiveContacts() const;
   int selectedObstacle() const { return sel_obstacle_; }
@@ -141,10 +157,7 @@ class SceneView : public GlHost {
   const Sample* shownScrub() const;
   /// The read-out: A's lines (with B's line in compare mode), or the time and B's line.
   QStringList hudLines() const;
-  void drawCompareLegend(QPainter& p);
-  /// Legend rows (colour, text) of the runs the view draws.
-  std::vector<std::pair<QColor, QString>> compareLegendRows() const;
-  QRectF compareLegendBox() const;
+  void drawCompareLegend(QPainter& p, const CompareLegend& L);
   void drawObject(QPainter& p, const std::array<ChainData, 2>& ch);
   void drawLimits(QPainter& p, const std::array<ChainData, 2>& ch, const VecN& q, const StepReport& r);
   void drawEllipses(QPainter& p, const std::array<ChainData, 2>& ch, const StepReport& r);
@@ -164,7 +177,7 @@ class SceneView : public GlHost {
   bool hud_emphasis_ = false;
   bool keep_fitted_ = false;
   LabelLayout labels_;  ///< filled while painting, placed and drawn last
-  QRectF hud_rect_, gauge_rect_;  ///< of the last paint
+  QRectF hud_rect_, gauge_rect_, scale_rect_;  ///< of the last paint (scale: the scale bar's label)
   bool fitted_ = false;
   // Interaction
   Hit drag_;

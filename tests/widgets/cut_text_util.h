@@ -429,8 +429,23 @@ inline QStringList labelCuts(SceneView* v, const QString& name = "scene view") {
   std::vector<std::pair<QString, QRectF>> keep_clear;
   if (!v->readoutRect().isNull()) keep_clear.push_back({"the read-out box", v->readoutRect()});
   if (!v->gaugeRect().isNull()) keep_clear.push_back({"the s gauge", v->gaugeRect()});
+  const SceneView::CompareLegend legend = v->compareLegend();
   for (const QRectF& b : v->labelLayout().blocks())  // the scale bar, the compare legend
-    if (b != v->readoutRect() && b != v->gaugeRect()) keep_clear.push_back({"a region kept clear", b});
+    if (b != v->readoutRect() && b != v->gaugeRect()) keep_clear.push_back({b == legend.box ? "the compare legend" : "a region kept clear", b});
+  // The compare legend: inside the view, clear of the read-out, the gauge and the scale bar,
+  // each run's label whole in the rectangle it is drawn in, inside the box.
+  if (!legend.rows.empty()) {
+    if (!view.contains(legend.box)) out << QString("%1: compare legend %2 leaves the view %3").arg(name, box(legend.box), box(view));
+    for (const auto& [what, r] : keep_clear)
+      if (r != legend.box && legend.box.intersects(r)) out << QString("%1: compare legend %2 on %3 %4").arg(name, box(legend.box), what, box(r));
+    const QFontMetricsF fm(legend.font);
+    for (const auto& row : legend.rows) {
+      const QRectF need = fm.boundingRect(QRectF(row.text_rect.topLeft(), QSizeF(row.text_rect.width(), 1e5)), row.flags, row.text);
+      if (need.width() > row.text_rect.width() + 0.5 || need.height() > row.text_rect.height() + 0.5 || !legend.box.contains(row.text_rect))
+        out << QString("%1: compare legend's '%2' needs %3x%4 px, drawn in %5 in the box %6").arg(name, row.text)
+                   .arg(need.width(), 0, 'f', 0).arg(need.height(), 0, 'f', 0).arg(box(row.text_rect), box(legend.box));
+    }
+  }
   for (size_t i = 0; i < L.size(); ++i) {
     const QRectF a = L[i].rect;
     if (!view.contains(a)) out << QString("%1: label '%2' %3 leaves the view %4").arg(name, L[i].text, box(a), box(view));
