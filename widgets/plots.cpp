@@ -78,6 +78,7 @@ void PlotChart::setFontScale(double s) {
   QFont title(fam, static_cast<int>(std::lround(9 * s)));
   title.setBold(true);
   c->setTitleFont(title);
+  fitTitle();
   for (QAbstractAxis* a : c->axes()) {
     a->setLabelsFont(QFont(fam, static_cast<int>(std::lround(7 * s))));
     a->setTitleFont(QFont(fam, static_cast<int>(std::lround(8 * s))));
@@ -90,7 +91,7 @@ void PlotChart::setFontScale(double s) {
 
 void PlotChart::setQuantity(PlotQuantity q) {
   q_ = q;
-  chart()->setTitle(plotName(q));
+  setTitle(plotName(q));
   for (QLineSeries* s : series_) {
     chart()->removeSeries(s);
     delete s;
@@ -192,7 +193,7 @@ void PlotChart::refresh(double t_cursor) {
     if (!ref.isEmpty()) title += QString(" (%1)").arg(ref);
     if (diff) title = tr("%1, B - A (%2)").arg(plotName(q_), runner_->labelB());
     else if (simB) title += tr("; dotted: %1").arg(runner_->labelB());
-    chart()->setTitle(title);
+    setTitle(title);
   }
   placeLegend();
   // The time axis spans the scene's duration from the first step (further only when the run
@@ -270,6 +271,49 @@ void PlotChart::refresh(double t_cursor) {
   if (std::isfinite(pin_t_)) pin_line_->replace(QList<QPointF>{{pin_t_, lo - pad}, {pin_t_, hi + pad}});
   if (readout_->isVisible()) showReadout(std::isfinite(hover_t_) ? hover_t_ : pin_t_);
   viewport()->update();
+}
+
+void PlotChart::setTitle(const QString& t) {
+  title_ = t;
+  fitTitle();
+}
+
+void PlotChart::fitTitle() {
+  // A title wider than the chart goes on more lines: its clauses ("; dotted: B: ...") each
+  // on a line of its own, a clause still too wide broken between words. Qt Charts elides
+  // one long line ("...; dotted: B: obstacle task off (tasks[2].enabled..." in compare
+  // mode at 1280x800).
+  const QFontMetricsF fm(chart()->titleFont());
+  const QMargins m = chart()->margins();
+  const double room = chart()->size().width() - m.left() - m.right() - 4;
+  if (room <= 0 || fm.horizontalAdvance(title_) <= room) {
+    if (chart()->title() != title_) chart()->setTitle(title_);
+    return;
+  }
+  QStringList lines;
+  const QStringList clauses = title_.split("; ");
+  for (int c = 0; c < clauses.size(); ++c) {
+    QString line;
+    const QString clause = clauses[c] + (c + 1 < clauses.size() ? ";" : "");
+    for (const QString& word : clause.split(' ')) {
+      const QString longer = line.isEmpty() ? word : line + ' ' + word;
+      if (!line.isEmpty() && fm.horizontalAdvance(longer) > room) {
+        lines << line;
+        line = word;
+      } else {
+        line = longer;
+      }
+    }
+    lines << line;
+  }
+  for (QString& l : lines) l = l.toHtmlEscaped();
+  const QString html = lines.join("<br>");
+  if (chart()->title() != html) chart()->setTitle(html);
+}
+
+void PlotChart::resizeEvent(QResizeEvent* e) {
+  QChartView::resizeEvent(e);  // resizes the chart
+  fitTitle();
 }
 
 void PlotChart::placeLegend() {

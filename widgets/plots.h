@@ -57,6 +57,7 @@ class PlotChart : public QChartView {
   void leaveEvent(QEvent* e) override;
   void keyPressEvent(QKeyEvent* e) override;
   void wheelEvent(QWheelEvent* e) override;
+  void resizeEvent(QResizeEvent* e) override;
 
  private:
   void showReadout(double t);
@@ -77,6 +78,10 @@ class PlotChart : public QChartView {
   int traces_ = 0;      ///< series with a legend marker
   /// Legend beside the plot or below it, by whether the markers fit (see plots.cpp).
   void placeLegend();
+  /// Sets the title `t`, on more lines when one is wider than the chart (see plots.cpp).
+  void setTitle(const QString& t);
+  void fitTitle();
+  QString title_;  ///< the whole title, one line
   double font_scale_ = 1;
 };
 

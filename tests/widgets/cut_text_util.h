@@ -19,6 +19,7 @@
 #include <QStyleOptionTab>
 #include <QTabBar>
 #include <QTableView>
+#include <QTextDocumentFragment>
 #include <QTextEdit>
 #include <QtCharts/QChart>
 #include <QtCharts/QLegend>
@@ -331,6 +332,28 @@ inline QStringList legendCuts(PlotChart* c) {
   }
   const QRectF legend_box = lg->sceneBoundingRect().adjusted(-0.5, -0.5, 0.5, 0.5);
   const QRectF chart_box = ch->sceneBoundingRect().adjusted(-0.5, -0.5, 0.5, 0.5);
+  // The title: Qt Charts elides a title wider than the chart ("...; dotted: B: obstacle task
+  // off (tasks[2].enabled..."); its item shows the whole text, inside the chart.
+  if (!ch->title().isEmpty()) {
+    const QString want = QTextDocumentFragment::fromHtml(ch->title()).toPlainText().simplified();
+    QList<QGraphicsItem*> items = ch->childItems();
+    QGraphicsTextItem* title = nullptr;
+    while (!items.isEmpty()) {
+      QGraphicsItem* i = items.takeFirst();
+      if (i == lg) continue;
+      auto* t = dynamic_cast<QGraphicsTextItem*>(i);
+      if (t && t->isVisible() && t->font() == ch->titleFont()) {
+        const QString shown = t->toPlainText().simplified();
+        if (shown == want || looksElided(shown) || want.startsWith(shown.left(8))) title = t;
+      }
+      items << i->childItems();
+    }
+    const QString shown = title ? title->toPlainText().simplified() : QString();
+    if (shown != want)
+      out << QString("%1: title shows '%2'").arg(plot, shown);
+    else if (!chart_box.contains(title->sceneBoundingRect()))
+      out << QString("%1: title lies outside the chart").arg(plot);
+  }
   for (QAbstractSeries* s : ch->series()) {
     auto* ls = qobject_cast<QLineSeries*>(s);
     if (!ls || ls->name().isEmpty()) continue;
