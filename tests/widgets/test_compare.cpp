@@ -508,24 +508,22 @@ class TestCompare : public QObject {
     QTemporaryDir dir;
     QVERIFY(dir.isValid());
     const QColor blueA(40, 90, 170), violetB(kRunBColor.rgb());
-    // Checks an exported image: A's half (blue arms, no violet) left, B's (violet) right.
-    auto check = [&](const QImage& img) {
+    // Checks an exported image: A's half (blue arms, no violet) left, B's (violet) right, at
+    // least `least` pixels of each run's colour.
+    auto check = [&](const QImage& img, int least) {
       QCOMPARE(img.size(), QSize(va->width() + vb->width(), std::max(va->height(), vb->height())));
       QVERIFY(std::abs(img.width() - 2 * va->width()) <= 8);
       const int mid = va->width();
       const int a_blue = pixelsNear(img, blueA, 0, mid), a_violet = pixelsNear(img, violetB, 0, mid);
       const int b_violet = pixelsNear(img, violetB, mid, img.width());
-      // 250, not 300: at 1280x800 the left docks now keep their 300 px and the halves are about
-      // 307 px wide, not 320 (issue 24.3), so the arms are drawn a little smaller (275-285 px of
-      // their colour); 250 still tells a drawn half from an empty or a wrong one (< 20).
-      QVERIFY2(a_blue > 250 && b_violet > 250 && a_violet < 20,
+      QVERIFY2(a_blue > least && b_violet > least && a_violet < 20,
                qPrintable(QString("A: %1 blue, %2 violet; B: %3 violet").arg(a_blue).arg(a_violet).arg(b_violet)));
     };
     const QString png = dir.filePath("split.png");
     QVERIFY(w.exportScene(png));
     QImage img(png);
     QVERIFY(!img.isNull());
-    check(img);
+    check(img, 300);  // 402 blue, 417 violet in the 302 px halves at 1280x800
     // The same as on screen: the halves' own frames, side by side.
     QCOMPARE(img.copy(0, 0, va->width(), va->height()), va->grabFramebuffer().convertToFormat(img.format()));
     // SVG: both halves too, drawn by the same painter code.
@@ -539,7 +537,12 @@ class TestCompare : public QObject {
     QPainter p(&drawn);
     r.render(&p);
     p.end();
-    check(drawn);
+    // 250, not 300: the SVG's strokes, rendered again by QSvgRenderer, are antialiased
+    // otherwise and fewer pixels keep the arms' exact colour: 277 blue and 281 violet in the
+    // 302 px halves at 1280x800 (the PNG's 402 and 417). Halves drawing 300 would need about
+    // 25 px more each, taken from the 300 px and 360 px docks that show their text whole at
+    // that size (issue 24.3). 250 still tells a drawn half from an empty or a wrong one (< 20).
+    check(drawn, 250);
     // One view again: the export is that view alone, at its size.
     QVERIFY(clickMenuAction(w, "View", "compareSplit"));
     QTest::qWait(100);
