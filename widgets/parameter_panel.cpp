@@ -44,6 +44,9 @@ ParameterPanel::ParameterPanel(Document* doc, QWidget* parent) : QWidget(parent)
   // got what the others left, 94 px, and cut a joint vector): the table scrolls sideways to
   // the range column (issue 24.3).
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  // Titles at the left of their columns: a centred "Value" sat in the part of its 500 px
+  // column scrolled away.
+  table_->horizontalHeader()->setDefaultAlignment(Qt::AlignLeft | Qt::AlignVCenter);
   table_->setHorizontalScrollMode(QAbstractItemView::ScrollPerPixel);
   table_->setToolTip(tr("Every value of the scene; double-click a value to change it (one undo step, as --set does)"));
   v->addWidget(table_, 1);

@@ -155,6 +155,20 @@ inline QStringList tableCuts(const QTableView* t, bool sideways_ok = false) {
         out << QString("%1: header '%2' needs %3 px, section has %4").arg(whereIs(t), text.simplified()).arg(need_along).arg(have);
       if (h->orientation() == Qt::Horizontal && need.height() > h->height())
         out << QString("%1: header '%2' needs %3 px height, header has %4").arg(whereIs(t), text.simplified()).arg(need.height()).arg(h->height());
+      // A column partly shown (a table scrolled sideways, its section wider than the
+      // viewport) shows its title: a centred one sat in the part scrolled away.
+      if (h->orientation() == Qt::Horizontal) {
+        const int x = h->sectionViewportPosition(i), vw = h->viewport()->width();
+        if (x < vw && x + have > 0) {
+          const int m = h->style()->pixelMetric(QStyle::PM_HeaderMargin, nullptr, h);
+          int tw = 0;
+          for (const QString& line : text.split('\n')) tw = std::max(tw, h->fontMetrics().horizontalAdvance(line) + 2 * m);
+          const Qt::Alignment a = QStyle::visualAlignment(h->layoutDirection(), h->defaultAlignment());
+          const int x0 = (a & Qt::AlignLeft) ? x : (a & Qt::AlignRight) ? x + have - tw : x + (have - tw) / 2;
+          if (x0 < 0 || x0 + tw > vw)
+            out << QString("%1: header '%2' drawn at %3..%4 px, the viewport shows 0..%5").arg(whereIs(t), text.simplified()).arg(x0).arg(x0 + tw).arg(vw);
+        }
+      }
     }
   }
   QStyleOptionViewItem opt;

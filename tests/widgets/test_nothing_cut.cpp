@@ -23,7 +23,8 @@ QStringList cutsNow(MainWindow& w) {
   // a row read at a time: a path and a 7-joint vector alone are over 500 px, so no four
   // columns fit its 300 px dock. Its columns are as wide as their longest text and its
   // horizontal scroll bar reaches the range column: sideways scrolling is allowed for it,
-  // every cell is still checked whole. Every other table is read side by side.
+  // every cell is still checked whole, and each column partly shown shows its title. Every
+  // other table is read side by side.
   QStringList out = cutTexts(&w, {"parameterTable"});
   // The docks read whole while a run plays show all of their lines. Not yet the Null space
   // dock (left open, issue 24.3): its redundancy note and share lines keep a fixed room (five
