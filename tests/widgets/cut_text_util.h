@@ -30,6 +30,7 @@
 
 #include "widgets/plots.h"
 #include "widgets/scene_view.h"
+#include "widgets/view3d.h"
 
 namespace dal::test {
 
@@ -445,56 +446,80 @@ inline QStringList hoverCuts(PlotChart* c) {
   return out;
 }
 
-/// The scene view's labels as last painted: inside the view, none overlapping or touching
-/// another (at least a pixel between their boxes), none on the read-out box, the s gauge or
-/// another region the view keeps clear.
+/// "(x,y wxh)" of a box, whole pixels.
+inline QString boxText(const QRectF& r) {
+  return QString("(%1,%2 %3x%4)").arg(r.x(), 0, 'f', 0).arg(r.y(), 0, 'f', 0).arg(r.width(), 0, 'f', 0).arg(r.height(), 0, 'f', 0);
+}
+
+/// Waits for a view's frame at its current size when its labels were placed for another
+/// (the view was just resized by a dock): they are judged as drawn at this size.
+template <class View>
+void drawnAtItsSize(View* v) {
+  if (v->labelLayout().bounds() == QRectF(v->rect())) return;
+  QSignalSpy drawn(v, &View::frameDrawn);
+  v->update();
+  drawn.wait(1000);
+}
+
+/// Placed labels of a view: inside it, none overlapping or touching another (at least a
+/// pixel between their boxes), none on a region in `keep_clear` (named).
+inline QStringList placedLabelCuts(const QWidget* v, const LabelLayout& layout,
+                                   const std::vector<std::pair<QString, QRectF>>& keep_clear, const QString& name) {
+  QStringList out;
+  const auto& L = layout.labels();
+  const QRectF view(QPointF(0, 0), QSizeF(v->size()));
+  for (size_t i = 0; i < L.size(); ++i) {
+    const QRectF a = L[i].rect;
+    if (!view.contains(a)) out << QString("%1: label '%2' %3 leaves the view %4").arg(name, L[i].text, boxText(a), boxText(view));
+    for (size_t j = i + 1; j < L.size(); ++j)
+      if (a.adjusted(-1, -1, 1, 1).intersects(L[j].rect))
+        out << QString("%1: labels '%2' %3 and '%4' %5 %6").arg(name, L[i].text, boxText(a), L[j].text, boxText(L[j].rect),
+                                                                 a.intersects(L[j].rect) ? "overlap" : "touch");
+    for (const auto& [what, r] : keep_clear)
+      if (a.adjusted(-1, -1, 1, 1).intersects(r))
+        out << QString("%1: label '%2' %3 on %4 %5").arg(name, L[i].text, boxText(a), what, boxText(r));
+  }
+  return out;
+}
+
+/// The scene view's labels as last painted (placedLabelCuts), clear of the read-out box, the
+/// s gauge and the regions the view keeps clear; its compare legend inside the view, clear
+/// of those, each run's label whole.
 inline QStringList labelCuts(SceneView* v, const QString& name = "scene view") {
   QStringList out;
   if (!shownOnScreen(v)) return out;
-  // Labels placed for another size (the view was just resized by a dock): judge them once
-  // the frame at this size is drawn.
-  if (v->labelLayout().bounds() != QRectF(v->rect())) {
-    QSignalSpy drawn(v, &SceneView::frameDrawn);
-    v->update();
-    drawn.wait(1000);
-  }
-  const auto& L = v->labelLayout().labels();
+  drawnAtItsSize(v);
   const QRectF view(QPointF(0, 0), QSizeF(v->size()));
-  auto box = [](const QRectF& r) {
-    return QString("(%1,%2 %3x%4)").arg(r.x(), 0, 'f', 0).arg(r.y(), 0, 'f', 0).arg(r.width(), 0, 'f', 0).arg(r.height(), 0, 'f', 0);
-  };
   std::vector<std::pair<QString, QRectF>> keep_clear;
   if (!v->readoutRect().isNull()) keep_clear.push_back({"the read-out box", v->readoutRect()});
   if (!v->gaugeRect().isNull()) keep_clear.push_back({"the s gauge", v->gaugeRect()});
   const SceneView::CompareLegend legend = v->compareLegend();
   for (const QRectF& b : v->labelLayout().blocks())  // the scale bar, the compare legend
     if (b != v->readoutRect() && b != v->gaugeRect()) keep_clear.push_back({b == legend.box ? "the compare legend" : "a region kept clear", b});
-  // The compare legend: inside the view, clear of the read-out, the gauge and the scale bar,
-  // each run's label whole in the rectangle it is drawn in, inside the box.
   if (!legend.rows.empty()) {
-    if (!view.contains(legend.box)) out << QString("%1: compare legend %2 leaves the view %3").arg(name, box(legend.box), box(view));
+    if (!view.contains(legend.box)) out << QString("%1: compare legend %2 leaves the view %3").arg(name, boxText(legend.box), boxText(view));
     for (const auto& [what, r] : keep_clear)
-      if (r != legend.box && legend.box.intersects(r)) out << QString("%1: compare legend %2 on %3 %4").arg(name, box(legend.box), what, box(r));
+      if (r != legend.box && legend.box.intersects(r)) out << QString("%1: compare legend %2 on %3 %4").arg(name, boxText(legend.box), what, boxText(r));
     const QFontMetricsF fm(legend.font);
     for (const auto& row : legend.rows) {
       const QRectF need = fm.boundingRect(QRectF(row.text_rect.topLeft(), QSizeF(row.text_rect.width(), 1e5)), row.flags, row.text);
       if (need.width() > row.text_rect.width() + 0.5 || need.height() > row.text_rect.height() + 0.5 || !legend.box.contains(row.text_rect))
         out << QString("%1: compare legend's '%2' needs %3x%4 px, drawn in %5 in the box %6").arg(name, row.text)
-                   .arg(need.width(), 0, 'f', 0).arg(need.height(), 0, 'f', 0).arg(box(row.text_rect), box(legend.box));
+                   .arg(need.width(), 0, 'f', 0).arg(need.height(), 0, 'f', 0).arg(boxText(row.text_rect), boxText(legend.box));
     }
   }
-  for (size_t i = 0; i < L.size(); ++i) {
-    const QRectF a = L[i].rect;
-    if (!view.contains(a)) out << QString("%1: label '%2' %3 leaves the view %4").arg(name, L[i].text, box(a), box(view));
-    for (size_t j = i + 1; j < L.size(); ++j)
-      if (a.adjusted(-1, -1, 1, 1).intersects(L[j].rect))
-        out << QString("%1: labels '%2' %3 and '%4' %5 %6").arg(name, L[i].text, box(a), L[j].text, box(L[j].rect),
-                                                                 a.intersects(L[j].rect) ? "overlap" : "touch");
-    for (const auto& [what, r] : keep_clear)
-      if (a.adjusted(-1, -1, 1, 1).intersects(r))
-        out << QString("%1: label '%2' %3 on %4 %5").arg(name, L[i].text, box(a), what, box(r));
-  }
+  out << placedLabelCuts(v, v->labelLayout(), keep_clear, name);
   return out;
+}
+
+/// The 3D view's labels as last painted (placedLabelCuts), clear of the read-out's lines and
+/// the mouse help it keeps clear.
+inline QStringList labelCuts(View3D* v, const QString& name = "3D view") {
+  if (!shownOnScreen(v)) return {};
+  drawnAtItsSize(v);
+  std::vector<std::pair<QString, QRectF>> keep_clear;
+  for (const QRectF& b : v->labelLayout().blocks()) keep_clear.push_back({"the read-out or the mouse help", b});
+  return placedLabelCuts(v, v->labelLayout(), keep_clear, name);
 }
 
 }  // namespace dal::test

@@ -1,7 +1,8 @@
 // Nothing cut at 1280x800 (issue 24, point 3): the window at 1280x800 on presets of every
 // size (a sandbox, the wheelchair, a 110 s joint-limit run, Baxter's 14 joints, a fault),
 // run a little, each dock tab clicked in turn; then every shown label, button, combo box,
-// dock tab, table header and cell, text view, plot legend, plot read-out and scene label is checked
+// dock tab, table header and cell, text view, plot title and legend, plot read-out and scene
+// label (the 2D view's, the 3D view's for Baxter) is checked
 // for elided or clipped text (cut_text_util.h). Compare mode side by side too, both halves.
 #include <QMenuBar>
 #include <QTabBar>
@@ -32,12 +33,17 @@ QStringList cutsNow(MainWindow& w) {
   // at every panel tick (widgets_test_mainwindow docksRefreshAtPanelRate), and with the
   // six-column level table and its two-line headers the last 23-51 px lie below the 439 px
   // dock at 1280x800: they are reached by its vertical scroll bar (cutTexts checks that every
-  // line is reachable), not shown at once. Compare mode's level table scrolls anyway.
+  // line is reachable), not shown at once. Compare mode's level table scrolls anyway. The
+  // other docks are read a part at a time (the settings' fields, a lesson's or an exercise's
+  // text, a table of every joint, the equations) and scroll by design: for them, too, every
+  // line is only checked to be reachable.
   for (QDockWidget* d : w.findChildren<QDockWidget*>())
     if (d->windowTitle() == "Task stack" || d->windowTitle() == "Plots")
       if (const QString s = dockScrolls(d); !s.isEmpty()) out << s;
   for (int i = 0; i < 2; ++i) out << legendCuts(w.plots()->chart(i));
-  if (!w.is3D()) {
+  if (w.is3D()) {
+    out << labelCuts(w.view3d());
+  } else {
     out << labelCuts(w.view(), w.compareSplit() ? "scene view (run A)" : "scene view");
     if (w.compareSplit()) out << labelCuts(w.viewB(), "scene view (run B)");
   }
