@@ -31,9 +31,10 @@ QStringList cutsNow(MainWindow& w) {
   // dock (left open, issue 24.3): its redundancy note and share lines keep a fixed room (five
   // and four lines) so that a changing text does not re-lay out the dock and repaint its bars
   // at every panel tick (widgets_test_mainwindow docksRefreshAtPanelRate), and with the
-  // six-column level table and its two-line headers the last 23-51 px lie below the 439 px
-  // dock at 1280x800: they are reached by its vertical scroll bar (cutTexts checks that every
-  // line is reachable), not shown at once. Compare mode's level table scrolls anyway. The
+  // six-column level table and its two-line headers the last 12-37 px lie below the 439 px
+  // dock at 1280x800 (122 px in compare mode, with a row per run and B - A): they are reached
+  // by its vertical scroll bar (cutTexts checks that every line is reachable), not shown at
+  // once. Compare mode's level table scrolls anyway. The
   // other docks are read a part at a time (the settings' fields, a lesson's or an exercise's
   // text, a table of every joint, the equations) and scroll by design: for them, too, every
   // line is only checked to be reachable.
