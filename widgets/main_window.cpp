@@ -237,6 +237,27 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   tabifyDockWidget(dLesson, dExercises);
   tabifyDockWidget(dExercises, dReplay);
   dNull->raise();
+  // The task stack shows every task unscrolled: a scene with more tasks than its dock holds
+  // (the sandbox's fourth was half hidden behind the table's scroll bar at 1280x800) takes
+  // the height from the docks below it, which scroll.
+  auto fitTasks = [this, dTasks] {
+    const int over = tasks_->preferredHeight() - tasks_->height();
+    if (over <= 0 || !dTasks->isVisible() || dTasks->isFloating() || presenting_) return;
+    // Given alone, resizeDocks spreads the change over the column by weight (+7 of +12 px):
+    // the dock shown below gives exactly what the task stack takes.
+    QList<QDockWidget*> docks{dTasks};
+    QList<int> heights{dTasks->height() + over};
+    for (QDockWidget* d : findChildren<QDockWidget*>())
+      if (d != dTasks && !d->isFloating() && dockWidgetArea(d) == dockWidgetArea(dTasks) && !d->visibleRegion().isEmpty() &&
+          d->y() > dTasks->y()) {
+        docks << d, heights << std::max(d->minimumSizeHint().height(), d->height() - over);
+        break;
+      }
+    resizeDocks(docks, heights, Qt::Vertical);
+  };
+  connect(doc_, &Document::changed, this, [this, fitTasks](Document::Changes c) {
+    if (c & Document::Tasks) QTimer::singleShot(0, this, fitTasks);
+  });
   // 360 px: the level table's six columns with "2: Orientation" unbroken (issue 24.3).
   resizeDocks({dTasks, dNull}, {300, 360}, Qt::Horizontal);
   resizeDocks({dPlots}, {240}, Qt::Vertical);

@@ -95,6 +95,13 @@ TaskPanel::TaskPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(doc
   rebuild();
 }
 
+int TaskPanel::preferredHeight() const {
+  int rows = 0;
+  for (int r = 0; r < table_->rowCount(); ++r) rows += table_->rowHeight(r);
+  // The table's frame and header, the buttons and margins as laid out now, and every row.
+  return height() - table_->viewport()->height() + rows;
+}
+
 void TaskPanel::rebuild() {
   building_ = true;
   const Scene& s = doc_->scene();

@@ -36,6 +36,8 @@ class TaskPanel : public QWidget {
   /// Moves task `row` one priority level up (-1) or down (+1).
   void movePriority(int row, int delta);
   void setEnabled(int row, bool on);
+  /// The panel's height with its table showing every task, unscrolled.
+  int preferredHeight() const;
 
  private:
   void rebuild();

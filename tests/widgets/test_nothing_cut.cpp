@@ -5,7 +5,9 @@
 // label (the 2D view's, the 3D view's for Baxter) is checked
 // for elided or clipped text (cut_text_util.h). Compare mode side by side too, both halves.
 #include <QMenuBar>
+#include <QScrollBar>
 #include <QTabBar>
+#include <QTableWidget>
 #include <QtTest>
 
 #include "classroom_util.h"
@@ -41,6 +43,9 @@ QStringList cutsNow(MainWindow& w) {
   for (QDockWidget* d : w.findChildren<QDockWidget*>())
     if (d->windowTitle() == "Task stack" || d->windowTitle() == "Plots")
       if (const QString s = dockScrolls(d); !s.isEmpty()) out << s;
+  // The task stack's table itself shows every task (it scrolled the sandbox's fourth away).
+  if (QTableWidget* t = w.tasks()->table(); shownOnScreen(t) && t->verticalScrollBar()->maximum() > 0)
+    out << QString("dock 'Task stack': the task table scrolls %1 px to its last task").arg(t->verticalScrollBar()->maximum());
   for (int i = 0; i < 2; ++i) out << legendCuts(w.plots()->chart(i));
   if (w.is3D()) {
     out << labelCuts(w.view3d());
