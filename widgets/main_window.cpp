@@ -25,7 +25,9 @@
 #include <QFileInfo>
 #include <QFontMetrics>
 #include <QInputDialog>
+#include <QProxyStyle>
 #include <QPushButton>
+#include <QTabBar>
 #include <QLabel>
 #include <QMenuBar>
 #include <QLocale>
@@ -75,7 +77,35 @@ QWidget* wheelControl(QObject* o) {
   return nullptr;
 }
 
+/// The style of the dock areas' tab bars: the application's, with half its room beside a
+/// tab's text (Fusion gives 12 px a side). At 1280x800 the right column's five tabs (Null
+/// space, Equations, Lesson, Exercises, Replay: 259 px of text) need 379 px with the full
+/// room and got 360: every title was elided ("Null sp...", issue 24.3). One for all windows,
+/// owned by the application (a widget's style is not owned by the widget).
+QStyle* dockTabStyle() {
+  class DockTabStyle : public QProxyStyle {
+   public:
+    int pixelMetric(PixelMetric m, const QStyleOption* o, const QWidget* w) const override {
+      const int v = QProxyStyle::pixelMetric(m, o, w);
+      return m == PM_TabBarTabHSpace ? v / 2 : v;
+    }
+  };
+  static QPointer<QStyle> style;
+  if (!style) {
+    style = new DockTabStyle;  // no base style: one of the application style's kind
+    style->setParent(qApp);
+  }
+  return style;
+}
+
 }  // namespace
+
+void MainWindow::childEvent(QChildEvent* e) {
+  // Polished: constructed whole, so it is known to be a tab bar.
+  if (e->type() == QEvent::ChildPolished)
+    if (auto* bar = qobject_cast<QTabBar*>(e->child()); bar && bar->style() != dockTabStyle()) bar->setStyle(dockTabStyle());
+  QMainWindow::childEvent(e);
+}
 
 bool MainWindow::eventFilter(QObject* o, QEvent* e) {
   if (e->type() == QEvent::Wheel) {
@@ -179,7 +209,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   // Shown, the dock widens to its matrices (n columns of numbers), at most 40 % of the
   // window: a matrix cut at the dock's edge would hide the joints a student asks about.
   auto fitEquations = [this, dEquations] {
-    if (!equations_->isVisible()) return;
+    // A tab behind another stays "visible", moved off the window: only the shown tab widens
+    // (compare mode's rebuild widened the Null space tab to 468 px, squeezing the split halves).
+    if (!equations_->isVisible() || dEquations->visibleRegion().isEmpty()) return;
     const int want = std::min(equations_->preferredWidth() + 24, width() * 2 / 5);
     if (dEquations->width() < want) resizeDocks({dEquations}, {want}, Qt::Horizontal);
   };
@@ -205,7 +237,29 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   tabifyDockWidget(dLesson, dExercises);
   tabifyDockWidget(dExercises, dReplay);
   dNull->raise();
-  resizeDocks({dTasks, dNull}, {300, 330}, Qt::Horizontal);
+  // The task stack shows every task unscrolled: a scene with more tasks than its dock holds
+  // (the sandbox's fourth was half hidden behind the table's scroll bar at 1280x800) takes
+  // the height from the docks below it, which scroll.
+  auto fitTasks = [this, dTasks] {
+    const int over = tasks_->preferredHeight() - tasks_->height();
+    if (over <= 0 || !dTasks->isVisible() || dTasks->isFloating() || presenting_) return;
+    // Given alone, resizeDocks spreads the change over the column by weight (+7 of +12 px):
+    // the dock shown below gives exactly what the task stack takes.
+    QList<QDockWidget*> docks{dTasks};
+    QList<int> heights{dTasks->height() + over};
+    for (QDockWidget* d : findChildren<QDockWidget*>())
+      if (d != dTasks && !d->isFloating() && dockWidgetArea(d) == dockWidgetArea(dTasks) && !d->visibleRegion().isEmpty() &&
+          d->y() > dTasks->y()) {
+        docks << d, heights << std::max(d->minimumSizeHint().height(), d->height() - over);
+        break;
+      }
+    resizeDocks(docks, heights, Qt::Vertical);
+  };
+  connect(doc_, &Document::changed, this, [this, fitTasks](Document::Changes c) {
+    if (c & Document::Tasks) QTimer::singleShot(0, this, fitTasks);
+  });
+  // 360 px: the level table's six columns with "2: Orientation" unbroken (issue 24.3).
+  resizeDocks({dTasks, dNull}, {300, 360}, Qt::Horizontal);
   resizeDocks({dPlots}, {240}, Qt::Vertical);
 
   frame_label_ = new QLabel(this);
@@ -534,6 +588,10 @@ void MainWindow::setCompareSplit(bool on) {
     const QSignalBlocker b(split_action_);
     split_action_->setChecked(on);
   }
+  // Side by side each half may be narrower than a lone view: the window's 1280 px then keep
+  // the left docks at their width (Task stack, Controller read whole, issue 24.3).
+  for (SceneView* v : {view_, view_b_})
+    if (v) v->setMinimumWidth(on ? 240 : 320);
   if (on) {
     const int half = std::max(1, split_->width() / 2);
     split_->setSizes({half, half});

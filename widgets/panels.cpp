@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <QPainter>
 #include <QRegularExpression>
+#include <QStyle>
 #include <QTextDocumentFragment>
 #include <QUrl>
 #include <QVBoxLayout>
@@ -46,6 +47,23 @@ QString taskEquation(TaskType t) { return fromView(taskKind(t).equation); }
 const QColor kLevelColors[] = {QColor(70, 110, 200), QColor(220, 120, 40), QColor(60, 160, 90),
                                QColor(190, 60, 140), QColor(120, 120, 120), QColor(40, 170, 190),
                                QColor(180, 160, 40), QColor(120, 70, 40)};
+
+/// The level table's columns outside compare mode: the numbers as wide as their text, Rows
+/// as wide as the longest word of its joint-space note ("0 (joint space, k_a = 0.0123)"
+/// wraps there), the level's names ("2: Orientation") the rest. Rows' width comes from the
+/// font, not from the values shown, so a changing k_a does not re-lay out the table.
+void fitLevelColumns(QTableWidget* t) {
+  QHeaderView* h = t->horizontalHeader();
+  h->setSectionResizeMode(QHeaderView::ResizeToContents);
+  h->setSectionResizeMode(0, QHeaderView::Stretch);
+  h->setSectionResizeMode(1, QHeaderView::Fixed);
+  const QFontMetrics fm(t->font());
+  const int margin = 2 * (t->style()->pixelMetric(QStyle::PM_FocusFrameHMargin, nullptr, t) + 1) + 2;
+  int w = h->sectionSizeHint(1);
+  for (const QString& word : {QStringLiteral("(joint"), QStringLiteral("space,"), QStringLiteral("0.0000)")})
+    w = std::max(w, fm.horizontalAdvance(word) + margin);
+  t->setColumnWidth(1, w);
+}
 }  // namespace
 
 // ---------------------------------------------------------------- TaskPanel
@@ -55,7 +73,6 @@ TaskPanel::TaskPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(doc
   table_->setHorizontalHeaderLabels({tr("On"), tr("Task"), tr("Priority"), tr("Gain")});
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
-  table_->setMinimumWidth(330);
   table_->verticalHeader()->hide();
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
@@ -76,6 +93,13 @@ TaskPanel::TaskPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(doc
     if (w & (Document::Tasks | Document::Target)) rebuild();
   });
   rebuild();
+}
+
+int TaskPanel::preferredHeight() const {
+  int rows = 0;
+  for (int r = 0; r < table_->rowCount(); ++r) rows += table_->rowHeight(r);
+  // The table's frame and header, the buttons and margins as laid out now, and every row.
+  return height() - table_->viewport()->height() + rows;
 }
 
 void TaskPanel::rebuild() {
@@ -144,6 +168,9 @@ void TaskPanel::setEnabled(int row, bool on) {
 // ---------------------------------------------------------------- ControllerPanel
 ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
   auto* f = new QFormLayout(this);
+  // A row too long for the dock puts its field under its label: the dock stays at its width
+  // and every choice reads whole (issue 24.3).
+  f->setRowWrapPolicy(QFormLayout::WrapLongRows);
   solver_ = new QComboBox(this);
   solver_->addItems({tr("Pseudo-inverse"), tr("Damped least squares"), tr("SNS")});
   solver_->setToolTip(tr("Inverse used at every level: J^+ (3.10), DLS J^T(JJ^T+k^2 I)^-1 (3.11), "
@@ -352,6 +379,7 @@ void ControllerPanel::commit(const QString& what) {
 FaultPanel::FaultPanel(Document* doc, SimRunner* runner, QWidget* parent)
     : QWidget(parent), doc_(doc), runner_(runner) {
   auto* f = new QFormLayout(this);
+  f->setRowWrapPolicy(QFormLayout::WrapLongRows);  // as the controller's
   arm_ = new QComboBox(this);
   arm_->setToolTip(tr("Arm of the faulty joint"));
   joint_ = new QSpinBox(this);
@@ -454,7 +482,8 @@ void FaultPanel::inject() {
 
 // ---------------------------------------------------------------- LevelBars
 LevelBars::LevelBars(SimRunner* runner, QWidget* parent) : QWidget(parent), runner_(runner) {
-  setMinimumHeight(120);
+  // Low enough that the Null space dock shows all its lines at 1280x800; it takes any room left.
+  setMinimumHeight(72);
   setAttribute(Qt::WA_OpaquePaintEvent);  // paints every pixel: the dock behind needs no repaint
   setToolTip(tr("Each level's share of dq per joint (StepReport level contributions): the successive "
                 "projection sums them (3.26, 4.15)"));
@@ -529,21 +558,24 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
     : QWidget(parent), doc_(doc), runner_(runner), view_(view) {
   auto* lay = new QVBoxLayout(this);
   bars_ = new LevelBars(runner_, this);
-  lay->addWidget(bars_, 2);
+  // At its own height, the room left over below the last line: a line below that wraps
+  // anew (the first fill, a note) then moves nothing above it and does not resize (and
+  // repaint) the bars (widgets_test_mainwindow docksRefreshAtPanelRate).
+  lay->addWidget(bars_);
   levels_ = new QTableWidget(0, kLevelColumns, this);
   setLevelHeaders(false);
-  levels_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   levels_->verticalHeader()->hide();
+  fitLevelColumns(levels_);
   levels_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   levels_->setToolTip(tr("Per level: task rows, rank of the level's Jacobian, the null rank the successive "
                          "projector leaves (3.26), the coupled degree of redundancy dr the thesis counts "
                          "(5.3, 5.8) and the SNS scale s (3.21): a live Table 5.2"));
-  // Four levels tall, fixed (more scroll): the dock's height goes to the lines below (the
+  // Three levels tall, fixed (more scroll): the dock's height goes to the lines below (the
   // redundancy note, the absolute task's share), not to empty rows, and a new level count
   // does not re-lay out the dock (compare mode: see fillLevels).
   row_height_ = levels_->verticalHeader()->defaultSectionSize();
-  levels_->setFixedHeight(levels_->horizontalHeader()->sizeHint().height() + 4 * row_height_ +
-                          2 * levels_->frameWidth() + 2);
+  levels_->setFixedHeight(levels_->horizontalHeader()->sizeHint().height() + 3 * row_height_ +
+                          2 * levels_->frameWidth() + 2);  // fillLevels' least: the first fill keeps it
   lay->addWidget(levels_);
   redundancy_ = new QLabel(this);
   redundancy_->setWordWrap(true);
@@ -583,7 +615,11 @@ NullSpacePanel::NullSpacePanel(Document* doc, SimRunner* runner, SceneView* view
   lay->addLayout(row2);
   motion_label_ = new QLabel(this);
   motion_label_->setWordWrap(true);
+  // Two lines' room from the start, the self-motion line's (the first step does not re-lay
+  // out the dock).
+  motion_label_->setMinimumHeight(motion_label_->fontMetrics().lineSpacing() * 2);
   lay->addWidget(motion_label_);
+  lay->addStretch(1);
   connect(slider_, &QSlider::valueChanged, this, &NullSpacePanel::updateSelfMotion);
   connect(direction_, &QSpinBox::valueChanged, this, &NullSpacePanel::updateSelfMotion);
   connect(ghosts_, &QCheckBox::toggled, this, &NullSpacePanel::updateSelfMotion);
@@ -711,12 +747,14 @@ void NullSpacePanel::fillLevels() {
     levels_->setRowCount(0);
     levels_->setColumnCount(cols);
     setLevelHeaders(b != nullptr);
-    // Numbers sized to their text, the error (the longest) takes the rest; the title rows span.
+    // Compare mode: numbers sized to their text, the error (the longest) takes the rest; the
+    // title rows span. Else as in the constructor (fitLevelColumns).
     // The Run column is as wide as its own words: sized to contents it would take the
     // spanning titles' width.
-    for (int c = 0; c < cols; ++c)
+    if (!b) fitLevelColumns(levels_);
+    for (int c = 0; b && c < cols; ++c)
       levels_->horizontalHeader()->setSectionResizeMode(
-          c, !b || c == cols - 1 ? QHeaderView::Stretch : c == 0 ? QHeaderView::Fixed : QHeaderView::ResizeToContents);
+          c, c == cols - 1 ? QHeaderView::Stretch : c == 0 ? QHeaderView::Fixed : QHeaderView::ResizeToContents);
     if (b) {
       const QFontMetrics fm(levels_->font());
       int run_w = levels_->horizontalHeader()->fontMetrics().horizontalAdvance(tr("Run"));
@@ -741,6 +779,7 @@ void NullSpacePanel::fillLevels() {
       else lines.push_back({nullptr, &L});
     }
   if (b) levels_->clearSpans();  // the level titles' spans are set again below
+  const int rows_before = levels_->rowCount();
   const double k_a = ea ? ea->k_a : 0;
   const QStringList tips = levelColumnTips(b != nullptr);
   for (int c = 0; c < cols; ++c)  // the hierarchy (and so the null rank's meaning) may have changed
@@ -814,10 +853,20 @@ void NullSpacePanel::fillLevels() {
   }
   levels_->setRowCount(row);
   // Compare mode: tall enough for three levels of four rows (more scroll); else four levels.
-  const int shown = b ? std::clamp(row, 4, 12) : 4;
+  // Else the levels' rows, each as tall as its wrapped text (a joint-space level's note takes
+  // three lines in the 1280x800 dock and was cut at two), at least three rows' room.
+  int rows_h = 0;
+  if (!b) {
+    levels_->resizeRowsToContents();
+    for (int r = 0; r < row; ++r) rows_h += levels_->rowHeight(r);
+  }
+  const int shown = b ? std::clamp(row, 4, 12) : 0;
   const int h = levels_->horizontalHeader()->sizeHint().height() +
-                shown * levels_->verticalHeader()->defaultSectionSize() + 2 * levels_->frameWidth() + 2;
-  if (levels_->maximumHeight() != h) levels_->setFixedHeight(h);
+                std::max(shown * levels_->verticalHeader()->defaultSectionSize(), b ? 0 : std::max(rows_h, 3 * row_height_)) +
+                2 * levels_->frameWidth() + 2;
+  // With the same rows the table only grows: a note that wraps to one line less as k_a
+  // changes would re-lay out the dock (and repaint its bars) at every tick.
+  if (levels_->maximumHeight() != h && !(row == rows_before && h < levels_->maximumHeight())) levels_->setFixedHeight(h);
 }
 
 void NullSpacePanel::updateSelfMotion() {

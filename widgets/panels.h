@@ -36,6 +36,8 @@ class TaskPanel : public QWidget {
   /// Moves task `row` one priority level up (-1) or down (+1).
   void movePriority(int row, int delta);
   void setEnabled(int row, bool on);
+  /// The panel's height with its table showing every task, unscrolled.
+  int preferredHeight() const;
 
  private:
   void rebuild();
@@ -107,7 +109,8 @@ class LevelBars : public QWidget {
   Q_OBJECT
  public:
   LevelBars(SimRunner* runner, QWidget* parent = nullptr);
-  QSize sizeHint() const override { return {320, 160}; }
+  // As tall as its minimum: the Null space dock's lines below come first at 1280x800.
+  QSize sizeHint() const override { return {320, minimumHeight()}; }
 
  protected:
   void paintEvent(QPaintEvent*) override;

@@ -8,6 +8,7 @@
 #include <QWheelEvent>
 #include <QVBoxLayout>
 #include <QtCharts/QChart>
+#include <QtCharts/QLegend>
 #include <QtCharts/QLegendMarker>
 #include <algorithm>
 #include <cmath>
@@ -77,6 +78,7 @@ void PlotChart::setFontScale(double s) {
   QFont title(fam, static_cast<int>(std::lround(9 * s)));
   title.setBold(true);
   c->setTitleFont(title);
+  fitTitle();
   for (QAbstractAxis* a : c->axes()) {
     a->setLabelsFont(QFont(fam, static_cast<int>(std::lround(7 * s))));
     a->setTitleFont(QFont(fam, static_cast<int>(std::lround(8 * s))));
@@ -89,7 +91,7 @@ void PlotChart::setFontScale(double s) {
 
 void PlotChart::setQuantity(PlotQuantity q) {
   q_ = q;
-  chart()->setTitle(plotName(q));
+  setTitle(plotName(q));
   for (QLineSeries* s : series_) {
     chart()->removeSeries(s);
     delete s;
@@ -185,15 +187,15 @@ void PlotChart::refresh(double t_cursor) {
           else ++traces;
         }
     }
-    const bool below = traces > 8;
-    chart()->legend()->setAlignment(below ? Qt::AlignBottom : Qt::AlignRight);
+    traces_ = traces;
     QString title = plotName(q_);
     const QString ref = quantityInfo(q_).reference;
     if (!ref.isEmpty()) title += QString(" (%1)").arg(ref);
     if (diff) title = tr("%1, B - A (%2)").arg(plotName(q_), runner_->labelB());
     else if (simB) title += tr("; dotted: %1").arg(runner_->labelB());
-    chart()->setTitle(title);
+    setTitle(title);
   }
+  placeLegend();
   // The time axis spans the scene's duration from the first step (further only when the run
   // goes on past it): the curves grow across a fixed axis, and a plot shows the same axes
   // for a scene whether it was opened first, after another one, or reset.
@@ -271,6 +273,60 @@ void PlotChart::refresh(double t_cursor) {
   viewport()->update();
 }
 
+void PlotChart::setTitle(const QString& t) {
+  title_ = t;
+  fitTitle();
+}
+
+void PlotChart::fitTitle() {
+  // A title wider than the chart goes on more lines: its clauses ("; dotted: B: ...") each
+  // on a line of its own, a clause still too wide broken between words. Qt Charts elides
+  // one long line ("...; dotted: B: obstacle task off (tasks[2].enabled..." in compare
+  // mode at 1280x800).
+  const QFontMetricsF fm(chart()->titleFont());
+  const QMargins m = chart()->margins();
+  const double room = chart()->size().width() - m.left() - m.right() - 4;
+  if (room <= 0 || fm.horizontalAdvance(title_) <= room) {
+    if (chart()->title() != title_) chart()->setTitle(title_);
+    return;
+  }
+  QStringList lines;
+  const QStringList clauses = title_.split("; ");
+  for (int c = 0; c < clauses.size(); ++c) {
+    QString line;
+    const QString clause = clauses[c] + (c + 1 < clauses.size() ? ";" : "");
+    for (const QString& word : clause.split(' ')) {
+      const QString longer = line.isEmpty() ? word : line + ' ' + word;
+      if (!line.isEmpty() && fm.horizontalAdvance(longer) > room) {
+        lines << line;
+        line = word;
+      } else {
+        line = longer;
+      }
+    }
+    lines << line;
+  }
+  for (QString& l : lines) l = l.toHtmlEscaped();
+  const QString html = lines.join("<br>");
+  if (chart()->title() != html) chart()->setTitle(html);
+}
+
+void PlotChart::resizeEvent(QResizeEvent* e) {
+  QChartView::resizeEvent(e);  // resizes the chart
+  fitTitle();
+}
+
+void PlotChart::placeLegend() {
+  // Beside the plot while every trace's marker fits the plot's height, else below it, where
+  // the markers wrap into rows: six joints' markers beside a 1280x800 plot dropped B3.
+  QLegend* lg = chart()->legend();
+  const double row = QFontMetricsF(lg->font()).height() + 9;  // a marker's row, Qt Charts' padding included
+  double room = chart()->plotArea().height();
+  if (lg->alignment() == Qt::AlignBottom) room += lg->geometry().height();
+  const Qt::Alignment a = traces_ * row > room ? Qt::AlignBottom : Qt::AlignRight;
+  if (lg->alignment() != a) lg->setAlignment(a);
+}
+
 QString PlotChart::readoutAt(double t) const {
   const Simulation* sim = runner_->sim();
   if (!sim || !std::isfinite(t)) return {};
@@ -317,10 +373,36 @@ void PlotChart::showReadout(double t) {
     return;
   }
   readout_->setText(text);
-  const QRectF area = chart()->plotArea();
-  readout_->setFixedWidth(std::max(120, static_cast<int>(area.width()) - 8));
+  // In the corner of the plot area opposite the pointer (or the pin), on the far side of the
+  // time shown: the hovered points all lie on that time's vertical, so the box never covers
+  // the values it lists (across the plot's top it hid them).
+  const QPoint off = viewport()->pos();
+  auto toView = [&](const QPointF& c) { return QPointF(mapFromScene(chart()->mapToScene(c)) + off); };
+  const QRectF plot = chart()->plotArea();
+  const QRectF area(toView(plot.topLeft()), toView(plot.bottomRight()));
+  // Keep clear of the sample's time and of the pointer (past the run's end they differ):
+  // the box takes the widest stretch of the plot left free by both, at its outer edge.
+  const Simulation* sim = runner_->sim();
+  const int i = sim ? sampleNear(sim->samples(), t) : -1;
+  const double ts = i >= 0 ? sim->samples()[i].t : t;
+  auto xOf = [&](double tt) { return toView(chart()->mapToPosition(QPointF(tt, ay_->min()), cursor_)).x(); };
+  const double x0 = std::min(xOf(ts), xOf(t)), x1 = std::max(xOf(ts), xOf(t));
+  const double y = std::isfinite(hover_t_) ? hover_y_ + off.y() : area.top();
+  const double gap = 10;
+  struct Span { double a, b; int edge; };  // edge: -1 left, 0 centred, +1 right
+  const Span spans[] = {{area.left() + 4, x0 - gap, -1}, {x0 + gap, x1 - gap, 0}, {x1 + gap, area.right() - 4, +1}};
+  Span best = spans[0];
+  for (const Span& sp : spans)
+    if (sp.b - sp.a > best.b - best.a) best = sp;
+  const QFontMetrics fm(readout_->font());
+  const int natural = fm.horizontalAdvance(text) + 12;  // padding and border
+  readout_->setFixedWidth(std::max(60, std::min(natural, static_cast<int>(best.b - best.a))));
   readout_->adjustSize();
-  readout_->move(static_cast<int>(area.left()) + 4, static_cast<int>(area.top()) + 2);
+  const int bx = static_cast<int>(best.edge < 0 ? best.a : best.edge > 0 ? best.b - readout_->width()
+                                                                         : 0.5 * (best.a + best.b - readout_->width()));
+  const bool below = y < area.center().y();
+  const int by = below ? static_cast<int>(area.bottom()) - 2 - readout_->height() : static_cast<int>(area.top()) + 2;
+  readout_->move(bx, std::max(0, by));
   readout_->show();
   readout_->raise();
 }
@@ -333,6 +415,7 @@ double PlotChart::timeAt(const QPointF& pos) const {
 void PlotChart::mouseMoveEvent(QMouseEvent* e) {
   if (chart()->plotArea().contains(e->position())) {
     hover_t_ = timeAt(e->position());
+    hover_y_ = e->position().y();
     showReadout(hover_t_);
   } else {
     hover_t_ = std::numeric_limits<double>::quiet_NaN();

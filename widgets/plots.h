@@ -57,6 +57,7 @@ class PlotChart : public QChartView {
   void leaveEvent(QEvent* e) override;
   void keyPressEvent(QKeyEvent* e) override;
   void wheelEvent(QWheelEvent* e) override;
+  void resizeEvent(QResizeEvent* e) override;
 
  private:
   void showReadout(double t);
@@ -73,6 +74,14 @@ class PlotChart : public QChartView {
   QLabel* readout_ = nullptr;
   double pin_t_ = std::numeric_limits<double>::quiet_NaN();
   double hover_t_ = std::numeric_limits<double>::quiet_NaN();
+  double hover_y_ = 0;  ///< the pointer's height over the plot (viewport px): the read-out goes opposite
+  int traces_ = 0;      ///< series with a legend marker
+  /// Legend beside the plot or below it, by whether the markers fit (see plots.cpp).
+  void placeLegend();
+  /// Sets the title `t`, on more lines when one is wider than the chart (see plots.cpp).
+  void setTitle(const QString& t);
+  void fitTitle();
+  QString title_;  ///< the whole title, one line
   double font_scale_ = 1;
 };
 
