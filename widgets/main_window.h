@@ -167,7 +167,11 @@ class MainWindow : public QMainWindow {
   void childEvent(QChildEvent* e) override;
 
  private:
-  void buildMenus();
+  void buildMenus();  // each menu by its own function (main_window_menus.cpp)
+  void buildFileMenu();
+  void buildEditMenu();
+  void buildSimulationMenu();
+  void buildViewMenu();
   void addRecent(const QString& path);
   void updateRecentMenu();
   void updatePresetsMenu();
