@@ -1,6 +1,10 @@
 #pragma once
 // Scene files (scenes/*.json, schema "dualarm-lab/scene/1", documented with units in
-// resources/docs/scene_schema.md): parse, validate, write, and the headless --set overrides.
+// resources/docs/scene_schema.md): parse and validate (scene_reader.cpp), write
+// (scene_writer.cpp), the headless --set overrides and comparison variants
+// (scene_overrides.cpp); each task type's own fields are read and written in
+// scene_task_fields.cpp. The JSON is read by the one reader (json_reader.h), whose scene
+// policy warns about unknown and duplicate keys.
 //
 // Every error is a dal::Error "<source>: <json path>: <problem>" or
 // "<source>: <json path> must be ...", with paths like `arms[1].links[2].length`; the same

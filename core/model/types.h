@@ -3,6 +3,7 @@
 // these live on the stack and a control step never touches the heap (design note 9).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -49,6 +50,23 @@ inline Pose planarPose(double x, double y, double theta) {
   T.translation() = Vec3(x, y, 0.0);
   T.linear() = Eigen::AngleAxisd(theta, Vec3::UnitZ()).toRotationMatrix();
   return T;
+}
+
+/// Roll-pitch-yaw as URDF and the scene and robot files write them: R = Rz(yaw) Ry(pitch)
+/// Rx(roll), rpy = (roll, pitch, yaw).
+inline Mat3 rotationFromRpy(const Vec3& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+/// The inverse of rotationFromRpy, pitch in [-pi/2, pi/2]. At pitch = +-pi/2 (gimbal lock)
+/// roll and yaw turn about the same axis: the whole turn is put in yaw.
+inline Vec3 rpyFromRotation(const Mat3& R) {
+  const double c = std::hypot(R(2, 1), R(2, 2));  // |cos pitch|
+  const double pitch = std::atan2(-R(2, 0), c);
+  if (c > 1e-12) return Vec3(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
+  return Vec3(0, pitch, std::atan2(-R(0, 1), R(1, 1)));
 }
 
 }  // namespace dal
