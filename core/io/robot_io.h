@@ -9,7 +9,10 @@
 
 namespace dal {
 
-/// Parses a robot model from JSON; errors name `where` and the JSON path.
+/// Parses a robot model from JSON with the one JSON reader (core/io/json_reader.h): errors
+/// name `where` and the path (`joints[1].dh.a`); an unknown key is an error, "note",
+/// "source" and "comment" may annotate any object. loadRobotModel also refuses keys written
+/// twice.
 RobotModel parseRobotModel(const nlohmann::json& j, const std::string& where);
 nlohmann::json robotModelToJson(const RobotModel& m);
 

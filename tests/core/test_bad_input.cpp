@@ -177,18 +177,18 @@ void TestBadInput::catalogue_data() {
   auto R = [&](const char* tag, const QByteArray& c, const char* place, const char* problem) {
     QTest::newRow(tag) << int(kRobot) << QString(tag) + ".json" << c << place << problem;
   };
-  R("robot_not_json", "DH? what DH?", ":1:1", "invalid JSON");
-  R("robot_truncated", QByteArray::fromStdString(rgood.substr(0, rgood.size() / 3)), ":", "invalid JSON");
-  R("robot_wrong_type_lower", bytes(with(r, "/joints/0/lower", "low")), "/joints/0/lower", "expected a number");
-  R("robot_wrong_type_joints", bytes(with(r, "/joints", 3)), "/joints", "array");
-  R("robot_missing_dh", bytes(without(r, "/joints/1/dh")), "/joints/1", "dh");
-  R("robot_missing_name", bytes(without(r, "/joints/2/name")), "/joints/2", "name");
-  R("robot_nan_literal", replaced(r, "\"a\": 0.39", "\"a\": NaN"), ":", "invalid JSON");
+  R("robot_not_json", "DH? what DH?", "line 1, column 1", "not valid JSON");
+  R("robot_truncated", QByteArray::fromStdString(rgood.substr(0, rgood.size() / 3)), "line", "not valid JSON");
+  R("robot_wrong_type_lower", bytes(with(r, "/joints/0/lower", "low")), "joints[0].lower", "must be a number");
+  R("robot_wrong_type_joints", bytes(with(r, "/joints", 3)), "joints", "array");
+  R("robot_missing_dh", bytes(without(r, "/joints/1/dh")), "joints[1]", "dh");
+  R("robot_missing_name", bytes(without(r, "/joints/2/name")), "joints[2]", "name");
+  R("robot_nan_literal", replaced(r, "\"a\": 0.39", "\"a\": NaN"), "line", "not valid JSON");
   R("robot_number_overflow", replaced(r, "\"a\": 0.39", "\"a\": 1e999"), "", "1e999");
-  R("robot_velocity_zero", bytes(with(r, "/joints/0/velocity", 0.0)), "/joints/0/velocity", "> 0");
-  R("robot_velocity_negative", bytes(with(r, "/joints/1/velocity", -1.0)), "/joints/1/velocity", "> 0");
-  R("robot_link_width_negative", bytes(with(r, "/links/0/width", -0.12)), "/links/0/width", "");
-  R("robot_lower_gt_upper", bytes(with(with(r, "/joints/1/lower", 1.0), "/joints/1/upper", -1.0)), "/joints/1",
+  R("robot_velocity_zero", bytes(with(r, "/joints/0/velocity", 0.0)), "joints[0].velocity", "> 0");
+  R("robot_velocity_negative", bytes(with(r, "/joints/1/velocity", -1.0)), "joints[1].velocity", "> 0");
+  R("robot_link_width_negative", bytes(with(r, "/links/0/width", -0.12)), "links[0].width", "");
+  R("robot_lower_gt_upper", bytes(with(with(r, "/joints/1/lower", 1.0), "/joints/1/upper", -1.0)), "joints[1]",
     "lower");
   {
     json j = r;
@@ -196,7 +196,7 @@ void TestBadInput::catalogue_data() {
     j.erase("links");
     for (int i = 0; i < 10; ++i) j["joints"].push_back(j["joints"][0]);
     for (int i = 0; i < 13; ++i) j["joints"][i]["name"] = "j" + std::to_string(i);
-    R("robot_too_many_joints", bytes(j), "/joints", "12");
+    R("robot_too_many_joints", bytes(j), "joints", "12");
   }
   R("robot_big", "@big", "", "bytes");
   R("robot_directory", "@dir", "", "is a directory");

@@ -77,30 +77,30 @@ class TestRobotIo : public QObject {
     j = minimalRobot();
     j["joints"][1]["lower"] = 3;
     std::string e = parse(j);
-    QVERIFY2(contains(e, "bad.json") && contains(e, "/joints/1") && contains(e, "lower limit 3"), e.c_str());
+    QVERIFY2(contains(e, "bad.json") && contains(e, "joints[1]") && contains(e, "lower limit 3"), e.c_str());
 
     j = minimalRobot();
     j["joints"] = json::array();
     e = parse(j);
-    QVERIFY2(contains(e, "/joints") && contains(e, "no joints"), e.c_str());
+    QVERIFY2(contains(e, "joints") && contains(e, "no joints"), e.c_str());
 
     j = minimalRobot();
     j["joints"][0]["dh"]["a"] = "long";
     e = parse(j);
-    QVERIFY2(contains(e, "/joints/0/dh/a") && contains(e, "number"), e.c_str());
+    QVERIFY2(contains(e, "joints[0].dh.a") && contains(e, "number"), e.c_str());
 
     j = minimalRobot();
     j["joints"][0]["uper"] = 1;
     e = parse(j);
-    QVERIFY2(contains(e, "/joints/0/uper") && contains(e, "unknown key"), e.c_str());
+    QVERIFY2(contains(e, "joints[0].uper") && contains(e, "unknown key"), e.c_str());
 
     j = minimalRobot();
     j["schema"] = "dualarm-lab/robot/9";
-    QVERIFY(contains(parse(j), "/schema"));
+    QVERIFY(contains(parse(j), "bad.json: schema"));
 
     j = minimalRobot();
     j["joints"][1]["velocity"] = 0;
-    QVERIFY(contains(parse(j), "/joints/1/velocity"));
+    QVERIFY(contains(parse(j), "joints[1].velocity"));
 
     j = minimalRobot();
     j["joints"][1]["name"] = "j1";
@@ -109,11 +109,22 @@ class TestRobotIo : public QObject {
     j = minimalRobot();
     j["hardware"] = {{"robot", "x"}, {"joint_map", {0, 5}}, {"fixed", {0, 0, 0}}};
     e = parse(j);
-    QVERIFY2(contains(e, "/hardware/joint_map/1"), e.c_str());
+    QVERIFY2(contains(e, "hardware.joint_map[1]"), e.c_str());
 
     j = minimalRobot();
     j["planar"] = true;
-    QVERIFY(contains(parse(j), "/joints/0/dh"));  // alpha, d not zero
+    QVERIFY(contains(parse(j), "joints[0].dh"));  // alpha, d not zero
+
+    // Robot files refuse keys they do not know (scene files warn): the same reader, another
+    // policy. Notes and comments may annotate any object.
+    j = minimalRobot();
+    j["joints"][0]["comment"] = "shoulder";
+    j["joints"][0]["dh"]["note"] = "from the data sheet";
+    QVERIFY(parse(j).empty());
+    j["joints"][0]["dh"]["alfa"] = 0.1;
+    e = parse(j);
+    QVERIFY2(contains(e, "bad.json: joints[0].dh.alfa: unknown key (expected one of: a, alpha, d, theta_offset, sign)"),
+             e.c_str());
 
     e = errorOf([] { loadRobotModel("no_such_robot"); });
     QVERIFY2(contains(e, "unknown robot id 'no_such_robot'") && contains(e, "jaco2") && contains(e, "lwr4plus"),
@@ -127,7 +138,38 @@ class TestRobotIo : public QObject {
     }
     e = errorOf([&] { loadRobotModel(path); });
     std::filesystem::remove(path);
-    QVERIFY2(contains(e, path + ":3:"), e.c_str());
+    QVERIFY2(contains(e, path + ": not valid JSON: parse error at line 3,"), e.c_str());
+  }
+
+  // A key written twice is an error in a robot file (a warning in a scene file): the one
+  // reader's duplicate policy, by format.
+  void duplicateKeyFails() {
+    const std::string path = (std::filesystem::temp_directory_path() / "dal_dup_robot.json").string();
+    std::string text = minimalRobot().dump(2);
+    text.replace(text.find("\"velocity\": 1"), 13, "\"velocity\": 1, \"velocity\": 2");
+    { std::ofstream(path) << text; }
+    const std::string e = errorOf([&] { loadRobotModel(path); });
+    std::filesystem::remove(path);
+    QVERIFY2(contains(e, path + ": joints[0].velocity: duplicate key"), e.c_str());
+  }
+
+  // One roll-pitch-yaw convention (R = Rz Ry Rx) for scenes and robot files, inverted
+  // everywhere, at gimbal lock too.
+  void rpyInvertsItsRotation() {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-M_PI, M_PI), h(-M_PI / 2, M_PI / 2);
+    double worst = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const Mat3 R = rotationFromRpy(Vec3(u(rng), h(rng), u(rng)));
+      worst = std::max(worst, (rotationFromRpy(rpyFromRotation(R)) - R).cwiseAbs().maxCoeff());
+    }
+    for (double pitch : {M_PI / 2, -M_PI / 2}) {
+      const Mat3 R = rotationFromRpy(Vec3(0.4, pitch, -1.1));
+      const Vec3 rpy = rpyFromRotation(R);
+      QCOMPARE(rpy.x(), 0.0);  // the whole turn about the shared axis is put in yaw
+      worst = std::max(worst, (rotationFromRpy(rpy) - R).cwiseAbs().maxCoeff());
+    }
+    QVERIFY2(worst < 1e-12, std::to_string(worst).c_str());
   }
 
   // The planar sub-chains: full FK of the mapped configuration against plane * planar FK.
