@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/io/atomic_file.h"
+#include "core/io/json_reader.h"
 #include "core/io/nesting.h"
 
 namespace dal {
@@ -25,6 +26,7 @@ constexpr double kPositionTolerance = 1e-9;  // rad: a joint held exactly at its
 const std::string kBaxterHeader =
     "time,left_s0,left_s1,left_e0,left_e1,left_w0,left_w1,left_w2,left_gripper,"
     "right_s0,right_s1,right_e0,right_e1,right_w0,right_w1,right_w2,right_gripper";
+constexpr const char* kTrajectoryMetaSchema = "dualarm-lab/trajectory-meta/1";
 
 /// Shortest text that reads back to the same double.
 std::string num(double x) {
@@ -616,7 +618,7 @@ std::string toMetadataJson(const Trajectory& tr, const std::vector<RobotModel>& 
                            const std::vector<LimitViolation>& violations, bool forced) {
   using nlohmann::json;
   json j;
-  j["schema"] = "dualarm-lab/trajectory-meta/1";
+  j["schema"] = kTrajectoryMetaSchema;
   j["robot"] = tr.robot;
   j["scene"] = tr.scene;
   j["joint_names"] = tr.joint_names;
@@ -644,6 +646,32 @@ std::string toMetadataJson(const Trajectory& tr, const std::vector<RobotModel>& 
                      {"forced", forced}, {"first", v}};
   return j.dump(2) + "\n";
 }
+
+namespace {
+
+// The sidecar toMetadataJson writes. Written by the program and read by it, so unknown and
+// repeated keys are errors, as in robot files; what it writes for people and other tools
+// (units, counts, limits, the validation) is not read back.
+void readPlainCsvMetadata(const std::string& text, const std::string& where, Trajectory& tr) {
+  JsonReader r(where, {"the metadata", KeyPolicy::Fail, KeyPolicy::Fail, {"note", "comment"}});
+  const nlohmann::json j = parseJsonText(text, r);
+  JsonObject o(r, j, "");
+  if (const nlohmann::json* v = o.opt("schema"); v && readString(r, *v, "schema") != kTrajectoryMetaSchema)
+    r.fail("schema", ": '" + v->get<std::string>() + "' is not supported (expected '" + kTrajectoryMetaSchema + "')");
+  if (const nlohmann::json* v = o.opt("joint_names"); v && readStrings(r, *v, "joint_names") != tr.joint_names)
+    r.fail("joint_names", " differ from the CSV header (" + joinNames(tr.joint_names) + ")");
+  readString(r, o, "robot", tr.robot);
+  readString(r, o, "scene", tr.scene);
+  if (const nlohmann::json* v = o.opt("rate_hz")) {
+    const double rate = readDouble(r, *v, "rate_hz");
+    if (!(rate > 0)) r.fail("rate_hz", " must be > 0, got " + num(rate));
+    tr.rate_hz = rate;
+  }
+  o.skip({"units", "points", "duration", "limits", "validation"});
+  o.finish();
+}
+
+}  // namespace
 
 Trajectory parsePlainCsv(const std::string& text, const std::string& source, const std::string& metadata_json) {
   const auto ls = lines(text);
@@ -689,29 +717,7 @@ Trajectory parsePlainCsv(const std::string& text, const std::string& source, con
   if (tr.points.empty()) throw Error(source + ": no rows after the header");
   tr.robot = robotFromNames(tr.joint_names);
   setRateFromTimes(tr);
-  if (!metadata_json.empty()) {
-    const std::string where = source + ".json";
-    checkJsonNesting(metadata_json, where);
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(metadata_json);
-    } catch (const nlohmann::json::exception& e) {
-      throw Error(where + ": invalid JSON: " + e.what());
-    }
-    try {
-      if (j.contains("joint_names") && j["joint_names"].get<std::vector<std::string>>() != tr.joint_names)
-        throw Error(where + ": /joint_names differ from the CSV header (" + joinNames(tr.joint_names) + ")");
-      if (j.contains("robot")) tr.robot = j["robot"].get<std::string>();
-      if (j.contains("scene")) tr.scene = j["scene"].get<std::string>();
-      if (j.contains("rate_hz")) {
-        const double r = j["rate_hz"].get<double>();
-        if (!(r > 0) || !std::isfinite(r)) throw Error(where + ": /rate_hz must be a positive number");
-        tr.rate_hz = r;
-      }
-    } catch (const nlohmann::json::type_error& e) {
-      throw Error(where + ": wrong type: " + e.what());
-    }
-  }
+  if (!metadata_json.empty()) readPlainCsvMetadata(metadata_json, source + ".json", tr);
   return tr;
 }
 

@@ -217,6 +217,18 @@ class TestTrajectoryIo : public QObject {
     }
     // A mismatching metadata file is named.
     QVERIFY(has(errorOf([&] { parsePlainCsv(csv, "x.csv", R"({"joint_names": ["a"]})"); }), "x.csv.json"));
+    // The metadata is read by the one JSON reader, refusing what it does not know (a misspelt
+    // rate_hz would silently give the CSV's rate) and keys written twice.
+    const std::string meta_text = readFile(dir / "run.csv.json");
+    QCOMPARE(parsePlainCsv(csv, "x.csv", meta_text).rate_hz, 100.0);
+    QCOMPARE(errorOf([&] { parsePlainCsv(csv, "x.csv", R"({"rate_hz": 50, "rate": 100})"); }),
+             std::string("x.csv.json: rate: unknown key (expected one of: schema, joint_names, robot, scene, rate_hz, "
+                         "units, points, duration, limits, validation)"));
+    QVERIFY(has(errorOf([&] { parsePlainCsv(csv, "x.csv", R"({"robot": "a", "robot": "b"})"); }),
+                "x.csv.json: robot: duplicate key"));
+    QVERIFY(has(errorOf([&] { parsePlainCsv(csv, "x.csv", R"({"rate_hz": -1})"); }), "x.csv.json: rate_hz must be > 0"));
+    QVERIFY(has(errorOf([&] { parsePlainCsv(csv, "x.csv", R"({"robot": 3})"); }),
+                "x.csv.json: robot must be a string, got number"));
   }
 
   // The format table (issue 25 point 3) is what loading and exporting go by: every entry's
