@@ -142,6 +142,8 @@ int runCompare(const Options& o) {
   }
   k.set.insert(k.set.end(), o.compares.begin(), o.compares.end());
   b.loaded = parseVariant(jsonA, k, o.scene, option);
+  for (CompareRun* r : {&a, &b})  // the file's keys written twice, as buildScene adds them
+    r->loaded.warnings.insert(r->loaded.warnings.end(), src.warnings.begin(), src.warnings.end());
 
   // Legends name each run by what was changed: A by its --set (if any), B by its label and
   // its overrides.

@@ -1,23 +1,18 @@
 #include "core/io/scene_source.h"
 
 #include "core/io/atomic_file.h"
-#include "core/io/nesting.h"
 
 namespace dal {
 
 SceneSource readSceneSource(const std::string& path) {
   SceneSource src;
   src.path = path;
-  const std::string text = readFile(path, kMaxSceneBytes);
-  checkJsonNesting(text, path);  // before the parse: copying a deep document overflows the stack
-  src.json = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  // parseScene words JSON syntax errors well (line, column, NaN hints): let it report.
-  if (src.json.is_discarded()) parseScene(text, path);
+  src.json = parseSceneText(readFile(path, kMaxSceneBytes), path, &src.warnings);
   return src;
 }
 
 SceneSource sceneSource(const Scene& scene, const std::string& name) {
-  return {name, nlohmann::json::parse(sceneToJson(scene))};
+  return {name, nlohmann::json::parse(sceneToJson(scene)), {}};
 }
 
 nlohmann::json withOverrides(const SceneSource& src, const Overrides& sets, const Overrides& extra) {
@@ -28,7 +23,9 @@ nlohmann::json withOverrides(const SceneSource& src, const Overrides& sets, cons
 }
 
 LoadResult buildScene(const SceneSource& src, const Overrides& sets, const Overrides& extra) {
-  return parseSceneJson(withOverrides(src, sets, extra), src.path);
+  LoadResult r = parseSceneJson(withOverrides(src, sets, extra), src.path);
+  r.warnings.insert(r.warnings.end(), src.warnings.begin(), src.warnings.end());  // after them, as parseScene
+  return r;
 }
 
 std::vector<Scene> sweepScenes(const SceneSource& src, const Overrides& sets, const std::vector<SweepAxis>& axes,
@@ -49,7 +46,10 @@ std::vector<Scene> sweepScenes(const SceneSource& src, const Overrides& sets, co
       for (const auto& [p, v] : extra) at += (at.empty() ? "" : ", ") + p + "=" + v;
       throw Error(std::string(e.what()) + " (sweep combination " + at + ")");
     }
-    if (out.empty() && warnings) *warnings = lr.warnings;
+    if (out.empty() && warnings) {
+      *warnings = lr.warnings;
+      warnings->insert(warnings->end(), src.warnings.begin(), src.warnings.end());
+    }
     out.push_back(std::move(lr.scene));
   }
   return out;

@@ -19,10 +19,14 @@ using Overrides = std::vector<std::pair<std::string, std::string>>;
 struct SceneSource {
   std::string path;  ///< the file, or the name errors start with
   nlohmann::json json;
+  /// What the text parse found (keys written twice), worded as parseScene words them;
+  /// buildScene and sweepScenes add them to the scene's own warnings.
+  std::vector<std::string> warnings;
 };
 
-/// Reads a scene file (at most kMaxSceneBytes); JSON syntax errors are reported as
-/// parseScene words them (line, column, NaN hints), duplicate keys as its warnings.
+/// Reads a scene file (at most kMaxSceneBytes) through the one JSON reader
+/// (parseSceneText): syntax errors as parseScene words them (line, column, NaN hints), keys
+/// written twice in `warnings`, as in the window.
 SceneSource readSceneSource(const std::string& path);
 /// The scene in memory (the window's, edits included), through sceneToJson.
 SceneSource sceneSource(const Scene& scene, const std::string& name);

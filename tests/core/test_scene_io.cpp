@@ -18,6 +18,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/robot_io.h"
 #include "core/io/scene_io.h"
+#include "core/io/scene_source.h"
 
 using namespace dal;
 using nlohmann::json;
@@ -365,6 +366,25 @@ class TestSceneIo : public QObject {
     QCOMPARE(j["sim"]["dt"], json(0.004));
     QVERIFY(errorOf([] { parseSceneText("{\"a\": NaN}", "n.json"); })
                 .rfind("n.json: not valid JSON: parse error at line 1, column 7", 0) == 0);
+  }
+
+  // The headless start (readSceneSource, then overrides, then the parse) warns about keys
+  // written twice as the window's parseScene does, whichever way it builds its scenes.
+  void headlessStartWarnsAboutDuplicateKeys() {
+    std::string text = slurp(kGood);
+    text.replace(text.find("\"dt\": 0.002"), 11, "\"dt\": 0.002, \"dt\": 0.004");
+    const std::string path = (std::filesystem::temp_directory_path() / "dal_dup_scene.json").string();
+    { std::ofstream(path) << text; }
+    const SceneSource src = readSceneSource(path);
+    const std::string expected = path + ": sim.dt: duplicate key (the last value is used)";
+    QCOMPARE(src.warnings, std::vector<std::string>{expected});
+    const LoadResult built = buildScene(src, {{"controller.damping", "0.02"}});
+    QCOMPARE(built.warnings, parseScene(text, path).warnings);
+    QCOMPARE(built.scene.dt, 0.004);
+    std::vector<std::string> sweep_warnings;
+    sweepScenes(src, {}, {{"controller.damping", {"0.01", "0.02"}}}, {{0}, {1}}, &sweep_warnings);
+    QCOMPARE(sweep_warnings, std::vector<std::string>{expected});
+    std::filesystem::remove(path);
   }
 
   void missingSchemaWarns() {
