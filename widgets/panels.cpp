@@ -614,7 +614,7 @@ void NullSpacePanel::updateShare() {
   const Sample* x = scrubbedSample(*runner_);
   const bool live = !x;
   if (!x && sim && !sim->samples().empty()) x = &sim->samples().back();
-  QString t = x && sim ? absoluteShareText(sim->scene(), *x) : QString();
+  QString t = x && sim ? absoluteShareText(*x) : QString();
   if (!t.isEmpty())
     // Live, the time is the read-out's (a time here would lag it by up to a panel tick).
     t += live ? tr("\n(live, s = %1)").arg(x->s, 0, 'f', 3)

@@ -5,7 +5,6 @@
 #include <limits>
 #include <memory>
 
-#include "core/control/task_share.h"
 
 namespace dal {
 
@@ -34,8 +33,8 @@ const QuantityInfo& quantityInfo(PlotQuantity q) {
 
 QString plotName(PlotQuantity q) { return quantityInfo(q).title; }
 
-QString absoluteShareText(const Scene& s, const Sample& x) {
-  const AbsoluteTaskShare a = absoluteTaskShare(s, x.tau, x.q, x.dq);  // path at its time
+QString absoluteShareText(const Sample& x) {
+  const AbsoluteTaskShare& a = x.absolute;  // recorded with the sample, the path at its time
   if (!a.valid) return {};
   return QObject::tr("absolute task (5.2): J_A dq gives %1 % of xdot_A + K e_A (%2 of %3 m/s)")
       .arg(100 * a.share, 0, 'f', 1).arg(a.delivered, 0, 'f', 3).arg(a.asked, 0, 'f', 3);

@@ -39,8 +39,8 @@ inline QString jointName(const Scene& s, int i) { return QString::fromStdString(
 /// What share of the absolute task's velocity (5.2) the command of sample x delivers:
 /// "J_A dq gives 61 % of xdot_A + K e_A (0.19 of 0.31 m/s)"; empty without an absolute task.
 /// The successive projection (3.26) can hold it below 1 while s = 1 (a path lag SNS does
-/// not cause).
-QString absoluteShareText(const Scene& s, const Sample& x);
+/// not cause). Read from the sample (Sample::absolute), as recorded with the scene of its step.
+QString absoluteShareText(const Sample& x);
 
 // sampleNear (the sample nearest a time) is the catalogue's, core/sim/quantity.h.
 

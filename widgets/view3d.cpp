@@ -535,12 +535,7 @@ void View3D::drawLive() {
     std::vector<Vec3> trail;
     const auto& S = sim->samples();
     const size_t n = S.size(), stride = std::max<size_t>(1, n / 400);
-    ChainData d;
-    const int mo = s.master == 0 ? 0 : s.arms[0].model.dof();
-    for (size_t i = 0; i < n; i += stride) {
-      forwardKinematics(s.arms[s.master].model, s.arms[s.master].base, S[i].q.data() + mo, d);
-      trail.push_back(d.ee.translation());
-    }
+    for (size_t i = 0; i < n; i += stride) trail.push_back(S[i].T_Ae.translation());  // recorded with the sample
     drawLines(trail, kArm[s.master].lighter(130), GL_LINE_STRIP);
     drawSphere(r ? r->p_Ad : targetPoint(), 0.018, kTarget);
   }

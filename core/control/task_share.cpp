@@ -5,13 +5,26 @@
 
 namespace dal {
 
-AbsoluteTaskShare absoluteTaskShare(const Scene& s, double t, const VecN& q, const VecN& dq) {
-  AbsoluteTaskShare out;
+namespace {
+const TaskSpec* enabledAbsoluteTask(const Scene& s, const VecN& dq) {
   const TaskSpec* abs = s.findTask(TaskType::Absolute);
-  if (!abs || !abs->enabled || s.arms.empty() || q.size() < s.dof() || dq.size() < s.dof()) return out;
-  const int m = s.master, off = m ? s.arms[0].model.dof() : 0;
+  return abs && abs->enabled && !s.arms.empty() && dq.size() >= s.dof() ? abs : nullptr;
+}
+int masterOffset(const Scene& s) { return s.master ? s.arms[0].model.dof() : 0; }
+}  // namespace
+
+AbsoluteTaskShare absoluteTaskShare(const Scene& s, double t, const VecN& q, const VecN& dq) {
+  if (!enabledAbsoluteTask(s, dq) || q.size() < s.dof()) return {};
   ChainData c;
-  kinematics(s.arms[m].model, s.arms[m].base, q.data() + off, c);
+  kinematics(s.arms[s.master].model, s.arms[s.master].base, q.data() + masterOffset(s), c);
+  return absoluteTaskShare(s, t, c, dq);
+}
+
+AbsoluteTaskShare absoluteTaskShare(const Scene& s, double t, const ChainData& c, const VecN& dq) {
+  AbsoluteTaskShare out;
+  const TaskSpec* abs = enabledAbsoluteTask(s, dq);
+  if (!abs) return out;
+  const int off = masterOffset(s);
   Vec3 p_Ad, v_Ad;
   evaluatePath(abs->path, t, p_Ad, v_Ad);
   // Position rows only, as the controller builds them (5.2): x, y in the plane, x, y, z in space.

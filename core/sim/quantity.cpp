@@ -3,10 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <memory>
 #include <stdexcept>
 
-#include "core/control/task_share.h"
 #include "core/kinematics/chain.h"
 
 namespace dal {
@@ -124,9 +122,9 @@ std::vector<Quantity> build() {
                "level's command moves the master too; a steady path error is where the feedback K e_A "
                "cancels that, so the share can stay low, even negative, while the path error is small",
                "dashed: 1 = in full", [](const Scene& s) { return s.findTask(TaskType::Absolute) != nullptr; },
-               [](const Scene& s) {
-                 auto sc = std::make_shared<const Scene>(s);  // one copy shared by the reader
-                 return Series{{"share", [sc](const Sample& x) { return absoluteTaskShare(*sc, x.tau, x.q, x.dq).share; }},
+               [](const Scene&) {
+                 // Recorded with the sample (Sample::absolute), not computed again per refresh.
+                 return Series{{"share", [](const Sample& x) { return x.absolute.share; }},
                                {"in full", [](const Sample&) { return 1.0; }, true}};
                },
                {}});
@@ -143,26 +141,13 @@ std::vector<Quantity> build() {
                "space), and in the plane its angle from the x axis; from q by forward kinematics (2.10)",
                "", [](const Scene& s) { return !s.arms.empty(); },
                [](const Scene& s) {
-                 // One copy of the master's model and base per reader; each sample's pose by FK.
-                 struct Arm {
-                   RobotModel model;
-                   Pose base;
-                   int off;
-                 };
-                 auto arm = std::make_shared<const Arm>(
-                     Arm{s.arms[s.master].model, s.arms[s.master].base, s.master ? s.arms[0].model.dof() : 0});
-                 auto pose = [arm](const Sample& x) {
-                   ChainData c;
-                   if (x.q.size() < arm->off + arm->model.dof()) return Pose(Pose::Identity());
-                   forwardKinematics(arm->model, arm->base, x.q.data() + arm->off, c);
-                   return c.ee;
-                 };
                  Series out;
                  const char* axis[] = {"x [m]", "y [m]", "z [m]"};
                  const bool planar = s.space() == Space::Planar;
                  for (int k = 0; k < (planar ? 2 : 3); ++k)
-                   out.push_back({axis[k], [pose, k](const Sample& x) { return pose(x).translation()(k); }});
-                 if (planar) out.push_back({"angle [rad]", [pose](const Sample& x) { return planarAngle(pose(x)); }});
+                   out.push_back({axis[k], [k](const Sample& x) { return x.T_Ae.translation()(k); }});
+                 // Recorded with the sample (Sample::T_Ae), not computed again per refresh.
+                 if (planar) out.push_back({"angle [rad]", [](const Sample& x) { return planarAngle(x.T_Ae); }});
                  return out;
                },
                {}});

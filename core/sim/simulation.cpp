@@ -350,6 +350,18 @@ void Simulation::record() {
   s.degraded = r.degraded;
   s.lower = r.lower;
   s.upper = r.upper;
+  {
+    // The controller's frames are at q unless it refused non-finite input before computing them.
+    ChainData fresh;
+    const ChainData* master = &controller_->chain(scene_.master);
+    if (r.degraded & kNonFinite) {
+      const int off = scene_.master ? scene_.arms[0].model.dof() : 0;
+      kinematics(scene_.arms[scene_.master].model, scene_.arms[scene_.master].base, q_.data() + off, fresh);
+      master = &fresh;
+    }
+    s.T_Ae = master->ee;
+    s.absolute = absoluteTaskShare(scene_, tau_, *master, s.dq);
+  }
 
   // Running metrics.
   maxInto(acc(kMaxRelPos), s.rel_pos_error);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/control/controller.h"
+#include "core/control/task_share.h"
 #include "core/world/world.h"
 
 namespace dal {
@@ -31,6 +32,12 @@ struct Sample {
   std::array<RaisedBy, kMaxDof> raised_by{};  ///< StepReport::raised_by: the rule of each raised joint
   unsigned degraded = 0;
   VecN lower, upper;            ///< velocity bounds in force (faults applied)
+  // Kinematics the views read, from the frames the step computed (once per sample, not per
+  // frame drawn or plot refreshed): the master's end-effector pose T_Ae in the world (2.10;
+  // the end-effector plot, the 3D view's trail), and the absolute task's share of the command
+  // (5.2, task_share.h; its plot, the Null space dock), both with the scene as it was at the step.
+  Pose T_Ae = Pose::Identity();
+  AbsoluteTaskShare absolute;
 };
 
 /// What a recorded step's controller read besides its Sample (q, t, velocity bounds): the

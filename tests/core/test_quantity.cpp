@@ -10,7 +10,9 @@
 #include <set>
 #include <thread>
 
+#include "core/control/task_share.h"
 #include "core/io/scene_io.h"
+#include "core/kinematics/chain.h"
 #include "core/io/scene_source.h"
 #include "core/sim/quantity.h"
 #include "core/sim/sweep.h"
@@ -175,6 +177,55 @@ class TestQuantity : public QObject {
       }
       QCOMPARE(m.at("first_saturated_t_A1"), 0.0);  // row 0 of the worked example saturates joint 1
     }
+  }
+
+  // Kinematics the views read (issue 25 point 7), recorded once per sample: the master's
+  // end-effector pose (its plot, the 3D view's trail) and the absolute task's share (its plot,
+  // the Null space dock) equal a fresh computation from the sample's q and dq, with the master
+  // either arm, planar and spatial, under the clock and the scaled time law (tau != t).
+  void recordedKinematicsEqualAFreshComputation_data() {
+    QTest::addColumn<QString>("scene");
+    QTest::addColumn<int>("master");
+    QTest::addColumn<bool>("scaled");
+    QTest::newRow("planar, master A") << "obstacle_wheelchair" << 0 << false;
+    QTest::newRow("planar, master B, scaled") << "obstacle_wheelchair" << 1 << true;
+    QTest::newRow("spatial, master B") << "baxter_circle_case_III" << 1 << false;
+    QTest::newRow("sns, scaled") << "sns_example" << 0 << true;
+  }
+  void recordedKinematicsEqualAFreshComputation() {
+    QFETCH(QString, scene);
+    QFETCH(int, master);
+    QFETCH(bool, scaled);
+    Scene s = preset(scene.toStdString().c_str());
+    s.master = std::min<int>(master, static_cast<int>(s.arms.size()) - 1);
+    if (scaled) s.controller.time_law = TimeLaw::Scaled;
+    s.duration = 1.5;
+    Simulation sim(s);
+    sim.run();
+    const auto share = quantity(QuantityId::AbsoluteShare).series(s);
+    const auto ee = quantity(QuantityId::EndEffector).series(s);
+    const int off = s.master ? s.arms[0].model.dof() : 0;
+    double worst_p = 0, worst_share = 0, worst_tau = 0;
+    int valid = 0;
+    ChainData d;
+    for (const Sample& x : sim.samples()) {
+      forwardKinematics(s.arms[s.master].model, s.arms[s.master].base, x.q.data() + off, d);
+      worst_p = std::max(worst_p, (x.T_Ae.matrix() - d.ee.matrix()).cwiseAbs().maxCoeff());
+      const AbsoluteTaskShare a = absoluteTaskShare(s, x.tau, x.q, x.dq);
+      QCOMPARE(x.absolute.valid, a.valid);
+      valid += a.valid;
+      for (double e : {x.absolute.share - a.share, x.absolute.asked - a.asked, x.absolute.delivered - a.delivered})
+        worst_share = std::max(worst_share, std::abs(e));
+      QCOMPARE(share[0].value(x), x.absolute.share);  // the plots read the recorded values
+      for (int k = 0; k < (s.space() == Space::Planar ? 2 : 3); ++k) QCOMPARE(ee[k].value(x), x.T_Ae.translation()(k));
+      if (s.space() == Space::Planar) QCOMPARE(ee[2].value(x), planarAngle(x.T_Ae));
+      worst_tau = std::max(worst_tau, std::abs(x.tau - x.t));
+    }
+    QVERIFY(sim.samples().size() > 100);
+    QCOMPARE(valid, int(sim.samples().size()));  // every preset here has an absolute task
+    QVERIFY2(worst_p < 1e-12 && worst_share < 1e-9,
+             (std::to_string(worst_p) + " m, share " + std::to_string(worst_share)).c_str());
+    if (scaled && scene == "sns_example") QVERIFY2(worst_tau > 1e-6, "the scaled law lets tau lag t");
   }
 
   void tablesFollowTheCatalogue() {
