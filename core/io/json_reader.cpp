@@ -130,7 +130,7 @@ JsonObject::JsonObject(JsonReader& r, const json& j, std::string path) : r_(r), 
 }
 
 const json* JsonObject::opt(const std::string& key) {
-  if (std::find(asked_.begin(), asked_.end(), key) == asked_.end()) asked_.push_back(key);
+  if (asked_set_.insert(key).second) asked_.push_back(key);
   const auto it = j_.find(key);
   return it == j_.end() || it->is_null() ? nullptr : &*it;
 }
@@ -146,19 +146,18 @@ void JsonObject::skip(std::initializer_list<const char*> keys) {
 }
 
 void JsonObject::finish(std::initializer_list<const char*> known_elsewhere, const std::string& variant) {
-  const auto listed = [](const auto& list, const std::string& k) {
-    return std::find(list.begin(), list.end(), k) != list.end();
-  };
+  const std::vector<std::string>& comments = r_.policy().comment_keys;
   for (auto it = j_.begin(); it != j_.end(); ++it) {
     const std::string& k = it.key();
-    if (listed(asked_, k) || listed(r_.policy().comment_keys, k)) continue;
+    if (asked_set_.count(k) || std::find(comments.begin(), comments.end(), k) != comments.end()) continue;
     if (std::find_if(known_elsewhere.begin(), known_elsewhere.end(), [&](const char* e) { return k == e; }) !=
         known_elsewhere.end()) {
       r_.keyProblem(r_.policy().unknown, at(k), ": not used by " + variant, " (ignored)");
       continue;
     }
-    std::string expected;
-    for (const std::string& a : asked_) expected += (expected.empty() ? "" : ", ") + a;
+    std::string expected;  // only an error lists them (a warning per key stays short)
+    if (r_.policy().unknown == KeyPolicy::Fail)
+      for (const std::string& a : asked_) expected += (expected.empty() ? "" : ", ") + a;
     r_.keyProblem(r_.policy().unknown, at(k), ": unknown key", " (ignored)",
                   expected.empty() ? " (this object has no keys)" : " (expected one of: " + expected + ")");
   }

@@ -14,6 +14,7 @@
 // Every message is "<source>: <path>: <problem>" or "<source>: <path> must be ...".
 #include <nlohmann/json.hpp>
 #include <initializer_list>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,7 @@ class JsonObject {
   const nlohmann::json& j_;
   std::string path_;
   std::vector<std::string> asked_;  ///< in the order asked (the "expected one of" list)
+  std::set<std::string> asked_set_;
 };
 
 /// Typed values: each fails with the path and what the value must be.
