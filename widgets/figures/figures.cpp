@@ -165,12 +165,8 @@ Panel configurationPanel(const Scene& sc, const std::vector<Sample>& s) {
     l.color = paletteColor(0);
     l.width = 2.0;
     l.label = "traced path (" + sc.arms[sc.master].name + ")";
-    const ArmSpec& m = sc.arms[sc.master];
-    ChainData d;
-    for (size_t i : decimate(s.size(), 800)) {
-      forwardKinematics(m.model, m.base, s[i].q.data() + off[sc.master], d);
-      l.pts.emplace_back(d.ee.translation().x(), d.ee.translation().y());
-    }
+    for (size_t i : decimate(s.size(), 800))  // the pose the step recorded (Sample::T_Ae)
+      l.pts.emplace_back(s[i].T_Ae.translation().x(), s[i].T_Ae.translation().y());
     p.lines.push_back(l);
   }
   p.extent.push_back(ext.adjusted(-0.05, -0.05, 0.05, 0.05));
