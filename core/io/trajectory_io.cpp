@@ -15,6 +15,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/json_reader.h"
 #include "core/io/nesting.h"
+#include "core/model/message_text.h"
 
 namespace dal {
 
@@ -43,12 +44,7 @@ std::string fixed(double x, int decimals) {
   return s;
 }
 
-std::string trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return std::string(s.substr(b, e - b + 1));
-}
+using text::trim;
 
 /// Strict number: the whole field must be a number (no trailing text).
 /// A field as an error message quotes it: long ones are cut (a 400 kB field once filled

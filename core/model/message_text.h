@@ -1,10 +1,12 @@
 #pragma once
 // Pieces of error messages shared by the scene validator (model) and the parser (io), so
 // both name numbers and JSON paths the same way ("3.2", "arms[1].links[2]").
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 namespace dal::text {
 
@@ -14,6 +16,14 @@ inline std::string num(double v) {
   s.precision(10);
   s << v;
   return s.str();
+}
+
+/// `s` without the white space at either end (scene paths, claims, CSV fields, lesson lines).
+inline std::string trim(std::string_view s) {
+  size_t a = 0, b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return std::string(s.substr(a, b - a));
 }
 
 /// Whether the whole of `s` is a finite number (and which): "1e-3" yes, "1x", "nan", "" no.
