@@ -29,6 +29,21 @@ QColor mix(const QColor& a, const QColor& b, double t) {
                           a.blueF() + (b.blueF() - a.blueF()) * t, a.alphaF() + (b.alphaF() - a.alphaF()) * t);
 }
 double deg(double rad) { return rad * 180.0 / M_PI; }
+
+/// An obstacle's (or the held object's) outline at `sc` on the screen, turned by `ang`, with
+/// the painter's pen and brush.
+template <class Body>  // Obstacle or HeldObject: a shape, a radius or width and height
+void drawShape(QPainter& p, const Body& o, const QPointF& sc, double ang, double scale) {
+  if (o.shape == Shape::Circle) {
+    p.drawEllipse(sc, o.radius * scale, o.radius * scale);
+  } else {
+    p.save();
+    p.translate(sc);
+    p.rotate(-deg(ang));
+    p.drawRect(QRectF(-0.5 * o.width * scale, -0.5 * o.height * scale, o.width * scale, o.height * scale));
+    p.restore();
+  }
+}
 }  // namespace
 
 void SceneView::paintGL() {
@@ -258,15 +273,7 @@ void SceneView::drawObstacles(QPainter& p, const StepReport* r) {
     const bool sel = static_cast<int>(i) == sel_obstacle_;
     p.setPen(QPen(sel ? QColor(250, 170, 0) : QColor(40, 40, 40), sel ? 3 : 1.2));
     p.setBrush(o.movable ? kMovable : kObstacle);
-    if (o.shape == Shape::Circle) {
-      p.drawEllipse(sc, o.radius * scale_, o.radius * scale_);
-    } else {
-      p.save();
-      p.translate(sc);
-      p.rotate(-deg(ang));
-      p.drawRect(QRectF(-0.5 * o.width * scale_, -0.5 * o.height * scale_, o.width * scale_, o.height * scale_));
-      p.restore();
-    }
+    drawShape(p, o, sc, ang, scale_);
     // d_T zone (5.5): surface-to-surface threshold where the obstacle task activates.
     if (ov_.obstacle && ob && ob->enabled) {
       p.setPen(QPen(QColor(220, 120, 0, 150), 1, Qt::DotLine));
@@ -383,15 +390,7 @@ void SceneView::drawObject(QPainter& p, const std::array<ChainData, 2>& ch) {
   p.setPen(QPen(QColor(90, 60, 20), 1.5));
   p.setBrush(QColor(230, 190, 110, 200));
   const QPointF sc = toScreen(c);
-  if (o.shape == Shape::Circle) {
-    p.drawEllipse(sc, o.radius * scale_, o.radius * scale_);
-  } else {
-    p.save();
-    p.translate(sc);
-    p.rotate(-deg(ang));
-    p.drawRect(QRectF(-0.5 * o.width * scale_, -0.5 * o.height * scale_, o.width * scale_, o.height * scale_));
-    p.restore();
-  }
+  drawShape(p, o, sc, ang, scale_);
 }
 
 void SceneView::drawLimits(QPainter& p, const std::array<ChainData, 2>& ch, const VecN& q, const StepReport& r) {

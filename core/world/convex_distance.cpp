@@ -98,17 +98,28 @@ PairDistance penetration(const Convex& A, const Convex& B) {
   return out;
 }
 
+/// Box2D's distance input for A and B in float, about `origin` (small coordinates keep the
+/// float precision); the vertices live beside the input, which points at them.
+struct GjkInput {
+  b2Vec2 va[4], vb[4];
+  b2DistanceInput in;
+  GjkInput(const Convex& A, const Convex& B, const Vec2& origin) {
+    for (int k = 0; k < A.n; ++k) va[k].Set(float(A.v[k].x() - origin.x()), float(A.v[k].y() - origin.y()));
+    for (int k = 0; k < B.n; ++k) vb[k].Set(float(B.v[k].x() - origin.x()), float(B.v[k].y() - origin.y()));
+    in.proxyA.Set(va, A.n, float(A.r));
+    in.proxyB.Set(vb, B.n, float(B.r));
+    in.transformA.SetIdentity();
+    in.transformB.SetIdentity();
+  }
+  GjkInput(const GjkInput&) = delete;  // the proxies point into this object
+  GjkInput& operator=(const GjkInput&) = delete;
+};
+
 }  // namespace
 
 PairDistance capsuleDistance(const Convex& A, const Convex& B, const Vec2& origin) {
-  b2Vec2 va[4], vb[4];
-  for (int k = 0; k < A.n; ++k) va[k].Set(float(A.v[k].x() - origin.x()), float(A.v[k].y() - origin.y()));
-  for (int k = 0; k < B.n; ++k) vb[k].Set(float(B.v[k].x() - origin.x()), float(B.v[k].y() - origin.y()));
-  b2DistanceInput in;
-  in.proxyA.Set(va, A.n, float(A.r));
-  in.proxyB.Set(vb, B.n, float(B.r));
-  in.transformA.SetIdentity();
-  in.transformB.SetIdentity();
+  GjkInput g(A, B, origin);
+  b2DistanceInput& in = g.in;
   in.useRadii = false;  // core distance; the radii are subtracted in double below
   b2SimplexCache cache;
   cache.count = 0;
@@ -138,14 +149,8 @@ PairDistance capsuleDistance(const Convex& A, const Convex& B, const Vec2& origi
 }
 
 bool shapesTouch(const Convex& A, const Convex& B, const Vec2& origin, Vec2& point) {
-  b2Vec2 va[4], vb[4];
-  for (int k = 0; k < A.n; ++k) va[k].Set(float(A.v[k].x() - origin.x()), float(A.v[k].y() - origin.y()));
-  for (int k = 0; k < B.n; ++k) vb[k].Set(float(B.v[k].x() - origin.x()), float(B.v[k].y() - origin.y()));
-  b2DistanceInput in;
-  in.proxyA.Set(va, A.n, float(A.r));
-  in.proxyB.Set(vb, B.n, float(B.r));
-  in.transformA.SetIdentity();
-  in.transformB.SetIdentity();
+  GjkInput g(A, B, origin);
+  b2DistanceInput& in = g.in;
   in.useRadii = false;
   b2SimplexCache cache;
   cache.count = 0;
