@@ -27,21 +27,13 @@
 using namespace dal;
 using dal::test::clickInMenu;
 using dal::test::clickMenuAction;
+using dal::test::compareMenu;
 using dal::test::numberAfter;
 using dal::test::openWindow;
 using dal::test::playToEnd;
 using dal::test::preset;
 
 namespace {
-
-/// The Simulation > Compare with submenu.
-QMenu* compareMenu(MainWindow& w) {
-  for (QAction* top : w.menuBar()->actions())
-    if (top->menu() && top->text().remove('&') == "Simulation")
-      for (QAction* a : top->menu()->actions())
-        if (a->menu() && a->text().remove('&') == "Compare with") return a->menu();
-  return nullptr;
-}
 
 bool clickCompareEntry(MainWindow& w, const QString& object) { return clickInMenu(w, compareMenu(w), object); }
 

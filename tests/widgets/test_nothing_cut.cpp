@@ -81,14 +81,6 @@ QStringList walkTabs(MainWindow& w) {
   return out;
 }
 
-QMenu* compareMenu(MainWindow& w) {
-  for (QAction* top : w.menuBar()->actions())
-    if (top->menu() && top->text().remove('&') == "Simulation")
-      for (QAction* a : top->menu()->actions())
-        if (a->menu() && a->text().remove('&') == "Compare with") return a->menu();
-  return nullptr;
-}
-
 }  // namespace
 
 class TestNothingCut : public QObject {

@@ -68,6 +68,16 @@ inline bool clickMenuAction(MainWindow& w, const QString& title, const QString& 
   return clickInMenu(w, m, object);
 }
 
+/// The Simulation > Compare with submenu.
+inline QMenu* compareMenu(MainWindow& w) {
+  for (QAction* top : w.menuBar()->actions())
+    if (top->menu() && top->text().remove('&') == "Simulation")
+      for (QAction* a : top->menu()->actions())
+        if (a->menu() && a->text().remove('&') == "Compare with") return a->menu();
+  return nullptr;
+}
+
+
 /// Runs `act` on the next modal box or dialog within a few seconds of the event loop; the
 /// timer dies with `ctx`. `seen` gets the dialog's class and text. Registered from inside a
 /// dialog's handler, it waits for the dialog after that one (the current one is skipped
