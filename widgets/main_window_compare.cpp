@@ -119,7 +119,7 @@ SweepDialog* MainWindow::openSweep(int suggestion) {
     // 30 frames a second while a sweep runs: the window stays live, the cores go to the runs.
     connect(sweep_, &SweepDialog::sweepStarted, this, [this] {
       runner_->setTickInterval(33);
-      runner_->setPanelInterval(300);
+      runner_->setPanelInterval(SimRunner::kSweepPanelIntervalMs);
     });
     connect(sweep_, &SweepDialog::sweepFinished, this, [this] {
       runner_->setTickInterval(10);

@@ -79,6 +79,9 @@ class SimRunner : public QObject {
   static constexpr size_t kRecordLimit = 40000;
   /// Period of panelsDue() and of plotsDue() (10 Hz each, half a period apart).
   static constexpr int kPanelIntervalMs = 100;
+  /// The period of the docks (and of the sweep dialog's figure and table) while a sweep
+  /// shares the cores: their text layout costs the GUI thread more than the scene's frames.
+  static constexpr int kSweepPanelIntervalMs = 300;
   /// That period while the cores are shared with a sweep (the docks' text layout costs the
   /// GUI thread more than the scene's frames): 3.3 Hz.
   void setPanelInterval(int ms) { panel_timer_.setInterval(std::clamp(ms, 20, 1000) / 2); }

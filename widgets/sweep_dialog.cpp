@@ -39,6 +39,7 @@
 #include "core/sim/quantity.h"
 #include "widgets/document.h"
 #include "widgets/figures/figures.h"
+#include "widgets/sim_runner.h"
 
 namespace dal {
 
@@ -149,7 +150,7 @@ SweepDialog::SweepDialog(Document* doc, QWidget* parent) : QDialog(parent), doc_
 
   refresh_ = new QTimer(this);
   refresh_->setSingleShot(true);
-  refresh_->setInterval(150);
+  refresh_->setInterval(SimRunner::kSweepPanelIntervalMs);  // with the docks, while runs finish
   connect(refresh_, &QTimer::timeout, this, [this] {
     rebuildFigure();
     rebuildTable();
@@ -353,6 +354,7 @@ bool SweepDialog::start(QString* error) {
   progress_->setRange(0, static_cast<int>(combos_.size()));
   progress_->setValue(0);
   setStatus(tr("Running %1 runs on %2 threads...").arg(combos_.size()).arg(std::max(1u, std::thread::hardware_concurrency())));
+  table_head_.clear();  // a new sweep's rows, even under the same columns
   rebuildFigure();
   rebuildTable();
 
@@ -397,7 +399,7 @@ void SweepDialog::finishedOne(size_t i, const RunResult& r) {
   results_[i] = r;
   done_[i] = true;
   progress_->setValue(finishedRuns());
-  // The figure and the table catch up at most every 150 ms: rebuilding the chart per run
+  // The figure and the table catch up at most every 300 ms: rebuilding the chart per run
   // would take the window's thread (and so the cores) from the runs.
   if (!refresh_->isActive()) refresh_->start();
 }
@@ -554,16 +556,29 @@ void SweepDialog::rebuildTable() {
   for (const SweepAxis& a : axes_) head << qs(a.path);
   head << tr("passed");
   for (const std::string& c : cols) head << qs(c);
-  table_->clear();
-  table_->setColumnCount(head.size());
-  table_->setHorizontalHeaderLabels(head);
-  for (int k = 0; k < head.size(); ++k)
-    if (k >= 2 + static_cast<int>(axes_.size()))
-      table_->horizontalHeaderItem(k)->setToolTip(qs(metricInfo(cols[k - 2 - axes_.size()]).describe(cols[k - 2 - axes_.size()])));
-  table_->setRowCount(finishedRuns());
-  int row = 0;
+  // Runs only ever finish, so while the columns stay the same a refresh adds the rows of the
+  // runs finished since the last one. Setting the header again or every cell made the
+  // columns measure themselves over all rows each time: a third of the window's thread
+  // while a sweep ran.
+  if (head != table_head_) {
+    table_head_ = head;
+    table_runs_.clear();
+    table_->clear();
+    table_->setRowCount(0);
+    table_->setColumnCount(head.size());
+    table_->setHorizontalHeaderLabels(head);
+    for (int k = 2 + static_cast<int>(axes_.size()); k < head.size(); ++k) {
+      const std::string& c = cols[k - 2 - axes_.size()];
+      table_->horizontalHeaderItem(k)->setToolTip(qs(metricInfo(c).describe(c)));
+    }
+  }
   for (size_t i = 0; i < results_.size(); ++i) {
     if (!done_[i]) continue;
+    const auto at = std::lower_bound(table_runs_.begin(), table_runs_.end(), i);
+    if (at != table_runs_.end() && *at == i) continue;
+    const int row = static_cast<int>(at - table_runs_.begin());
+    table_runs_.insert(at, i);
+    table_->insertRow(row);
     int col = 0;
     table_->setItem(row, col++, new QTableWidgetItem(QString::number(i + 1)));
     for (size_t k = 0; k < axes_.size(); ++k) table_->setItem(row, col++, new QTableWidgetItem(qs(axes_[k].values[combos_[i][k]])));
@@ -576,7 +591,6 @@ void SweepDialog::rebuildTable() {
                                                            ? QString()
                                                            : QString::number(it->second, 'g', 8)));
     }
-    ++row;
   }
 }
 

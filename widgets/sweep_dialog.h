@@ -105,6 +105,8 @@ class SweepDialog : public QDialog {
   QChartView* view_ = nullptr;
   QTableWidget* table_ = nullptr;
   QTimer* refresh_ = nullptr;  ///< coalesces the figure's rebuilds while runs finish
+  QStringList table_head_;     ///< the table's columns as last set
+  std::vector<size_t> table_runs_;  ///< the runs the table's rows show, in order
 
   // The sweep: its axes and combinations, the scenes built for it and what came back.
   std::vector<SweepAxis> axes_;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 
 #include "core/control/objectives.h"
@@ -71,6 +72,13 @@ Simulation::Simulation(const Scene& scene) : scene_(scene) {
 }
 
 Simulation::~Simulation() = default;
+
+void Simulation::recordInto(std::vector<Sample>&& buffer) {
+  if (buffer.capacity() < samples_.capacity()) return;
+  buffer.clear();
+  buffer.insert(buffer.end(), std::make_move_iterator(samples_.begin()), std::make_move_iterator(samples_.end()));
+  samples_.swap(buffer);  // the reservation made here, never touched, leaves with `buffer`
+}
 
 void Simulation::reset() {
   const int n = scene_.dof();

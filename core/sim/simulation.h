@@ -103,6 +103,13 @@ class Simulation {
   const std::vector<Sample>& samples() const { return samples_; }
   /// Keep at most this many samples (GUI ring); 0 = all (headless).
   void setRecordLimit(size_t n) { record_limit_ = n; }
+  /// Records into `buffer` (its contents dropped) when it holds at least the samples reserved
+  /// here: a sweep's worker hands each run the buffer of its last, whose pages are already in
+  /// memory (first touching a fresh record, 15 MB in a fault scene, took about a sixth of the
+  /// window's first sweep). Else it keeps its own.
+  void recordInto(std::vector<Sample>&& buffer);
+  /// The record's buffer, handed on to the next run (this simulation's samples go with it).
+  std::vector<Sample> takeSampleBuffer() { return std::move(samples_); }
   /// Ask the controller for its teaching quantities each step (default). Off for sweeps
   /// and benchmarks: the command is the same, the samples' r_i and manipulability are 0.
   void setReport(bool on) { report_on_ = on; }

@@ -53,14 +53,17 @@ SweepOutcome runSweep(const std::vector<Scene>& scenes, const SweepOptions& o) {
   auto cancelled = [&] { return o.cancel && o.cancel->load(std::memory_order_relaxed); };
   auto work = [&] {
     if (o.worker_start) o.worker_start();
+    std::vector<Sample> buffer;  // one record's memory for all of this worker's runs
     for (size_t i; !cancelled() && (i = next.fetch_add(1)) < n;) {
       RunResult r;
       try {
         Simulation sim(scenes[i]);
+        sim.recordInto(std::move(buffer));
         sim.run(-1, [&](double) {
           if (cancelled()) throw Cancelled{};
         });
         r = evaluateRun(scenes[i], sim);
+        buffer = sim.takeSampleBuffer();
       } catch (const Cancelled&) {
         return;
       } catch (const std::exception& e) {

@@ -295,6 +295,36 @@ class TestQuantity : public QObject {
     QVERIFY(csv.rfind("run,faults[0].time,faults[0].reduction,passed,max_relative_position_error,", 0) == 0);
   }
 
+  // A sweep's worker hands each run the last one's record buffer (Simulation::recordInto):
+  // the next run records into that same memory, and its samples are a fresh run's, bit for bit.
+  void aRunRecordsIntoTheLastRunsBuffer() {
+    Scene s = preset("sns_example");
+    Simulation first(s);
+    first.run();
+    const size_t n = first.samples().size();
+    std::vector<Sample> buffer = first.takeSampleBuffer();
+    QVERIFY(buffer.size() == n && n > 10);
+    const Sample* memory = buffer.data();
+    Simulation second(s);
+    second.recordInto(std::move(buffer));
+    second.run();
+    QCOMPARE(second.samples().data(), memory);
+    Simulation fresh(s);
+    fresh.run();
+    QCOMPARE(second.samples().size(), fresh.samples().size());
+    for (size_t i = 0; i < n; ++i) {
+      const Sample &a = second.samples()[i], &b = fresh.samples()[i];
+      QVERIFY(sameBits(a.t, b.t) && sameBits(a.s, b.s) && sameBits(a.path_error, b.path_error));
+      for (int j = 0; j < a.q.size(); ++j) QVERIFY(sameBits(a.q(j), b.q(j)) && sameBits(a.dq(j), b.dq(j)));
+    }
+    // A buffer smaller than the run's reservation is not taken: the run keeps its own.
+    std::vector<Sample> small(3);
+    Simulation third(s);
+    third.recordInto(std::move(small));
+    third.run();
+    QCOMPARE(third.samples().size(), n);
+  }
+
   void sweepFigureFillsInAsRunsFinish() {
     const std::vector<SweepAxis> axes = {{"x", {"1", "2", "3"}}, {"g", {"a", "b"}}};
     const auto combos = sweepCombinations(axes);

@@ -8,6 +8,8 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSignalSpy>
+#include <QTableWidget>
+#include <QHeaderView>
 #include <QTemporaryDir>
 #include <QtCharts/QChartView>
 #include <QtCharts/QScatterSeries>
@@ -66,6 +68,37 @@ QString readAll(const QString& path) {
   return f.open(QIODevice::ReadOnly) ? QString::fromUtf8(f.readAll()) : QString();
 }
 
+
+/// Why the dialog's table does not show the rows of `csv` (the sweep's CSV), empty when it
+/// does: the same columns, one row per finished run in run order, every number as the CSV's
+/// to the 8 digits the table shows.
+QString tableDiffersFromCsv(SweepDialog* d, const QString& csv) {
+  auto* t = part<QTableWidget>(d, "sweepTable");
+  if (!t) return "no table";
+  QStringList lines = csv.split('\n', Qt::SkipEmptyParts);
+  if (lines.isEmpty()) return "empty CSV";
+  const QStringList head = lines.takeFirst().split(',');
+  if (t->columnCount() != head.size()) return QString("%1 columns, the CSV %2").arg(t->columnCount()).arg(head.size());
+  for (int c = 0; c < head.size(); ++c)
+    if (t->horizontalHeaderItem(c)->text() != head[c])
+      return QString("column %1 is %2, the CSV's %3").arg(c).arg(t->horizontalHeaderItem(c)->text(), head[c]);
+  if (t->rowCount() != lines.size()) return QString("%1 rows, the CSV %2").arg(t->rowCount()).arg(lines.size());
+  for (int r = 0; r < lines.size(); ++r) {
+    const QStringList cells = lines[r].split(',');
+    for (int c = 0; c < head.size(); ++c) {
+      const QString shown = t->item(r, c) ? t->item(r, c)->text() : QString();
+      QString want = cells.value(c);
+      if (head[c] == "passed") want = want == "1" ? "yes" : "no";
+      else if (!want.isEmpty() && c > 0) want = QString::number(want.toDouble(), 'g', 8);
+      const bool same = c > 0 && c <= static_cast<int>(head.indexOf("passed")) - 1
+                            ? shown.toDouble() == cells.value(c).toDouble()  // the typed value
+                            : shown == want;
+      if (!same) return QString("row %1, %2: %3, the CSV %4").arg(r).arg(head[c], shown, cells.value(c));
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 class TestSweep : public QObject {
@@ -113,6 +146,8 @@ class TestSweep : public QObject {
     QCOMPARE(d->csv(), headless);
     QVERIFY(d->exportTable(tmp.filePath("window.csv")));
     QCOMPARE(readAll(tmp.filePath("window.csv")), headless);
+    const QString table = tableDiffersFromCsv(d, headless);
+    QVERIFY2(table.isEmpty(), qPrintable(table));
 
     // The figure: 4 runs x 6 joints, a read-out at each point, PNG and SVG exports.
     QCOMPARE(d->pointCount(), 24);
@@ -139,6 +174,14 @@ class TestSweep : public QObject {
     QTest::mouseClick(d->chartView()->viewport(), Qt::LeftButton, {}, at);
     QTRY_VERIFY_WITH_TIMEOUT(w.runner()->labelB().contains("sweep run"), 5000);
     QVERIFY2(w.runner()->labelB().contains("faults[0].time=7"), qPrintable(w.runner()->labelB()));
+
+    // Run again under the same columns: the table shows the new sweep's two rows only.
+    typeInto(part<QLineEdit>(d, "sweepValues1"), "7");
+    clickRun(d);
+    QVERIFY(waitDone(d));
+    QCOMPARE(d->finishedRuns(), 2);
+    const QString again = tableDiffersFromCsv(d, d->csv());
+    QVERIFY2(again.isEmpty(), qPrintable(again));
   }
 
   // Bad input is refused in the dialog with the reason, before any run; Cancel stops every
@@ -184,6 +227,9 @@ class TestSweep : public QObject {
     clickRun(d);
     QVERIFY(waitDone(d));
     QCOMPARE(d->finishedRuns(), 1);
+    // The table shows this sweep's one row, none left from the cancelled one.
+    const QString table = tableDiffersFromCsv(d, d->csv());
+    QVERIFY2(table.isEmpty(), qPrintable(table));
   }
 
   // The open dialog follows the scene: another preset opened, an edit undone.
