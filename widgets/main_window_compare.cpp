@@ -116,9 +116,9 @@ SweepDialog* MainWindow::openSweep(int suggestion) {
   if (!sweep_) {
     sweep_ = new SweepDialog(doc_, this);
     connect(sweep_, &SweepDialog::openRun, this, [this](const Comparison& c) { compareWith(c); });
-    // 30 frames a second while a sweep runs: the window stays live, the cores go to the runs.
+    // At least 30 frames a second while a sweep runs: the window stays live, the cores go to the runs.
     connect(sweep_, &SweepDialog::sweepStarted, this, [this] {
-      runner_->setTickInterval(33);
+      runner_->setTickInterval(32);  // 31 Hz: at least 30 frames a second with a late tick or two
       runner_->setPanelInterval(SimRunner::kSweepPanelIntervalMs);
     });
     connect(sweep_, &SweepDialog::sweepFinished, this, [this] {

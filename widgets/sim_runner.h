@@ -68,7 +68,7 @@ class SimRunner : public QObject {
   bool finished() const { return finished_; }
   double speed() const { return speed_; }
   /// Frame tick, ms (10 by default: about 100 frames a second). A sweep running beside the
-  /// window asks for 33 (30 frames a second) so the cores go to its runs; simulated time
+  /// window asks for 32 (31 frames a second) so the cores go to its runs; simulated time
   /// still follows the wall clock.
   void setTickInterval(int ms) { timer_.setInterval(std::clamp(ms, 5, 100)); }
   int tickInterval() const { return timer_.interval(); }
@@ -80,10 +80,10 @@ class SimRunner : public QObject {
   /// Period of panelsDue() and of plotsDue() (10 Hz each, half a period apart).
   static constexpr int kPanelIntervalMs = 100;
   /// The period of the docks (and of the sweep dialog's figure and table) while a sweep
-  /// shares the cores: their text layout costs the GUI thread more than the scene's frames.
-  static constexpr int kSweepPanelIntervalMs = 300;
-  /// That period while the cores are shared with a sweep (the docks' text layout costs the
-  /// GUI thread more than the scene's frames): 3.3 Hz.
+  /// shares the cores, 2 Hz: their text layout costs the GUI thread more than the scene's
+  /// frames, and what the GUI thread takes the runs lose.
+  static constexpr int kSweepPanelIntervalMs = 500;
+  /// The period of panelsDue() and plotsDue(): kPanelIntervalMs, or kSweepPanelIntervalMs.
   void setPanelInterval(int ms) { panel_timer_.setInterval(std::clamp(ms, 20, 1000) / 2); }
 
   /// Scrubbing: index into sim()->samples() shown instead of the live state (-1 = live).
