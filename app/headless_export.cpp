@@ -10,6 +10,7 @@
 
 #include "app/headless_cli.h"
 #include "core/io/robot_io.h"
+#include "core/export/trajectory_export.h"
 #include "core/io/trajectory_io.h"
 #include "core/export/robot_export.h"
 

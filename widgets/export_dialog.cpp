@@ -1,5 +1,6 @@
 #include "widgets/export_dialog.h"
 
+#include "core/export/trajectory_export.h"
 #include "core/io/trajectory_io.h"
 
 #include <QCheckBox>

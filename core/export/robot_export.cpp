@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 
+#include "core/export/trajectory_export.h"
 #include "core/io/hardware.h"
 #include "core/io/robot_io.h"
 #include "core/io/urdf_io.h"

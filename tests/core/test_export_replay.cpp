@@ -6,6 +6,7 @@
 
 #include "core/io/atomic_file.h"
 #include "core/io/scene_io.h"
+#include "core/export/trajectory_export.h"
 #include "core/io/trajectory_io.h"
 #include "core/sim/simulation.h"
 

@@ -11,6 +11,7 @@
 #include "tests/common/error_text.h"
 #include "core/io/atomic_file.h"
 #include "core/io/robot_io.h"
+#include "core/export/trajectory_export.h"
 #include "core/io/trajectory_io.h"
 
 using namespace dal;

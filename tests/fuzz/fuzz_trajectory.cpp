@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "core/export/trajectory_export.h"
 #include "core/io/trajectory_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

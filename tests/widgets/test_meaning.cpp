@@ -9,6 +9,7 @@
 #include <QtTest>
 
 #include "classroom_util.h"
+#include "core/export/trajectory_export.h"
 #include "core/io/trajectory_io.h"
 #include "core/export/robot_export.h"
 #include "widgets/export_dialog.h"
