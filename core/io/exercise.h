@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "core/io/claims.h"
+#include "core/sim/quantity.h"
 #include "core/sim/simulation.h"
 
 namespace dal {
@@ -94,6 +95,9 @@ std::string lessonPath(const Scene& scene);
 std::vector<Exercise> loadExercises(const Scene& scene);
 /// Index of the exercise "N" (from 1) or of that label; -1 when none.
 int findExercise(const std::vector<Exercise>& list, const std::string& numberOrLabel);
+/// The one series of the quantity catalogue a goal names (core/sim/quantity.h), or nullopt
+/// with `why` saying why not.
+std::optional<NamedSeries> goalSeries(const std::string& ref, const Scene& s, std::string* why);
 
 enum class ExerciseState { NotStarted, NotYet, Reached };
 
