@@ -33,9 +33,7 @@ std::string fmt(double v) {
 struct CompareRun {
   std::string tag;    ///< "A" or "B"
   std::string label;  ///< legend text naming the run by its overrides
-  LoadResult loaded;
-  std::unique_ptr<Simulation> sim;
-  RunResult result;
+  SceneRun run;       ///< its overrides are those summary.json lists
   std::string error;
 };
 
@@ -57,20 +55,17 @@ const Comparison& findComparison(const Scene& sc, const std::string& scene, cons
 
 void runOne(CompareRun& r) {
   try {
-    r.sim = std::make_unique<Simulation>(r.loaded.scene);
-    r.sim->run();
-    r.result = evaluateRun(r.loaded.scene, *r.sim);
+    runBuilt(r.run);
   } catch (const std::exception& e) {
-    r.error = "run " + r.tag + " (" + r.label + ") failed at t = " +
-              fmt(r.sim ? r.sim->t() : 0.0) + " s: " + e.what();
+    r.error = e.what();
   }
 }
 
 /// The compare table of the catalogue (the quantities that apply to either run), then whatever
 /// either run's expectations name.
 std::vector<std::string> compareRows(const CompareRun& a, const CompareRun& b) {
-  std::vector<std::string> out = tableMetrics(kCompareTable, &a.loaded.scene);
-  for (const std::string& k : tableMetrics(kCompareTable, &b.loaded.scene))
+  std::vector<std::string> out = tableMetrics(kCompareTable, &a.run.loaded.scene);
+  for (const std::string& k : tableMetrics(kCompareTable, &b.run.loaded.scene))
     if (std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
   // In catalogue order whichever run a row came from.
   const std::vector<std::string> all = tableMetrics(kCompareTable);
@@ -78,7 +73,7 @@ std::vector<std::string> compareRows(const CompareRun& a, const CompareRun& b) {
     return std::find(all.begin(), all.end(), x) < std::find(all.begin(), all.end(), y);
   });
   for (const CompareRun* r : {&a, &b})
-    for (const ExpectationResult& e : r->result.expectations)
+    for (const ExpectationResult& e : r->run.result.expectations)
       if (std::find(out.begin(), out.end(), e.e.metric) == out.end()) out.push_back(e.e.metric);
   return out;
 }
@@ -91,18 +86,18 @@ double metricOr(const Metrics& m, const std::string& k) {
 ojson comparisonJson(const std::string& source, const CompareRun& a, const CompareRun& b,
                      const std::vector<std::vector<std::string>>& overrides) {
   ojson j;
-  j["scene"] = a.loaded.scene.name;
+  j["scene"] = a.run.loaded.scene.name;
   j["source"] = source;
-  j["passed"] = a.result.passed && b.result.passed;
+  j["passed"] = a.run.result.passed && b.run.result.passed;
   const CompareRun* runs[2] = {&a, &b};
   for (int k = 0; k < 2; ++k) {
     const CompareRun& r = *runs[k];
     ojson x;
     x["label"] = r.label;
     x["overrides"] = overrides[k];
-    x["passed"] = r.result.passed;
+    x["passed"] = r.run.result.passed;
     ojson failed = ojson::array();
-    for (const ExpectationResult& e : r.result.expectations)
+    for (const ExpectationResult& e : r.run.result.expectations)
       if (!(e.known && e.passed)) failed.push_back(e.e.metric);
     x["failed_expectations"] = failed;
     x["trajectory"] = std::string(k == 0 ? "a" : "b") + "/trajectory.csv";
@@ -112,10 +107,10 @@ ojson comparisonJson(const std::string& source, const CompareRun& a, const Compa
   // Every metric either run has, with B - A where both are finite.
   std::set<std::string> names;
   for (const CompareRun* r : runs)
-    for (const auto& [k, v] : r->result.metrics) names.insert(k);
+    for (const auto& [k, v] : r->run.result.metrics) names.insert(k);
   ojson m = ojson::object();
   for (const std::string& k : names) {
-    const double va = metricOr(a.result.metrics, k), vb = metricOr(b.result.metrics, k);
+    const double va = metricOr(a.run.result.metrics, k), vb = metricOr(b.run.result.metrics, k);
     m[k] = {{"a", jsonNumber(va)}, {"b", jsonNumber(vb)}, {"b_minus_a", jsonNumber(vb - va)}};
   }
   j["metrics"] = m;
@@ -133,31 +128,38 @@ int runCompare(const Options& o) {
   CompareRun a, b;
   a.tag = "A";
   b.tag = "B";
-  a.loaded = parseSceneJson(jsonA, o.scene);
+  a.run.loaded = parseSceneJson(jsonA, o.scene);
   Comparison k;
   std::string option = "--compare";
   if (!o.comparison.empty()) {
-    k = findComparison(a.loaded.scene, o.scene, o.comparison);
+    k = findComparison(a.run.loaded.scene, o.scene, o.comparison);
     option = "--comparison \"" + k.label + "\":";
   }
   k.set.insert(k.set.end(), o.compares.begin(), o.compares.end());
-  b.loaded = parseVariant(jsonA, k, o.scene, option);
+  b.run.loaded = parseVariant(jsonA, k, o.scene, option);
+  // The overrides each summary.json lists: --set, B's own, then --duration.
+  a.run.sets = o.sets;
+  b.run.sets = o.sets;
+  b.run.sets.insert(b.run.sets.end(), k.set.begin(), k.set.end());
+  for (CompareRun* r : {&a, &b}) {
+    r->run.source = o.scene;
+    if (o.duration) r->run.sets.push_back({"sim.duration", *o.duration});
+  }
   for (CompareRun* r : {&a, &b})  // the file's keys written twice, as buildScene adds them
-    r->loaded.warnings.insert(r->loaded.warnings.end(), src.warnings.begin(), src.warnings.end());
+    r->run.loaded.warnings.insert(r->run.loaded.warnings.end(), src.warnings.begin(), src.warnings.end());
 
   // Legends name each run by what was changed: A by its --set (if any), B by its label and
   // its overrides.
-  std::vector<std::pair<std::string, std::string>> setsA = o.sets;
-  if (o.duration) setsA.push_back({"sim.duration", *o.duration});
-  const std::string overA = overridesLabel(setsA), overB = overridesLabel(k.set);
-  a.label = "A: " + (overA.empty() ? a.loaded.scene.name + " as in the file" : overA);
+  const std::string overA = overridesLabel(a.run.sets), overB = overridesLabel(k.set);
+  a.label = "A: " + (overA.empty() ? a.run.loaded.scene.name + " as in the file" : overA);
   b.label = "B: " + (k.label.empty() || k.label == overB ? overB
                                                          : k.label + (overB.empty() ? "" : " (" + overB + ")"));
   if (overB.empty() && k.label.empty()) b.label = "B: expectations changed only";
+  for (CompareRun* r : {&a, &b}) r->run.name = "run " + r->tag + " (" + r->label + ")";
 
   if (!o.quiet)
     for (const CompareRun* r : {&a, &b})
-      for (const auto& w : r->loaded.warnings) std::fprintf(stderr, "warning: %s: %s\n", r->tag.c_str(), w.c_str());
+      for (const auto& w : r->run.loaded.warnings) std::fprintf(stderr, "warning: %s: %s\n", r->tag.c_str(), w.c_str());
   if (!o.out.empty()) {
     ensureDir(o.out + "/a", "--out");
     ensureDir(o.out + "/b", "--out");
@@ -171,28 +173,23 @@ int runCompare(const Options& o) {
     other.join();
   }
   for (const CompareRun* r : {&a, &b})
-    if (!r->error.empty()) throw Error(o.scene + ": " + r->error);
+    if (!r->error.empty()) throw Error(r->error);
 
   if (!o.out.empty()) {
-    Options oa = o, ob = o;
-    ob.sets.insert(ob.sets.end(), k.set.begin(), k.set.end());
     std::vector<std::vector<std::string>> listed(2);
     for (int i = 0; i < 2; ++i) {
       const CompareRun& r = i == 0 ? a : b;
-      const Options& ro = i == 0 ? oa : ob;
-      const std::string dir = o.out + (i == 0 ? "/a" : "/b");
-      ojson summary = summaryJson(r.loaded.scene, o.scene, ro, r.loaded.warnings, r.result);
+      ojson summary = runSummaryJson(r.run);
       summary["label"] = r.label;
       for (const auto& v : summary["overrides"]) listed[i].push_back(v.get<std::string>());
-      writeFileAtomic(dir + "/trajectory.csv", trajectoryCsv(r.loaded.scene, r.sim->samples()));
-      writeFileAtomic(dir + "/summary.json", summary.dump(2) + "\n");
+      writeRunFiles(r.run, o.out + (i == 0 ? "/a" : "/b"), &summary);
     }
     writeFileAtomic(o.out + "/comparison.json", comparisonJson(o.scene, a, b, listed).dump(2) + "\n");
   }
   if (!o.figures.empty()) {
     ensureGui();
-    const FigureRun fa{&a.loaded.scene, &a.sim->samples(), a.label};
-    const FigureRun fb{&b.loaded.scene, &b.sim->samples(), b.label};
+    const FigureRun fa{&a.run.loaded.scene, &a.run.sim->samples(), a.label};
+    const FigureRun fb{&b.run.loaded.scene, &b.run.sim->samples(), b.label};
     const auto stems = renderCompareFigures(fa, fb, o.figures);
     if (!o.quiet)
       std::fprintf(stderr, "figures: %zu written to %s (%s ...)\n", stems.size(), o.figures.c_str(),
@@ -201,24 +198,24 @@ int runCompare(const Options& o) {
   if (!o.quiet) {
     for (const CompareRun* r : {&a, &b}) {
       int passed = 0;
-      for (const auto& e : r->result.expectations) passed += e.known && e.passed;
+      for (const auto& e : r->run.result.expectations) passed += e.known && e.passed;
       std::printf("%s: %s (%d/%zu expectations, %d steps of %g s)\n", r->label.c_str(),
-                  r->result.passed ? "passed" : "FAILED", passed, r->result.expectations.size(),
-                  r->sim->steps(), r->loaded.scene.dt);
-      for (const auto& e : r->result.expectations)
-        std::printf("  %s %s\n", r->tag.c_str(), expectationLine(e, r->result.metrics).c_str());
+                  r->run.result.passed ? "passed" : "FAILED", passed, r->run.result.expectations.size(),
+                  r->run.sim->steps(), r->run.loaded.scene.dt);
+      for (const auto& e : r->run.result.expectations)
+        std::printf("  %s %s\n", r->tag.c_str(), expectationLine(e, r->run.result.metrics).c_str());
     }
     std::printf("%-32s %14s %14s %14s\n", "metric", "A", "B", "B - A");
     for (const std::string& m : compareRows(a, b)) {
-      const double va = metricOr(a.result.metrics, m), vb = metricOr(b.result.metrics, m);
+      const double va = metricOr(a.run.result.metrics, m), vb = metricOr(b.run.result.metrics, m);
       auto cell = [](double v) { return std::isfinite(v) ? fmt(v) : std::string("-"); };
       std::printf("%-32s %14s %14s %14s\n", m.c_str(), cell(va).c_str(), cell(vb).c_str(),
                   cell(vb - va).c_str());
     }
-    std::printf("compare: A %s, B %s\n", a.result.passed ? "passed" : "FAILED",
-                b.result.passed ? "passed" : "FAILED");
+    std::printf("compare: A %s, B %s\n", a.run.result.passed ? "passed" : "FAILED",
+                b.run.result.passed ? "passed" : "FAILED");
   }
-  return a.result.passed && b.result.passed ? 0 : 1;
+  return a.run.result.passed && b.run.result.passed ? 0 : 1;
 }
 
 }  // namespace dal::cli

@@ -145,11 +145,6 @@ LoadResult buildScene(const SceneSource& src, const Options& o, const Overrides&
   return dal::buildScene(src, setOverrides(o), extra);
 }
 
-nlohmann::ordered_json jsonNumber(double v) {
-  if (!std::isfinite(v)) return nullptr;
-  return v;
-}
-
 }  // namespace cli
 
 namespace {
@@ -242,6 +237,11 @@ namespace cli {
 Progress::Progress(bool enabled, double total, const char* unit)
     : on_(enabled && isatty(STDERR_FILENO)), total_(total), unit_(unit) {}
 
+void Progress::operator()(double t, double total) {
+  total_ = total;
+  (*this)(t);
+}
+
 void Progress::operator()(double t) {
   if (!on_) return;
   const double el = std::chrono::duration<double>(Clock::now() - start_).count();
@@ -249,6 +249,16 @@ void Progress::operator()(double t) {
   std::fprintf(stderr, "\r  %g / %g %s (%3.0f %%)", t, total_, unit_, 100.0 * t / total_);
   std::fflush(stderr);
   shown_ = true;
+}
+
+RunListener listen(const Options& o, Progress& progress) {
+  RunListener l;
+  if (o.quiet) return l;
+  l.loaded = [](const LoadResult& lr) {
+    for (const auto& w : lr.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  };
+  l.progress = [&progress](double t, double T) { progress(t, T); };
+  return l;
 }
 
 void Progress::done() {
@@ -278,85 +288,23 @@ std::string expectationLine(const ExpectationResult& e, const Metrics& m) {
          bound + ")";
 }
 
-ojson summaryJson(const Scene& sc, const std::string& source, const Options& o,
-                  const std::vector<std::string>& warnings, const RunResult& r) {
-  const Metrics& m = r.metrics;
-  auto get = [&](const char* k) -> ojson {
-    auto it = m.find(k);
-    return it == m.end() ? ojson(nullptr) : jsonNumber(it->second);
-  };
-  ojson j;
-  j["scene"] = sc.name;
-  j["title"] = sc.title;
-  j["source"] = source;
-  ojson sets = ojson::array();
-  for (const auto& [p, v] : o.sets) sets.push_back(p + "=" + v);
-  if (o.duration) sets.push_back("sim.duration=" + *o.duration);
-  j["overrides"] = sets;
-  j["passed"] = r.passed;
-  j["steps"] = m.count("steps") ? static_cast<long>(m.at("steps")) : 0;
-  j["dt"] = sc.dt;
-  j["duration"] = sc.duration;
-  // The summary table of the catalogue: counts as integers (0 when nothing happened), the
-  // rest null where the run has no finite value (no obstacle: no distance).
-  for (const std::string& k : tableMetrics(kSummaryTable)) {
-    const MetricInfo info = metricInfo(k);
-    if (info.form && info.form->count)
-      j[k] = static_cast<long>(m.count(k) ? m.at(k) : 0);
-    else
-      j[k] = get(k.c_str());
-  }
-  ojson ex = ojson::array();
-  for (const auto& e : r.expectations) {
-    ojson x;
-    x["metric"] = e.e.metric;
-    x["value"] = e.known ? jsonNumber(e.value) : ojson(nullptr);
-    x["min"] = e.e.min ? ojson(*e.e.min) : ojson(nullptr);
-    x["max"] = e.e.max ? ojson(*e.e.max) : ojson(nullptr);
-    x["passed"] = e.known && e.passed;
-    if (!e.known) x["problem"] = "unknown metric";
-    ex.push_back(x);
-  }
-  j["expectations"] = ex;
-  j["warnings"] = warnings;
-  ojson mm = ojson::object();
-  for (const auto& [k, v] : m) mm[k] = jsonNumber(v);
-  j["metrics"] = mm;
-  return j;
-}
-
 }  // namespace cli
 
 namespace {
 
 int runScene(const Options& o) {
-  const SceneSource src = readSceneSource(o.scene);
-  const LoadResult lr = buildScene(src, o);
-  const Scene& sc = lr.scene;
-  if (!o.quiet)
-    for (const auto& w : lr.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   if (!o.out.empty()) ensureDir(o.out, "--out");
   if (!o.figures.empty()) ensureDir(o.figures, "--figures");
-
-  Simulation sim(sc);
-  {
-    Progress progress(!o.quiet, sc.duration);
-    try {
-      sim.run(-1, [&](double t) { progress(t); });
-    } catch (const std::exception& e) {
-      throw Error(o.scene + ": run failed at t = " + fmt(sim.t()) + " s: " + e.what());
-    }
-  }
-  const RunResult r = evaluateRun(sc, sim);
-
-  if (!o.out.empty()) {
-    writeFileAtomic(o.out + "/trajectory.csv", trajectoryCsv(sc, sim.samples()));
-    writeFileAtomic(o.out + "/summary.json",
-                    summaryJson(sc, o.scene, o, lr.warnings, r).dump(2) + "\n");
-  }
+  // Into core once for the run, once for its files.
+  Progress progress(!o.quiet, 0);
+  const SceneRun run = runSceneFile(o.scene, setOverrides(o), listen(o, progress));
+  progress.done();
+  const Scene& sc = run.loaded.scene;
+  const RunResult& r = run.result;
+  if (!o.out.empty()) writeRunFiles(run, o.out);
   if (!o.figures.empty()) {
     ensureGui();
-    const auto stems = renderRunFigures(sc, sim.samples(), o.figures);
+    const auto stems = renderRunFigures(sc, run.sim->samples(), o.figures);
     if (!o.quiet)
       std::fprintf(stderr, "figures: %zu written to %s (%s ...)\n", stems.size(),
                    o.figures.c_str(), stems.empty() ? "" : stems.front().c_str());
@@ -366,8 +314,8 @@ int runScene(const Options& o) {
     int passed = 0;
     for (const auto& e : r.expectations) passed += e.known && e.passed;
     std::printf("%s: %s (%d/%zu expectations, %d steps of %g s, %.3f s wall)\n", sc.name.c_str(),
-                r.passed ? "passed" : "FAILED", passed, r.expectations.size(), sim.steps(), sc.dt,
-                sim.wallTime());
+                r.passed ? "passed" : "FAILED", passed, r.expectations.size(), run.sim->steps(), sc.dt,
+                run.sim->wallTime());
   }
   return r.passed ? 0 : 1;
 }

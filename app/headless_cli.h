@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/io/scene_io.h"
+#include "core/io/scene_run.h"
 #include "core/io/scene_source.h"
 #include "core/sim/simulation.h"
 
@@ -42,8 +43,6 @@ LoadResult buildScene(const SceneSource& src, const Options& o, const Overrides&
 bool isNumber(const std::string& s, double& v);
 /// Creates `dir` (and parents); throws dal::Error naming the option and the directory.
 void ensureDir(const std::string& dir, const std::string& option);
-/// Non-finite numbers become null.
-nlohmann::ordered_json jsonNumber(double v);
 
 /// Progress on a terminal only, and only once a run has taken more than a second.
 class Progress {
@@ -51,6 +50,8 @@ class Progress {
   Progress(bool enabled, double total, const char* unit = "s");
   ~Progress() { done(); }
   void operator()(double t);
+  /// t of `total` (a run's duration, known once its scene is built).
+  void operator()(double t, double total);
   void done();
 
  private:
@@ -62,11 +63,10 @@ class Progress {
   bool shown_ = false;
 };
 
+/// The warnings of a run's scene once built (unless --quiet), its progress on `progress`.
+RunListener listen(const Options& o, Progress& progress);
 /// "PASS max_path_error = 0.01 (max 0.1)", or the FAIL line naming the known metrics.
 std::string expectationLine(const ExpectationResult& e, const Metrics& m);
-/// summary.json of one run; `o.sets` and `o.duration` are listed as its overrides.
-nlohmann::ordered_json summaryJson(const Scene& sc, const std::string& source, const Options& o,
-                                   const std::vector<std::string>& warnings, const RunResult& r);
 /// A QGuiApplication on the offscreen platform (figures need fonts, never a display).
 void ensureGui();
 

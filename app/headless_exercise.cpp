@@ -11,37 +11,36 @@
 namespace dal::cli {
 
 int runExercise(const Options& o) {
-  const SceneSource src = readSceneSource(o.scene);
-  const LoadResult lr = buildScene(src, o);
-  const Scene& sc = lr.scene;
-  if (!o.quiet)
-    for (const auto& w : lr.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  const std::vector<Exercise> list = loadExercises(sc);
-  const std::string lesson = lessonPath(sc);
-  if (list.empty())
-    throw Error("--exercise: scene " + sc.name + " has no exercises (" +
-                (lesson.empty() ? "no lesson file for it" : "none in " + lesson) + ")");
-  const int i = findExercise(list, o.exercise);
-  if (i < 0) {
-    std::string known;
-    for (size_t k = 0; k < list.size(); ++k)
-      known += (k ? ", " : "") + std::to_string(k + 1) + " \"" + list[k].label + "\"";
-    throw Error("--exercise " + o.exercise + ": no such exercise in " + lesson + " (it has " + known + ")");
-  }
-  const Exercise& e = list[i];
   if (!o.out.empty()) ensureDir(o.out, "--out");
-
-  Simulation sim(sc);
-  {
-    Progress progress(!o.quiet, sc.duration);
-    try {
-      sim.run(-1, [&](double t) { progress(t); });
-    } catch (const std::exception& ex) {
-      throw Error(o.scene + ": run failed at t = " + std::to_string(sim.t()) + " s: " + ex.what());
+  // The exercise is found once the scene is built (its lesson is the scene's), before the
+  // run: a wrong number or label stops here.
+  std::vector<Exercise> list;
+  std::string lesson;
+  int i = -1;
+  Progress progress(!o.quiet, 0);
+  RunListener l = listen(o, progress);
+  l.loaded = [&, warn = l.loaded](const LoadResult& lr) {
+    if (warn) warn(lr);
+    const Scene& sc = lr.scene;
+    list = loadExercises(sc);
+    lesson = lessonPath(sc);
+    if (list.empty())
+      throw Error("--exercise: scene " + sc.name + " has no exercises (" +
+                  (lesson.empty() ? "no lesson file for it" : "none in " + lesson) + ")");
+    i = findExercise(list, o.exercise);
+    if (i < 0) {
+      std::string known;
+      for (size_t k = 0; k < list.size(); ++k)
+        known += (k ? ", " : "") + std::to_string(k + 1) + " \"" + list[k].label + "\"";
+      throw Error("--exercise " + o.exercise + ": no such exercise in " + lesson + " (it has " + known + ")");
     }
-  }
-  const ExerciseResult r = evaluateExercise(e, sc, sim.samples(), sim.metrics(), true);
-  if (!o.out.empty()) writeFileAtomic(o.out + "/trajectory.csv", trajectoryCsv(sc, sim.samples()));
+  };
+  const SceneRun run = runSceneFile(o.scene, setOverrides(o), l);
+  progress.done();
+  const Scene& sc = run.loaded.scene;
+  const Exercise& e = list[i];
+  const ExerciseResult r = evaluateExercise(e, sc, run.sim->samples(), run.sim->metrics(), true);
+  if (!o.out.empty()) writeFileAtomic(o.out + "/trajectory.csv", trajectoryCsv(sc, run.sim->samples()));
 
   std::printf("exercise %d \"%s\" of %s\n", i + 1, e.label.c_str(), lesson.c_str());
   std::printf("scene: %s (%s)\n", sc.name.c_str(), o.scene.c_str());

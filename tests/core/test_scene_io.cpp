@@ -2,6 +2,7 @@
 // keys warned about, parse(save(parse(x))) == parse(x) on every preset, --set overrides,
 // and files that must be refused before parsing (too big, a directory, unreadable).
 #include <QtTest>
+#include <QTemporaryDir>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <map>
 #include <set>
 
+#include "core/io/scene_run.h"
 #include "core/control/controller.h"
 #include "core/control/task_table.h"
 #include "core/io/atomic_file.h"
@@ -178,6 +180,53 @@ class TestSceneIo : public QObject {
   Q_OBJECT
 
  private slots:
+  // One headless run through core (issue 25.4): the file built with its overrides, run and
+  // judged as a Simulation of the same scene is, its summary listing the overrides, its files
+  // written; a bad override and a failing listener are errors naming the file, nothing written.
+  void sceneRunIsTheSimulationsRun() {
+    const std::string file = std::string(DAL_SCENES_DIR) + "/sns_example.json";
+    double last_t = -1, seen_T = 0;
+    int loaded = 0;
+    RunListener l;
+    l.loaded = [&](const LoadResult& lr) { loaded += lr.scene.name == "sns_example"; };
+    l.progress = [&](double t, double T) { last_t = t, seen_T = T; };
+    const SceneRun run = runSceneFile(file, {{"tasks[0].gain", "5"}, {"sim.duration", "0.5"}}, l);
+    QCOMPARE(loaded, 1);
+    QCOMPARE(seen_T, 0.5);
+    QVERIFY(last_t > 0 && last_t <= 0.5);
+    Scene s = loadScene(file).scene;
+    s.tasks[0].gain = 5;
+    s.duration = 0.5;
+    Simulation direct(s);
+    direct.run();
+    QCOMPARE(run.sim->samples().size(), direct.samples().size());
+    for (const auto& [k, v] : evaluateRun(s, direct).metrics)
+      if (k != "wall_time_s") QVERIFY2(run.result.metrics.at(k) == v || (std::isnan(v) && std::isnan(run.result.metrics.at(k))), k.c_str());
+    const auto j = runSummaryJson(run);
+    QCOMPARE(QString::fromStdString(j["overrides"].dump()), QString(R"(["tasks[0].gain=5","sim.duration=0.5"])"));
+    QCOMPARE(j["steps"].get<long>(), static_cast<long>(run.sim->steps()));
+    QTemporaryDir tmp;
+    writeRunFiles(run, tmp.path().toStdString());
+    QVERIFY(QFile::exists(tmp.filePath("trajectory.csv")) && QFile::exists(tmp.filePath("summary.json")));
+    try {
+      runSceneFile(file, {{"tasks[9].gain", "5"}});
+      QFAIL("an override of a task the scene does not have was accepted");
+    } catch (const Error& e) {
+      QVERIFY2(std::string(e.what()).find("tasks[9]") != std::string::npos, e.what());
+    }
+    RunListener stop;
+    stop.progress = [](double t, double) {
+      if (t > 0.1) throw Error("stopped by the listener");
+    };
+    try {
+      runSceneFile(file, {}, stop);
+      QFAIL("the listener's error was lost");
+    } catch (const Error& e) {
+      const std::string w = e.what();
+      QVERIFY2(w.find(file + ": run failed at t = ") == 0 && w.find("stopped by the listener") != std::string::npos, e.what());
+    }
+  }
+
   void goodSceneValues() {
     const LoadResult r = loadScene(kGood);
     QVERIFY2(r.warnings.empty(), r.warnings.empty() ? "" : r.warnings[0].c_str());
