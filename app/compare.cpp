@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/headless_cli.h"
+#include "core/model/message_text.h"
 #include "core/io/atomic_file.h"
 #include "core/io/scene_io.h"
 #include "core/sim/quantity.h"
@@ -24,11 +25,7 @@ namespace {
 
 using ojson = nlohmann::ordered_json;
 
-std::string fmt(double v) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
+std::string fmt(double v) { return text::printed(v); }
 
 struct CompareRun {
   std::string tag;    ///< "A" or "B"

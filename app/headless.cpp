@@ -223,11 +223,7 @@ Options parseArgs(const std::vector<std::string>& a) {
   return o;
 }
 
-std::string fmt(double v) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
+std::string fmt(double v) { return text::printed(v); }
 
 }  // namespace
 

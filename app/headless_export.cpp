@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/headless_cli.h"
+#include "core/model/message_text.h"
 #include "core/io/robot_io.h"
 #include "core/export/trajectory_export.h"
 #include "core/io/trajectory_io.h"
@@ -18,11 +19,7 @@ namespace dal::cli {
 
 namespace {
 
-std::string fmt(double v, const char* f = "%.6g") {
-  char b[48];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
+std::string fmt(double v, const char* f = "%.6g") { return text::printed(v, f); }
 
 std::string joinNames(const std::vector<std::string>& v) {
   std::string s;

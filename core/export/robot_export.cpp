@@ -12,6 +12,7 @@
 #include "core/io/urdf_io.h"
 #include "core/kinematics/chain.h"
 #include "core/kinematics/relative.h"
+#include "core/model/message_text.h"
 
 namespace dal {
 
@@ -34,11 +35,7 @@ std::string sideStem(const std::string& id, std::string& side) {
   return id;
 }
 
-std::string fmt(double v, const char* f = "%.6g") {
-  char b[48];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
+std::string fmt(double v, const char* f = "%.6g") { return text::printed(v, f); }
 
 std::vector<std::string> jointNames(const std::vector<RobotModel>& models) {
   std::vector<std::string> names;

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "core/sim/quantity.h"
+#include "core/model/message_text.h"
 
 namespace dal {
 
@@ -17,11 +18,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string fmt(double v) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string fmt(double v) { return text::printed(v, "%.4g"); }
 
 }  // namespace
 

@@ -5,17 +5,14 @@
 
 #include "core/io/atomic_file.h"
 #include "core/sim/quantity.h"
+#include "core/model/message_text.h"
 
 namespace dal {
 
 namespace {
 using ojson = nlohmann::ordered_json;
 
-std::string fmt(double v) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
+std::string fmt(double v) { return text::printed(v); }
 }  // namespace
 
 ojson jsonNumber(double v) {

@@ -3,6 +3,7 @@
 // both name numbers and JSON paths the same way ("3.2", "arms[1].links[2]").
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <string>
@@ -16,6 +17,13 @@ inline std::string num(double v) {
   s.precision(10);
   s << v;
   return s.str();
+}
+
+/// `v` through a printf format for reports and tables ("%.6g": "0.0123457"; "%.4g").
+inline std::string printed(double v, const char* format = "%.6g") {
+  char b[48];
+  std::snprintf(b, sizeof b, format, v);
+  return b;
 }
 
 /// `s` without the white space at either end (scene paths, claims, CSV fields, lesson lines).
