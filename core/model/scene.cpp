@@ -160,15 +160,19 @@ void validatePath(const Path& p, Space space, const std::string& w) {
   }
 }
 
-void validateCriticalJoint(const CriticalJoint& c, const Scene& s, const std::string& w) {
-  if (c.arm < 0 || static_cast<size_t>(c.arm) >= s.arms.size())
-    fail(w + ".arm", " = " + std::to_string(c.arm) + " is not an arm (the scene has " +
+/// `w`.arm and `w`.joint name a joint of the scene (a critical joint's, a fault's).
+void requireArmJoint(int arm, int joint, const Scene& s, const std::string& w) {
+  if (arm < 0 || static_cast<size_t>(arm) >= s.arms.size())
+    fail(w + ".arm", " = " + std::to_string(arm) + " is not an arm (the scene has " +
                          std::to_string(s.arms.size()) + ")");
-  const int dof = s.arms[c.arm].model.dof();
-  if (c.joint < 0 || c.joint >= dof)
-    fail(w + ".joint", " = " + std::to_string(c.joint) + " is out of range (arm " +
-                           std::to_string(c.arm) + " has joints 0.." +
-                           std::to_string(dof - 1) + ")");
+  const int dof = s.arms[arm].model.dof();
+  if (joint < 0 || joint >= dof)
+    fail(w + ".joint", " = " + std::to_string(joint) + " is out of range (arm " + std::to_string(arm) +
+                           " has joints 0.." + std::to_string(dof - 1) + ")");
+}
+
+void validateCriticalJoint(const CriticalJoint& c, const Scene& s, const std::string& w) {
+  requireArmJoint(c.arm, c.joint, s, w);
   requireFinite(c.limit_lower, w + ".limit[0]");
   requireFinite(c.limit_upper, w + ".limit[1]");
   requireFinite(c.threshold_lower, w + ".threshold[0]");
@@ -346,14 +350,7 @@ void validate(const Scene& s) {
     const FaultSpec& f = s.faults[i];
     const std::string w = idx("faults", i);
     requireNonNegative(f.time, w + ".time");
-    if (f.arm < 0 || static_cast<size_t>(f.arm) >= s.arms.size())
-      fail(w + ".arm", " = " + std::to_string(f.arm) + " is not an arm (the scene has " +
-                           std::to_string(s.arms.size()) + ")");
-    const int dof = s.arms[f.arm].model.dof();
-    if (f.joint < 0 || f.joint >= dof)
-      fail(w + ".joint", " = " + std::to_string(f.joint) + " is out of range (arm " +
-                             std::to_string(f.arm) + " has joints 0.." +
-                             std::to_string(dof - 1) + ")");
+    requireArmJoint(f.arm, f.joint, s, w);
     requireFinite(f.reduction, w + ".reduction");
     if (f.reduction < 0 || f.reduction > 1)
       fail(w + ".reduction", " must be in [0, 1], got " + num(f.reduction));

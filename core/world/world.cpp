@@ -50,6 +50,21 @@ b2PolygonShape boxShape(double hx, double hy) {
   return p;
 }
 
+/// A circle of `radius` or a box of half sides hx, hy on `body`, with `fd`'s other settings
+/// (an obstacle's, the held object's).
+void attachShape(b2Body* body, Shape shape, double radius, double hx, double hy, b2FixtureDef fd) {
+  b2CircleShape circle;
+  b2PolygonShape box;
+  if (shape == Shape::Circle) {
+    circle.m_radius = float(radius);
+    fd.shape = &circle;
+  } else {
+    box = boxShape(hx, hy);
+    fd.shape = &box;
+  }
+  body->CreateFixture(&fd);
+}
+
 /// Two planar arms share a plane of motion unless both are sub-chains of one physical robot
 /// (hardware maps of baxter_left and baxter_right: one torso frame) whose planes, parallel,
 /// lie further apart along their normal than the links are wide.
@@ -124,23 +139,14 @@ World::World(const Scene& scene) : impl_(std::make_unique<Impl>()) {
       bd.angularDamping = kAngularDamping;
     }
     r.body = w.world->CreateBody(&bd);
-    b2FixtureDef fd;
-    b2CircleShape circle;
-    b2PolygonShape box;
-    if (o.shape == Shape::Circle) {
-      circle.m_radius = float(o.radius);
-      fd.shape = &circle;
-    } else {
-      box = boxShape(r.hx, r.hy);
-      fd.shape = &box;
-    }
     if (o.movable) requirePositive(o.density, 1e-9, where + ": density");
+    b2FixtureDef fd;
     fd.density = o.movable ? float(o.density) : 0.0f;
     fd.friction = kFriction;
     fd.filter.categoryBits = kCatObstacle;
     fd.filter.maskBits = kCatObstacle | kCatLink | kCatObject;
     fd.userData.pointer = tag(kKindObstacle, 0, int(i));
-    r.body->CreateFixture(&fd);
+    attachShape(r.body, o.shape, o.radius, r.hx, r.hy, fd);
   }
   w.obstacle_count = int(scene.obstacles.size());
 
@@ -198,25 +204,19 @@ World::World(const Scene& scene) : impl_(std::make_unique<Impl>()) {
     bd.type = b2_kinematicBody;
     bd.enabled = false;
     w.object_body = w.world->CreateBody(&bd);
-    b2FixtureDef fd;
-    b2CircleShape circle;
-    b2PolygonShape box;
     if (w.object.shape == Shape::Circle) {
       requirePositive(w.object.radius, 0.005, "world: held object radius");
-      circle.m_radius = float(w.object.radius);
-      fd.shape = &circle;
     } else {
       requirePositive(w.object.width, 0.01, "world: held object width");
       requirePositive(w.object.height, 0.01, "world: held object height");
-      box = boxShape(0.5 * w.object.width, 0.5 * w.object.height);
-      fd.shape = &box;
     }
+    b2FixtureDef fd;
     fd.density = 0.0f;
     fd.friction = kFriction;
     fd.filter.categoryBits = kCatObject;
     fd.filter.maskBits = kCatObstacle;
     fd.userData.pointer = tag(kKindObject, 0, 0);
-    w.object_body->CreateFixture(&fd);
+    attachShape(w.object_body, w.object.shape, w.object.radius, 0.5 * w.object.width, 0.5 * w.object.height, fd);
   }
   refreshDistances();
 }
