@@ -420,20 +420,35 @@ void TestSoak::supervised() {
 void TestSoak::eulerStep_data() {
   QTest::addColumn<QString>("file");
   QTest::addColumn<QList<double>>("q");
+  // What the joint_limits_case_* notes quote of each event, as written there: B1 past its
+  // limit (rad), |dq| at the first step (rad/s), the peak grasp error at 2 ms and at 10 ms (m).
+  QTest::addColumn<QList<double>>("quoted");
   const QString dir = QStringLiteral(DAL_SCENES_DIR) + "/";
   QTest::newRow("joint_limits_case_III t 1506.50")
       << dir + "joint_limits_case_III.json"
       << QList<double>{3.6287012002087584, -1.5873409817680679, -1.1237534996969778,
-                       3.2874571778582675, 2.8683348641318172,  -3.8481853232463727};
+                       3.2874571778582675, 2.8683348641318172,  -3.8481853232463727}
+      << QList<double>{0.15, 5.2, 0.23e-3, 1.24e-3};
   QTest::newRow("joint_limits_case_III_recursive t 1970.50")
       << dir + "joint_limits_case_III_recursive.json"
       << QList<double>{3.8677230175490238, -1.242705474928484, -1.6947021512296958,
-                       3.2799517662784736, 2.2248454425265956, -3.1844818174142255};
+                       3.2799517662784736, 2.2248454425265956, -3.1844818174142255}
+      << QList<double>{0.14, 4.5, 0.26e-3, 1.38e-3};
 }
+
+namespace {
+/// Whether `measured` reads as `quoted` to the digits it is written with (5.2: 5.15..5.25).
+bool readsAs(double measured, double quoted) {
+  const double digit = std::pow(10.0, std::floor(std::log10(std::abs(quoted))) - 1);  // two significant digits
+  const double half = (std::abs(quoted / digit - std::round(quoted / digit)) < 1e-6 ? digit : digit / 10) / 2;
+  return std::abs(measured - quoted) <= half * (1 + 1e-9);
+}
+}  // namespace
 
 void TestSoak::eulerStep() {
   QFETCH(QString, file);
   QFETCH(QList<double>, q);
+  QFETCH(QList<double>, quoted);
   Scene s = loadScene(file.toStdString()).scene;
   qsizetype i = 0;
   for (ArmSpec& a : s.arms)
@@ -469,6 +484,21 @@ void TestSoak::eulerStep() {
   QCOMPARE(flagged, 0);
   qInfo("%s: |dq| %.2f rad/s at the first step; peak grasp error %.3g m at dt %g, %.3g m at 10 ms",
         QTest::currentDataTag(), dq0, e, s.dt, e10);
+  // B1 (arm B's first joint) past its critical limit where the replay starts.
+  double past = 0;
+  for (const TaskSpec& t : s.tasks)
+    if (t.type == TaskType::JointLimits)
+      for (const CriticalJoint& c : t.joints)
+        if (c.arm == 1 && c.joint == 0) {
+          const double qb1 = s.arms[1].q0[0];
+          past = std::max(qb1 - c.limit_upper, c.limit_lower - qb1);
+        }
+  const double measured[] = {past, dq0, e, e10};
+  const char* what[] = {"B1 past its limit", "|dq| at the first step", "peak grasp error at 2 ms", "at 10 ms"};
+  QCOMPARE(s.dt, 0.002);  // the notes' "at 2 ms" is the presets' dt
+  for (int k = 0; k < 4; ++k)
+    QVERIFY2(readsAs(measured[k], quoted[k]),
+             qPrintable(QString("%1: %2, the notes quote %3").arg(what[k]).arg(measured[k]).arg(quoted[k])));
   QVERIFY2(e10 > kTol, "the replay no longer shows the 10 ms failure: revisit the header");
   QVERIFY2(e <= kTol, qPrintable(QString("peak grasp error %1 m > %2 m at dt %3").arg(e).arg(kTol).arg(s.dt)));
 }
