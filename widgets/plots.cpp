@@ -191,9 +191,18 @@ void PlotChart::refresh(double t_cursor) {
     QString title = plotName(q_);
     const QString ref = quantityInfo(q_).reference;
     if (!ref.isEmpty()) title += QString(" (%1)").arg(ref);
-    if (diff) title = tr("%1, B - A (%2)").arg(plotName(q_), runner_->labelB());
-    else if (simB) title += tr("; dotted: %1").arg(runner_->labelB());
-    setTitle(title);
+    // Run B's label (the sweep's or comparison's values) can take two more lines than a low
+    // chart has: the plot area of a 1280x800 window's joint plot shrank to 15 px. The brief
+    // title names the dotted run only; the scene view's legend and the status bar name it whole.
+    QString brief;
+    if (diff) {
+      title = tr("%1, B - A (%2)").arg(plotName(q_), runner_->labelB());
+      brief = tr("%1, B - A").arg(plotName(q_));
+    } else if (simB) {
+      brief = title + tr("; dotted: run B");
+      title += tr("; dotted: %1").arg(runner_->labelB());
+    }
+    setTitle(title, brief);
   }
   placeLegend();
   // The time axis spans the scene's duration from the first step (further only when the run
@@ -273,8 +282,9 @@ void PlotChart::refresh(double t_cursor) {
   viewport()->update();
 }
 
-void PlotChart::setTitle(const QString& t) {
+void PlotChart::setTitle(const QString& t, const QString& brief) {
   title_ = t;
+  brief_ = brief;
   fitTitle();
 }
 
@@ -290,8 +300,22 @@ void PlotChart::fitTitle() {
     if (chart()->title() != title_) chart()->setTitle(title_);
     return;
   }
+  QStringList lines = wrapped(title_, fm, room);
+  if (lines.size() > 2 && !brief_.isEmpty()) {
+    if (fm.horizontalAdvance(brief_) <= room) {
+      if (chart()->title() != brief_) chart()->setTitle(brief_);
+      return;
+    }
+    lines = wrapped(brief_, fm, room);
+  }
+  for (QString& l : lines) l = l.toHtmlEscaped();
+  const QString html = lines.join("<br>");
+  if (chart()->title() != html) chart()->setTitle(html);
+}
+
+QStringList PlotChart::wrapped(const QString& title, const QFontMetricsF& fm, double room) {
   QStringList lines;
-  const QStringList clauses = title_.split("; ");
+  const QStringList clauses = title.split("; ");
   for (int c = 0; c < clauses.size(); ++c) {
     QString line;
     const QString clause = clauses[c] + (c + 1 < clauses.size() ? ";" : "");
@@ -306,9 +330,7 @@ void PlotChart::fitTitle() {
     }
     lines << line;
   }
-  for (QString& l : lines) l = l.toHtmlEscaped();
-  const QString html = lines.join("<br>");
-  if (chart()->title() != html) chart()->setTitle(html);
+  return lines;
 }
 
 void PlotChart::resizeEvent(QResizeEvent* e) {

@@ -12,6 +12,7 @@
 #include <QSlider>
 #include <QTimer>
 #include <QWidget>
+#include <QFontMetricsF>
 #include <QtCharts/QChartView>
 #include <array>
 #include <QtCharts/QLineSeries>
@@ -78,10 +79,15 @@ class PlotChart : public QChartView {
   int traces_ = 0;      ///< series with a legend marker
   /// Legend beside the plot or below it, by whether the markers fit (see plots.cpp).
   void placeLegend();
-  /// Sets the title `t`, on more lines when one is wider than the chart (see plots.cpp).
-  void setTitle(const QString& t);
+  /// Sets the title `t`, on more lines when one is wider than the chart, or `brief` when `t`
+  /// would need more than two (see plots.cpp).
+  void setTitle(const QString& t, const QString& brief = {});
   void fitTitle();
+  /// `title`'s lines at most `room` px wide: its clauses ("; ") each on a line of its own, a
+  /// clause still too wide broken between words.
+  static QStringList wrapped(const QString& title, const QFontMetricsF& fm, double room);
   QString title_;  ///< the whole title, one line
+  QString brief_;  ///< the title short enough for a low chart ("" = none)
   double font_scale_ = 1;
 };
 

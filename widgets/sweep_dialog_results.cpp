@@ -143,7 +143,7 @@ QString SweepDialog::readoutAt(const QPoint& pos) const {
 Comparison SweepDialog::runAsComparison(size_t i) const {
   Comparison c;
   if (i >= combos_.size()) return c;
-  c.label = "sweep run " + std::to_string(i + 1) + ": " + sweepLabel(axes_, combos_[i]);
+  c.label = "sweep run " + std::to_string(i + 1);  // the legends add its values (SimRunner::labelB)
   for (size_t k = 0; k < axes_.size(); ++k) c.set.push_back({axes_[k].path, axes_[k].values[combos_[i][k]]});
   return c;
 }

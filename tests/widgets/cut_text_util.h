@@ -369,6 +369,19 @@ inline QStringList legendCuts(PlotChart* c) {
     else if (!chart_box.contains(title->sceneBoundingRect()))
       out << QString("%1: title lies outside the chart").arg(plot);
   }
+  // The axes' tick labels: Qt Charts elides them ("...") when the chart leaves the plot too
+  // little height (a three-line compare title over a joint plot's legend at 1280x800).
+  QList<QFont> tick_fonts;
+  for (QAbstractAxis* a : ch->axes()) tick_fonts << a->labelsFont();
+  QList<QGraphicsItem*> all = ch->childItems();
+  while (!all.isEmpty()) {
+    QGraphicsItem* i = all.takeFirst();
+    if (i == lg) continue;
+    auto* t = dynamic_cast<QGraphicsTextItem*>(i);
+    if (t && t->isVisible() && tick_fonts.contains(t->font()) && looksElided(t->toPlainText()))
+      out << QString("%1: axis label '%2' elided").arg(plot, t->toPlainText());
+    all << i->childItems();
+  }
   for (QAbstractSeries* s : ch->series()) {
     auto* ls = qobject_cast<QLineSeries*>(s);
     if (!ls || ls->name().isEmpty()) continue;

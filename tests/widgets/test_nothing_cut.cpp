@@ -111,6 +111,25 @@ class TestNothingCut : public QObject {
     QVERIFY2(cuts.isEmpty(), qPrintable(QString("%1 cut at 1280x800 (listed above)").arg(cuts.size())));
   }
 
+  // Run B opened from a sweep point names its values: over the joint plot (six joints'
+  // legend below it) the whole label took three title lines and left the plot 15 px, its
+  // tick labels elided.
+  void compareWithALongLabel() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("fault_tolerance_fast_q1_80_t5")));
+    Comparison c;
+    c.label = "sweep run 7: faults[0].time=8 faults[0].reduction=0.8";  // as the sweep dialog once named it
+    c.set = {{"faults[0].time", "8"}, {"faults[0].reduction", "0.8"}};
+    QVERIFY(w.compareWith(c));
+    QTest::keyClick(&w, Qt::Key_Space);
+    QTest::qWait(700);
+    QTest::keyClick(&w, Qt::Key_Space);
+    QTest::qWait(300);
+    const QStringList cuts = walkTabs(w);
+    for (const QString& c : cuts) qWarning().noquote() << c;
+    QVERIFY2(cuts.isEmpty(), qPrintable(QString("%1 cut at 1280x800 in compare mode (listed above)").arg(cuts.size())));
+  }
+
   void compareSideBySide() {
     MainWindow w;
     QVERIFY(openWindow(w, preset("obstacle_wheelchair")));
