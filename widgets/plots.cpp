@@ -347,6 +347,24 @@ void PlotChart::placeLegend() {
   if (lg->alignment() == Qt::AlignBottom) room += lg->geometry().height();
   const Qt::Alignment a = traces_ * row > room ? Qt::AlignBottom : Qt::AlignRight;
   if (lg->alignment() != a) lg->setAlignment(a);
+  // Below the plot the markers stand in one row, and Qt Charts drops every label when they
+  // are wider than the chart (Baxter's 14 joints in presentation mode on a 1280 px screen):
+  // the legend's font then shrinks until they fit, to no less than 60 % of its size.
+  const QString fam = font().family();
+  const int base = std::max(5, static_cast<int>(std::lround(7 * font_scale_)));
+  int pt = base;
+  if (a == Qt::AlignBottom) {
+    const QMargins m = chart()->margins();
+    const double width = chart()->size().width() - m.left() - m.right() - 8;
+    for (const int least = std::max(5, static_cast<int>(0.6 * base)); pt > least; --pt) {
+      const QFontMetricsF fm(QFont(fam, pt));
+      double need = 0;  // each marker: its square, its label and Qt Charts' padding
+      for (QLegendMarker* mk : lg->markers())
+        if (mk->isVisible()) need += fm.horizontalAdvance(mk->label()) + 1.5 * fm.height() + 10;
+      if (need <= width) break;
+    }
+  }
+  if (lg->font().pointSize() != pt) lg->setFont(QFont(fam, pt));
 }
 
 QString PlotChart::readoutAt(double t) const {

@@ -23,6 +23,7 @@
 #include <QtTest>
 
 #include "classroom_util.h"
+#include "cut_text_util.h"
 #include "widgets/main_window.h"
 
 using namespace dal;
@@ -70,6 +71,23 @@ class TestPresentation : public QObject {
   Q_OBJECT
  private slots:
   void initTestCase() { QCoreApplication::setOrganizationName("DualArmLabTest"); }
+
+  // Baxter's 14 joints in one legend row: on a 1280 px screen Qt Charts dropped every label
+  // (the legend then shrinks its font until they fit).
+  void manyJointsLegendWhole() {
+    MainWindow w;
+    QVERIFY(openWindow(w, preset("baxter_circle_case_I")));
+    QTest::keyClick(&w, Qt::Key_F5);
+    QVERIFY(w.presentation());
+    for (int i = 0; i < 3; ++i) QTest::keyClick(&w, Qt::Key_S);
+    QTest::qWait(400);
+    QStringList cuts;
+    for (int i = 0; i < 2; ++i) cuts << legendCuts(w.plots()->chart(i));
+    for (const QString& c : cuts) qWarning().noquote() << c;
+    QVERIFY2(cuts.isEmpty(), qPrintable(QString("%1 cut in presentation mode (listed above)").arg(cuts.size())));
+    QTest::keyClick(&w, Qt::Key_F5);
+    QVERIFY(!w.presentation());
+  }
 
   void legibleFittedAndRestored_data() {
     QTest::addColumn<QString>("scene");
