@@ -231,6 +231,7 @@ bool Controller::termsStrict(const VecN& dqN, SnsTerms& t, int upto, const std::
   const int C = L_ + 1;
   MatNC D = MatNC::Zero(n_, C);
   D.col(0) = dqN;
+  t.a_upto.resize(n_, SnsTerms::packed(L_, 0));
   F().Qaug.resize(n_, n_);
   int cols = 0, cols_before_abs = 0;
   MatTN JP;
@@ -291,7 +292,7 @@ bool Controller::termsStrict(const VecN& dqN, SnsTerms& t, int upto, const std::
     }
     // What the levels up to k command alone (lower levels correct these columns later).
     t.c_upto[k] = D.col(0);
-    for (int j = 0; j <= k; ++j) t.a_upto[k][j] = D.col(1 + j);
+    for (int j = 0; j <= k; ++j) t.upto(k, j) = D.col(1 + j);
   }
   t.nested = true;
   t.c = D.col(0);

@@ -64,9 +64,8 @@ void copyTerms(const SnsTerms& from, int L, SnsTerms& to) {
     to.c_upto[k] = from.c_upto[k];
     to.a[k] = from.a[k];
     to.rank[k] = from.rank[k];
-    if (from.nested)
-      for (int j = 0; j <= k; ++j) to.a_upto[k][j] = from.a_upto[k][j];
   }
+  if (from.nested) to.a_upto = from.a_upto.leftCols(SnsTerms::packed(L, 0));
 }
 
 // The whole command: dq = c + sum_j s_j a_j.
@@ -79,10 +78,17 @@ void compose(const SnsTerms& t, const std::array<double, kMaxLevels>& s, int L, 
 // their fixed scales, b = c_upto[k] + sum_{j < k} s_j a_j. Lower levels take no part.
 void below(const SnsTerms& t, const std::array<double, kMaxLevels>& s, int k, VecN& b) {
   b = t.c_upto[k];
-  for (int j = 0; j < k; ++j) b += s[j] * (t.nested ? t.a_upto[k][j] : t.a[j]);
+  if (t.nested)
+    for (int j = 0; j < k; ++j) b += s[j] * t.upto(k, j);
+  else
+    for (int j = 0; j < k; ++j) b += s[j] * t.a[j];
 }
-// Level k's own column as the levels up to k compose it.
-const VecN& own(const SnsTerms& t, int k) { return t.nested ? t.a_upto[k][k] : t.a[k]; }
+// Level k's own column as the levels up to k compose it (in `buf` when nested).
+const VecN& own(const SnsTerms& t, int k, VecN& buf) {
+  if (!t.nested) return t.a[k];
+  buf = t.upto(k, k);
+  return buf;
+}
 
 // The command of the levels up to k alone at their scales (k = -1: dq_N, nothing but the
 // saturated joints).
@@ -92,7 +98,8 @@ void prefix(const SnsTerms& t, const std::array<double, kMaxLevels>& s, int k, c
     return;
   }
   below(t, s, k, dq);
-  dq += s[k] * own(t, k);
+  if (t.nested) dq += s[k] * t.upto(k, k);
+  else dq += s[k] * t.a[k];
 }
 }  // namespace
 
@@ -109,7 +116,7 @@ SnsResult snsStack(SnsStack& h, const VecN& lower, const VecN& upper, std::array
   }
   h.terms(free, dqN, t, -1, nullptr);
   const std::array<int, kMaxLevels> base = t.rank;  // ranks before this run saturates anything
-  VecN part(n), b(n), dqN_best(n);
+  VecN part(n), b(n), dqN_best(n), a_k(n);
   SnsTerms t_best;  // the terms of the best set: restoring it needs no new factorisation
   bool done = false;
   for (int k = 0; k < L && !done; ++k) {
@@ -127,10 +134,11 @@ SnsResult snsStack(SnsStack& h, const VecN& lower, const VecN& upper, std::array
         break;
       }
       below(t, s, k, b);  // levels up to k at s_k = 0, those above at their fixed scales
-      part = b + s[k] * own(t, k);
+      const VecN& own_k = own(t, k, a_k);
+      part = b + s[k] * own_k;
       if (withinBounds(part, lower, upper)) break;  // the excess comes from lower levels
       int j = -1;
-      const double ts = taskScalingFactor(own(t, k), b, lower, upper, free, j);
+      const double ts = taskScalingFactor(own_k, b, lower, upper, free, j);
       if (ts > s_best) {
         s_best = ts;
         free_best = free;

@@ -25,15 +25,24 @@ constexpr int kMaxLevels = 8;
 /// never lowers a higher level's scale (the lexicographic order of Flacco's multi-task SNS).
 /// In the strict form a lower level also corrects the columns of the levels above it (its
 /// -J_k dq_k-1 term), so the levels up to k alone have columns of their own: with `nested`,
-/// a_upto[k][j] (j <= k) is level j's column as the levels up to k compose it; without,
+/// upto(k, j) (j <= k) is level j's column as the levels up to k compose it; without,
 /// a_upto is unused and a[j] serves (the successive form never changes a higher column).
 struct SnsTerms {
+  /// The columns upto(k, j), j <= k, packed row by row of the triangle: one matrix rather
+  /// than 64 vectors, whose size fields alone made two SnsTerms per SNS call touch 128
+  /// cache lines (a tenth of a 6x7 solve).
+  using Triangle = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxLevels*(kMaxLevels + 1) / 2>;
+  static int packed(int k, int j) { return k * (k + 1) / 2 + j; }
+
   VecN c;
   std::array<VecN, kMaxLevels> c_upto;
   std::array<VecN, kMaxLevels> a;
-  std::array<std::array<VecN, kMaxLevels>, kMaxLevels> a_upto;
+  Triangle a_upto;
   bool nested = false;
   std::array<int, kMaxLevels> rank{};  ///< rank of each task level's reduced Jacobian
+
+  auto upto(int k, int j) { return a_upto.col(packed(k, j)); }
+  auto upto(int k, int j) const { return a_upto.col(packed(k, j)); }
 };
 
 /// A stack of priority levels as the SNS sees it (level 0 = highest priority).
