@@ -17,9 +17,13 @@
 namespace dal {
 
 namespace {
+// Ten of Tableau's, then four darker ones, so that Baxter's 14 joints each have a colour of
+// their own (with ten, B4 took A1's blue).
 const QColor kJointColors[] = {QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44), QColor(214, 39, 40),
                                QColor(148, 103, 189), QColor(140, 86, 75), QColor(227, 119, 194), QColor(127, 127, 127),
-                               QColor(188, 189, 34), QColor(23, 190, 207)};
+                               QColor(188, 189, 34), QColor(23, 190, 207), QColor(0, 0, 0),   QColor(0, 90, 60),
+                               QColor(90, 90, 200),   QColor(150, 60, 0)};
+constexpr int kJointColorCount = sizeof kJointColors / sizeof kJointColors[0];
 }  // namespace
 
 PlotChart::PlotChart(SimRunner* runner, Document* doc, PlotQuantity q, QWidget* parent)
@@ -163,7 +167,7 @@ void PlotChart::refresh(double t_cursor) {
       const int col = c.color >= 0 ? c.color : static_cast<int>(b ? k - nA : k);
       // Traces solid and wide; reference lines (limits, bounds, d_T) thin, dashed, lighter;
       // run B's traces in the same colour as A's, dotted.
-      QColor pc = kJointColors[col % 10];
+      QColor pc = kJointColors[col % kJointColorCount];
       if (c.reference) pc.setAlpha(150);
       QPen pen(pc, c.reference ? 1 : 2);
       if (c.reference) pen.setStyle(Qt::DashLine);

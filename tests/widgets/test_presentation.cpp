@@ -18,6 +18,7 @@
 #include <QTabBar>
 #include <QGuiApplication>
 #include <QLegendMarker>
+#include <QLineSeries>
 #include <QScreen>
 #include <QValueAxis>
 #include <QtTest>
@@ -85,6 +86,16 @@ class TestPresentation : public QObject {
     for (int i = 0; i < 2; ++i) cuts << legendCuts(w.plots()->chart(i));
     for (const QString& c : cuts) qWarning().noquote() << c;
     QVERIFY2(cuts.isEmpty(), qPrintable(QString("%1 cut in presentation mode (listed above)").arg(cuts.size())));
+    // And each of the 14 joints' traces has a colour of its own.
+    QSet<QRgb> colours;
+    int traces = 0;
+    for (QAbstractSeries* s : w.plots()->chart(1)->chart()->series())
+      if (auto* ls = qobject_cast<QLineSeries*>(s); ls && ls->pen().style() == Qt::SolidLine && ls->pen().widthF() >= 2) {
+        ++traces;
+        colours.insert(ls->pen().color().rgb());
+      }
+    QCOMPARE(traces, 14);
+    QCOMPARE(colours.size(), 14);
     QTest::keyClick(&w, Qt::Key_F5);
     QVERIFY(!w.presentation());
   }
