@@ -118,7 +118,7 @@ SweepDialog* MainWindow::openSweep(int suggestion) {
     connect(sweep_, &SweepDialog::openRun, this, [this](const Comparison& c) { compareWith(c); });
     // At least 30 frames a second while a sweep runs: the window stays live, the cores go to the runs.
     connect(sweep_, &SweepDialog::sweepStarted, this, [this] {
-      runner_->setTickInterval(32);  // 31 Hz: at least 30 frames a second with a late tick or two
+      runner_->setTickInterval(31);  // 32 Hz: at least 30 frames a second with late ticks and the start
       runner_->setPanelInterval(SimRunner::kSweepPanelIntervalMs);
     });
     connect(sweep_, &SweepDialog::sweepFinished, this, [this] {

@@ -68,7 +68,7 @@ class SimRunner : public QObject {
   bool finished() const { return finished_; }
   double speed() const { return speed_; }
   /// Frame tick, ms (10 by default: about 100 frames a second). A sweep running beside the
-  /// window asks for 32 (31 frames a second) so the cores go to its runs; simulated time
+  /// window asks for 31 (32 frames a second) so the cores go to its runs; simulated time
   /// still follows the wall clock.
   void setTickInterval(int ms) { timer_.setInterval(std::clamp(ms, 5, 100)); }
   int tickInterval() const { return timer_.interval(); }

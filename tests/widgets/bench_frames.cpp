@@ -167,7 +167,7 @@ void live(QApplication& app, MainWindow& w, double seconds) {
 // A 16-run sweep of the fault scene from Simulation > Sweep (issue 23), with the scene playing
 // and paused: the frame rate the window keeps, and the sweep's wall time against headless
 // --sweep of the same values run right after each (its rows must be the window's, bit for
-// bit: the check column). The GUI ticks at 31 Hz while a sweep runs.
+// bit: the check column). The GUI ticks at 32 Hz while a sweep runs.
 void sweepCase(QApplication& app, MainWindow& w) {
   const QString file = MainWindow::scenesDir() + "/fault_tolerance_q1_50_t5.json";
   if (!w.openFile(file)) return;
