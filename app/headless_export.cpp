@@ -38,18 +38,16 @@ int runExport(const Options& o) {
     throw Error("--out " + o.out + ": is a directory; --export writes one file");
   SceneSource src = readSceneSource(o.scene);
   if (o.skip_unreadable_visuals) skipUnreadableVisuals(src.json);
-  const LoadResult lr = buildScene(src, o);
-  const Scene& sc = lr.scene;
-  if (!o.quiet)
-    for (const auto& w : lr.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-
-  Simulation sim(sc);
-  try {
-    sim.run();
-  } catch (const std::exception& e) {
-    throw Error(o.scene + ": run failed at t = " + fmt(sim.t()) + " s: " + e.what());
-  }
-  const std::vector<RobotExport> ex = robotExports(sim);
+  // The run as every headless run makes it (core/io/scene_run), from the edited source.
+  SceneRun run;
+  run.source = o.scene;
+  run.sets = setOverrides(o);
+  run.loaded = buildScene(src, o);
+  Progress progress(!o.quiet, 0);
+  runBuilt(run, listen(o, progress));
+  progress.done();
+  const Scene& sc = run.loaded.scene;
+  const std::vector<RobotExport> ex = robotExports(*run.sim);
   const RobotExport* pick = nullptr;
   try {
     pick = &pickRobotExport(ex, o.robot);
